@@ -1,0 +1,3 @@
+# Google Benchmark executables; they land in build/bench/.
+trisense_bench(NAME bench_camera SOURCES camera_bench.cc
+  DEPS trisense_sim_camera trisense_sim_trajectory)

@@ -1,0 +1,4 @@
+# core/: the fusion core. May use Eigen, Ceres, OpenCV and its own io/ and
+# geometry/; never sim/ or eval/, never truth/.
+add_subdirectory(geometry)
+add_subdirectory(io)

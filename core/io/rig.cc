@@ -1,0 +1,94 @@
+#include "core/io/rig.h"
+
+#include "core/io/csv.h"
+#include "core/io/yaml_util.h"
+
+namespace trisense::core {
+
+namespace {
+
+std::string List(std::initializer_list<double> values) {
+  std::string out = "[";
+  for (double v : values) out += (out.size() > 1 ? ", " : "") + FormatDouble(v);
+  return out + "]";
+}
+
+}  // namespace
+
+std::string FormatRig(const Rig& rig) {
+  const Eigen::Vector3d& t = rig.cam_from_gpr.translation;
+  const Eigen::Quaterniond& q = rig.cam_from_gpr.rotation;
+  std::string out = "# camera-GPR extrinsics from calibration: x_in_cam = T_cam_from_gpr * x_in_gpr\n";
+  out += "T_cam_from_gpr:\n";
+  out += "  translation_m: " + List({t.x(), t.y(), t.z()}) + "\n";
+  out += "  rotation_xyzw: " + List({q.x(), q.y(), q.z(), q.w()}) + "\n";
+  out += "landmarks:\n";
+  const auto& c = rig.landmarks.top_colors_rgb;
+  out += "  top_colors_rgb: [" + List({double(c[0][0]), double(c[0][1]), double(c[0][2])}) + ", " +
+         List({double(c[1][0]), double(c[1][1]), double(c[1][2])}) + "]\n";
+  out += "  checker_cell_m: " + FormatDouble(rig.landmarks.checker_cell_m) + "\n";
+  out += "  dot_diameter_m: " + FormatDouble(rig.landmarks.dot_diameter_m) + "\n";
+  out += "  plate_types:";
+  if (rig.landmarks.plate_types.empty()) out += " []";
+  out += "\n";
+  for (const PlateType& p : rig.landmarks.plate_types) {
+    out += "    - {length_m: " + FormatDouble(p.length_m) + ", width_m: " + FormatDouble(p.width_m) + "}\n";
+  }
+  return out;
+}
+
+Expected<Rig> ReadRig(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Expected<YAML::Node> root = LoadYamlFile(file);
+  if (!root.ok()) return root.status();
+  Rig rig;
+  const YAML::Node extr = (*root)["T_cam_from_gpr"];
+  if (!extr || !extr.IsMap()) return Status::Error(file + ": T_cam_from_gpr: missing");
+  Expected<std::vector<double>> t = YamlDoubles(file, extr, "translation_m", 3);
+  if (!t.ok()) return t.status();
+  Expected<std::vector<double>> q = YamlDoubles(file, extr, "rotation_xyzw", 4);
+  if (!q.ok()) return q.status();
+  const Eigen::Quaterniond quat((*q)[3], (*q)[0], (*q)[1], (*q)[2]);
+  if (std::abs(quat.norm() - 1.0) > 1e-6) {
+    return Status::Error(YamlWhere(file, extr["rotation_xyzw"], "T_cam_from_gpr.rotation_xyzw") +
+                         ": not a unit quaternion");
+  }
+  rig.cam_from_gpr = Rigid3d(quat, Eigen::Vector3d((*t)[0], (*t)[1], (*t)[2]));
+
+  const YAML::Node lm = (*root)["landmarks"];
+  if (!lm || !lm.IsMap()) return Status::Error(file + ": landmarks: missing");
+  const YAML::Node colors = lm["top_colors_rgb"];
+  if (!colors || !colors.IsSequence() || colors.size() != 2) {
+    return Status::Error(YamlWhere(file, lm, "landmarks.top_colors_rgb") + ": expected two [r, g, b]");
+  }
+  for (size_t i = 0; i < 2; ++i) {
+    if (!colors[i].IsSequence() || colors[i].size() != 3) {
+      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") + ": expected [r, g, b]");
+    }
+    try {
+      for (size_t k = 0; k < 3; ++k) rig.landmarks.top_colors_rgb[i][k] = colors[i][k].as<int>();
+    } catch (const YAML::Exception&) {
+      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") + ": expected integers");
+    }
+  }
+  Expected<double> cell = YamlDouble(file, lm, "checker_cell_m");
+  if (!cell.ok()) return cell.status();
+  rig.landmarks.checker_cell_m = *cell;
+  Expected<double> dot = YamlDouble(file, lm, "dot_diameter_m");
+  if (!dot.ok()) return dot.status();
+  rig.landmarks.dot_diameter_m = *dot;
+  const YAML::Node types = lm["plate_types"];
+  if (types && types.IsSequence()) {
+    for (const YAML::Node& p : types) {
+      Expected<double> l = YamlDouble(file, p, "length_m");
+      if (!l.ok()) return l.status();
+      Expected<double> w = YamlDouble(file, p, "width_m");
+      if (!w.ok()) return w.status();
+      if (*l <= 0 || *w <= 0) return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be > 0");
+      rig.landmarks.plate_types.push_back({*l, *w});
+    }
+  }
+  return rig;
+}
+
+}  // namespace trisense::core

@@ -1,0 +1,43 @@
+#pragma once
+// dataset/rig.yaml: the camera-GPR extrinsics as calibration gives them, and
+// the catalogue of artificial landmarks (what a crew knows about its plates:
+// the top pattern and, optionally, the nominal size; never where they lie).
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/rigid3.h"
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+struct PlateType {
+  double length_m = 0.0;  // nominal side length along the plate's own x axis
+  double width_m = 0.0;   // nominal side length across
+};
+
+struct LandmarkCatalogue {
+  // RGB colours of the top pattern: a checkerboard of these two colours, the
+  // first in the cell at the plate's (-u, -v) corner, each cell with a dot of
+  // the other colour at its centre.
+  std::array<std::array<int, 3>, 2> top_colors_rgb = {{{20, 20, 22}, {200, 28, 34}}};
+  // Side of one checker cell, in metres.
+  double checker_cell_m = 0.1;
+  // Diameter of the dot at each cell's centre, in metres.
+  double dot_diameter_m = 0.03;
+  // Nominal plate sizes, when the crew wrote them down.
+  std::vector<PlateType> plate_types;
+};
+
+struct Rig {
+  Rigid3d cam_from_gpr;  // T_cam_from_gpr: GPR-frame points into the camera frame
+  LandmarkCatalogue landmarks;
+};
+
+std::string FormatRig(const Rig& rig);
+Expected<Rig> ReadRig(const std::filesystem::path& path);
+
+}  // namespace trisense::core

@@ -1,0 +1,3 @@
+# eval/: scoring against truth, studies and the command line. May use sim/
+# and core/; never re-implements what core/ does.
+add_subdirectory(cli)

@@ -1,0 +1,8 @@
+trisense_library(NAME eval_cli
+  SOURCES commands.cc progress.cc
+  PUBLIC_DEPS trisense_core_io
+  PRIVATE_DEPS trisense_sim_dataset trisense_sim_scenario nlohmann_json::nlohmann_json)
+add_executable(trisense main.cc)
+target_link_libraries(trisense PRIVATE trisense_eval_cli CLI11::CLI11)
+trisense_warnings(trisense)
+set_target_properties(trisense PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,103 @@
+#include "eval/cli/commands.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/io/file_util.h"
+#include "eval/cli/progress.h"
+#include "sim/dataset/simulate.h"
+#include "sim/scenario/scenario.h"
+
+namespace trisense::eval {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int Fail(const std::string& message, int code) {
+  std::fprintf(stderr, "trisense: %s\n", message.c_str());
+  return code;
+}
+
+// The scenario with --set and --seed applied; nullopt after printing the error.
+std::optional<sim::Scenario> ResolveScenario(const SimulateArgs& args) {
+  std::vector<sim::Override> overrides;
+  for (const std::string& s : args.sets) {
+    core::Expected<sim::Override> o = sim::ParseOverride(s);
+    if (!o.ok()) {
+      Fail(o.status().message(), kExitBadInput);
+      return std::nullopt;
+    }
+    overrides.push_back(*o);
+  }
+  if (args.seed) overrides.push_back({"seed", std::to_string(*args.seed)});
+  core::Expected<sim::Scenario> scenario = sim::LoadScenario(args.scenario, overrides);
+  if (!scenario.ok()) {
+    Fail(scenario.status().message(), kExitBadInput);
+    return std::nullopt;
+  }
+  return *scenario;
+}
+
+// The resolved scenario, seed and version beside a run's results.
+core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario, const std::string& command) {
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "scenario.resolved.yaml", sim::FormatScenario(scenario)));
+  const nlohmann::ordered_json info = {{"command", command},
+                                       {"scenario", scenario.name},
+                                       {"seed", scenario.seed},
+                                       {"version", TRISENSE_VERSION}};
+  return core::WriteTextFile(out / "run.json", info.dump(2) + "\n");
+}
+
+int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, const std::string& command) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) return Fail(out.string() + ": cannot create folder: " + ec.message(), kExitBadInput);
+  const core::Status info = WriteRunInfo(out, scenario, command);
+  if (!info.ok()) return Fail(info.message(), kExitBadInput);
+  Progress progress;
+  sim::SimulateOptions options;
+  options.threads = threads;
+  options.progress = [&](const std::string& stage, size_t done, size_t total) { progress.Update(stage, done, total); };
+  core::Expected<sim::SimulateSummary> summary = sim::Simulate(scenario, out, options);
+  progress.Finish();
+  if (!summary.ok()) return Fail(summary.status().message(), kExitFailed);
+  std::fprintf(stderr, "simulated %s (seed %llu): %zu frames, %.1f s, %.2f m of track -> %s\n",
+               scenario.name.c_str(), static_cast<unsigned long long>(scenario.seed), summary->frames,
+               summary->duration_s, summary->path_length_m, out.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int RunSimulate(const SimulateArgs& args) {
+  const std::optional<sim::Scenario> scenario = ResolveScenario(args);
+  if (!scenario) return kExitBadInput;
+  return SimulateInto(*scenario, args.out, args.threads, "simulate");
+}
+
+int RunKeys() {
+  std::printf("| key | type | default | unit | meaning |\n|---|---|---|---|---|\n");
+  for (const sim::KeyDoc& k : sim::ScenarioKeyDocs()) {
+    std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(),
+                k.unit.c_str(), k.description.c_str());
+  }
+  return 0;
+}
+
+int RunRun(const SimulateArgs& args) {
+  const std::optional<sim::Scenario> scenario = ResolveScenario(args);
+  if (!scenario) return kExitBadInput;
+  const int code = SimulateInto(*scenario, args.out, args.threads, "run");
+  if (code != 0) return code;
+  std::fprintf(stderr, "trisense run: fusion and evaluation are not built yet; the simulated survey is in %s\n",
+               args.out.c_str());
+  return 0;
+}
+
+}  // namespace trisense::eval

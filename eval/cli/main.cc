@@ -1,0 +1,48 @@
+// trisense: simulate, fuse and evaluate encoder-camera-GPR surveys.
+// The command line of DESIGN.md section 6. Exit codes: 0 done, 1 a trial or
+// check failed (the result is written), 2 bad input or configuration.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "eval/cli/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace trisense::eval;
+  CLI::App app{"trisense: encoder-camera-GPR tri-sensor mapping bench"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", TRISENSE_VERSION_STRING);
+
+  SimulateArgs sim_args;
+  CLI::App* simulate = app.add_subcommand("simulate", "simulate a survey: DIR/dataset and DIR/truth");
+  simulate->add_option("scenario", sim_args.scenario, "scenario YAML file")->required();
+  simulate->add_option("--out", sim_args.out, "output folder")->required();
+  simulate->add_option("--seed", sim_args.seed, "seed (overrides the scenario's)");
+  simulate->add_option("--set", sim_args.sets, "override a scenario key: --set camera.fps=10");
+  simulate->add_option("--threads", sim_args.threads, "worker threads (0: all cores)");
+
+  SimulateArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "simulate + fuse + evaluate (default scenario: paper_bridge)");
+  run->add_option("scenario", run_args.scenario, "scenario YAML file (default: built-in paper_bridge)");
+  run->add_option("--out", run_args.out, "output folder")->required();
+  run->add_option("--seed", run_args.seed, "seed (overrides the scenario's)");
+  run->add_option("--set", run_args.sets, "override a scenario key: --set encoder.scale_error=0.015");
+  run->add_option("--threads", run_args.threads, "worker threads (0: all cores)");
+
+  CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its type, default and unit");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (simulate->parsed()) return RunSimulate(sim_args);
+  if (run->parsed()) return RunRun(run_args);
+  if (keys->parsed()) return RunKeys();
+  return 2;
+}

@@ -1,0 +1,253 @@
+#include "sim/camera/renderer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "sim/random/rng.h"
+
+namespace trisense::sim {
+
+namespace {
+
+int ResolveThreads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
+// Linear light -> sRGB digital numbers through a small interpolated table
+// (the exact curve is a pow per channel; the table's error is below 0.01 DN).
+class SrgbTable {
+ public:
+  static constexpr int kSize = 4096;
+  SrgbTable() {
+    for (int i = 0; i <= kSize; ++i) table_[i] = LinearToSrgb(static_cast<float>(i) / kSize);
+  }
+  float operator()(float linear) const {
+    const float f = std::clamp(linear, 0.0f, 1.0f) * kSize;
+    const int i = std::min(static_cast<int>(f), kSize - 1);
+    const float a = f - static_cast<float>(i);
+    return table_[i] + a * (table_[i + 1] - table_[i]);
+  }
+
+ private:
+  std::array<float, kSize + 1> table_;
+};
+
+// Standard-normal quantiles at 4096 equally likely levels: 12 random bits -> a
+// normal deviate (tails cut at 3.5 sigma), so noise needs no log or cos.
+class NormalTable {
+ public:
+  static constexpr int kSize = 4096;
+  NormalTable() {
+    for (int i = 0; i < kSize; ++i) table_[i] = static_cast<float>(InverseNormal((i + 0.5) / kSize));
+  }
+  float operator[](std::uint64_t bits) const { return table_[bits & (kSize - 1)]; }
+
+ private:
+  // Acklam's rational approximation refined by one Newton step on erfc.
+  static double InverseNormal(double p) {
+    double lo = -8.0, hi = 8.0;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double cdf = 0.5 * std::erfc(-mid / std::sqrt(2.0));
+      (cdf < p ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+  std::array<float, kSize> table_;
+};
+
+const SrgbTable& Srgb() {
+  static const SrgbTable table;
+  return table;
+}
+
+const NormalTable& Normals() {
+  static const NormalTable table;
+  return table;
+}
+
+// Per-thread buffers for one image row of samples.
+struct RowBuffers {
+  std::vector<float> x, y, grey;
+  std::vector<std::uint8_t> kind;  // Surface of each sample
+  std::vector<std::int16_t> plate;
+  void Resize(size_t n) {
+    x.resize(n);
+    y.resize(n);
+    grey.resize(n);
+    kind.resize(n);
+    plate.resize(n);
+  }
+};
+
+}  // namespace
+
+CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling)
+    : world_(world), camera_(camera), n_(supersampling), scene_(device_, world) {
+  const size_t per_row = static_cast<size_t>(camera.width) * n_ * n_;
+  directions_.resize(per_row * camera.height * 3);
+  for (int v = 0; v < camera.height; ++v) {
+    size_t k = static_cast<size_t>(v) * per_row * 3;
+    for (int u = 0; u < camera.width; ++u) {
+      for (int j = 0; j < n_; ++j) {
+        for (int i = 0; i < n_; ++i) {
+          const Eigen::Vector2d pixel(u - 0.5 + (i + 0.5) / n_, v - 0.5 + (j + 0.5) / n_);
+          const Eigen::Vector3d d = camera.Unproject(pixel).normalized();
+          directions_[k++] = static_cast<float>(d.x());
+          directions_[k++] = static_cast<float>(d.y());
+          directions_[k++] = static_cast<float>(d.z());
+        }
+      }
+    }
+  }
+  Srgb();
+  Normals();
+}
+
+// Traces all samples of each image row as one Embree stream and hands the
+// hits to per_row(v, hits).
+template <typename PerRow>
+void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads, PerRow&& per_row) const {
+  const Eigen::Matrix3f r = deck_from_cam.RotationMatrix().cast<float>();
+  const Eigen::Vector3f o = deck_from_cam.translation.cast<float>();
+  const size_t per_row_samples = static_cast<size_t>(camera_.width) * n_ * n_;
+#pragma omp parallel num_threads(ResolveThreads(threads))
+  {
+    std::vector<RTCRayHit> hits(per_row_samples);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+#pragma omp for schedule(dynamic, 4)
+    for (int v = 0; v < camera_.height; ++v) {
+      const float* dir = &directions_[static_cast<size_t>(v) * per_row_samples * 3];
+      for (size_t k = 0; k < per_row_samples; ++k) {
+        const Eigen::Vector3f d = r * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
+        RTCRayHit& h = hits[k];
+        h.ray.org_x = o.x();
+        h.ray.org_y = o.y();
+        h.ray.org_z = o.z();
+        h.ray.dir_x = d.x();
+        h.ray.dir_y = d.y();
+        h.ray.dir_z = d.z();
+        h.ray.tnear = 0.0f;
+        h.ray.tfar = std::numeric_limits<float>::infinity();
+        h.ray.time = 0.0f;
+        h.ray.mask = 0xFFFFFFFFu;
+        h.ray.id = static_cast<unsigned>(k);
+        h.ray.flags = 0;
+        h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        h.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect1M(scene_.get(), &context, hits.data(), static_cast<unsigned>(per_row_samples), sizeof(RTCRayHit));
+      per_row(v, hits);
+    }
+  }
+}
+
+core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, double noise_sigma, std::uint64_t noise_key,
+                                       int threads) const {
+  core::ImageRgb8 image(camera_.width, camera_.height);
+  noise_key = Mix64(noise_key);
+  const int samples = n_ * n_;
+  const float inv_samples = 1.0f / static_cast<float>(samples);
+  const auto& plates = world_.plates();
+  const Rgb side = world_.PlateSideAlbedo();
+  const SrgbTable& srgb = Srgb();
+  const NormalTable& normal = Normals();
+  const float sigma = static_cast<float>(noise_sigma);
+  ForEachRow(deck_from_cam, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+    thread_local RowBuffers row;
+    const size_t n = hits.size();
+    row.Resize(n);
+    for (size_t k = 0; k < n; ++k) {
+      const RTCRayHit& h = hits[k];
+      int plate = -1;
+      row.kind[k] = static_cast<std::uint8_t>(scene_.Classify(h.hit.geomID, h.hit.primID, &plate));
+      row.plate[k] = static_cast<std::int16_t>(plate);
+      const float t = std::isfinite(h.ray.tfar) ? h.ray.tfar : 0.0f;
+      row.x[k] = h.ray.org_x + t * h.ray.dir_x;
+      row.y[k] = h.ray.org_y + t * h.ray.dir_y;
+    }
+    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples, row.grey.data());
+    for (int u = 0; u < camera_.width; ++u) {
+      // Deck samples add up as grey and take the concrete tint once.
+      float deck_grey = 0.0f;
+      float acc[3] = {0.0f, 0.0f, 0.0f};
+      for (int s = 0; s < samples; ++s) {
+        const size_t k = static_cast<size_t>(u) * samples + s;
+        const auto kind = static_cast<Surface>(row.kind[k]);
+        if (kind == Surface::kDeck) {
+          deck_grey += row.grey[k];
+        } else if (kind == Surface::kPlateTop) {
+          const Plate& p = plates[row.plate[k]];
+          const Eigen::Vector2d uv = p.ToPlate({row.x[k], row.y[k]});
+          const Rgb c = world_.PlateTopAlbedo(p, uv.x(), uv.y());
+          acc[0] += c.r;
+          acc[1] += c.g;
+          acc[2] += c.b;
+        } else if (kind == Surface::kPlateSide) {
+          acc[0] += side.r;
+          acc[1] += side.g;
+          acc[2] += side.b;
+        }
+      }
+      acc[0] += deck_grey * kConcreteTint.r;
+      acc[1] += deck_grey * kConcreteTint.g;
+      acc[2] += deck_grey * kConcreteTint.b;
+      std::uint8_t* out = image.Pixel(u, v);
+      // One keyed hash per pixel gives the noise of all three channels.
+      const std::uint64_t bits = Mix64(noise_key ^ (static_cast<std::uint64_t>(v) * camera_.width + u));
+      for (int ch = 0; ch < 3; ++ch) {
+        float value = srgb(acc[ch] * inv_samples);
+        if (sigma > 0.0f) value += sigma * normal[bits >> (12 * ch)];
+        value = std::clamp(value, 0.0f, 255.0f);
+        out[ch] = static_cast<std::uint8_t>(value + 0.5f);
+      }
+    }
+  });
+  return image;
+}
+
+size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const {
+  std::vector<size_t> hit_rows(camera_.height, 0);
+  ForEachRow(deck_from_cam, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+    size_t n = 0;
+    for (const RTCRayHit& h : hits) n += h.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    hit_rows[v] = n;
+  });
+  size_t total = 0;
+  for (size_t n : hit_rows) total += n;
+  return total;
+}
+
+std::vector<std::uint8_t> CameraRenderer::SurfaceLabels(const core::Rigid3d& deck_from_cam) const {
+  std::vector<std::uint8_t> labels(static_cast<size_t>(camera_.width) * camera_.height, 0);
+  const int samples = n_ * n_;
+  ForEachRow(deck_from_cam, 0, [&](int v, const std::vector<RTCRayHit>& hits) {
+    for (int u = 0; u < camera_.width; ++u) {
+      int top_votes[256] = {0};
+      int side_votes = 0;
+      for (int s = 0; s < samples; ++s) {
+        const RTCRayHit& h = hits[static_cast<size_t>(u) * samples + s];
+        int plate = -1;
+        const Surface surface = scene_.Classify(h.hit.geomID, h.hit.primID, &plate);
+        if (surface == Surface::kPlateTop && plate < 254) ++top_votes[plate + 1];
+        if (surface == Surface::kPlateSide) ++side_votes;
+      }
+      std::uint8_t label = 0;
+      int best = samples / 2;
+      for (int p = 1; p < 255; ++p) {
+        if (top_votes[p] > best) {
+          best = top_votes[p];
+          label = static_cast<std::uint8_t>(p);
+        }
+      }
+      if (label == 0 && side_votes > samples / 2) label = 255;
+      labels[static_cast<size_t>(v) * camera_.width + u] = label;
+    }
+  });
+  return labels;
+}
+
+}  // namespace trisense::sim

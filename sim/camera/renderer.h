@@ -1,0 +1,48 @@
+#pragma once
+// Ray-cast camera images of the world: every pixel is supersampled on an
+// n x n grid through the distorted pinhole model, each sample shaded with the
+// procedural albedo at its hit point, averaged in linear light, converted to
+// sRGB, then sensor noise is added. Rows run in parallel; each pixel depends
+// only on its own samples and noise key, so the bytes do not depend on the
+// thread count.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry/camera_model.h"
+#include "core/geometry/rigid3.h"
+#include "core/io/image.h"
+#include "sim/camera/embree_scene.h"
+#include "sim/world/world.h"
+
+namespace trisense::sim {
+
+class CameraRenderer {
+ public:
+  CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling);
+
+  // One frame seen from `deck_from_cam`; noise is keyed by `noise_key`.
+  core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam, double noise_sigma, std::uint64_t noise_key,
+                         int threads) const;
+  // The same primary rays, intersected but not shaded: the floor of Render().
+  // Returns the number of hits.
+  size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
+  // Per pixel: 0 for the deck, 1 + plate index where most samples hit a
+  // plate's top face, 255 for a plate's side.
+  std::vector<std::uint8_t> SurfaceLabels(const core::Rigid3d& deck_from_cam) const;
+
+  const core::CameraModel& camera() const { return camera_; }
+
+ private:
+  template <typename PerRow>
+  void ForEachRow(const core::Rigid3d& deck_from_cam, int threads, PerRow&& per_row) const;
+
+  const World& world_;
+  core::CameraModel camera_;
+  int n_;  // samples per pixel along each axis
+  EmbreeDevice device_;
+  EmbreeScene scene_;
+  std::vector<float> directions_;  // unit ray directions in the camera frame, per sample
+};
+
+}  // namespace trisense::sim

@@ -1,0 +1,40 @@
+#pragma once
+// Simulates one survey: renders the camera frames and writes the dataset a
+// field crew would bring home (dataset/) and what only a simulator knows
+// (truth/), as DESIGN.md section 3 lays out. Both folders are built under a
+// staging name and renamed when complete.
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "core/geometry/camera_model.h"
+#include "core/io/status.h"
+#include "sim/scenario/scenario.h"
+
+namespace trisense::sim {
+
+// Called as work advances: stage name, units done, units in the stage.
+using ProgressFn = std::function<void(const std::string& stage, size_t done, size_t total)>;
+
+struct SimulateOptions {
+  int threads = 0;        // worker threads; 0: all cores. Results do not depend on it.
+  ProgressFn progress;    // optional
+};
+
+// Summary of what was written.
+struct SimulateSummary {
+  size_t frames = 0;
+  size_t scans = 0;
+  double duration_s = 0.0;
+  double path_length_m = 0.0;
+};
+
+core::Expected<SimulateSummary> Simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
+                                         const SimulateOptions& options);
+
+// The camera model the simulator renders with (also written to calib.yaml).
+core::CameraModel ScenarioCamera(const Scenario& scenario);
+
+}  // namespace trisense::sim

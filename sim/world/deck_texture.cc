@@ -1,0 +1,201 @@
+#include "sim/world/deck_texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/io/check.h"
+#include "sim/random/rng.h"
+
+namespace trisense::sim {
+
+namespace {
+
+// 32-bit integer hash of a lattice cell (vectorises with 32-bit multiplies).
+inline std::uint32_t HashCell(std::int32_t ix, std::int32_t iy, std::uint32_t key) {
+  std::uint32_t h = static_cast<std::uint32_t>(ix) * 0x8da6b343u ^ static_cast<std::uint32_t>(iy) * 0xd8163841u ^ key;
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return h;
+}
+
+inline float Lattice(std::int32_t ix, std::int32_t iy, std::uint32_t key) {
+  return static_cast<float>(static_cast<std::int32_t>(HashCell(ix, iy, key) >> 8)) * (1.0f / 16777216.0f);
+}
+
+// Value noise in [0, 1] with smoothstep interpolation; `inv_cell` is 1/cell size.
+inline float ValueNoise(float x, float y, float inv_cell, std::uint32_t key) {
+  const float sx = x * inv_cell;
+  const float sy = y * inv_cell;
+  // Floor by truncation and correction (floorf does not vectorise without -ffast-math).
+  std::int32_t ix = static_cast<std::int32_t>(sx);
+  std::int32_t iy = static_cast<std::int32_t>(sy);
+  ix -= sx < static_cast<float>(ix);
+  iy -= sy < static_cast<float>(iy);
+  float tx = sx - static_cast<float>(ix);
+  float ty = sy - static_cast<float>(iy);
+  tx = tx * tx * (3.0f - 2.0f * tx);
+  ty = ty * ty * (3.0f - 2.0f * ty);
+  const float v00 = Lattice(ix, iy, key);
+  const float v10 = Lattice(ix + 1, iy, key);
+  const float v01 = Lattice(ix, iy + 1, key);
+  const float v11 = Lattice(ix + 1, iy + 1, key);
+  const float a = v00 + (v10 - v00) * tx;
+  const float b = v01 + (v11 - v01) * tx;
+  return a + (b - a) * ty;
+}
+
+// Octaves: aggregate (12 mm cells), fine grit (5 mm), mortar (30 mm) and
+// stains (0.45 m). The two fine lattices are rotated against the deck axes
+// and each other, so the texture shows no grid.
+struct Octaves {
+  static constexpr float kAggregate = 1.0f / 0.012f;
+  static constexpr float kGrit = 1.0f / 0.005f;
+  static constexpr float kMortar = 1.0f / 0.03f;
+  static constexpr float kStain = 1.0f / 0.45f;
+  static constexpr float kCosA = 0.8660254f, kSinA = 0.5f;        // 30 degrees
+  static constexpr float kCosB = 0.4226183f, kSinB = -0.9063078f;  // -65 degrees
+};
+
+// Fine octaves (aggregate, grit) at every point; the smooth ones (mortar,
+// stains) once per group of `group` consecutive points (the samples of one
+// pixel), since they do not vary within a pixel and need no supersampling.
+__attribute__((target_clones("avx2", "default"))) void NoiseRow(const float* __restrict x, const float* __restrict y,
+                                                              int n, int group, const std::uint32_t* keys,
+                                                              float stain_gain, float* __restrict smooth,
+                                                              float* __restrict grey) {
+  const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3];
+  const int groups = n / group;
+  for (int g = 0; g < groups; ++g) {
+    const float gx = x[g * group];
+    const float gy = y[g * group];
+    const float mortar = ValueNoise(gx, gy, Octaves::kMortar, k2) - 0.5f;
+    const float stain = ValueNoise(gx, gy, Octaves::kStain, k3) - 0.5f;
+    smooth[g] = 0.58f + 0.10f * mortar + stain_gain * stain;
+  }
+  for (int i = 0; i < n; ++i) {
+    const float ax = Octaves::kCosA * x[i] - Octaves::kSinA * y[i];
+    const float ay = Octaves::kSinA * x[i] + Octaves::kCosA * y[i];
+    const float bx = Octaves::kCosB * x[i] - Octaves::kSinB * y[i];
+    const float by = Octaves::kSinB * x[i] + Octaves::kCosB * y[i];
+    // A steep ramp, clamped to [-1, 1], turns the noise into stones of nearly
+    // equal contrast with crisp borders, so every stone corner is about as
+    // strong a feature as any other. The clamp is written with fabs so the
+    // loop stays branch-free and vectorises.
+    const float ramp = 4.0f * (ValueNoise(ax, ay, Octaves::kAggregate, k0) - 0.5f);
+    const float stone = 0.5f * (std::fabs(ramp + 1.0f) - std::fabs(ramp - 1.0f));
+    const float grit = ValueNoise(bx, by, Octaves::kGrit, k1) - 0.5f;
+    grey[i] = 0.17f * stone + 0.08f * grit;
+  }
+  for (int g = 0; g < groups; ++g) {
+    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] += smooth[g];
+  }
+  // The octaves add up in sRGB space, so the stones have the same contrast in
+  // the image in bright and dark stains; convert to linear light with a cubic
+  // fit of the sRGB curve (error below 0.003).
+  for (int i = 0; i < n; ++i) {
+    const float s = grey[i];
+    grey[i] = s * (0.012522878f + s * (0.682171111f + s * 0.305306011f));
+  }
+}
+
+}  // namespace
+
+DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed) : deck_(deck) {
+  const std::uint64_t key = HashKey(seed, static_cast<std::uint64_t>(Stream::kTexture));
+  for (int i = 0; i < 4; ++i) keys_[i] = static_cast<std::uint32_t>(Mix64(key + i) >> 32);
+  Rng rng(seed, 0, Stream::kTexture);
+  // Hairline cracks: random walks of a few segments.
+  for (int c = 0; c < deck.texture.crack_count; ++c) {
+    double x = rng.Uniform(0.0, deck.length_m);
+    double y = rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m);
+    double heading = rng.Uniform(0.0, 2.0 * M_PI);
+    const int segments = 3 + static_cast<int>(rng.Uniform() * 6);
+    const double half_width = rng.Uniform(0.0008, 0.002);
+    for (int s = 0; s < segments; ++s) {
+      const double len = rng.Uniform(0.05, 0.25);
+      heading += rng.Normal(0.0, 0.5);
+      const double nx = x + len * std::cos(heading);
+      const double ny = y + len * std::sin(heading);
+      const double grow = 2.0 * half_width;
+      cracks_.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(nx), static_cast<float>(ny),
+                         static_cast<float>(half_width), static_cast<float>(std::min(x, nx) - grow),
+                         static_cast<float>(std::min(y, ny) - grow), static_cast<float>(std::max(x, nx) + grow),
+                         static_cast<float>(std::max(y, ny) + grow)});
+      x = nx;
+      y = ny;
+    }
+  }
+}
+
+void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, float* grey) const {
+  TS_CHECK(group >= 1 && n % group == 0) << "points must come in whole groups";
+  thread_local std::vector<float> smooth;
+  smooth.resize(static_cast<size_t>(n / group));
+  const float stain_gain = static_cast<float>(deck_.texture.stain_contrast);
+  NoiseRow(x, y, n, group, keys_, stain_gain, smooth.data(), grey);
+  Details(x, y, n, grey);
+}
+
+float DeckTexture::GreyLevel(float x, float y) const {
+  float g = 0.0f;
+  GreyLevels(&x, &y, 1, 1, &g);
+  return g;
+}
+
+// Joints and cracks: rare features, tested against the batch's bounding box
+// first. The approach slabs beyond the deck ends look like the deck; the end
+// joints mark the boundary.
+void DeckTexture::Details(const float* x, const float* y, int n, float* grey) const {
+  float min_x = x[0], max_x = x[0], min_y = y[0], max_y = y[0];
+  for (int i = 1; i < n; ++i) {
+    min_x = std::min(min_x, x[i]);
+    max_x = std::max(max_x, x[i]);
+    min_y = std::min(min_y, y[i]);
+    max_y = std::max(max_y, y[i]);
+  }
+  const float length = static_cast<float>(deck_.length_m);
+  const float half_w = static_cast<float>(0.5 * deck_.width_m);
+  const float joint_half = 0.006f;
+  const float spacing = static_cast<float>(deck_.texture.joint_spacing_m);
+  bool may_joint = min_x < joint_half || max_x > length - joint_half;
+  if (spacing > 0.0f) {
+    const float first = std::ceil((min_x - joint_half) / spacing) * spacing;
+    may_joint = may_joint || first <= max_x + joint_half;
+  }
+  constexpr int kMaxNear = 64;
+  const Crack* near[kMaxNear];
+  int n_near = 0;
+  for (const Crack& c : cracks_) {
+    if (n_near < kMaxNear && c.max_x >= min_x && c.min_x <= max_x && c.max_y >= min_y && c.min_y <= max_y) {
+      near[n_near++] = &c;
+    }
+  }
+  if (!may_joint && n_near == 0) return;
+  for (int i = 0; i < n; ++i) {
+    float g = grey[i];
+    const bool on_deck = x[i] >= 0.0f && x[i] <= length && std::abs(y[i]) <= half_w;
+    if (may_joint) {
+      bool in_joint = std::abs(x[i]) < joint_half || std::abs(x[i] - length) < joint_half;
+      if (spacing > 0.0f && on_deck) {
+        const float r = std::fmod(x[i], spacing);
+        in_joint = in_joint || r < joint_half || spacing - r < joint_half;
+      }
+      if (in_joint) g *= 0.6f;
+    }
+    for (int k = 0; k < n_near; ++k) {
+      const Crack* c = near[k];
+      if (x[i] < c->min_x || x[i] > c->max_x || y[i] < c->min_y || y[i] > c->max_y) continue;
+      const float dx = c->bx - c->ax;
+      const float dy = c->by - c->ay;
+      const float t = std::clamp(((x[i] - c->ax) * dx + (y[i] - c->ay) * dy) / (dx * dx + dy * dy), 0.0f, 1.0f);
+      const float d = std::hypot(x[i] - (c->ax + t * dx), y[i] - (c->ay + t * dy));
+      if (d < c->half_width_m) g *= 1.0f - 0.6f * (1.0f - d / c->half_width_m);
+    }
+    grey[i] = g;
+  }
+}
+
+}  // namespace trisense::sim

@@ -1,0 +1,50 @@
+#pragma once
+// Procedural concrete: evaluated at the hit point in deck coordinates, so it
+// has no resolution limit. Aggregate speckle at millimetre to centimetre
+// scale, larger stains, hairline cracks and joints; deterministic from the
+// seed. Evaluated in batches (a row of ray hits at a time) so the compiler
+// can vectorise the noise.
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/scenario/scenario.h"
+
+namespace trisense::sim {
+
+struct Rgb {
+  float r = 0.0f, g = 0.0f, b = 0.0f;
+};
+
+// Colour of the concrete relative to its grey level.
+inline constexpr Rgb kConcreteTint = {1.0f, 0.98f, 0.93f};
+
+class DeckTexture {
+ public:
+  DeckTexture(const DeckConfig& deck, std::uint64_t seed);
+
+  // Linear-light grey level of the deck at n points (x[i], y[i]), deck frame,
+  // metres. The points come in groups of `group` (the samples of one pixel):
+  // the smooth octaves are evaluated once per group.
+  void GreyLevels(const float* x, const float* y, int n, int group, float* grey) const;
+  // One point; the same values as GreyLevels.
+  float GreyLevel(float x, float y) const;
+  Rgb Albedo(float x, float y) const {
+    const float g = GreyLevel(x, y);
+    return {g * kConcreteTint.r, g * kConcreteTint.g, g * kConcreteTint.b};
+  }
+
+ private:
+  struct Crack {
+    float ax, ay, bx, by;  // segment end points
+    float half_width_m;
+    float min_x, min_y, max_x, max_y;  // bounding box grown by the width
+  };
+  void Details(const float* x, const float* y, int n, float* grey) const;
+
+  DeckConfig deck_;
+  std::uint32_t keys_[4];
+  std::vector<Crack> cracks_;
+};
+
+}  // namespace trisense::sim

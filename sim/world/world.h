@@ -1,0 +1,80 @@
+#pragma once
+// The synthetic world in the deck frame D (z = 0 is the deck surface, x along
+// the deck, y across, z up): the textured deck, the metal plates with their
+// black/red tops, and the rebar mats under the surface.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/io/rig.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/deck_texture.h"
+
+namespace trisense::sim {
+
+// A metal plate lying on the deck: a box of `thickness_m` whose top carries a
+// a checkerboard of the catalogue's two colours, with a dot of the other
+// colour at each cell's centre (checker X-junctions give FAST no corners; the
+// dots do).
+struct Plate {
+  int id = 0;
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  double length_m = 0.3;  // along the plate's own u axis
+  double width_m = 0.6;   // along its v axis
+  double thickness_m = 0.006;
+  double cos_yaw = 1.0;  // cached cos(yaw_rad), sin(yaw_rad)
+  double sin_yaw = 0.0;
+
+  // Deck (x, y) -> plate (u, v), the plate's centre at the origin.
+  Eigen::Vector2d ToPlate(const Eigen::Vector2d& xy) const {
+    const Eigen::Vector2d d = xy - center_m;
+    return {cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y()};
+  }
+  bool Contains(const Eigen::Vector2d& xy) const;
+  // Corners of the top face in the deck frame, in order around the plate:
+  // (-l/2,-w/2), (+l/2,-w/2), (+l/2,+w/2), (-l/2,+w/2) in plate coordinates.
+  std::array<Eigen::Vector3d, 4> TopCorners() const;
+};
+
+// One reinforcing bar: a horizontal cylinder that spans the deck.
+struct RebarBar {
+  bool along_x = false;      // true: the bar runs along x (longitudinal)
+  double offset_m = 0.0;     // its y if along_x, else its x
+  double top_depth_m = 0.05; // depth of the top of the bar below the surface
+  double diameter_m = 0.016;
+};
+
+class World {
+ public:
+  World(const Scenario& scenario);
+
+  const DeckConfig& deck() const { return deck_; }
+  const std::vector<Plate>& plates() const { return plates_; }
+  const std::vector<RebarBar>& rebar() const { return rebar_; }
+  const core::LandmarkCatalogue& catalogue() const { return catalogue_; }
+  const DeckTexture& texture() const { return texture_; }
+
+  // Linear-light albedo of a plate's top at plate coordinates (u, v).
+  Rgb PlateTopAlbedo(const Plate& plate, double u, double v) const;
+  // Linear-light albedo of the plates' bare metal sides.
+  Rgb PlateSideAlbedo() const { return {0.30f, 0.31f, 0.33f}; }
+
+ private:
+  DeckConfig deck_;
+  DeckTexture texture_;
+  std::vector<Plate> plates_;
+  std::vector<RebarBar> rebar_;
+  core::LandmarkCatalogue catalogue_;
+  std::array<Rgb, 2> top_linear_;
+};
+
+// sRGB 8-bit value -> linear light in [0, 1].
+float SrgbToLinear(int value);
+// Linear light in [0, 1] -> sRGB in [0, 255] (not rounded).
+float LinearToSrgb(float linear);
+
+}  // namespace trisense::sim

@@ -1,0 +1,43 @@
+#include "core/io/rig.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/io/file_util.h"
+
+namespace trisense::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
+  Rig rig;
+  rig.cam_from_gpr = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.3, -1, 2).normalized())),
+                             Eigen::Vector3d(0.01, -0.03, 1.2));
+  rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
+  rig.landmarks.checker_cell_m = 0.04;
+  const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
+  ASSERT_TRUE(WriteTextFile(path, FormatRig(rig)).ok());
+  Expected<Rig> back = ReadRig(path);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->cam_from_gpr.translation, rig.cam_from_gpr.translation);
+  EXPECT_NEAR(back->cam_from_gpr.rotation.angularDistance(rig.cam_from_gpr.rotation), 0.0, 1e-15);
+  ASSERT_EQ(back->landmarks.plate_types.size(), 2u);
+  EXPECT_EQ(back->landmarks.plate_types[1].length_m, 0.5);
+  EXPECT_EQ(back->landmarks.checker_cell_m, 0.04);
+  EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
+}
+
+TEST(Rig, NonUnitQuaternionIsRejected) {
+  const fs::path path = fs::temp_directory_path() / "trisense_rig_bad.yaml";
+  ASSERT_TRUE(WriteTextFile(path, "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 2]\n"
+                                  "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: 0.05\n  dot_diameter_m: 0.01\n")
+                  .ok());
+  Expected<Rig> back = ReadRig(path);
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.status().message().find("rotation_xyzw"), std::string::npos) << back.status().message();
+}
+
+}  // namespace
+}  // namespace trisense::core

@@ -1,0 +1,1 @@
+trisense_test(NAME eval/cli/errors SOURCES cli/errors_test.cc DEPS trisense_core_io LABELS integration)

@@ -1,0 +1,11 @@
+trisense_test(NAME sim/scenario/scenario SOURCES scenario/scenario_test.cc DEPS trisense_sim_scenario LABELS unit)
+trisense_test(NAME sim/trajectory/cart_path SOURCES trajectory/cart_path_test.cc
+  DEPS trisense_sim_trajectory trisense_sim_scenario LABELS unit)
+trisense_test(NAME sim/camera/renderer SOURCES camera/renderer_test.cc
+  DEPS trisense_sim_camera trisense_sim_trajectory trisense_sim_dataset opencv_core opencv_imgproc LABELS unit)
+trisense_test(NAME sim/raster/osmesa_cross_check SOURCES raster/osmesa_cross_check_test.cc
+  DEPS trisense_sim_raster trisense_sim_camera trisense_sim_trajectory trisense_sim_dataset opencv_core opencv_imgproc
+  LABELS integration)
+trisense_test(NAME sim/dataset/camera_dataset SOURCES dataset/camera_dataset_test.cc
+  DEPS trisense_sim_dataset trisense_sim_scenario trisense_core_io opencv_core opencv_imgproc opencv_imgcodecs
+  opencv_features2d LABELS integration)

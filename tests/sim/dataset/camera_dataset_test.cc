@@ -1,0 +1,224 @@
+// The simulated camera dataset checked through its files, as a user would:
+// calib.yaml, frames.csv, the PNGs, truth/camera_poses.tum and landmarks.yaml.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <map>
+#include <Eigen/Eigenvalues>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/io/camera_dataset.h"
+#include "core/io/file_util.h"
+#include "core/io/tum.h"
+#include "sim/dataset/simulate.h"
+#include "tests/test_util.h"
+
+namespace trisense::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Simulates a scenario once per test program and tag.
+fs::path SimulateOnce(const std::string& scenario, const std::string& tag, int threads) {
+  static std::map<std::string, fs::path> done;
+  if (done.count(tag)) return done[tag];
+  const fs::path out = testing::TempDir(tag);
+  done[tag] = out;
+  core::Expected<Scenario> s = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", {});
+  EXPECT_TRUE(s.ok());
+  SimulateOptions options;
+  options.threads = threads;
+  core::Expected<SimulateSummary> summary = Simulate(*s, out, options);
+  EXPECT_TRUE(summary.ok()) << summary.status().message();
+  return out;
+}
+
+struct Dataset {
+  core::CameraModel camera;
+  std::vector<core::FrameRecord> frames;
+  std::vector<core::StampedPose> poses;
+  std::vector<std::array<Eigen::Vector3d, 4>> plates;
+};
+
+Dataset Read(const fs::path& out) {
+  Dataset d;
+  d.camera = core::ReadCalib(out / "dataset/camera/calib.yaml").value();
+  d.frames = core::ReadFrames(out / "dataset/camera/frames.csv").value();
+  d.poses = core::ReadTum(out / "truth/camera_poses.tum").value();
+  const YAML::Node root = YAML::LoadFile((out / "truth/landmarks.yaml").string());
+  for (const YAML::Node& p : root["plates"]) {
+    std::array<Eigen::Vector3d, 4> corners;
+    for (int i = 0; i < 4; ++i) {
+      corners[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(), p["corners"][i][2].as<double>()};
+    }
+    d.plates.push_back(corners);
+  }
+  return d;
+}
+
+TEST(CameraDataset, FilesAgreeWithEachOther) {
+  const fs::path out = SimulateOnce("straight_line", "straight", 2);
+  const Dataset d = Read(out);
+  ASSERT_EQ(d.frames.size(), d.poses.size());
+  ASSERT_GT(d.frames.size(), 20u);
+  for (size_t k = 0; k < d.frames.size(); ++k) {
+    EXPECT_EQ(d.frames[k].t_s, d.poses[k].t_s);
+    EXPECT_TRUE(fs::exists(out / "dataset/camera" / d.frames[k].file)) << d.frames[k].file;
+  }
+  EXPECT_NEAR(d.frames[1].t_s - d.frames[0].t_s, 1.0 / d.camera.fps, 1e-12);
+  EXPECT_FALSE(fs::exists(out / "dataset.partial"));
+}
+
+// The renderer averages its samples in linear light, so a pixel half covered
+// by the plate has half the linear light of the concrete beside it: the edge
+// is where the linear green crosses the mean of its levels just outside and
+// just inside.
+double Linear(double srgb) {
+  const double c = srgb / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+double Sample(const cv::Mat& green, const Eigen::Vector2d& p) {
+  const int x = static_cast<int>(std::floor(p.x()));
+  const int y = static_cast<int>(std::floor(p.y()));
+  const double ax = p.x() - x, ay = p.y() - y;
+  const auto at = [&](int u, int v) { return Linear(green.at<std::uint8_t>(v, u)); };
+  return (1 - ay) * ((1 - ax) * at(x, y) + ax * at(x + 1, y)) + ay * ((1 - ax) * at(x, y + 1) + ax * at(x + 1, y + 1));
+}
+
+// Points of the plate's side that leaves the corner towards `along`: the
+// half-way crossings of the linear green, searched within 5 px of the
+// predicted side along its normal (which points into the plate).
+std::vector<Eigen::Vector2d> SidePoints(const cv::Mat& green, const Eigen::Vector2d& corner, const Eigen::Vector2d& along,
+                                        const Eigen::Vector2d& inward) {
+  const Eigen::Vector2d d = (along - corner).normalized();
+  Eigen::Vector2d n(-d.y(), d.x());
+  if (n.dot(inward - corner) < 0) n = -n;
+  std::vector<Eigen::Vector2d> points;
+  for (double t = 8.0; t <= std::min(60.0, (along - corner).norm() - 8.0); t += 1.0) {
+    const Eigen::Vector2d base = corner + t * d;
+    double outside = 0.0, inside = 0.0;
+    for (double s = 3.0; s <= 5.0; s += 0.5) {
+      outside += Sample(green, base - s * n) / 5.0;
+      inside += Sample(green, base + s * n) / 5.0;
+    }
+    const double level = 0.5 * (outside + inside);
+    double best = 1e9;
+    for (double s = -3.0; s < 3.0; s += 0.25) {
+      const double a = Sample(green, base + s * n), b = Sample(green, base + (s + 0.25) * n);
+      if (a >= level && b < level) {
+        const double crossing = s + 0.25 * (a - level) / (a - b);
+        if (std::abs(crossing) < std::abs(best)) best = crossing;
+      }
+    }
+    if (best < 1e8) points.push_back(base + best * n);
+  }
+  return points;
+}
+
+// Least-squares line through points: (point, unit direction).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> FitLine(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  return {mean, eig.eigenvectors().col(1)};
+}
+
+// The true corners, projected with the true pose and calib.yaml, fall on the
+// rendered plate's corners. The rendered corner is measured independently of
+// the projection: lines fitted to the plate's two sides near the corner, in
+// the image, intersected.
+TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
+  const fs::path out = SimulateOnce("straight_line", "straight", 2);
+  const Dataset d = Read(out);
+  int checked = 0;
+  double worst = 0.0;
+  for (size_t k = 0; k < d.frames.size(); ++k) {
+    const cv::Mat bgr = cv::imread((out / "dataset/camera" / d.frames[k].file).string());
+    ASSERT_FALSE(bgr.empty());
+    std::vector<cv::Mat> channels;
+    cv::split(bgr, channels);
+    const cv::Mat& green = channels[1];
+    const core::Rigid3d cam_from_deck = d.poses[k].world_from_sensor.Inverse();
+    for (const auto& plate : d.plates) {
+      for (int c = 0; c < 4; ++c) {
+        std::optional<Eigen::Vector2d> px[3];
+        for (int k2 = 0; k2 < 3; ++k2) px[k2] = d.camera.Project(cam_from_deck * plate[(c + 3 + k2) % 4]);
+        if (!px[0] || !px[1] || !px[2]) continue;
+        // px[1] is the corner, px[0] and px[2] its neighbours around the plate.
+        if (!d.camera.InImage(*px[1], 25.0) || !d.camera.InImage(*px[0], 5.0) || !d.camera.InImage(*px[2], 5.0)) continue;
+        const std::vector<Eigen::Vector2d> a = SidePoints(green, *px[1], *px[0], *px[2]);
+        const std::vector<Eigen::Vector2d> b = SidePoints(green, *px[1], *px[2], *px[0]);
+        ASSERT_GE(a.size(), 20u) << "frame " << k << ": side of the plate not found";
+        ASSERT_GE(b.size(), 20u) << "frame " << k << ": side of the plate not found";
+        const auto [pa, da] = FitLine(a);
+        const auto [pb, db] = FitLine(b);
+        Eigen::Matrix2d m;
+        m << da, -db;
+        const Eigen::Vector2d ts = m.colPivHouseholderQr().solve(pb - pa);
+        const Eigen::Vector2d found = pa + ts.x() * da;
+        const double err = (found - *px[1]).norm();
+        worst = std::max(worst, err);
+        EXPECT_LT(err, 1.0) << "frame " << k << " corner at " << px[1]->transpose();
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 20) << "too few corners in view to test";
+  std::cout << "checked " << checked << " corners, worst error " << worst << " px\n";
+}
+
+// OpenCV's ORB with default settings (at most 500) finds at least 450
+// keypoints on every frame, with keypoints in every cell of a 4 x 4 grid.
+// ORB keeps its 500 best over the whole image and shuns the borders (31 px
+// and more on coarse levels), so corner cells hold about 20 on average and
+// the centre cells about 50.
+void ExpectOrbEverywhere(const fs::path& out) {
+  const Dataset d = Read(out);
+  cv::Ptr<cv::ORB> orb = cv::ORB::create();
+  int min_count = 1 << 30;
+  int min_cell = 1 << 30;
+  for (const core::FrameRecord& f : d.frames) {
+    const cv::Mat gray = cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_EQ(gray.cols, 640);
+    ASSERT_EQ(gray.rows, 480);
+    std::vector<cv::KeyPoint> kps;
+    orb->detect(gray, kps);
+    int cells[4][4] = {};
+    for (const cv::KeyPoint& kp : kps) ++cells[static_cast<int>(kp.pt.y * 4 / gray.rows)][static_cast<int>(kp.pt.x * 4 / gray.cols)];
+    int cell_min = 1 << 30;
+    for (auto& row : cells) for (int c : row) cell_min = std::min(cell_min, c);
+    EXPECT_GE(static_cast<int>(kps.size()), 450) << f.file;
+    EXPECT_GE(cell_min, 1) << f.file << ": a grid cell without keypoints";
+    min_count = std::min(min_count, static_cast<int>(kps.size()));
+    min_cell = std::min(min_cell, cell_min);
+  }
+  std::cout << d.frames.size() << " frames: fewest keypoints " << min_count << ", fewest in a cell " << min_cell << "\n";
+}
+
+TEST(CameraDataset, OrbFindsKeypointsEverywhereOnStraightLine) {
+  ExpectOrbEverywhere(SimulateOnce("straight_line", "straight", 2));
+}
+
+TEST(CameraDataset, OrbFindsKeypointsEverywhereOnPaperBridge) {
+  ExpectOrbEverywhere(SimulateOnce("paper_bridge", "paper", 0));
+}
+
+TEST(CameraDataset, SameSeedGivesIdenticalPngsForAnyThreadCount) {
+  const fs::path two = SimulateOnce("straight_line", "straight", 2);
+  const fs::path one = SimulateOnce("straight_line", "straight_1thread", 1);
+  const Dataset d = Read(two);
+  for (const core::FrameRecord& f : d.frames) {
+    EXPECT_EQ(*core::ReadTextFile(two / "dataset/camera" / f.file), *core::ReadTextFile(one / "dataset/camera" / f.file))
+        << f.file;
+  }
+}
+
+}  // namespace
+}  // namespace trisense::sim

@@ -1,0 +1,160 @@
+#include "sim/scenario/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace trisense::sim {
+namespace {
+
+const std::string kPlates = "landmarks:\n  - {x_m: 2.0, y_m: 0.0, yaw_deg: 0.0, length_m: 0.3, width_m: 0.6}\n";
+
+std::string ErrorOf(const std::string& text, const std::vector<Override>& overrides = {}) {
+  core::Expected<Scenario> s = LoadScenarioText(text, "test.yaml", overrides);
+  EXPECT_FALSE(s.ok()) << "expected an error for:\n" << text;
+  return s.ok() ? "" : s.status().message();
+}
+
+std::string ReadSource(const std::string& relative) {
+  std::ifstream in(std::string(TRISENSE_SOURCE_DIR) + "/" + relative);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Scenario, MinimalScenarioTakesTheDefaults) {
+  core::Expected<Scenario> s = LoadScenarioText(kPlates, "test.yaml", {});
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(s->camera.width_px, Scenario().camera.width_px);
+  EXPECT_EQ(s->landmarks.size(), 1u);
+  EXPECT_DOUBLE_EQ(s->landmarks[0].thickness_m, LandmarkConfig().thickness_m);
+}
+
+TEST(Scenario, UnknownKeyNamesFileLineAndSuggests) {
+  const std::string msg = ErrorOf(kPlates + "camera:\n  fsp: 10\n");
+  EXPECT_NE(msg.find("test.yaml:4: camera.fsp: unknown key"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("camera.fps"), std::string::npos) << msg;
+}
+
+TEST(Scenario, UnknownSectionAndPlateKeyAreErrors) {
+  EXPECT_NE(ErrorOf(kPlates + "lidar:\n  rate: 10\n").find("lidar: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 2.0, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6, colour: red}\n")
+                .find("landmarks.0.colour: unknown key"),
+            std::string::npos);
+}
+
+TEST(Scenario, WrongTypeIsNamed) {
+  const std::string msg = ErrorOf(kPlates + "camera:\n  fps: fast\n");
+  EXPECT_NE(msg.find("test.yaml:4: camera.fps: expected a number (got 'fast')"), std::string::npos) << msg;
+  EXPECT_NE(ErrorOf(kPlates + "trajectory:\n  passes: 2.5\n").find("expected an integer"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  use_plate_size: maybe\n").find("expected true or false"), std::string::npos);
+}
+
+TEST(Scenario, NonPositiveFpsIsOutOfRange) {
+  const std::string msg = ErrorOf(kPlates + "camera:\n  fps: 0\n");
+  EXPECT_NE(msg.find("camera.fps: must be in (0, 1000] (got 0)"), std::string::npos) << msg;
+  EXPECT_NE(ErrorOf(kPlates + "camera:\n  fps: -5\n").find("camera.fps"), std::string::npos);
+}
+
+TEST(Scenario, CameraBelowTheDeckIsRejected) {
+  EXPECT_NE(ErrorOf(kPlates + "camera:\n  height_m: -0.5\n").find("camera.height_m: must be"), std::string::npos);
+  // Above zero but not above the plates is no better.
+  EXPECT_NE(ErrorOf(kPlates + "camera:\n  height_m: 0.01\n").find("camera must be above the deck"),
+            std::string::npos);
+}
+
+TEST(Scenario, PlateOffTheDeckIsRejected) {
+  const std::string msg = ErrorOf(
+      "deck:\n  length_m: 5\nlandmarks:\n  - {x_m: 4.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3}\n");
+  EXPECT_NE(msg.find("test.yaml:4: landmarks.0: plate lies off the deck"), std::string::npos) << msg;
+}
+
+TEST(Scenario, OverlappingPlatesAreRejected) {
+  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 2.0, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6}\n"
+                    "  - {x_m: 2.2, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6}\n")
+                .find("overlaps"),
+            std::string::npos);
+}
+
+TEST(Scenario, MissingPlatesAreAnError) {
+  EXPECT_NE(ErrorOf("camera:\n  fps: 5\n").find("landmarks: missing"), std::string::npos);
+}
+
+TEST(Scenario, SetOverridesWithTheSameChecks) {
+  core::Expected<Scenario> s = LoadScenarioText(kPlates, "test.yaml", {{"encoder.scale_error", "0.015"}});
+  ASSERT_TRUE(s.ok());
+  EXPECT_DOUBLE_EQ(s->encoder.scale_error, 0.015);
+  EXPECT_NE(ErrorOf(kPlates, {{"camera.fps", "-1"}}).find("--set camera.fps=-1: camera.fps: must be"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"camera.fsp", "5"}}).find("--set camera.fsp=5: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"camera.fps", "[1, 2]"}}).find("expected a single value"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"landmarks.0.x_m", "99"}}).find("--set landmarks.0.x_m=99"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"landmarks.3.x_m", "1"}}).find("no plate 3"), std::string::npos);
+}
+
+TEST(Scenario, ParseOverrideNeedsKeyAndValue) {
+  EXPECT_FALSE(ParseOverride("camera.fps").ok());
+  EXPECT_FALSE(ParseOverride("=5").ok());
+  core::Expected<Override> o = ParseOverride("gpr.samples=512");
+  ASSERT_TRUE(o.ok());
+  EXPECT_EQ(o->key, "gpr.samples");
+  EXPECT_EQ(o->value, "512");
+}
+
+TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
+  core::Expected<Scenario> s = LoadScenario("", {{"encoder.scale_error", "0.0123"}, {"seed", "77"}});
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  const std::string text = FormatScenario(*s);
+  core::Expected<Scenario> back = LoadScenarioText(text, "resolved.yaml", {});
+  ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << text;
+  back->name = s->name;
+  EXPECT_EQ(FormatScenario(*back), text);
+  EXPECT_EQ(back->seed, 77u);
+  EXPECT_DOUBLE_EQ(back->encoder.scale_error, 0.0123);
+}
+
+TEST(Scenario, BuiltinDefaultIsPaperBridge) {
+  core::Expected<Scenario> builtin = LoadScenario("", {});
+  core::Expected<Scenario> file = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/paper_bridge.yaml", {});
+  ASSERT_TRUE(builtin.ok() && file.ok());
+  EXPECT_EQ(builtin->name, "paper_bridge");
+  EXPECT_EQ(FormatScenario(*builtin), FormatScenario(*file));
+}
+
+TEST(Scenario, ShippedScenariosHaveTheirShape) {
+  const std::string dir = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/";
+  core::Expected<Scenario> paper = LoadScenario(dir + "paper_bridge.yaml", {});
+  ASSERT_TRUE(paper.ok()) << paper.status().message();
+  EXPECT_EQ(paper->landmarks.size(), 2u);
+  EXPECT_EQ(paper->trajectory.passes, 3);
+  EXPECT_GE(paper->camera.height_m, 1.0);
+  EXPECT_DOUBLE_EQ(paper->gpr.center_freq_ghz, 1.6);
+  EXPECT_EQ(paper->gpr.samples, 1024);
+  EXPECT_DOUBLE_EQ(paper->gpr.range_ns, 8.0);
+  EXPECT_DOUBLE_EQ(paper->gpr.scans_per_m, 390.0);
+  EXPECT_DOUBLE_EQ(paper->encoder.pulses_per_m, 1785.0);
+  EXPECT_GT(std::hypot(paper->rig.gpr_offset_x_m, paper->rig.gpr_offset_y_m), 0.0);
+  core::Expected<Scenario> line = LoadScenario(dir + "straight_line.yaml", {});
+  ASSERT_TRUE(line.ok()) << line.status().message();
+  EXPECT_EQ(line->trajectory.passes, 1);
+  EXPECT_EQ(line->landmarks.size(), 2u);
+  core::Expected<Scenario> longd = LoadScenario(dir + "long_deck.yaml", {});
+  ASSERT_TRUE(longd.ok()) << longd.status().message();
+  EXPECT_GE(longd->deck.length_m, 30.0);
+  EXPECT_GE(longd->landmarks.size(), 6u);
+  EXPECT_GE(longd->trajectory.passes, 2);
+}
+
+TEST(Scenario, ReadmeDocumentsEveryKey) {
+  const std::string readme = ReadSource("scenarios/README.md");
+  ASSERT_FALSE(readme.empty());
+  for (const KeyDoc& doc : ScenarioKeyDocs()) {
+    EXPECT_NE(readme.find("`" + doc.key + "`"), std::string::npos) << doc.key << " is not in scenarios/README.md";
+  }
+}
+
+}  // namespace
+}  // namespace trisense::sim
