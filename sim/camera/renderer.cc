@@ -165,21 +165,27 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
       int plate = -1;
       row.kind[k] = static_cast<std::uint8_t>(scene_.Classify(h.hit.geomID, h.hit.primID, &plate));
       row.plate[k] = static_cast<std::int16_t>(plate);
-      const float t = std::isfinite(h.ray.tfar) ? h.ray.tfar : 0.0f;
+      // A miss leaves tfar at infinity; its x, y are never used.
+      const float t = row.kind[k] == static_cast<std::uint8_t>(Surface::kNone) ? 0.0f : h.ray.tfar;
       row.x[k] = h.ray.org_x + t * h.ray.dir_x;
       row.y[k] = h.ray.org_y + t * h.ray.dir_y;
     }
     world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples, row.grey.data());
     for (int u = 0; u < camera_.width; ++u) {
       // Deck samples add up as grey and take the concrete tint once.
+      const size_t first = static_cast<size_t>(u) * samples;
       float deck_grey = 0.0f;
       float acc[3] = {0.0f, 0.0f, 0.0f};
+      bool all_deck = true;
       for (int s = 0; s < samples; ++s) {
-        const size_t k = static_cast<size_t>(u) * samples + s;
+        deck_grey += row.grey[first + s];
+        all_deck = all_deck && row.kind[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
+      }
+      for (int s = 0; !all_deck && s < samples; ++s) {
+        const size_t k = first + s;
         const auto kind = static_cast<Surface>(row.kind[k]);
-        if (kind == Surface::kDeck) {
-          deck_grey += row.grey[k];
-        } else if (kind == Surface::kPlateTop) {
+        if (kind != Surface::kDeck) deck_grey -= row.grey[k];
+        if (kind == Surface::kPlateTop) {
           const Plate& p = plates[row.plate[k]];
           const Eigen::Vector2d uv = p.ToPlate({row.x[k], row.y[k]});
           const Rgb c = world_.PlateTopAlbedo(p, uv.x(), uv.y());

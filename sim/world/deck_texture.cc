@@ -10,19 +10,18 @@ namespace trisense::sim {
 
 namespace {
 
-// 32-bit integer hash of a lattice cell (vectorises with 32-bit multiplies).
-inline std::uint32_t HashCell(std::int32_t ix, std::int32_t iy, std::uint32_t key) {
-  std::uint32_t h = static_cast<std::uint32_t>(ix) * 0x8da6b343u ^ static_cast<std::uint32_t>(iy) * 0xd8163841u ^ key;
+constexpr std::uint32_t kHashX = 0x8da6b343u;
+constexpr std::uint32_t kHashY = 0xd8163841u;
+
+// Value in [0, 1) of a lattice cell from its pre-multiplied coordinates
+// (ix * kHashX, iy * kHashY): one multiply per cell, so the four corners of a
+// cell cost four multiplies and the loop vectorises with 32-bit lanes.
+inline float Lattice(std::uint32_t hx, std::uint32_t hy, std::uint32_t key) {
+  std::uint32_t h = hx ^ hy ^ key;
   h ^= h >> 16;
   h *= 0x7feb352du;
   h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return h;
-}
-
-inline float Lattice(std::int32_t ix, std::int32_t iy, std::uint32_t key) {
-  return static_cast<float>(static_cast<std::int32_t>(HashCell(ix, iy, key) >> 8)) * (1.0f / 16777216.0f);
+  return static_cast<float>(static_cast<std::int32_t>(h >> 8)) * (1.0f / 16777216.0f);
 }
 
 // Value noise in [0, 1] with smoothstep interpolation; `inv_cell` is 1/cell size.
@@ -38,10 +37,14 @@ inline float ValueNoise(float x, float y, float inv_cell, std::uint32_t key) {
   float ty = sy - static_cast<float>(iy);
   tx = tx * tx * (3.0f - 2.0f * tx);
   ty = ty * ty * (3.0f - 2.0f * ty);
-  const float v00 = Lattice(ix, iy, key);
-  const float v10 = Lattice(ix + 1, iy, key);
-  const float v01 = Lattice(ix, iy + 1, key);
-  const float v11 = Lattice(ix + 1, iy + 1, key);
+  const std::uint32_t hx0 = static_cast<std::uint32_t>(ix) * kHashX;
+  const std::uint32_t hy0 = static_cast<std::uint32_t>(iy) * kHashY;
+  const std::uint32_t hx1 = hx0 + kHashX;
+  const std::uint32_t hy1 = hy0 + kHashY;
+  const float v00 = Lattice(hx0, hy0, key);
+  const float v10 = Lattice(hx1, hy0, key);
+  const float v01 = Lattice(hx0, hy1, key);
+  const float v11 = Lattice(hx1, hy1, key);
   const float a = v00 + (v10 - v00) * tx;
   const float b = v01 + (v11 - v01) * tx;
   return a + (b - a) * ty;
@@ -149,13 +152,20 @@ float DeckTexture::GreyLevel(float x, float y) const {
 // first. The approach slabs beyond the deck ends look like the deck; the end
 // joints mark the boundary.
 void DeckTexture::Details(const float* x, const float* y, int n, float* grey) const {
-  float min_x = x[0], max_x = x[0], min_y = y[0], max_y = y[0];
-  for (int i = 1; i < n; ++i) {
+  // Bounding box from every 8th point and the last, grown by 5 cm: a batch is
+  // a row of neighbouring samples a few millimetres apart.
+  float min_x = x[n - 1], max_x = x[n - 1], min_y = y[n - 1], max_y = y[n - 1];
+  for (int i = 0; i < n; i += 8) {
     min_x = std::min(min_x, x[i]);
     max_x = std::max(max_x, x[i]);
     min_y = std::min(min_y, y[i]);
     max_y = std::max(max_y, y[i]);
   }
+  constexpr float kMarginM = 0.05f;
+  min_x -= kMarginM;
+  min_y -= kMarginM;
+  max_x += kMarginM;
+  max_y += kMarginM;
   const float length = static_cast<float>(deck_.length_m);
   const float half_w = static_cast<float>(0.5 * deck_.width_m);
   const float joint_half = 0.006f;
