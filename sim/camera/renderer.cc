@@ -227,33 +227,21 @@ size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads
   return total;
 }
 
-std::vector<std::uint8_t> CameraRenderer::SurfaceLabels(const core::Rigid3d& deck_from_cam) const {
-  std::vector<std::uint8_t> labels(static_cast<size_t>(camera_.width) * camera_.height, 0);
+std::vector<float> CameraRenderer::PlateTopCoverage(const core::Rigid3d& deck_from_cam) const {
+  std::vector<float> coverage(static_cast<size_t>(camera_.width) * camera_.height, 0.0f);
   const int samples = n_ * n_;
   ForEachRow(deck_from_cam, 0, [&](int v, const std::vector<RTCRayHit>& hits) {
     for (int u = 0; u < camera_.width; ++u) {
-      int top_votes[256] = {0};
-      int side_votes = 0;
+      int top = 0;
       for (int s = 0; s < samples; ++s) {
         const RTCRayHit& h = hits[static_cast<size_t>(u) * samples + s];
         int plate = -1;
-        const Surface surface = scene_.Classify(h.hit.geomID, h.hit.primID, &plate);
-        if (surface == Surface::kPlateTop && plate < 254) ++top_votes[plate + 1];
-        if (surface == Surface::kPlateSide) ++side_votes;
+        top += scene_.Classify(h.hit.geomID, h.hit.primID, &plate) == Surface::kPlateTop;
       }
-      std::uint8_t label = 0;
-      int best = samples / 2;
-      for (int p = 1; p < 255; ++p) {
-        if (top_votes[p] > best) {
-          best = top_votes[p];
-          label = static_cast<std::uint8_t>(p);
-        }
-      }
-      if (label == 0 && side_votes > samples / 2) label = 255;
-      labels[static_cast<size_t>(v) * camera_.width + u] = label;
+      coverage[static_cast<size_t>(v) * camera_.width + u] = static_cast<float>(top) / static_cast<float>(samples);
     }
   });
-  return labels;
+  return coverage;
 }
 
 }  // namespace trisense::sim

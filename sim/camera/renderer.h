@@ -27,9 +27,8 @@ class CameraRenderer {
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
-  // Per pixel: 0 for the deck, 1 + plate index where most samples hit a
-  // plate's top face, 255 for a plate's side.
-  std::vector<std::uint8_t> SurfaceLabels(const core::Rigid3d& deck_from_cam) const;
+  // Per pixel: the fraction of its samples that hit a plate's top face.
+  std::vector<float> PlateTopCoverage(const core::Rigid3d& deck_from_cam) const;
 
   const core::CameraModel& camera() const { return camera_; }
 

@@ -228,27 +228,25 @@ core::ImageRgb8 OsmesaRasterizer::Render(const core::Rigid3d& deck_from_cam) {
   return image;
 }
 
-std::vector<std::uint8_t> OsmesaRasterizer::PlateTopLabels(const core::Rigid3d& deck_from_cam) {
+std::vector<float> OsmesaRasterizer::PlateTopCoverage(const core::Rigid3d& deck_from_cam) {
   SetCamera(deck_from_cam);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   DrawPlates(true);
   glFinish();
-  std::vector<std::uint8_t> labels(static_cast<size_t>(camera_.width) * camera_.height, 0);
+  std::vector<float> coverage(static_cast<size_t>(camera_.width) * camera_.height, 0.0f);
   const int samples = n_ * n_;
   for (int v = 0; v < camera_.height; ++v) {
     for (int u = 0; u < camera_.width; ++u) {
-      int votes[256] = {0};
+      int top = 0;
       for (int j = 0; j < n_; ++j) {
         const int row = height_ - 1 - (v * n_ + j);
-        for (int i = 0; i < n_; ++i) ++votes[context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4]];
+        for (int i = 0; i < n_; ++i) top += context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4] != 0;
       }
-      for (int l = 1; l < 256; ++l) {
-        if (votes[l] * 2 > samples) labels[static_cast<size_t>(v) * camera_.width + u] = static_cast<std::uint8_t>(l);
-      }
+      coverage[static_cast<size_t>(v) * camera_.width + u] = static_cast<float>(top) / static_cast<float>(samples);
     }
   }
-  return labels;
+  return coverage;
 }
 
 }  // namespace trisense::sim

@@ -25,8 +25,8 @@ class OsmesaRasterizer {
   OsmesaRasterizer& operator=(const OsmesaRasterizer&) = delete;
 
   core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam);
-  // Per pixel: 1 + plate index where more than half of the pixel is a plate's top, else 0.
-  std::vector<std::uint8_t> PlateTopLabels(const core::Rigid3d& deck_from_cam);
+  // Per pixel: the fraction of its samples that fall on a plate's top face.
+  std::vector<float> PlateTopCoverage(const core::Rigid3d& deck_from_cam);
 
  private:
   struct Context;

@@ -7,5 +7,5 @@ trisense_test(NAME sim/raster/osmesa_cross_check SOURCES raster/osmesa_cross_che
   DEPS trisense_sim_raster trisense_sim_camera trisense_sim_trajectory trisense_sim_dataset opencv_core opencv_imgproc
   LABELS integration)
 trisense_test(NAME sim/dataset/camera_dataset SOURCES dataset/camera_dataset_test.cc
-  DEPS trisense_sim_dataset trisense_sim_scenario trisense_core_io opencv_core opencv_imgproc opencv_imgcodecs
+  DEPS trisense_sim_dataset trisense_sim_camera trisense_sim_scenario trisense_core_io opencv_core opencv_imgproc opencv_imgcodecs
   opencv_features2d LABELS integration)

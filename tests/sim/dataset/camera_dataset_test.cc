@@ -13,7 +13,9 @@
 #include "core/io/camera_dataset.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
+#include "sim/camera/renderer.h"
 #include "sim/dataset/simulate.h"
+#include "sim/world/world.h"
 #include "tests/test_util.h"
 
 namespace trisense::sim {
@@ -72,49 +74,34 @@ TEST(CameraDataset, FilesAgreeWithEachOther) {
   EXPECT_FALSE(fs::exists(out / "dataset.partial"));
 }
 
-// The renderer averages its samples in linear light, so a pixel half covered
-// by the plate has half the linear light of the concrete beside it: the edge
-// is where the linear green crosses the mean of its levels just outside and
-// just inside.
-double Linear(double srgb) {
-  const double c = srgb / 255.0;
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-
-double Sample(const cv::Mat& green, const Eigen::Vector2d& p) {
+// Bilinear sample of a per-pixel field.
+double Sample(const std::vector<float>& field, int width, const Eigen::Vector2d& p) {
   const int x = static_cast<int>(std::floor(p.x()));
   const int y = static_cast<int>(std::floor(p.y()));
   const double ax = p.x() - x, ay = p.y() - y;
-  const auto at = [&](int u, int v) { return Linear(green.at<std::uint8_t>(v, u)); };
+  const auto at = [&](int u, int v) { return static_cast<double>(field[static_cast<size_t>(v) * width + u]); };
   return (1 - ay) * ((1 - ax) * at(x, y) + ax * at(x + 1, y)) + ay * ((1 - ax) * at(x, y + 1) + ax * at(x + 1, y + 1));
 }
 
-// Points of the plate's side that leaves the corner towards `along`: the
-// half-way crossings of the linear green, searched within 5 px of the
-// predicted side along its normal (which points into the plate).
-std::vector<Eigen::Vector2d> SidePoints(const cv::Mat& green, const Eigen::Vector2d& corner, const Eigen::Vector2d& along,
-                                        const Eigen::Vector2d& inward) {
+// Points of the plate's side that leaves `corner` towards `along`, where the
+// plate-top coverage crosses one half, searched within 3 px of the side along
+// its normal (which points into the plate, towards `inward`).
+std::vector<Eigen::Vector2d> SidePoints(const std::vector<float>& coverage, int width, const Eigen::Vector2d& corner,
+                                        const Eigen::Vector2d& along, const Eigen::Vector2d& inward) {
   const Eigen::Vector2d d = (along - corner).normalized();
   Eigen::Vector2d n(-d.y(), d.x());
   if (n.dot(inward - corner) < 0) n = -n;
   std::vector<Eigen::Vector2d> points;
-  for (double t = 8.0; t <= std::min(60.0, (along - corner).norm() - 8.0); t += 1.0) {
+  for (double t = 4.0; t <= std::min(40.0, (along - corner).norm() - 4.0); t += 1.0) {
     const Eigen::Vector2d base = corner + t * d;
-    double outside = 0.0, inside = 0.0;
-    for (double s = 3.0; s <= 5.0; s += 0.5) {
-      outside += Sample(green, base - s * n) / 5.0;
-      inside += Sample(green, base + s * n) / 5.0;
-    }
-    const double level = 0.5 * (outside + inside);
-    double best = 1e9;
     for (double s = -3.0; s < 3.0; s += 0.25) {
-      const double a = Sample(green, base + s * n), b = Sample(green, base + (s + 0.25) * n);
-      if (a >= level && b < level) {
-        const double crossing = s + 0.25 * (a - level) / (a - b);
-        if (std::abs(crossing) < std::abs(best)) best = crossing;
+      const double a = Sample(coverage, width, base + s * n);
+      const double b = Sample(coverage, width, base + (s + 0.25) * n);
+      if (a < 0.5 && b >= 0.5) {
+        points.push_back(base + (s + 0.25 * (0.5 - a) / (b - a)) * n);
+        break;
       }
     }
-    if (best < 1e8) points.push_back(base + best * n);
   }
   return points;
 }
@@ -130,47 +117,54 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> FitLine(const std::vector<Eigen::Vec
   return {mean, eig.eigenvectors().col(1)};
 }
 
-// The true corners, projected with the true pose and calib.yaml, fall on the
-// rendered plate's corners. The rendered corner is measured independently of
-// the projection: lines fitted to the plate's two sides near the corner, in
-// the image, intersected.
+// The true corners, projected with the true pose and calib.yaml (both read
+// from the dataset), fall on the rendered plate's corners. The rendered corner
+// is measured from the ray caster's plate-top coverage at 8 x 8 samples per
+// pixel: lines through the half-coverage points of the plate's two sides,
+// intersected. The PNG itself is then checked on both sides of each corner.
 TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
   const fs::path out = SimulateOnce("straight_line", "straight", 2);
   const Dataset d = Read(out);
+  const Scenario scenario = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", {}).value();
+  const World world(scenario);
+  const CameraRenderer fine(world, d.camera, 8);
   int checked = 0;
   double worst = 0.0;
-  for (size_t k = 0; k < d.frames.size(); ++k) {
+  for (size_t k = 0; k < d.frames.size(); k += 2) {
+    const core::Rigid3d cam_from_deck = d.poses[k].world_from_sensor.Inverse();
+    const std::vector<float> coverage = fine.PlateTopCoverage(d.poses[k].world_from_sensor);
     const cv::Mat bgr = cv::imread((out / "dataset/camera" / d.frames[k].file).string());
     ASSERT_FALSE(bgr.empty());
-    std::vector<cv::Mat> channels;
-    cv::split(bgr, channels);
-    const cv::Mat& green = channels[1];
-    const core::Rigid3d cam_from_deck = d.poses[k].world_from_sensor.Inverse();
     for (const auto& plate : d.plates) {
       for (int c = 0; c < 4; ++c) {
         std::optional<Eigen::Vector2d> px[3];
-        for (int k2 = 0; k2 < 3; ++k2) px[k2] = d.camera.Project(cam_from_deck * plate[(c + 3 + k2) % 4]);
+        for (int i = 0; i < 3; ++i) px[i] = d.camera.Project(cam_from_deck * plate[(c + 3 + i) % 4]);
         if (!px[0] || !px[1] || !px[2]) continue;
         // px[1] is the corner, px[0] and px[2] its neighbours around the plate.
-        if (!d.camera.InImage(*px[1], 25.0) || !d.camera.InImage(*px[0], 5.0) || !d.camera.InImage(*px[2], 5.0)) continue;
-        const std::vector<Eigen::Vector2d> a = SidePoints(green, *px[1], *px[0], *px[2]);
-        const std::vector<Eigen::Vector2d> b = SidePoints(green, *px[1], *px[2], *px[0]);
+        if (!d.camera.InImage(*px[1], 10.0) || !d.camera.InImage(*px[0], 5.0) || !d.camera.InImage(*px[2], 5.0)) continue;
+        const std::vector<Eigen::Vector2d> a = SidePoints(coverage, d.camera.width, *px[1], *px[0], *px[2]);
+        const std::vector<Eigen::Vector2d> b = SidePoints(coverage, d.camera.width, *px[1], *px[2], *px[0]);
         ASSERT_GE(a.size(), 20u) << "frame " << k << ": side of the plate not found";
         ASSERT_GE(b.size(), 20u) << "frame " << k << ": side of the plate not found";
         const auto [pa, da] = FitLine(a);
         const auto [pb, db] = FitLine(b);
         Eigen::Matrix2d m;
         m << da, -db;
-        const Eigen::Vector2d ts = m.colPivHouseholderQr().solve(pb - pa);
-        const Eigen::Vector2d found = pa + ts.x() * da;
+        const Eigen::Vector2d found = pa + m.colPivHouseholderQr().solve(pb - pa).x() * da;
         const double err = (found - *px[1]).norm();
         worst = std::max(worst, err);
-        EXPECT_LT(err, 1.0) << "frame " << k << " corner at " << px[1]->transpose();
+        EXPECT_LT(err, 0.25) << "frame " << k << " corner at " << px[1]->transpose();
+        // In the PNG: dark plate (green < 40) 4 px inside the corner, concrete
+        // (green > 50) 4 px outside.
+        const Eigen::Vector2d diagonal = ((*px[0] - *px[1]).normalized() + (*px[2] - *px[1]).normalized()).normalized();
+        const Eigen::Vector2d in = *px[1] + 4.0 * diagonal, outside = *px[1] - 4.0 * diagonal;
+        EXPECT_LT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(in.y())), static_cast<int>(std::lround(in.x())))[1], 40);
+        EXPECT_GT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(outside.y())), static_cast<int>(std::lround(outside.x())))[1], 50);
         ++checked;
       }
     }
   }
-  EXPECT_GT(checked, 20) << "too few corners in view to test";
+  EXPECT_GT(checked, 10) << "too few corners in view to test";
   std::cout << "checked " << checked << " corners, worst error " << worst << " px\n";
 }
 

@@ -14,7 +14,7 @@ namespace {
 
 struct Pair {
   cv::Mat embree, osmesa;  // RGB
-  std::vector<std::uint8_t> embree_labels, osmesa_labels;
+  std::vector<float> embree_coverage, osmesa_coverage;
   core::CameraModel camera;
 };
 
@@ -32,18 +32,19 @@ Pair RenderBoth(double path_length_m) {
   const core::ImageRgb8 b = osmesa.Render(pose);
   p.embree = cv::Mat(a.height, a.width, CV_8UC3, const_cast<std::uint8_t*>(a.data.data())).clone();
   p.osmesa = cv::Mat(b.height, b.width, CV_8UC3, const_cast<std::uint8_t*>(b.data.data())).clone();
-  p.embree_labels = embree.SurfaceLabels(pose);
-  p.osmesa_labels = osmesa.PlateTopLabels(pose);
+  p.embree_coverage = embree.PlateTopCoverage(pose);
+  p.osmesa_coverage = osmesa.PlateTopCoverage(pose);
   return p;
 }
 
+// Intersection over union of the plate-top masks (pixels more than half covered).
 double PlateIou(const Pair& p) {
   size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < p.embree_labels.size(); ++i) {
-    const int a = p.embree_labels[i] >= 1 && p.embree_labels[i] < 255 ? p.embree_labels[i] : 0;
-    const int b = p.osmesa_labels[i];
-    inter += a != 0 && a == b;
-    uni += a != 0 || b != 0;
+  for (size_t i = 0; i < p.embree_coverage.size(); ++i) {
+    const bool a = p.embree_coverage[i] > 0.5f;
+    const bool b = p.osmesa_coverage[i] > 0.5f;
+    inter += a && b;
+    uni += a || b;
   }
   return uni ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
 }
@@ -53,7 +54,7 @@ TEST(OsmesaCrossCheck, PlateMasksAgree) {
   for (double s : {0.9, 1.65}) {
     const Pair p = RenderBoth(s);
     size_t plate_pixels = 0;
-    for (std::uint8_t l : p.osmesa_labels) plate_pixels += l != 0;
+    for (float c : p.osmesa_coverage) plate_pixels += c > 0.5f;
     ASSERT_GT(plate_pixels, 5000u) << "no plate in view at s = " << s;
     const double iou = PlateIou(p);
     std::cout << "s = " << s << " m: plate-mask IoU " << iou << " over " << plate_pixels << " pixels\n";
