@@ -2,3 +2,4 @@
 # geometry/; never sim/ or eval/, never truth/.
 add_subdirectory(geometry)
 add_subdirectory(io)
+add_subdirectory(gpr)

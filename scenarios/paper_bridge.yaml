@@ -23,7 +23,7 @@ trajectory:
   turn_speed_factor: 0.7
   speed_jitter: 0.08
   lateral_wander_m: 0.025
-  wander_wavelength_m: 1.6
+  wander_wavelength_m: 1.2
   tilt_jitter_deg: 0.3
 camera:
   width_px: 640

@@ -5,7 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/gpr/processing.h"
+#include "core/gpr/radargram_image.h"
+#include "core/io/dzt.h"
 #include "core/io/file_util.h"
+#include "core/io/image.h"
 #include "eval/cli/progress.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
@@ -67,8 +71,8 @@ int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads
   core::Expected<sim::SimulateSummary> summary = sim::Simulate(scenario, out, options);
   progress.Finish();
   if (!summary.ok()) return Fail(summary.status().message(), kExitFailed);
-  std::fprintf(stderr, "simulated %s (seed %llu): %zu frames, %.1f s, %.2f m of track -> %s\n",
-               scenario.name.c_str(), static_cast<unsigned long long>(scenario.seed), summary->frames,
+  std::fprintf(stderr, "simulated %s (seed %llu): %zu frames, %zu GPR scans, %.1f s, %.2f m of track -> %s\n",
+               scenario.name.c_str(), static_cast<unsigned long long>(scenario.seed), summary->frames, summary->scans,
                summary->duration_s, summary->path_length_m, out.string().c_str());
   return 0;
 }
@@ -87,6 +91,58 @@ int RunKeys() {
     std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(),
                 k.unit.c_str(), k.description.c_str());
   }
+  return 0;
+}
+
+int RunRadargram(const RadargramArgs& args) {
+  core::Expected<core::DztFile> file = core::ReadDzt(args.dzt);
+  if (!file.ok()) return Fail(file.status().message(), kExitBadInput);
+  if (args.channel < 0 || args.channel >= static_cast<int>(file->channels.size())) {
+    return Fail(args.dzt + ": --channel " + std::to_string(args.channel) + ": the file has " +
+                    std::to_string(file->channels.size()) + " channel(s)",
+                kExitBadInput);
+  }
+  const core::DztHeader& h = file->headers[args.channel];
+  core::Bscan b = core::ToBscan(*file, args.channel);
+  if (b.scans == 0) return Fail(args.dzt + ": no scans to show", kExitBadInput);
+  if (args.time_zero == "auto") {
+    core::ApplyTimeZero(b, core::FindTimeZero(b));
+  } else if (args.time_zero != "none") {
+    int sample = -1;
+    try {
+      sample = std::stoi(args.time_zero);
+    } catch (const std::exception&) {
+    }
+    if (sample < 0 || sample >= b.samples) {
+      return Fail("--time-zero " + args.time_zero + ": expected auto, none or a sample index below " +
+                      std::to_string(b.samples),
+                  kExitBadInput);
+    }
+    core::ApplyTimeZero(b, sample);
+  }
+  double dewow = args.dewow_ns;
+  if (dewow < 0.0) {
+    // 1.5 periods of the antenna named in the header ("400MHz"), else 2.5 ns.
+    double mhz = 0.0;
+    try {
+      mhz = std::stod(h.rh_antname);
+    } catch (const std::exception&) {
+    }
+    dewow = mhz > 0.0 ? 1.5e3 / mhz : 2.5;
+  }
+  if (dewow > 0.0) core::Dewow(b, dewow);
+  if (args.background) core::RemoveBackground(b);
+  if (args.tpow > 0.0) core::GainTpow(b, args.tpow);
+  if (args.agc_ns > 0.0) core::GainAgc(b, args.agc_ns);
+  core::RadargramStyle style;
+  style.scans_per_m = h.rhf_spm;
+  style.eps_r = h.rhf_epsr;
+  style.clip_percentile = args.clip_percentile;
+  style.title = fs::path(args.dzt).filename().string() + "  " + h.rh_antname + "  " + std::to_string(b.scans) + " scans";
+  const core::Status written = core::WritePng(args.out, core::RenderRadargram(b, style));
+  if (!written.ok()) return Fail(written.message(), kExitFailed);
+  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(), b.scans, b.samples,
+               args.out.c_str());
   return 0;
 }
 

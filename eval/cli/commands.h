@@ -26,4 +26,17 @@ int RunRun(const SimulateArgs& args);
 // Prints the scenario keys as a Markdown table.
 int RunKeys();
 
+struct RadargramArgs {
+  std::string dzt;
+  std::string out;
+  int channel = 0;
+  std::string time_zero = "auto";  // auto, none, or a sample index
+  double dewow_ns = -1.0;          // < 0: from the antenna's frequency; 0: off
+  bool background = true;          // subtract the mean trace
+  double tpow = 1.0;               // 0: off
+  double agc_ns = 0.0;             // 0: off
+  double clip_percentile = 99.0;
+};
+int RunRadargram(const RadargramArgs& args);
+
 }  // namespace trisense::eval

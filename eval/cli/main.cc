@@ -35,6 +35,18 @@ int main(int argc, char** argv) {
 
   CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its type, default and unit");
 
+  RadargramArgs rg;
+  CLI::App* radargram = app.add_subcommand("radargram", "a PNG of any DZT file (simulated or field), processed");
+  radargram->add_option("dzt", rg.dzt, "GSSI DZT file")->required();
+  radargram->add_option("--out", rg.out, "output PNG")->required();
+  radargram->add_option("--channel", rg.channel, "channel to show (default 0)");
+  radargram->add_option("--time-zero", rg.time_zero, "auto, none, or the sample of time zero (default auto)");
+  radargram->add_option("--dewow", rg.dewow_ns, "dewow window, ns (0: off; default: 1.5 periods of the antenna)");
+  radargram->add_flag("!--no-bgr", rg.background, "keep the background (do not subtract the mean trace)");
+  radargram->add_option("--tpow", rg.tpow, "power gain t^p (0: off; default 1)");
+  radargram->add_option("--agc", rg.agc_ns, "automatic gain window, ns (0: off)");
+  radargram->add_option("--clip", rg.clip_percentile, "clip amplitudes at this percentile (default 99)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -44,5 +56,6 @@ int main(int argc, char** argv) {
   if (simulate->parsed()) return RunSimulate(sim_args);
   if (run->parsed()) return RunRun(run_args);
   if (keys->parsed()) return RunKeys();
+  if (radargram->parsed()) return RunRadargram(rg);
   return 2;
 }

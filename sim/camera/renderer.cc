@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "sim/random/normal_table.h"
 #include "sim/random/rng.h"
 
 namespace trisense::sim {
@@ -33,37 +34,8 @@ class SrgbTable {
   std::array<float, kSize + 1> table_;
 };
 
-// Standard-normal quantiles at 4096 equally likely levels: 12 random bits -> a
-// normal deviate (tails cut at 3.5 sigma), so noise needs no log or cos.
-class NormalTable {
- public:
-  static constexpr int kSize = 4096;
-  NormalTable() {
-    for (int i = 0; i < kSize; ++i) table_[i] = static_cast<float>(InverseNormal((i + 0.5) / kSize));
-  }
-  float operator[](std::uint64_t bits) const { return table_[bits & (kSize - 1)]; }
-
- private:
-  // Acklam's rational approximation refined by one Newton step on erfc.
-  static double InverseNormal(double p) {
-    double lo = -8.0, hi = 8.0;
-    for (int it = 0; it < 100; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const double cdf = 0.5 * std::erfc(-mid / std::sqrt(2.0));
-      (cdf < p ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  }
-  std::array<float, kSize> table_;
-};
-
 const SrgbTable& Srgb() {
   static const SrgbTable table;
-  return table;
-}
-
-const NormalTable& Normals() {
-  static const NormalTable table;
   return table;
 }
 
@@ -102,7 +74,7 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
     }
   }
   Srgb();
-  Normals();
+  NormalTable::Get();
 }
 
 // Traces all samples of each image row as one Embree stream and hands the
@@ -154,7 +126,7 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
   const auto& plates = world_.plates();
   const Rgb side = world_.PlateSideAlbedo();
   const SrgbTable& srgb = Srgb();
-  const NormalTable& normal = Normals();
+  const NormalTable& normal = NormalTable::Get();
   const float sigma = static_cast<float>(noise_sigma);
   ForEachRow(deck_from_cam, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
     thread_local RowBuffers row;

@@ -5,12 +5,19 @@
 #include <atomic>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 #include "core/io/camera_dataset.h"
 #include "core/io/csv.h"
+#include "core/io/dzt.h"
 #include "core/io/file_util.h"
 #include "core/io/image.h"
+#include "core/io/rig.h"
 #include "core/io/tum.h"
 #include "sim/camera/renderer.h"
+#include "sim/dataset/tssm_truth.h"
+#include "sim/encoder/encoder_model.h"
+#include "sim/gpr/gpr_model.h"
 #include "sim/random/rng.h"
 #include "sim/trajectory/cart_motion.h"
 #include "sim/world/world.h"
@@ -58,6 +65,134 @@ std::string FormatLandmarks(const World& world) {
     }
   }
   return out;
+}
+
+// The GPR side of the survey: scan trigger positions, the B-scan, the DZT.
+struct GprSurvey {
+  std::vector<double> s_m;            // true path length of each scan
+  std::vector<AntennaPose> poses;
+  core::DztFile dzt;
+};
+
+GprSurvey SimulateGpr(const Scenario& s, const World& world, const CartMotion& motion, const EncoderModel& encoder,
+                      int threads) {
+  GprSurvey g;
+  const double length = motion.path().length_m();
+  for (std::int64_t j = 0;; ++j) {
+    const double sj = encoder.PathLengthOfScan(j, s.gpr.scans_per_m);
+    if (sj > length) break;
+    const core::Rigid3d deck_from_gpr = motion.DeckFromGpr(motion.TimeAtPathLength(sj));
+    const Eigen::Vector3d forward = deck_from_gpr.rotation * Eigen::Vector3d::UnitX();
+    g.s_m.push_back(sj);
+    g.poses.push_back({deck_from_gpr.translation.head<2>(), std::atan2(forward.y(), forward.x())});
+  }
+  const GprModel model(s.gpr, world);
+  core::Radargram r;
+  r.samples = s.gpr.samples;
+  r.scans = static_cast<int>(g.poses.size());
+  r.data = model.BScan(g.poses, s.seed, threads);
+  core::DztHeader h;
+  h.rh_nsamp = s.gpr.samples;
+  h.rh_bits = s.gpr.bits;
+  h.rh_zero = s.gpr.bits == 8 ? 0x80 : s.gpr.bits == 16 ? 0x8000 : 0;
+  h.rhf_spm = static_cast<float>(s.gpr.scans_per_m);
+  h.rhf_mpm = 1.0f;
+  h.rhf_range = static_cast<float>(s.gpr.range_ns);
+  h.rhf_epsr = static_cast<float>(s.deck.eps_r);
+  h.rhf_depth = static_cast<float>(s.gpr.range_ns * kSpeedOfLightMPerNs / (2.0 * std::sqrt(s.deck.eps_r)));
+  h.rh_antname = std::to_string(static_cast<int>(std::lround(s.gpr.center_freq_ghz * 1000))) + "MHz";
+  h.rh_name = "TRISENSE";
+  g.dzt.headers = {h};
+  g.dzt.channels = {std::move(r)};
+  // A user mark every metre of encoder distance.
+  const int per_mark = static_cast<int>(std::lround(s.gpr.scans_per_m));
+  for (int j = 0; j < g.dzt.scans(); j += per_mark) g.dzt.marks.push_back(j);
+  return g;
+}
+
+// T_cam_from_gpr as calibration gives it: the true one perturbed by
+// rig.calib_error_m per axis and rig.calib_error_deg about each axis.
+core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World& world) {
+  Rng rng(s.seed, 0, Stream::kCalibration);
+  const core::Rigid3d truth = motion.gpr_from_camera().Inverse();
+  const Eigen::Vector3d dt(rng.Normal(0.0, s.rig.calib_error_m), rng.Normal(0.0, s.rig.calib_error_m),
+                           rng.Normal(0.0, s.rig.calib_error_m));
+  const double sd = s.rig.calib_error_deg * M_PI / 180.0;
+  const Eigen::Vector3d dr(rng.Normal(0.0, sd), rng.Normal(0.0, sd), rng.Normal(0.0, sd));
+  const Eigen::Quaterniond error = dr.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(dr.norm(), dr.normalized()))
+                                                 : Eigen::Quaterniond::Identity();
+  core::Rig rig;
+  rig.cam_from_gpr = core::Rigid3d(error * truth.rotation, truth.translation + dt);
+  rig.landmarks = world.catalogue();
+  return rig;
+}
+
+std::string FormatGprScans(const GprSurvey& g, const Scenario& s) {
+  core::CsvWriter csv({"j", "l_m", "s_m", "x_m", "y_m", "z_m"});
+  for (size_t j = 0; j < g.poses.size(); ++j) {
+    csv.Add(j).Add(static_cast<double>(j) / s.gpr.scans_per_m).Add(g.s_m[j]);
+    csv.Add(g.poses[j].xy_m.x()).Add(g.poses[j].xy_m.y()).Add(0.0);
+    csv.EndRow();
+  }
+  return csv.text();
+}
+
+std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
+  core::CsvWriter csv({"p", "edge", "t_s", "x_m", "y_m", "z_m", "s_m", "l_m"});
+  for (const TrueCrossing& c : crossings) {
+    csv.Add(c.p).Add(EdgeId(c)).Add(c.t_s).Add(c.xyz_m.x()).Add(c.xyz_m.y()).Add(c.xyz_m.z()).Add(c.s_m).Add(c.l_m);
+    csv.EndRow();
+  }
+  return csv.text();
+}
+
+// truth.json: the span of the paper's Table I (first to last crossing of the
+// first pass) and what the wheel alone makes of it.
+nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion, const EncoderModel& encoder,
+                                    const std::vector<TrueCrossing>& crossings, size_t frames, size_t scans) {
+  nlohmann::ordered_json j;
+  const TrueCrossing* first = nullptr;
+  const TrueCrossing* last = nullptr;
+  for (const TrueCrossing& c : crossings) {
+    if (c.pass != 0) continue;
+    if (!first) first = &c;
+    last = &c;
+  }
+  if (first && last && first != last) {
+    const double d_gt = (last->xyz_m - first->xyz_m).norm();
+    const double l_span = last->l_m - first->l_m;
+    const double e_wheel = std::abs(l_span - d_gt);
+    j["span"] = {{"p_first", first->p}, {"p_last", last->p}};
+    j["d_gt_m"] = d_gt;
+    j["d_gt_path_m"] = last->s_m - first->s_m;
+    j["l_span_m"] = l_span;
+    j["e_wheel_m"] = e_wheel;
+    j["e_wheel_pct"] = 100.0 * e_wheel / d_gt;
+    j["e_max_m"] = 0.02 * l_span;
+    j["e_max_pct"] = 100.0 * 0.02 * l_span / d_gt;
+  } else {
+    j["span"] = nullptr;
+  }
+  j["crossings"] = crossings.size();
+  j["total_travel_m"] = motion.path().length_m();
+  j["encoder_travel_m"] = encoder.Reading(motion.path().length_m());
+  j["duration_s"] = motion.duration_s();
+  j["frames"] = frames;
+  j["scans"] = scans;
+  j["encoder_scale_error"] = s.encoder.scale_error;
+  j["slip_sum_m"] = encoder.SlipSum();
+  nlohmann::ordered_json slips = nlohmann::ordered_json::array();
+  for (const SlipEvent& e : encoder.slips()) {
+    slips.push_back({{"s_m", e.s_m}, {"length_m", e.length_m}, {"magnitude_m", e.magnitude_m}, {"in_turn", e.in_turn}});
+  }
+  j["slips"] = slips;
+  const core::Rigid3d gpr_from_cam = motion.gpr_from_camera();
+  j["T_cam_from_gpr_true"] = {
+      {"translation_m", {gpr_from_cam.Inverse().translation.x(), gpr_from_cam.Inverse().translation.y(),
+                         gpr_from_cam.Inverse().translation.z()}},
+      {"rotation_xyzw", {gpr_from_cam.Inverse().rotation.x(), gpr_from_cam.Inverse().rotation.y(),
+                         gpr_from_cam.Inverse().rotation.z(), gpr_from_cam.Inverse().rotation.w()}}};
+  return j;
 }
 
 }  // namespace
@@ -117,10 +252,26 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   TS_RETURN_IF_ERROR(core::WriteTum(truth->path() / "camera_poses.tum", poses));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "landmarks.yaml", FormatLandmarks(world)));
 
+  // Encoder and GPR.
+  if (options.progress) options.progress("gpr", 0, 1);
+  const EncoderModel encoder(scenario.encoder, motion.path(), scenario.seed);
+  const GprSurvey gpr = SimulateGpr(scenario, world, motion, encoder, threads);
+  fs::create_directories(dataset->path() / "gpr");
+  TS_RETURN_IF_ERROR(core::WriteDzt(dataset->path() / "gpr" / "line.dzt", gpr.dzt));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(dataset->path() / "rig.yaml", core::FormatRig(CalibratedRig(scenario, motion, world))));
+  const std::vector<TrueCrossing> crossings = FindCrossings(world, motion, encoder);
+  TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario)));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "tssm.csv", FormatTssm(crossings)));
+  const nlohmann::ordered_json summary_json =
+      TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());
+  TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "truth.json", summary_json.dump(2) + "\n"));
+  if (options.progress) options.progress("gpr", 1, 1);
+
   TS_RETURN_IF_ERROR(dataset->Commit());
   TS_RETURN_IF_ERROR(truth->Commit());
   SimulateSummary summary;
   summary.frames = frames.size();
+  summary.scans = gpr.poses.size();
   summary.duration_s = motion.duration_s();
   summary.path_length_m = motion.path().length_m();
   return summary;

@@ -50,12 +50,12 @@ inline float ValueNoise(float x, float y, float inv_cell, std::uint32_t key) {
   return a + (b - a) * ty;
 }
 
-// Octaves: aggregate (12 mm cells), fine grit (5 mm), mortar (30 mm) and
+// Octaves: aggregate (12 mm cells), fine aggregate (8 mm), mortar (30 mm) and
 // stains (0.45 m). The two fine lattices are rotated against the deck axes
 // and each other, so the texture shows no grid.
 struct Octaves {
   static constexpr float kAggregate = 1.0f / 0.012f;
-  static constexpr float kGrit = 1.0f / 0.005f;
+  static constexpr float kGrit = 1.0f / 0.008f;
   static constexpr float kMortar = 1.0f / 0.03f;
   static constexpr float kStain = 1.0f / 0.45f;
   static constexpr float kCosA = 0.8660254f, kSinA = 0.5f;        // 30 degrees
@@ -90,7 +90,7 @@ __attribute__((target_clones("avx2", "default"))) void NoiseRow(const float* __r
     const float ramp = 4.0f * (ValueNoise(ax, ay, Octaves::kAggregate, k0) - 0.5f);
     const float stone = 0.5f * (std::fabs(ramp + 1.0f) - std::fabs(ramp - 1.0f));
     const float grit = ValueNoise(bx, by, Octaves::kGrit, k1) - 0.5f;
-    grey[i] = 0.17f * stone + 0.08f * grit;
+    grey[i] = 0.17f * stone + 0.10f * grit;
   }
   for (int g = 0; g < groups; ++g) {
     for (int k = g * group; k < (g + 1) * group; ++k) grey[k] += smooth[g];

@@ -83,6 +83,8 @@ World::World(const Scenario& scenario) : deck_(scenario.deck), texture_(scenario
   }
 }
 
+World::World(const Scenario& scenario, std::vector<RebarBar> rebar) : World(scenario) { rebar_ = std::move(rebar); }
+
 Rgb World::PlateTopAlbedo(const Plate& plate, double u, double v) const {
   const double cell = catalogue_.checker_cell_m;
   const auto i = static_cast<long>(std::floor((u + 0.5 * plate.length_m) / cell));

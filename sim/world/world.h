@@ -50,7 +50,9 @@ struct RebarBar {
 
 class World {
  public:
-  World(const Scenario& scenario);
+  explicit World(const Scenario& scenario);
+  // The scenario's deck and plates with the given bars instead of its rebar mats.
+  World(const Scenario& scenario, std::vector<RebarBar> rebar);
 
   const DeckConfig& deck() const { return deck_; }
   const std::vector<Plate>& plates() const { return plates_; }

@@ -9,3 +9,11 @@ trisense_test(NAME sim/raster/osmesa_cross_check SOURCES raster/osmesa_cross_che
 trisense_test(NAME sim/dataset/camera_dataset SOURCES dataset/camera_dataset_test.cc
   DEPS trisense_sim_dataset trisense_sim_camera trisense_sim_scenario trisense_core_io opencv_core opencv_imgproc opencv_imgcodecs
   opencv_features2d LABELS integration)
+trisense_test(NAME sim/gpr/gprmax_reference SOURCES gpr/gprmax_reference_test.cc
+  DEPS trisense_sim_gpr nlohmann_json::nlohmann_json LABELS unit)
+trisense_test(NAME sim/dataset/wheel_calibration SOURCES dataset/wheel_calibration_test.cc
+  DEPS trisense_sim_dataset trisense_sim_encoder trisense_sim_trajectory trisense_sim_world LABELS integration)
+trisense_test(NAME sim/encoder/encoder_model SOURCES encoder/encoder_model_test.cc DEPS trisense_sim_encoder LABELS unit)
+trisense_test(NAME sim/gpr/gpr_model SOURCES gpr/gpr_model_test.cc DEPS trisense_sim_gpr LABELS unit)
+trisense_test(NAME sim/dataset/gpr_dataset SOURCES dataset/gpr_dataset_test.cc
+  DEPS trisense_sim_dataset trisense_core_io trisense_core_gpr nlohmann_json::nlohmann_json LABELS integration)

@@ -4,7 +4,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <map>
 #include <Eigen/Eigenvalues>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -16,27 +15,12 @@
 #include "sim/camera/renderer.h"
 #include "sim/dataset/simulate.h"
 #include "sim/world/world.h"
-#include "tests/test_util.h"
+#include "tests/sim/dataset/simulated.h"
 
 namespace trisense::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Simulates a scenario once per test program and tag.
-fs::path SimulateOnce(const std::string& scenario, const std::string& tag, int threads) {
-  static std::map<std::string, fs::path> done;
-  if (done.count(tag)) return done[tag];
-  const fs::path out = testing::TempDir(tag);
-  done[tag] = out;
-  core::Expected<Scenario> s = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", {});
-  EXPECT_TRUE(s.ok());
-  SimulateOptions options;
-  options.threads = threads;
-  core::Expected<SimulateSummary> summary = Simulate(*s, out, options);
-  EXPECT_TRUE(summary.ok()) << summary.status().message();
-  return out;
-}
 
 struct Dataset {
   core::CameraModel camera;

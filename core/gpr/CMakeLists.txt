@@ -1,0 +1,4 @@
+trisense_library(NAME core_gpr
+  SOURCES processing.cc radargram_image.cc
+  PUBLIC_DEPS trisense_core_io
+  PRIVATE_DEPS opencv_core opencv_imgproc)

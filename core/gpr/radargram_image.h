@@ -1,0 +1,26 @@
+#pragma once
+// A radargram as a picture: grey levels clipped at a percentile of the
+// amplitudes, with axes of distance (m, from scans per metre) and two-way
+// time (ns), and depth (m, from eps_r) on the right.
+
+#include <filesystem>
+#include <string>
+
+#include "core/gpr/processing.h"
+#include "core/io/image.h"
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+struct RadargramStyle {
+  double scans_per_m = 0.0;    // 0: the x axis counts scans
+  double eps_r = 0.0;          // 0: no depth axis
+  double clip_percentile = 99.0;  // amplitudes beyond this percentile saturate
+  int max_width_px = 2400;     // longer radargrams are decimated across scans
+  int height_px = 600;
+  std::string title;
+};
+
+ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style);
+
+}  // namespace trisense::core

@@ -1,0 +1,81 @@
+#pragma once
+// A fast GPR forward model: each A-scan is a sum of Ricker wavelets at the
+// antenna's centre frequency, one per reflector, at the two-way times of
+// ray geometry:
+//   direct coupling             t0
+//   deck surface                t0 + 2h/c                   r = (1 - n) / (1 + n), n = sqrt(eps_r)
+//   metal plate top             t0 + 2(h - thickness)/c     r = -1
+//   rebar (cylinder, top d)     t0 + 2h/c + 2 sqrt(d^2 + x^2) / v,   v = c / n
+//   slab bottom (depth D)       t0 + 2h/c + 2D / v          r = (n - 1) / (n + 1)
+// with x the horizontal distance from the antenna to the bar's axis. The
+// plates and the surface share the antenna footprint: a Gaussian of width
+// sigma over the plate's outline grown by delta gives the plate's share A
+// of the reflection (and 1 - A for the surface); what lies below a plate is
+// shadowed to a leak fraction. Amplitudes fall with spreading and with the
+// concrete's conductivity; bars parallel to the antenna's field reflect
+// most. sigma, delta and the leak are calibrated against the gprMax
+// reference of ../shared/data/gprmax (see GprCalibration).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
+
+namespace trisense::sim {
+
+inline constexpr double kSpeedOfLightMPerNs = 0.299792458;
+
+// Constants of the footprint and shadow, fitted to the FDTD reference at
+// 1.6 GHz and 20 mm antenna height, scaled with the free-space wavelength.
+struct GprCalibration {
+  double footprint_sigma_per_wavelength = 0.1137;  // Gaussian footprint width / (c / f)
+  double edge_growth_per_wavelength = 0.0688;      // plate outline grown by this / (c / f)
+  double shadow_leak = 0.3;                        // amplitude that still passes under a plate
+  double direct_amplitude = 0.5;                   // direct coupling, fraction of full scale
+  double reflection_gain = 0.8;                    // a perfect reflector at the antenna, fraction of full scale
+};
+
+// Where the antenna is: its ground-contact centre and the direction of travel.
+struct AntennaPose {
+  Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0;
+};
+
+class GprModel {
+ public:
+  GprModel(const GprConfig& gpr, const World& world, const GprCalibration& calibration = {});
+
+  // One noise-free A-scan: gpr.samples values, full scale = 1.
+  void Trace(const AntennaPose& pose, std::span<float> out) const;
+  // Fraction of the footprint over plates (0 to 1) at the antenna position.
+  double PlateShare(const Eigen::Vector2d& xy_m) const;
+
+  // All scans, in parallel: trace j at poses[j] plus noise keyed by (seed, j),
+  // quantised to `bits`. Scan-major. Results do not depend on `threads`.
+  std::vector<std::int32_t> BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed, int threads) const;
+
+  double sample_interval_ns() const { return dt_ns_; }
+  const GprConfig& config() const { return gpr_; }
+
+ private:
+  void AddWavelet(double t_ns, double amplitude, std::span<float> out) const;
+
+  GprConfig gpr_;
+  const World& world_;
+  GprCalibration cal_;
+  double dt_ns_;
+  double n_;            // refractive index of the concrete
+  double alpha_np_m_;   // amplitude attenuation in the concrete
+  double sigma_m_;      // footprint width
+  double grow_m_;       // plate outline growth
+  // Ricker wavelet tabulated at 1/16 of a sample over its support.
+  std::vector<float> ricker_;
+  double ricker_step_ns_;
+  double ricker_half_ns_;
+};
+
+}  // namespace trisense::sim

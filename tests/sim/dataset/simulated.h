@@ -1,0 +1,32 @@
+#pragma once
+// A scenario simulated once per test program (and tag), into a private temporary folder.
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/dataset/simulate.h"
+#include "tests/test_util.h"
+
+namespace trisense::sim {
+
+inline std::filesystem::path SimulateOnce(const std::string& scenario, const std::string& tag, int threads,
+                                          const std::vector<Override>& overrides = {}) {
+  static std::map<std::string, std::filesystem::path> done;
+  if (done.count(tag)) return done[tag];
+  const std::filesystem::path out = testing::TempDir(tag);
+  done[tag] = out;
+  core::Expected<Scenario> s =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", overrides);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  SimulateOptions options;
+  options.threads = threads;
+  core::Expected<SimulateSummary> summary = Simulate(*s, out, options);
+  EXPECT_TRUE(summary.ok()) << summary.status().message();
+  return out;
+}
+
+}  // namespace trisense::sim
