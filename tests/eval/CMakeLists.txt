@@ -1,1 +1,2 @@
 trisense_test(NAME eval/cli/errors SOURCES cli/errors_test.cc DEPS trisense_core_io LABELS integration)
+trisense_test(NAME eval/cli/radargram SOURCES cli/radargram_test.cc DEPS trisense_core_io LABELS integration)
