@@ -3,3 +3,5 @@
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(gpr)
+add_subdirectory(vo)
+add_subdirectory(fusion)

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <opencv2/core.hpp>
+
+#include "core/fusion/pipeline.h"
 #include "core/gpr/processing.h"
 #include "core/gpr/radargram_image.h"
 #include "core/io/dzt.h"
@@ -91,6 +94,32 @@ int RunKeys() {
     std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(),
                 k.unit.c_str(), k.description.c_str());
   }
+  return 0;
+}
+
+int RunFuse(const FuseArgs& args) {
+  core::FusionOptions options;
+  if (!args.config.empty()) {
+    core::Expected<core::FusionOptions> read = core::ReadFusionOptions(args.config);
+    if (!read.ok()) return Fail(read.status().message(), kExitBadInput);
+    options = *read;
+  }
+  if (!args.vo_import.empty()) options.vo_import = args.vo_import;
+  if (!fs::exists(fs::path(args.dataset) / "camera" / "frames.csv")) {
+    return Fail(args.dataset + ": not a dataset folder (no camera/frames.csv)", kExitBadInput);
+  }
+  std::error_code ec;
+  fs::create_directories(args.out, ec);
+  if (ec) return Fail(args.out + ": cannot create folder: " + ec.message(), kExitBadInput);
+  Progress progress;
+  cv::setNumThreads(1);
+  core::Expected<core::FusionSummary> summary = core::Fuse(
+      args.dataset, args.out, options, [&](const std::string& stage, size_t done, size_t total) { progress.Update(stage, done, total); });
+  progress.Finish();
+  if (!summary.ok()) return Fail(summary.status().message(), kExitBadInput);
+  std::fprintf(stderr, "fused %s: %d of %d frames tracked, %d keyframes, %d points -> %s/fused\n", args.dataset.c_str(),
+               summary->vo.tracked, summary->vo.frames, summary->vo.keyframes, summary->vo.points, args.out.c_str());
+  if (!summary->ok) return Fail("fusion failed: " + summary->reason, kExitFailed);
   return 0;
 }
 

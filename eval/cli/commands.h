@@ -26,6 +26,14 @@ int RunRun(const SimulateArgs& args);
 // Prints the scenario keys as a Markdown table.
 int RunKeys();
 
+struct FuseArgs {
+  std::string dataset;
+  std::string out;
+  std::string config;     // fusion options YAML (optional)
+  std::string vo_import;  // external SLAM result folder (optional)
+};
+int RunFuse(const FuseArgs& args);
+
 struct RadargramArgs {
   std::string dzt;
   std::string out;

@@ -33,6 +33,13 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_args.sets, "override a scenario key: --set encoder.scale_error=0.015");
   run->add_option("--threads", run_args.threads, "worker threads (0: all cores)");
 
+  FuseArgs fuse_args;
+  CLI::App* fuse = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");
+  fuse->add_option("dataset", fuse_args.dataset, "dataset folder (camera/, gpr/, rig.yaml)")->required();
+  fuse->add_option("--out", fuse_args.out, "output folder")->required();
+  fuse->add_option("--config", fuse_args.config, "fusion options YAML");
+  fuse->add_option("--vo-import", fuse_args.vo_import, "folder with an external SLAM result (trajectory.tum, points.csv, observations.csv)");
+
   CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its type, default and unit");
 
   RadargramArgs rg;
@@ -55,6 +62,7 @@ int main(int argc, char** argv) {
   }
   if (simulate->parsed()) return RunSimulate(sim_args);
   if (run->parsed()) return RunRun(run_args);
+  if (fuse->parsed()) return RunFuse(fuse_args);
   if (keys->parsed()) return RunKeys();
   if (radargram->parsed()) return RunRadargram(rg);
   return 2;

@@ -1,0 +1,51 @@
+#pragma once
+// ORB features of one image, spread over the image by a grid (so the pose
+// and the map see the whole view, not its most textured corner), with their
+// undistorted normalised coordinates and a grid index for radius searches.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/geometry/camera_model.h"
+
+namespace trisense::core {
+
+struct ExtractorOptions {
+  int features = 1000;        // keypoints kept per image
+  int grid_cols = 8;          // spreading grid (features are balanced over its cells)
+  int grid_rows = 6;
+  int levels = 8;             // pyramid levels
+  double scale_factor = 1.2;  // pyramid scale step
+  int fast_threshold = 20;    // FAST threshold (ORB's default)
+};
+
+struct Features {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;                      // one 32-byte row per keypoint
+  std::vector<Eigen::Vector2d> normalized;  // undistorted x/z, y/z per keypoint
+  double scale_factor = 1.2;
+
+  size_t size() const { return keypoints.size(); }
+  const std::uint8_t* Descriptor(size_t i) const { return descriptors.ptr<std::uint8_t>(static_cast<int>(i)); }
+  // Pixel standard deviation of keypoint i's position (grows with its pyramid level).
+  double SigmaPx(size_t i) const { return level_sigma_[keypoints[i].octave]; }
+  std::vector<double> level_sigma_;  // scale_factor^level
+  // Keypoints within `radius_px` of `pixel` on pyramid levels [min_level, max_level].
+  std::vector<int> InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level, int max_level) const;
+
+  // Radius-search grid, built by Extract.
+  void BuildGrid(int width, int height);
+  static constexpr double kCellPx = 16.0;
+  int cols_ = 0, rows_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
+Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera, const ExtractorOptions& options);
+
+// Hamming distance of two 32-byte ORB descriptors.
+int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b);
+
+}  // namespace trisense::core

@@ -1,0 +1,50 @@
+#include "core/vo/projection_matching.h"
+
+#include <cmath>
+
+namespace trisense::core {
+
+std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector<int>& point_ids, const Features& features,
+                                               const Rigid3d& cam_from_world, const CameraModel& camera,
+                                               const ProjectionSearchOptions& o, std::vector<int>* visible) {
+  std::vector<int> best_point(features.size(), -1);
+  std::vector<int> best_dist(features.size(), 256);
+  const Eigen::Matrix3d r = cam_from_world.RotationMatrix();
+  for (int id : point_ids) {
+    const MapPoint& p = map.points()[id];
+    if (p.bad) continue;
+    const Eigen::Vector3d c = r * p.xyz + cam_from_world.translation;
+    if (c.z() <= 1e-6) continue;
+    const std::optional<Eigen::Vector2d> px = camera.Project(c);
+    if (!px || !camera.InImage(*px, 2.0)) continue;
+    if (visible) visible->push_back(id);
+    const Keyframe& ref = map.keyframes()[p.descriptor_kf];
+    const int level = ref.features.keypoints[p.descriptor_kp].octave;
+    const double radius = o.radius_px * std::pow(features.scale_factor, level);
+    const std::uint8_t* desc = map.Descriptor(id);
+    int best = 256, second = 256, best_kp = -1;
+    for (int kp : features.InRadius(*px, radius, level - 1, level + 1)) {
+      if (o.skip_keypoints && (*o.skip_keypoints)[kp]) continue;
+      const int d = DescriptorDistance(desc, features.Descriptor(kp));
+      if (d < best) {
+        second = best;
+        best = d;
+        best_kp = kp;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (best_kp < 0 || best > o.max_distance || best > o.ratio * second) continue;
+    if (best < best_dist[best_kp]) {
+      best_dist[best_kp] = best;
+      best_point[best_kp] = id;
+    }
+  }
+  std::vector<ProjectedMatch> out;
+  for (size_t kp = 0; kp < features.size(); ++kp) {
+    if (best_point[kp] >= 0) out.push_back({best_point[kp], static_cast<int>(kp), best_dist[kp]});
+  }
+  return out;
+}
+
+}  // namespace trisense::core

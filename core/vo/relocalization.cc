@@ -1,0 +1,73 @@
+#include "core/vo/relocalization.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "core/vo/pose_optimizer.h"
+
+namespace trisense::core {
+
+Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features, const CameraModel& camera,
+                                     int min_inliers) {
+  Localization out;
+  const Keyframe& k = map.keyframes()[kf];
+  std::vector<ProjectedMatch> candidates;
+  for (size_t j = 0; j < features.size(); ++j) {
+    int best = 256, second = 256, best_id = -1;
+    for (size_t i = 0; i < k.features.size(); ++i) {
+      const int id = k.point_of[i];
+      if (id < 0 || map.points()[id].bad) continue;
+      const int d = DescriptorDistance(features.Descriptor(j), k.features.Descriptor(i));
+      if (d < best) {
+        second = best;
+        best = d;
+        best_id = id;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (best_id >= 0 && best <= 50 && best < 0.75 * second) candidates.push_back({best_id, static_cast<int>(j), best});
+  }
+  if (static_cast<int>(candidates.size()) < min_inliers) return out;
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const ProjectedMatch& m : candidates) {
+    const Eigen::Vector3d& x = map.points()[m.point].xyz;
+    const Eigen::Vector2d& n = features.normalized[m.keypoint];
+    object.emplace_back(x.x(), x.y(), x.z());
+    image.emplace_back(camera.fx * n.x() + camera.cx, camera.fy * n.y() + camera.cy);
+  }
+  const cv::Matx33d kmat(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  if (!cv::solvePnPRansac(object, image, kmat, cv::noArray(), rvec, tvec, false, 300, 3.0f, 0.99, inliers,
+                          cv::SOLVEPNP_EPNP) ||
+      static_cast<int>(inliers.size()) < min_inliers) {
+    return out;
+  }
+  cv::Mat rmat;
+  cv::Rodrigues(rvec, rmat);
+  Eigen::Matrix3d r;
+  Eigen::Vector3d t;
+  cv::cv2eigen(rmat, r);
+  cv::cv2eigen(tvec, t);
+  Rigid3d pose(r, t);
+  std::vector<PoseObservation> obs;
+  for (int i : inliers) {
+    const ProjectedMatch& m = candidates[i];
+    obs.push_back({map.points()[m.point].xyz, features.normalized[m.keypoint], features.SigmaPx(m.keypoint), true});
+  }
+  PoseOptimizerOptions po;
+  po.fx = camera.fx;
+  po.fy = camera.fy;
+  const int good = OptimizePose(pose, obs, po);
+  if (good < min_inliers) return out;
+  out.ok = true;
+  out.cam_from_world = pose;
+  for (size_t i = 0; i < inliers.size(); ++i) {
+    if (obs[i].inlier) out.inliers.push_back(candidates[inliers[i]]);
+  }
+  return out;
+}
+
+}  // namespace trisense::core

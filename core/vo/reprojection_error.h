@@ -1,0 +1,40 @@
+#pragma once
+// Reprojection residual of a map point in a camera, in pixels per pixel
+// standard deviation, on undistorted normalised coordinates:
+//   r = S (x_obs - pi(p)),   p = R(q) X + t,   pi(p) = (p_x / p_z, p_y / p_z)
+// with S = diag(fx, fy) / sigma, x_obs the keypoint's undistorted normalised
+// position and sigma its pixel standard deviation. Parameter blocks: the
+// camera's cam_from_world rotation as an Eigen quaternion (x y z w), its
+// translation, the point. Jacobians are analytic:
+//   dr/dp = -S dpi/dp,   dp/dX = R,   dp/dt = I,
+//   dp/dv = -2w [X]x + 2 ((v.X) I + v X^T - 2 X v^T),   dp/dw = 2 v x X
+// (the derivative of Eigen's q * X = X + 2w (v x X) + 2 v x (v x X), q = (v, w)).
+
+#include <ceres/sized_cost_function.h>
+
+#include <Eigen/Core>
+
+namespace trisense::core {
+
+class ReprojectionError : public ceres::SizedCostFunction<2, 4, 3, 3> {
+ public:
+  ReprojectionError(const Eigen::Vector2d& observed_normalized, double fx, double fy, double sigma_px)
+      : observed_(observed_normalized), scale_x_(fx / sigma_px), scale_y_(fy / sigma_px) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& observed_normalized, double fx, double fy, double sigma_px) {
+    return new ReprojectionError(observed_normalized, fx, fy, sigma_px);
+  }
+
+ private:
+  Eigen::Vector2d observed_;
+  double scale_x_;  // fx / sigma, pixels per normalised unit
+  double scale_y_;
+};
+
+// Chi-square threshold of a 2D residual at 95 %, the outlier test of every
+// reprojection (in units of the keypoint's sigma).
+inline constexpr double kChi2Of2Dof95 = 5.991;
+
+}  // namespace trisense::core

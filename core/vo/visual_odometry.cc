@@ -1,0 +1,403 @@
+#include "core/vo/visual_odometry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "core/io/check.h"
+#include "core/vo/bundle_adjustment.h"
+#include "core/vo/local_mapping.h"
+#include "core/vo/pose_optimizer.h"
+#include "core/vo/projection_matching.h"
+#include "core/vo/relocalization.h"
+
+namespace trisense::core {
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The first two keyframes stay fixed in every bundle adjustment: they define
+// the world frame and, through their baseline, the map's scale (the 7-degree
+// gauge of a monocular map).
+std::set<int> FreeKeyframes(int first, int last) {
+  std::set<int> free;
+  for (int k = std::max(2, first); k <= last; ++k) free.insert(k);
+  return free;
+}
+
+}  // namespace
+
+const char* ToString(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::kTracked:
+      return "tracked";
+    case FrameStatus::kRelocalized:
+      return "relocalized";
+    case FrameStatus::kLost:
+      return "lost";
+    case FrameStatus::kNotInitialized:
+      return "not_initialized";
+  }
+  return "unknown";
+}
+
+VisualOdometry::VisualOdometry(const CameraModel& camera, const VoOptions& options) : camera_(camera), options_(options) {}
+
+void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
+  const auto start = std::chrono::steady_clock::now();
+  FrameData f;
+  f.index = index;
+  f.t_s = t_s;
+  f.features = ExtractFeatures(gray, camera_, options_.extractor);
+  stats_.extract_s += Seconds(start);
+  frames_.push_back(std::move(f));
+  frame_matches_.emplace_back();
+  const int current = static_cast<int>(frames_.size()) - 1;
+  const auto track_start = std::chrono::steady_clock::now();
+  const double mapping_before = stats_.mapping_s;
+  if (map_.keyframes().empty()) {
+    TryInitialize(current);
+  } else if (!Track(current) && !Relocalize(current)) {
+    frames_[current].status = FrameStatus::kLost;
+  }
+  stats_.track_s += Seconds(track_start) - (stats_.mapping_s - mapping_before);
+}
+
+void VisualOdometry::TryInitialize(int current) {
+  if (init_reference_ < 0) {
+    init_reference_ = current;
+    return;
+  }
+  if (current - init_reference_ > options_.init_max_gap) {
+    // No motion that explains the pair: start again from a later reference.
+    init_reference_ = current - 1;
+    ++stats_.initializations;
+    return;
+  }
+  const int ref = init_reference_;
+  const TwoViewResult r = InitializeTwoView(frames_[ref].features, frames_[current].features, camera_, options_.two_view);
+  if (!r.ok) return;
+  ++stats_.initializations;
+  // Scale: median depth of the first view's points = 1.
+  std::vector<double> depths;
+  for (const Eigen::Vector3d& x : r.points) depths.push_back(x.z());
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  const double scale = 1.0 / depths[depths.size() / 2];
+  const Rigid3d second(r.cam2_from_cam1.rotation, scale * r.cam2_from_cam1.translation);
+  map_.AddKeyframe(frames_[ref].index, Rigid3d(), frames_[ref].features);
+  map_.AddKeyframe(frames_[current].index, second, frames_[current].features);
+  for (size_t i = 0; i < r.points.size(); ++i) map_.AddPoint(scale * r.points[i], {{0, r.matches[i].first}, {1, r.matches[i].second}});
+  BundleAdjustmentOptions ba;
+  ba.max_iterations = 20;
+  // Only the second keyframe moves; its baseline then sets the scale.
+  BundleAdjust(map_, camera_, {1}, ba);
+  const double depth = MedianDepth(map_, 0);
+  for (MapPoint& p : map_.points()) p.xyz /= depth;
+  map_.keyframes()[1].cam_from_world.translation /= depth;
+  for (int k : {0, 1}) {
+    FrameData& f = frames_[k == 0 ? ref : current];
+    f.status = FrameStatus::kTracked;
+    f.cam_from_world = map_.keyframes()[k].cam_from_world;
+    f.keyframe = k;
+    std::vector<std::pair<int, int>>& m = frame_matches_[k == 0 ? ref : current];
+    const Keyframe& kf = map_.keyframes()[k];
+    for (size_t i = 0; i < kf.point_of.size(); ++i) {
+      if (kf.point_of[i] >= 0) m.push_back({kf.point_of[i], static_cast<int>(i)});
+    }
+  }
+  last_keyframe_ = 1;
+  last_keyframe_tracked_ = static_cast<int>(frame_matches_[current].size());
+  scene_depth_ = 1.0;
+  // The frames between the two views, from poses interpolated between them
+  // (last_tracked_ is already the second view, so they add no keyframes).
+  last_tracked_ = current;
+  for (int j = ref + 1; j < current; ++j) {
+    const double a = static_cast<double>(j - ref) / (current - ref);
+    TrackFrom(j, Interpolate(frames_[ref].cam_from_world, frames_[current].cam_from_world, a), false);
+  }
+  prev_tracked_ = current - 1 > ref && frames_[current - 1].status == FrameStatus::kTracked ? current - 1 : ref;
+}
+
+bool VisualOdometry::Track(int current) {
+  if (last_tracked_ < 0) return false;
+  const Rigid3d& last = frames_[last_tracked_].cam_from_world;
+  Rigid3d guess = last;
+  if (prev_tracked_ >= 0 && last_tracked_ == current - 1) {
+    // Constant velocity over the frames between the last two poses.
+    const Rigid3d motion = last * frames_[prev_tracked_].cam_from_world.Inverse();
+    guess = Interpolate(Rigid3d(), motion, 1.0 / (last_tracked_ - prev_tracked_)) * last;
+  }
+  return TrackFrom(current, guess, false);
+}
+
+std::vector<int> VisualOdometry::LocalKeyframes(const Eigen::Vector3d& centre) const {
+  std::set<int> kfs;
+  const int n = static_cast<int>(map_.keyframes().size());
+  for (int k = std::max(0, n - options_.recent_keyframes); k < n; ++k) kfs.insert(k);
+  const double radius = options_.near_radius * scene_depth_;
+  for (const Keyframe& kf : map_.keyframes()) {
+    if ((kf.Centre() - centre).norm() < radius) kfs.insert(kf.id);
+  }
+  return {kfs.begin(), kfs.end()};
+}
+
+std::vector<int> VisualOdometry::PointsOf(const std::vector<int>& keyframes) const {
+  std::vector<char> seen(map_.points().size(), 0);
+  std::vector<int> ids;
+  for (int k : keyframes) {
+    for (int id : map_.keyframes()[k].point_of) {
+      if (id >= 0 && !seen[id] && !map_.points()[id].bad) {
+        seen[id] = 1;
+        ids.push_back(id);
+      }
+    }
+  }
+  return ids;
+}
+
+std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rigid3d& guess, int* inliers) {
+  const std::vector<int> points = PointsOf(LocalKeyframes(guess.Inverse().translation));
+  PoseOptimizerOptions po;
+  po.fx = camera_.fx;
+  po.fy = camera_.fy;
+  Rigid3d pose = guess;
+  std::vector<ProjectedMatch> matches;
+  std::vector<PoseObservation> obs;
+  // Wide search first, then a narrow one around the refined pose.
+  for (double radius : {15.0, 6.0}) {
+    ProjectionSearchOptions o;
+    o.radius_px = radius;
+    matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
+    if (matches.size() < 10 && radius > 10.0) {
+      o.radius_px = 35.0;
+      matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
+    }
+    obs.clear();
+    for (const ProjectedMatch& m : matches) {
+      obs.push_back({map_.points()[m.point].xyz, frame.features.normalized[m.keypoint], frame.features.SigmaPx(m.keypoint), true});
+    }
+    if (obs.size() < 6) break;
+    OptimizePose(pose, obs, po);
+  }
+  std::vector<FrameObservation> out;
+  for (size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i].inlier) out.push_back({matches[i].point, obs[i].normalized, obs[i].sigma_px});
+  }
+  *inliers = static_cast<int>(out.size());
+  frame.cam_from_world = pose;
+  frame_matches_.resize(frames_.size());
+  const int index = static_cast<int>(&frame - frames_.data());
+  frame_matches_[index].clear();
+  for (size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i].inlier) frame_matches_[index].push_back({matches[i].point, matches[i].keypoint});
+  }
+  return out;
+}
+
+bool VisualOdometry::TrackFrom(int current, const Rigid3d& guess, bool relocalized) {
+  FrameData& f = frames_[current];
+  const Rigid3d before = f.cam_from_world;
+  int inliers = 0;
+  const std::vector<FrameObservation> obs = Refine(f, guess, &inliers);
+  if (inliers < options_.min_tracked) {
+    f.cam_from_world = before;
+    frame_matches_[current].clear();
+    return false;
+  }
+  for (const FrameObservation& o : obs) ++map_.points()[o.point].found;
+  // Points that projected into the view but were not found count against themselves.
+  for (int id : PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation))) {
+    const Eigen::Vector3d c = f.cam_from_world * map_.points()[id].xyz;
+    if (c.z() <= 0) continue;
+    const std::optional<Eigen::Vector2d> px = camera_.Project(c);
+    if (px && camera_.InImage(*px, 2.0)) ++map_.points()[id].visible;
+  }
+  f.status = relocalized ? FrameStatus::kRelocalized : FrameStatus::kTracked;
+  if (current > last_tracked_) {
+    prev_tracked_ = last_tracked_;
+    last_tracked_ = current;
+    MaybeAddKeyframe(current);
+  }
+  return true;
+}
+
+bool VisualOdometry::Relocalize(int current) {
+  if (last_tracked_ < 0) return false;
+  const Eigen::Vector3d centre = frames_[last_tracked_].cam_from_world.Inverse().translation;
+  std::vector<std::pair<double, int>> by_distance;
+  for (const Keyframe& kf : map_.keyframes()) by_distance.push_back({(kf.Centre() - centre).norm(), kf.id});
+  std::sort(by_distance.begin(), by_distance.end());
+  for (size_t i = 0; i < std::min<size_t>(6, by_distance.size()); ++i) {
+    const Localization loc = LocalizeAgainstKeyframe(map_, by_distance[i].second, frames_[current].features, camera_,
+                                                     options_.min_tracked);
+    if (loc.ok && TrackFrom(current, loc.cam_from_world, true)) {
+      ++stats_.relocalizations;
+      return true;
+    }
+  }
+  return false;
+}
+
+void VisualOdometry::MaybeAddKeyframe(int current) {
+  FrameData& f = frames_[current];
+  const Keyframe& last = map_.keyframes()[last_keyframe_];
+  const double baseline = (f.cam_from_world.Inverse().translation - last.Centre()).norm();
+  const double rotation_deg = RotationAngleRad(f.cam_from_world.rotation, last.cam_from_world.rotation) * 180.0 / M_PI;
+  const int tracked = static_cast<int>(frame_matches_[current].size());
+  const bool need = baseline > options_.keyframe_baseline * scene_depth_ || rotation_deg > options_.keyframe_rotation_deg ||
+                    tracked < options_.keyframe_track_ratio * last_keyframe_tracked_;
+  if (!need) return;
+  const auto start = std::chrono::steady_clock::now();
+  const int kf = map_.AddKeyframe(f.index, f.cam_from_world, f.features).id;
+  f.keyframe = kf;
+  for (const auto& [point, kp] : frame_matches_[current]) map_.AddObservation(point, kf, kp);
+  std::vector<int> neighbours;
+  for (int k = kf - 1; k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k) neighbours.push_back(k);
+  TriangulateNewPoints(map_, kf, neighbours, camera_);
+  FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
+  PlaceRecognition(kf);
+  BundleAdjustmentOptions ba;
+  ba.max_iterations = options_.local_ba_iterations;
+  BundleAdjust(map_, camera_, FreeKeyframes(kf - options_.local_window + 1, kf), ba);
+  CullPoints(map_, kf);
+  scene_depth_ = MedianDepth(map_, kf);
+  last_keyframe_ = kf;
+  last_keyframe_tracked_ = 0;
+  for (int id : map_.keyframes()[kf].point_of) last_keyframe_tracked_ += id >= 0;
+  f.cam_from_world = map_.keyframes()[kf].cam_from_world;
+  stats_.mapping_s += Seconds(start);
+}
+
+void VisualOdometry::PlaceRecognition(int kf) {
+  // An earlier pass over the same deck: keyframes close in space but far in
+  // time. Join the new keyframe's view to their points.
+  const Keyframe& k = map_.keyframes()[kf];
+  int best = -1;
+  double best_d = options_.near_radius * scene_depth_;
+  for (const Keyframe& old : map_.keyframes()) {
+    if (old.id > kf - 3 * options_.recent_keyframes) break;
+    const double d = (old.Centre() - k.Centre()).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = old.id;
+    }
+  }
+  if (best < 0) return;
+  // Already joined (the projection search found the old points): nothing to do.
+  int shared = 0;
+  for (int id : k.point_of) {
+    if (id < 0) continue;
+    for (const Observation& o : map_.points()[id].observations) shared += o.keyframe == best;
+  }
+  if (shared > options_.place_recognition_min_inliers) return;
+  const Localization loc = LocalizeAgainstKeyframe(map_, best, k.features, camera_, options_.place_recognition_min_inliers);
+  if (!loc.ok) return;
+  for (const ProjectedMatch& m : loc.inliers) {
+    const int existing = map_.keyframes()[kf].point_of[m.keypoint];
+    if (existing < 0) {
+      map_.AddObservation(m.point, kf, m.keypoint);
+    } else if (existing != m.point) {
+      map_.Merge(existing, m.point);
+    }
+  }
+  ++stats_.place_recognitions;
+  // A large correction: spread it over the whole map.
+  const double jump = (loc.cam_from_world.Inverse().translation - k.Centre()).norm();
+  if (jump > 0.03 * scene_depth_) {
+    const auto start = std::chrono::steady_clock::now();
+    BundleAdjustmentOptions ba;
+    ba.max_iterations = options_.global_ba_iterations / 2;
+    BundleAdjust(map_, camera_, FreeKeyframes(2, kf), ba);
+    stats_.global_ba_s += Seconds(start);
+  }
+}
+
+VoResult VisualOdometry::Finish() {
+  const auto start = std::chrono::steady_clock::now();
+  VoResult result;
+  result.camera = camera_;
+  if (map_.keyframes().size() >= 2) {
+    const auto ba_start = std::chrono::steady_clock::now();
+    BundleAdjustmentOptions ba;
+    ba.max_iterations = options_.global_ba_iterations;
+    BundleAdjust(map_, camera_, FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1), ba);
+    stats_.global_ba_s += Seconds(ba_start);
+  }
+  // Every frame against the final map: keyframes take their optimised pose,
+  // the others are refined from their tracked pose, the lost are tried again.
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    FrameData& f = frames_[i];
+    if (map_.keyframes().empty()) break;
+    if (f.keyframe >= 0) f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
+    if (f.status == FrameStatus::kTracked || f.status == FrameStatus::kRelocalized) {
+      int inliers = 0;
+      const Rigid3d tracked = f.cam_from_world;
+      Refine(f, tracked, &inliers);
+      if (inliers < options_.min_tracked) f.cam_from_world = tracked;
+    } else {
+      // Nearest keyframes in time, tried in turn.
+      std::vector<std::pair<int, int>> by_gap;
+      for (const Keyframe& kf : map_.keyframes()) by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
+      std::sort(by_gap.begin(), by_gap.end());
+      for (size_t c = 0; c < std::min<size_t>(4, by_gap.size()); ++c) {
+        const Localization loc = LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features, camera_, options_.min_tracked);
+        if (!loc.ok) continue;
+        int inliers = 0;
+        Refine(f, loc.cam_from_world, &inliers);
+        if (inliers >= options_.min_tracked) {
+          f.status = FrameStatus::kRelocalized;
+          ++stats_.relocalizations;
+          break;
+        }
+      }
+    }
+  }
+  // World frame = the first camera with a pose (the first frame unless it was lost).
+  Rigid3d world_from_old;  // maps the map's frame to the first camera's
+  for (const FrameData& f : frames_) {
+    if (f.status == FrameStatus::kTracked || f.status == FrameStatus::kRelocalized) {
+      world_from_old = f.cam_from_world;
+      break;
+    }
+  }
+  const Rigid3d old_from_world = world_from_old.Inverse();
+  result.points.assign(map_.points().size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  for (const MapPoint& p : map_.points()) {
+    if (!p.bad) result.points[p.id] = world_from_old * p.xyz;
+  }
+  int lost_from = -1;
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    const FrameData& f = frames_[i];
+    FrameResult r;
+    r.index = f.index;
+    r.t_s = f.t_s;
+    r.status = f.status;
+    r.keyframe = f.keyframe >= 0;
+    if (r.has_pose()) {
+      r.cam_from_world = f.cam_from_world * old_from_world;
+      for (const auto& [point, kp] : frame_matches_[i]) {
+        if (!map_.points()[point].bad) r.observations.push_back({point, f.features.normalized[kp], f.features.SigmaPx(kp)});
+      }
+      ++stats_.tracked;
+      if (lost_from >= 0) stats_.lost_spans.push_back({lost_from, static_cast<int>(i) - 1});
+      lost_from = -1;
+    } else if (lost_from < 0) {
+      lost_from = static_cast<int>(i);
+    }
+    result.frames.push_back(std::move(r));
+  }
+  if (lost_from >= 0) stats_.lost_spans.push_back({lost_from, static_cast<int>(frames_.size()) - 1});
+  stats_.frames = static_cast<int>(frames_.size());
+  stats_.keyframes = static_cast<int>(map_.keyframes().size());
+  stats_.points = map_.GoodPoints();
+  stats_.wall_s = stats_.extract_s + stats_.track_s + stats_.mapping_s + Seconds(start);
+  result.stats = stats_;
+  return result;
+}
+
+}  // namespace trisense::core

@@ -1,0 +1,127 @@
+#pragma once
+// Monocular visual odometry for the survey camera (what ORB-SLAM2 gives the
+// paper): ORB features spread over the image, two-view initialisation that
+// handles a planar deck, tracking by a motion model and projection into the
+// local map, a pose refined robustly, keyframes with triangulation, fusion
+// and local bundle adjustment, relocalisation when the track is lost, place
+// recognition when a later pass sees the same deck, and a final global
+// bundle adjustment. One map and one scale for the whole survey. The world
+// frame is the first camera's; the scale is arbitrary (median depth of the
+// first keyframe = 1).
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/geometry/camera_model.h"
+#include "core/geometry/rigid3.h"
+#include "core/vo/features.h"
+#include "core/vo/map.h"
+#include "core/vo/two_view.h"
+
+namespace trisense::core {
+
+struct VoOptions {
+  ExtractorOptions extractor;
+  TwoViewOptions two_view;
+  int init_max_gap = 12;              // frames tried against one reference before moving it on
+  int min_tracked = 25;               // inliers below this and the track is lost
+  double keyframe_baseline = 0.15;    // new keyframe after this translation, as a fraction of scene depth
+  double keyframe_rotation_deg = 8.0; // or after this rotation
+  double keyframe_track_ratio = 0.6;  // or when fewer than this share of the last keyframe's points are tracked
+  int local_window = 7;               // keyframes refined by local bundle adjustment
+  int triangulation_neighbours = 3;   // earlier keyframes to triangulate new points with
+  double near_radius = 0.6;           // keyframes whose centres lie within this x depth join the local map
+  int recent_keyframes = 10;          // the local map always holds the points of these
+  int local_ba_iterations = 6;
+  int global_ba_iterations = 15;
+  int place_recognition_min_inliers = 50;
+};
+
+enum class FrameStatus { kTracked, kRelocalized, kLost, kNotInitialized };
+const char* ToString(FrameStatus status);
+
+// An image observation of a map point in one frame.
+struct FrameObservation {
+  int point = 0;
+  Eigen::Vector2d normalized = Eigen::Vector2d::Zero();  // undistorted x/z, y/z
+  double sigma_px = 1.0;
+};
+
+struct FrameResult {
+  int index = 0;
+  double t_s = 0.0;
+  FrameStatus status = FrameStatus::kNotInitialized;
+  Rigid3d cam_from_world;                    // valid unless lost or not initialised
+  bool keyframe = false;
+  std::vector<FrameObservation> observations;  // inliers after the final refinement
+
+  bool has_pose() const { return status == FrameStatus::kTracked || status == FrameStatus::kRelocalized; }
+};
+
+struct VoStats {
+  int frames = 0;
+  int tracked = 0;                // frames with a pose
+  int keyframes = 0;
+  int points = 0;
+  int initializations = 0;        // two-view initialisations attempted before success
+  int relocalizations = 0;
+  int place_recognitions = 0;     // later passes joined to earlier map points
+  std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
+  double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
+};
+
+struct VoResult {
+  CameraModel camera;
+  std::vector<FrameResult> frames;
+  std::vector<Eigen::Vector3d> points;  // by point id; unused ids hold NaN
+  VoStats stats;
+};
+
+class VisualOdometry {
+ public:
+  VisualOdometry(const CameraModel& camera, const VoOptions& options);
+  // Frames must come in time order.
+  void AddFrame(int index, double t_s, const cv::Mat& gray);
+  // Global bundle adjustment, final per-frame refinement, world = first camera.
+  VoResult Finish();
+
+  const Map& map() const { return map_; }
+
+ private:
+  struct FrameData {
+    int index;
+    double t_s;
+    Features features;
+    FrameStatus status = FrameStatus::kNotInitialized;
+    Rigid3d cam_from_world;
+    int keyframe = -1;
+  };
+
+  void TryInitialize(int current);
+  bool Track(int current);
+  bool TrackFrom(int current, const Rigid3d& guess, bool relocalized);
+  bool Relocalize(int current);
+  void MaybeAddKeyframe(int current);
+  void PlaceRecognition(int kf);
+  std::vector<int> LocalKeyframes(const Eigen::Vector3d& centre) const;
+  std::vector<int> PointsOf(const std::vector<int>& keyframes) const;
+  std::vector<FrameObservation> Refine(FrameData& frame, const Rigid3d& guess, int* inliers);
+
+  CameraModel camera_;
+  VoOptions options_;
+  Map map_;
+  std::vector<FrameData> frames_;
+  int init_reference_ = -1;
+  int last_keyframe_ = -1;
+  int last_keyframe_tracked_ = 0;
+  int last_tracked_ = -1;
+  int prev_tracked_ = -1;
+  double scene_depth_ = 1.0;
+  std::vector<std::vector<std::pair<int, int>>> frame_matches_;    // per frame: (point, keypoint) inliers
+  VoStats stats_;
+};
+
+}  // namespace trisense::core

@@ -1,0 +1,22 @@
+#pragma once
+// Visual odometry over a dataset folder (camera/calib.yaml, frames.csv and
+// the images), and its results as files: the trajectory in TUM format
+// (T_W_from_cam, W = first camera, camera timestamps) and the map points.
+
+#include <filesystem>
+#include <functional>
+
+#include "core/io/status.h"
+#include "core/vo/visual_odometry.h"
+
+namespace trisense::core {
+
+using FrameProgressFn = std::function<void(size_t done, size_t total)>;
+
+Expected<VoResult> RunVisualOdometry(const std::filesystem::path& dataset, const VoOptions& options,
+                                     const FrameProgressFn& progress = {});
+
+// The frames with a pose, as world_from_camera.
+Status WriteVoTrajectory(const std::filesystem::path& path, const VoResult& result);
+
+}  // namespace trisense::core
