@@ -54,6 +54,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
   if (!vo.ok()) return vo.status();
   summary.vo = vo->stats;
   TS_RETURN_IF_ERROR(WriteVoTrajectory(fused->path() / "vo_trajectory.tum", *vo));
+  TS_RETURN_IF_ERROR(WriteVoFrames(fused->path() / "vo_frames.csv", *vo));
   nlohmann::ordered_json report;
   report["vo"] = VoJson(vo->stats, !options.vo_import.empty());
   summary.ok = vo->stats.tracked >= 2;

@@ -3,6 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/io/camera_dataset.h"
+#include "core/io/csv.h"
+#include "core/io/file_util.h"
 #include "core/io/tum.h"
 
 namespace trisense::core {
@@ -37,6 +39,15 @@ Status WriteVoTrajectory(const fs::path& path, const VoResult& result) {
     if (f.has_pose()) poses.push_back({f.t_s, f.cam_from_world.Inverse()});
   }
   return WriteTum(path, poses);
+}
+
+Status WriteVoFrames(const fs::path& path, const VoResult& result) {
+  CsvWriter csv({"index", "t_s", "status", "keyframe", "observations"});
+  for (const FrameResult& f : result.frames) {
+    csv.Add(f.index).Add(f.t_s).Add(std::string(ToString(f.status))).Add(f.keyframe ? 1 : 0).Add(f.observations.size());
+    csv.EndRow();
+  }
+  return WriteTextFile(path, csv.text());
 }
 
 }  // namespace trisense::core

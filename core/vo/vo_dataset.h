@@ -18,5 +18,7 @@ Expected<VoResult> RunVisualOdometry(const std::filesystem::path& dataset, const
 
 // The frames with a pose, as world_from_camera.
 Status WriteVoTrajectory(const std::filesystem::path& path, const VoResult& result);
+// Every frame: index,t_s,status,keyframe,observations.
+Status WriteVoFrames(const std::filesystem::path& path, const VoResult& result);
 
 }  // namespace trisense::core

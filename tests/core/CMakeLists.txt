@@ -7,3 +7,12 @@ trisense_test(NAME core/geometry/camera_model SOURCES geometry/camera_model_test
 trisense_test(NAME core/geometry/rigid3 SOURCES geometry/rigid3_test.cc DEPS trisense_core_geometry LABELS unit)
 trisense_test(NAME core/io/dzt SOURCES io/dzt_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/gpr/processing SOURCES gpr/processing_test.cc DEPS trisense_core_gpr LABELS unit)
+trisense_test(NAME core/geometry/triangulation_alignment SOURCES geometry/triangulation_alignment_test.cc
+  DEPS trisense_core_geometry LABELS unit)
+trisense_test(NAME core/vo/two_view SOURCES vo/two_view_test.cc DEPS trisense_core_vo LABELS unit)
+trisense_test(NAME core/vo/pose SOURCES vo/pose_test.cc DEPS trisense_core_vo LABELS unit)
+trisense_test(NAME core/vo/reprojection_error SOURCES vo/reprojection_error_test.cc DEPS trisense_core_vo LABELS unit)
+trisense_test(NAME core/vo/visual_odometry SOURCES vo/visual_odometry_test.cc
+  DEPS trisense_core_vo trisense_sim_dataset LABELS integration)
+trisense_test(NAME core/vo/accuracy SOURCES vo/vo_accuracy_test.cc
+  DEPS trisense_core_vo trisense_sim_dataset LABELS slow TIMEOUT 3600)

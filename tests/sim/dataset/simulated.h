@@ -29,4 +29,7 @@ inline std::filesystem::path SimulateOnce(const std::string& scenario, const std
   return out;
 }
 
+// Frees the disk a SimulateOnce tag used (for long studies).
+inline void RemoveSimulated(const std::string& tag) { std::filesystem::remove_all(testing::TempDir(tag)); }
+
 }  // namespace trisense::sim
