@@ -1,20 +1,39 @@
 #include "core/fusion/pipeline.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include <chrono>
+#include <cmath>
+
+#include "core/correspondence/correspondence.h"
+#include "core/fusion/fused_outputs.h"
+#include "core/georef/georef.h"
+#include "core/gpr_events/gpr_events.h"
+#include "core/image_edges/plate_edges.h"
 #include "core/io/camera_dataset.h"
+#include "core/io/dzt.h"
 #include "core/io/file_util.h"
+#include "core/io/rig.h"
+#include "core/optimize/fusion_optimizer.h"
+#include "core/scale/local_scale.h"
+#include "core/sync/sync.h"
 #include "core/vo/vo_dataset.h"
 #include "core/vo/vo_import.h"
 
 namespace trisense::core {
 
 namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
 
 namespace {
 
-nlohmann::ordered_json VoJson(const VoStats& s, bool imported) {
-  nlohmann::ordered_json lost = nlohmann::ordered_json::array();
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+json VoJson(const VoStats& s, bool imported) {
+  json lost = json::array();
   for (const auto& [a, b] : s.lost_spans) lost.push_back({a, b});
   return {{"source", imported ? "import" : "trisense"},
           {"frames", s.frames},
@@ -32,38 +51,307 @@ nlohmann::ordered_json VoJson(const VoStats& s, bool imported) {
           {"wall_s", s.wall_s}};
 }
 
+json TssmJson(const std::vector<Tssm>& tssms) {
+  json out = json::array();
+  for (const Tssm& t : tssms) {
+    out.push_back({{"p", t.p},
+                   {"l_m", t.l_m},
+                   {"scan", t.scan},
+                   {"t_s", t.crossing.t_s},
+                   {"plate", t.crossing.plate},
+                   {"edge", t.crossing.plate * 4 + t.crossing.side},
+                   {"entering", t.crossing.entering},
+                   {"gpr_m", {t.crossing.gpr.x(), t.crossing.gpr.y(), t.crossing.gpr.z()}}});
+  }
+  return out;
+}
+
+// Everything the stages pass on to each other.
+struct State {
+  CameraModel camera;
+  Rig rig;
+  VoResult vo;
+  CameraTrack track;
+  std::vector<int> track_of_frame;          // -1 where the frame has no pose
+  std::vector<Eigen::Vector3d> points;
+  std::vector<int> anchor;                  // first track index that sees each point
+  std::vector<TrackObservation> observations;
+  PlateMap plates;
+  std::vector<Tssm> tssms;
+  double metres_per_unit = 1.0;
+};
+
+std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has) {
+  std::vector<Rigid3d> poses(s.track_of_frame.size());
+  has->assign(s.track_of_frame.size(), 0);
+  for (size_t f = 0; f < s.track_of_frame.size(); ++f) {
+    if (s.track_of_frame[f] >= 0) {
+      poses[f] = s.track.cam_from_world[s.track_of_frame[f]];
+      (*has)[f] = 1;
+    }
+  }
+  return poses;
+}
+
+// After the poses change: the plates' points again, and each TSSM's crossing
+// found again (same plate edge, same direction, nearest in time).
+void Refresh(State& s) {
+  std::vector<char> has;
+  TriangulatePlates(s.plates, FramePoses(s, &has));
+  const std::vector<Crossing> crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  for (Tssm& t : s.tssms) {
+    const Crossing* best = nullptr;
+    for (const Crossing& c : crossings) {
+      if (c.plate != t.crossing.plate || c.side != t.crossing.side || c.entering != t.crossing.entering) continue;
+      if (!best || std::abs(c.t_s - t.crossing.t_s) < std::abs(best->t_s - t.crossing.t_s)) best = &c;
+    }
+    if (best && std::abs(best->t_s - t.crossing.t_s) < 1.0) t.crossing = *best;
+  }
+}
+
+// The plates' pattern for the plate-size constraint: each edge's colour
+// changes lie a whole number of checker cells from its first corner.
+void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz, std::vector<TrackObservation>* obs,
+                        std::vector<PatternDistance>* distances) {
+  const double cell = s.rig.landmarks.checker_cell_m;
+  std::vector<int> slot(s.plates.points.size(), -1);
+  for (const PlateEdges& plate : s.plates.plates) {
+    for (int side = 0; side < 4; ++side) {
+      const EdgePoint& corner = s.plates.points[plate.corner_point[side]];
+      const EdgeLine& edge = plate.edges[side];
+      if (!edge.valid || !corner.valid) continue;
+      std::vector<std::pair<int, int>> on_edge;  // (cell index, point)
+      for (size_t i = 0; i < s.plates.points.size(); ++i) {
+        const EdgePoint& p = s.plates.points[i];
+        if (p.plate != plate.id || p.side != side || !p.valid) continue;
+        const int index = static_cast<int>(std::lround(edge.direction.dot(p.xyz - corner.xyz) / cell));
+        if (index <= 0) continue;
+        if (slot[i] < 0) {
+          slot[i] = static_cast<int>(xyz->size());
+          xyz->push_back(p.xyz);
+          for (size_t v = 0; v < p.frames.size(); ++v) {
+            const int k = s.track_of_frame[p.frames[v]];
+            if (k >= 0) obs->push_back({k, slot[i], p.normalized[v], 1.0});
+          }
+        }
+        on_edge.push_back({index, slot[i]});
+      }
+      for (size_t a = 0; a < on_edge.size(); ++a) {
+        for (size_t b = a + 1; b < on_edge.size(); ++b) {
+          const int cells = std::abs(on_edge[a].first - on_edge[b].first);
+          if (cells > 0) distances->push_back({on_edge[a].second, on_edge[b].second, cells * cell});
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, const FusionOptions& options,
                              const StageProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
   Expected<StagedDir> fused = StagedDir::Create(out_dir / "fused");
   if (!fused.ok()) return fused.status();
   FusionSummary summary;
-  Expected<VoResult> vo = Status::Error("unset");
-  if (options.vo_import.empty()) {
-    vo = RunVisualOdometry(dataset, options.vo, [&](size_t done, size_t total) {
-      if (progress) progress("vo", done, total);
-    });
-  } else {
-    Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
-    if (!camera.ok()) return camera.status();
-    Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
-    if (!frames.ok()) return frames.status();
-    vo = ImportVisualOdometry(options.vo_import, *camera, *frames);
-  }
+  json report;
+  json stages;
+  State s;
+  // Inputs other than the images.
+  Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
+  if (!camera.ok()) return camera.status();
+  s.camera = *camera;
+  Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
+  if (!frames.ok()) return frames.status();
+  Expected<Rig> rig = ReadRig(dataset / "rig.yaml");
+  if (!rig.ok()) return rig.status();
+  s.rig = *rig;
+  Expected<DztFile> dzt = ReadDzt(dataset / "gpr" / "line.dzt");
+  if (!dzt.ok()) return dzt.status();
+
+  const auto finish = [&](const std::string& reason) -> Expected<FusionSummary> {
+    summary.ok = reason.empty();
+    summary.reason = reason;
+    summary.tssms = static_cast<int>(s.tssms.size());
+    summary.wall_s = Since(start);
+    report["status"] = summary.ok ? "ok" : "failed";
+    if (!summary.ok) report["reason"] = reason;
+    report["stages"] = stages;
+    report["wall_s"] = summary.wall_s;
+    TS_RETURN_IF_ERROR(WriteTextFile(fused->path() / "fusion.json", report.dump(2) + "\n"));
+    TS_RETURN_IF_ERROR(fused->Commit());
+    return summary;
+  };
+
+  // vo
+  auto t0 = std::chrono::steady_clock::now();
+  Expected<VoResult> vo = options.vo_import.empty()
+                              ? RunVisualOdometry(dataset, options.vo, [&](size_t d, size_t n) { if (progress) progress("vo", d, n); })
+                              : ImportVisualOdometry(options.vo_import, s.camera, *frames);
   if (!vo.ok()) return vo.status();
-  summary.vo = vo->stats;
-  TS_RETURN_IF_ERROR(WriteVoTrajectory(fused->path() / "vo_trajectory.tum", *vo));
-  TS_RETURN_IF_ERROR(WriteVoFrames(fused->path() / "vo_frames.csv", *vo));
-  nlohmann::ordered_json report;
-  report["vo"] = VoJson(vo->stats, !options.vo_import.empty());
-  summary.ok = vo->stats.tracked >= 2;
-  if (!summary.ok) summary.reason = "visual odometry tracked fewer than two frames";
-  report["status"] = summary.ok ? "ok" : "failed";
-  if (!summary.ok) report["reason"] = summary.reason;
-  TS_RETURN_IF_ERROR(WriteTextFile(fused->path() / "fusion.json", report.dump(2) + "\n"));
-  TS_RETURN_IF_ERROR(fused->Commit());
-  return summary;
+  s.vo = std::move(*vo);
+  summary.vo = s.vo.stats;
+  report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
+  stages["vo"] = {{"wall_s", Since(t0)}};
+  TS_RETURN_IF_ERROR(WriteVoTrajectory(fused->path() / "vo_trajectory.tum", s.vo));
+  TS_RETURN_IF_ERROR(WriteVoFrames(fused->path() / "vo_frames.csv", s.vo));
+  s.track_of_frame.assign(s.vo.frames.size(), -1);
+  for (size_t f = 0; f < s.vo.frames.size(); ++f) {
+    if (!s.vo.frames[f].has_pose()) continue;
+    s.track_of_frame[f] = static_cast<int>(s.track.frame.size());
+    s.track.frame.push_back(static_cast<int>(f));
+    s.track.t_s.push_back(s.vo.frames[f].t_s);
+    s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
+  }
+  if (s.track.frame.size() < 2) return finish("visual odometry tracked fewer than two frames");
+  s.points = s.vo.points;
+  s.anchor.assign(s.points.size(), -1);
+  for (size_t k = 0; k < s.track.frame.size(); ++k) {
+    const FrameResult& f = s.vo.frames[s.track.frame[k]];
+    // Keyframes bring all their observations to C; the frames between them a
+    // spread-out subset, enough to hold their pose (and keep the problem small).
+    const size_t stride = f.keyframe ? 1 : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
+    for (size_t i = 0; i < f.observations.size(); ++i) {
+      const FrameObservation& o = f.observations[i];
+      if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
+      if (i % stride == 0) s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
+    }
+  }
+
+  // gpr_events
+  t0 = std::chrono::steady_clock::now();
+  Expected<GprEvents> events = DetectPlateBars(*dzt, GprEventOptions());
+  if (!events.ok()) return Status::Error((dataset / "gpr" / "line.dzt").string() + ": " + events.status().message());
+  stages["gpr_events"] = {{"wall_s", Since(t0)}, {"bars", events->bars.size()}, {"time_zero_sample", events->time_zero_sample}};
+  if (events->bars.empty()) return finish("no plate bars found in the radargram");
+
+  // image_edges
+  t0 = std::chrono::steady_clock::now();
+  std::vector<std::vector<PlateSighting>> sightings(frames->size());
+  int sighted = 0;
+  for (size_t f = 0; f < frames->size(); ++f) {
+    if (s.track_of_frame[f] < 0) continue;
+    const fs::path image = dataset / "camera" / (*frames)[f].file;
+    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks);
+    sighted += static_cast<int>(sightings[f].size());
+    if (progress) progress("edges", f + 1, frames->size());
+  }
+  std::vector<char> has;
+  const std::vector<Rigid3d> poses = FramePoses(s, &has);
+  std::vector<Eigen::Vector3d> deck;
+  for (const Eigen::Vector3d& p : s.points) {
+    if (p.allFinite()) deck.push_back(p);
+  }
+  s.plates = AssociatePlates(sightings, poses, has, deck);
+  TriangulatePlates(s.plates, poses);
+  int edges = 0;
+  for (const PlateEdges& p : s.plates.plates) {
+    for (const EdgeLine& e : p.edges) edges += e.valid;
+  }
+  stages["image_edges"] = {{"wall_s", Since(t0)}, {"sightings", sighted}, {"plates", s.plates.plates.size()}, {"edge_lines", edges}};
+  if (edges == 0) return finish("no plate edges found in the images");
+
+  // virtual_poses and correspondence, at the scale the camera height suggests.
+  t0 = std::chrono::steady_clock::now();
+  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.deck_normal, s.plates.deck_offset);
+  const std::vector<Crossing> crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  stages["virtual_poses"] = {{"wall_s", Since(t0)}, {"crossings", crossings.size()}, {"metres_per_unit_from_height", s.metres_per_unit}};
+  t0 = std::chrono::steady_clock::now();
+  const CorrespondenceResult corr =
+      MatchEvents(events->bars, crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit), s.metres_per_unit);
+  s.tssms = corr.tssms;
+  stages["correspondence"] = {{"wall_s", Since(t0)}, {"bars", corr.bars}, {"traversals", corr.traversals}, {"matched_plates", corr.matched},
+                              {"tssms", s.tssms.size()}};
+  if (corr.matched < 2) return finish("fewer than two plate crossings matched between camera and GPR");
+
+  // scale: one global scale first (for the ablation), then the paper's local scales.
+  t0 = std::chrono::steady_clock::now();
+  {
+    State global = s;
+    ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr, global.metres_per_unit)),
+                global.track, global.points, global.anchor);
+    global.metres_per_unit = 1.0;
+    Refresh(global);
+    stages["global_scale"] = {{"tssms", TssmJson(global.tssms)}};
+  }
+  json segments = json::array();
+  for (int pass = 0; pass < 2; ++pass) {
+    // The second pass corrects what the first left over (the GPR offset is now metric).
+    const LocalScales scales = EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
+    if (scales.per_track.empty()) return finish("the matched crossings give no local scale");
+    ApplyScales(scales, s.track, s.points, s.anchor);
+    s.metres_per_unit = 1.0;
+    Refresh(s);
+    if (pass == 0) {
+      for (const ScaleSegment& seg : scales.segments) segments.push_back({{"p_from", seg.p_from}, {"p_to", seg.p_to}, {"metres_per_unit", seg.scale}});
+    }
+  }
+  stages["scale"] = {{"wall_s", Since(t0)}, {"segments", segments}, {"tssms", TssmJson(s.tssms)}};
+
+  // sync and optimize, then re-sync and re-optimise until the association settles.
+  const double spm = dzt->headers[0].rhf_spm;
+  t0 = std::chrono::steady_clock::now();
+  FrameSync sync = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), spm);
+  stages["sync"] = {{"wall_s", Since(t0)}, {"frames", sync.scan.size()}};
+  std::vector<Eigen::Vector3d> pattern_xyz;
+  std::vector<TrackObservation> pattern_obs;
+  std::vector<PatternDistance> pattern_distances;
+  if (options.use_plate_size) PatternConstraints(s, &pattern_xyz, &pattern_obs, &pattern_distances);
+  Eq10Problem problem;
+  problem.track = &s.track;
+  problem.points = &s.points;
+  problem.observations = &s.observations;
+  problem.gpr_origin_in_cam = s.rig.cam_from_gpr.translation;
+  problem.tssms = &s.tssms;
+  problem.sync = &sync;
+  problem.fx = s.camera.fx;
+  problem.fy = s.camera.fy;
+  problem.use_plate_size = options.use_plate_size;
+  problem.pattern_points = &pattern_xyz;
+  problem.pattern_observations = &pattern_obs;
+  problem.pattern_distances = &pattern_distances;
+  Eq10Options eq10 = options.eq10;
+  json rounds = json::array();
+  t0 = std::chrono::steady_clock::now();
+  for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
+    const std::vector<Eq10Step> steps = SolveEq10(problem, eq10);
+    Refresh(s);
+    json solves = json::array();
+    for (const Eq10Step& st : steps) {
+      solves.push_back({{"alpha", st.alpha}, {"beta", st.beta}, {"iterations", st.iterations}, {"initial_cost", st.initial_cost},
+                        {"final_cost", st.final_cost}, {"max_g", st.max_g}, {"rms_f", st.rms_f}, {"kappa", st.kappa},
+                        {"seconds", st.seconds}, {"termination", st.termination}});
+    }
+    // Re-sync: the association of frames to scans from the optimised track.
+    const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), spm);
+    double change = 0.0;
+    for (size_t k = 0; k < next.scan.size(); ++k) change = std::max(change, std::abs(next.scan[k] - sync.scan[k]));
+    sync = next;
+    rounds.push_back({{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
+    if (round == 0) stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
+    // Later rounds start where the last one ended.
+    eq10.alpha0 = steps.back().alpha;
+    eq10.beta0 = steps.back().beta;
+    if (change < options.resync_tolerance_scans) break;
+  }
+  stages["optimize"] = {{"wall_s", Since(t0)}, {"rounds", rounds}, {"kappa", problem.kappa},
+                        {"pattern_distances", pattern_distances.size()}};
+  summary.encoder_scale = problem.kappa;
+
+  // georef
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<GeorefScan> scans = Georeference(dzt->scans(), spm, s.track, sync, s.rig.cam_from_gpr);
+  stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}};
+  TS_RETURN_IF_ERROR(WriteCameraTrajectory(fused->path() / "camera_trajectory.tum", s.track));
+  TS_RETURN_IF_ERROR(WriteGprScans(fused->path() / "gpr_scans.csv", scans));
+  TS_RETURN_IF_ERROR(WriteTssms(fused->path() / "tssm.csv", s.tssms, s.track));
+  TS_RETURN_IF_ERROR(WriteLandmarksPly(fused->path() / "landmarks.ply", s.points, s.plates));
+  report["encoder_scale"] = problem.kappa;
+  report["frame_scans"] = sync.scan;
+  report["frame_index"] = s.track.frame;
+  return finish("");
 }
 
 }  // namespace trisense::core

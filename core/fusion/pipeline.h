@@ -1,7 +1,8 @@
 #pragma once
 // `trisense fuse`: from a dataset folder (camera images, DZT, rig.yaml; no
 // truth anywhere) to the metric reconstruction in DIR/fused, stage by stage
-// as DESIGN.md section 4 lists them.
+// as DESIGN.md section 4 lists them: vo, gpr_events, image_edges,
+// virtual_poses, correspondence, scale, sync, optimize (with re-sync), georef.
 
 #include <filesystem>
 #include <functional>
@@ -17,13 +18,16 @@ using StageProgressFn = std::function<void(const std::string& stage, size_t done
 
 struct FusionSummary {
   bool ok = false;
-  std::string reason;   // why the fusion failed, when !ok (a result, not a crash)
+  std::string reason;      // why the fusion failed, when !ok (a result, not a crash)
   VoStats vo;
+  int tssms = 0;           // matched three-sensor synchronisation moments
+  double encoder_scale = 1.0;  // kappa: encoder distance / true distance (1 unless estimated)
+  double wall_s = 0.0;
 };
 
 // Runs the fusion on `dataset` and writes `out_dir`/fused. Bad input (a
 // missing or malformed file) is an error; a fusion that cannot reach a
-// result returns a summary with ok = false and writes what it has.
+// result returns ok = false with the reason, and writes what it has.
 Expected<FusionSummary> Fuse(const std::filesystem::path& dataset, const std::filesystem::path& out_dir,
                              const FusionOptions& options, const StageProgressFn& progress = {});
 

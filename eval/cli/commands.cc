@@ -14,6 +14,7 @@
 #include "core/io/file_util.h"
 #include "core/io/image.h"
 #include "eval/cli/progress.h"
+#include "eval/metrics/metrics.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
 
@@ -123,6 +124,17 @@ int RunFuse(const FuseArgs& args) {
   return 0;
 }
 
+int RunEvaluate(const std::string& run_dir) {
+  core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(run_dir);
+  if (!metrics.ok()) return Fail(metrics.status().message(), kExitBadInput);
+  const core::Status written = core::WriteTextFile(fs::path(run_dir) / "metrics.json", metrics->dump(2) + "\n");
+  if (!written.ok()) return Fail(written.message(), kExitFailed);
+  const auto num = [&](const char* key) { return (*metrics)[key].is_number() ? (*metrics)[key].get<double>() : NAN; };
+  std::fprintf(stderr, "%s: status %s, e_tri %.4f m (%.2f %%), e_wheel %.4f m (%.2f %%)\n", run_dir.c_str(),
+               (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"), num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
+  return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
+}
+
 int RunRadargram(const RadargramArgs& args) {
   core::Expected<core::DztFile> file = core::ReadDzt(args.dzt);
   if (!file.ok()) return Fail(file.status().message(), kExitBadInput);
@@ -175,14 +187,44 @@ int RunRadargram(const RadargramArgs& args) {
   return 0;
 }
 
+namespace {
+
+// The paper's Table I with this run's figures beside it.
+void PrintTableI(const nlohmann::ordered_json& m) {
+  const auto num = [&](const char* key) { return m[key].is_number() ? m[key].get<double>() : NAN; };
+  std::printf("\nTABLE I  ACCURACY TEST (first pass, d_gt = %.4f m)\n", num("d_gt_m"));
+  std::printf("                 e_tri      e_wheel    e_max\n");
+  std::printf("paper  Error(m)  0.0310     0.0745     0.0816\n");
+  std::printf("paper  Acc.(%%)   0.76       1.83       2.00\n");
+  std::printf("ours   Error(m)  %-10.4f %-10.4f %-10.4f\n", num("e_tri_m"), num("e_wheel_m"), num("e_max_m"));
+  std::printf("ours   Acc.(%%)   %-10.2f %-10.2f %-10.2f\n", num("e_tri_pct"), num("e_wheel_pct"), num("e_max_pct"));
+  if (m["status"] != "ok") std::printf("status: %s (%s)\n", m["status"].get<std::string>().c_str(), m["reason"].get<std::string>().c_str());
+}
+
+}  // namespace
+
 int RunRun(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
   const int code = SimulateInto(*scenario, args.out, args.threads, "run");
   if (code != 0) return code;
-  std::fprintf(stderr, "trisense run: fusion and evaluation are not built yet; the simulated survey is in %s\n",
-               args.out.c_str());
-  return 0;
+  core::FusionOptions options;
+  options.use_plate_size = scenario->fusion.use_plate_size;
+  Progress progress;
+  cv::setNumThreads(1);
+  core::Expected<core::FusionSummary> fused = core::Fuse(fs::path(args.out) / "dataset", args.out, options,
+                                                         [&](const std::string& stage, size_t done, size_t total) {
+                                                           progress.Update(stage, done, total);
+                                                         });
+  progress.Finish();
+  if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
+  core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
+  if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);
+  const core::Status written = core::WriteTextFile(fs::path(args.out) / "metrics.json", metrics->dump(2) + "\n");
+  if (!written.ok()) return Fail(written.message(), kExitFailed);
+  PrintTableI(*metrics);
+  std::fprintf(stderr, "results in %s (metrics.json, fused/, dataset/, truth/)\n", args.out.c_str());
+  return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 
 }  // namespace trisense::eval

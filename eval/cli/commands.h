@@ -33,6 +33,8 @@ struct FuseArgs {
   std::string vo_import;  // external SLAM result folder (optional)
 };
 int RunFuse(const FuseArgs& args);
+// RUN_DIR/metrics.json from RUN_DIR/fused and RUN_DIR/truth.
+int RunEvaluate(const std::string& run_dir);
 
 struct RadargramArgs {
   std::string dzt;

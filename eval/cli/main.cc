@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
   fuse->add_option("--config", fuse_args.config, "fusion options YAML");
   fuse->add_option("--vo-import", fuse_args.vo_import, "folder with an external SLAM result (trajectory.tum, points.csv, observations.csv)");
 
+  std::string evaluate_dir;
+  CLI::App* evaluate = app.add_subcommand("evaluate", "score RUN_DIR/fused against RUN_DIR/truth: RUN_DIR/metrics.json");
+  evaluate->add_option("run_dir", evaluate_dir, "a run folder (dataset/, truth/, fused/)")->required();
+
   CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its type, default and unit");
 
   RadargramArgs rg;
@@ -63,6 +67,7 @@ int main(int argc, char** argv) {
   if (simulate->parsed()) return RunSimulate(sim_args);
   if (run->parsed()) return RunRun(run_args);
   if (fuse->parsed()) return RunFuse(fuse_args);
+  if (evaluate->parsed()) return RunEvaluate(evaluate_dir);
   if (keys->parsed()) return RunKeys();
   if (radargram->parsed()) return RunRadargram(rg);
   return 2;

@@ -1,0 +1,40 @@
+#pragma once
+// Correspondence (paper IV-B): the GPR's plate bars matched to the camera's
+// plate traversals (an entering crossing and the next leaving crossing of the
+// same plate), in travel order. Both sequences run in the same order, so the
+// match is an alignment: dynamic programming over the two sequences, where a
+// pair costs the mismatch of its lengths (the bar's encoder length against
+// the traversal's track length at the scale estimate) and of its distance from
+// the previous pair, and leaving out a bar or a traversal costs a fixed
+// amount, so one missed or spurious event per pass does not shift the rest.
+
+#include <vector>
+
+#include "core/gpr_events/gpr_events.h"
+#include "core/virtual_poses/virtual_poses.h"
+
+namespace trisense::core {
+
+// A three-sensor synchronisation moment: a camera crossing matched to a bar end.
+struct Tssm {
+  int p = 0;                // 1-based, in travel order
+  Crossing crossing;        // camera side (virtual pose)
+  double scan = 0.0;        // GPR side: fractional scan j_p
+  double l_m = 0.0;         // encoder reading l_(j_p)
+};
+
+struct CorrespondenceOptions {
+  double skip_cost = 0.5;        // for leaving a bar or a traversal unmatched
+  double max_length_error = 0.3; // a pair whose lengths differ more (relative) is not a match
+};
+
+struct CorrespondenceResult {
+  std::vector<Tssm> tssms;
+  int bars = 0, traversals = 0, matched = 0;
+};
+
+CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::vector<Crossing>& crossings,
+                                 const std::vector<Eigen::Vector3d>& gpr_track, double metres_per_unit,
+                                 const CorrespondenceOptions& options = {});
+
+}  // namespace trisense::core

@@ -1,0 +1,105 @@
+#include "core/gpr_events/gpr_events.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/gpr/processing.h"
+
+namespace trisense::core {
+
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Where `e` crosses `level` near scan `around`, searching outward by up to `reach` scans.
+double Crossing(const std::vector<double>& e, double level, int from, int to) {
+  const int step = to >= from ? 1 : -1;
+  for (int j = from; j != to; j += step) {
+    const int k = j + step;
+    if (k < 0 || k >= static_cast<int>(e.size())) break;
+    if ((e[j] >= level) != (e[k] >= level)) return j + step * (e[j] - level) / (e[j] - e[k]);
+  }
+  return static_cast<double>(to);
+}
+
+}  // namespace
+
+Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o) {
+  if (dzt.channels.empty() || dzt.scans() < 10) return Status::Error("GPR: too few scans to find plates");
+  const double spm = dzt.headers[0].rhf_spm;
+  if (spm <= 0.0) return Status::Error("GPR: rhf_spm is 0: the file is not distance-triggered, plates cannot be placed");
+  Bscan b = ToBscan(dzt, 0);
+  GprEvents out;
+  out.scans_per_m = spm;
+  out.time_zero_sample = FindTimeZero(b);
+  const int k0 = std::max(2, out.time_zero_sample - static_cast<int>(o.window_before_ns / b.dt_ns));
+  const int k1 = std::min(b.samples - 1, out.time_zero_sample + static_cast<int>(o.window_after_ns / b.dt_ns));
+  // Background: per sample, the median over a running window of scans,
+  // evaluated every `stride` scans and held in between.
+  const int half = std::max(5, static_cast<int>(0.5 * o.background_window_m * spm));
+  const int stride = std::max(1, half / 20);
+  const int n = b.scans;
+  out.energy.assign(n, 0.0);
+  std::vector<double> background(k1 - k0 + 1);
+  std::vector<double> column;
+  for (int c = 0; c < n; c += stride) {
+    const int lo = std::max(0, c - half), hi = std::min(n - 1, c + half);
+    for (int k = k0; k <= k1; ++k) {
+      column.clear();
+      for (int j = lo; j <= hi; j += std::max(1, (hi - lo) / 200)) column.push_back(b.At(j, k));
+      background[k - k0] = Median(column);
+    }
+    for (int j = c; j < std::min(n, c + stride); ++j) {
+      double e = 0.0;
+      for (int k = k0; k <= k1; ++k) e += std::pow(b.At(j, k) - background[k - k0], 2);
+      out.energy[j] = e;
+    }
+  }
+  // Candidate bars: runs above a quarter of a robust maximum.
+  std::vector<double> sorted = out.energy;
+  std::sort(sorted.begin(), sorted.end());
+  const double high = sorted[static_cast<size_t>(0.995 * (sorted.size() - 1))];
+  const double floor_level = Median(out.energy);
+  const double threshold = floor_level + 0.25 * (high - floor_level);
+  const int max_gap = std::max(1, static_cast<int>(o.max_gap_m * spm));
+  const int min_len = static_cast<int>(o.min_bar_m * spm);
+  int j = 0;
+  while (j < n) {
+    if (out.energy[j] < threshold) {
+      ++j;
+      continue;
+    }
+    int end = j;
+    int gap = 0;
+    for (int k = j + 1; k < n; ++k) {
+      if (out.energy[k] >= threshold) {
+        end = k;
+        gap = 0;
+      } else if (++gap > max_gap) {
+        break;
+      }
+    }
+    if (end - j + 1 >= min_len) {
+      // The bar's own level from its middle half, then half-level crossings.
+      std::vector<double> middle(out.energy.begin() + j + (end - j) / 4, out.energy.begin() + end - (end - j) / 4 + 1);
+      const double level = Median(middle);
+      const double half_level = floor_level + 0.5 * (level - floor_level);
+      PlateBar bar;
+      bar.level = level;
+      const int mid = (j + end) / 2;
+      bar.start_scan = Crossing(out.energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
+      bar.end_scan = Crossing(out.energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
+      bar.start_m = bar.start_scan / spm;
+      bar.end_m = bar.end_scan / spm;
+      if (bar.length_m() >= o.min_bar_m) out.bars.push_back(bar);
+    }
+    j = end + 1;
+  }
+  return out;
+}
+
+}  // namespace trisense::core

@@ -1,0 +1,48 @@
+#pragma once
+// The GPR side of the TSSMs (paper IV-B.1): a metal plate under the antenna
+// gives a strong, flat bar early in the radargram, from the scan where the
+// antenna reaches the plate's edge to the scan where it leaves the other
+// edge. Bars are found on the early-time energy of each scan after removing
+// the deck's background trace (a running median over scans, so rebar, noise
+// and the plates themselves do not bias it); their start and end are where
+// the energy crosses half the bar's own level, interpolated between scans.
+// Rebar echoes arrive later than the window, so they do not make bars.
+
+#include <string>
+#include <vector>
+
+#include "core/io/dzt.h"
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+struct GprEventOptions {
+  double window_before_ns = 0.3;   // early-time window around the direct wave
+  double window_after_ns = 0.7;
+  double background_window_m = 4.0;  // running median length, metres of encoder distance
+  double min_bar_m = 0.10;           // shorter bars are not plates
+  double max_gap_m = 0.01;           // dips shorter than this inside a bar are bridged
+  // The FDTD reference puts the half-energy point 1.3 mm outside each true
+  // edge at 1.6 GHz (../shared/data/gprmax); bar ends move in by this much.
+  double edge_offset_m = 0.0013;
+};
+
+struct PlateBar {
+  double start_scan = 0.0;  // fractional scan index of the entering edge
+  double end_scan = 0.0;    // of the leaving edge
+  double start_m = 0.0;     // encoder distance, start_scan / spm
+  double end_m = 0.0;
+  double level = 0.0;       // median early-time energy on the bar
+  double length_m() const { return end_m - start_m; }
+};
+
+struct GprEvents {
+  std::vector<PlateBar> bars;
+  std::vector<double> energy;  // per scan, for plots and tests
+  int time_zero_sample = 0;
+  double scans_per_m = 0.0;
+};
+
+Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& options);
+
+}  // namespace trisense::core

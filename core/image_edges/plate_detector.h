@@ -1,0 +1,41 @@
+#pragma once
+// The plates' black/red tops in one image (paper IV-B.2): pixels near either
+// catalogue colour, cleaned of thin dark lines (cracks) and small blobs,
+// grouped into regions with both colours. For each region: its outline's
+// straight sides (lines fitted to the undistorted boundary, so sub-pixel),
+// the corners where two real sides meet (not the image border), and on each
+// side with both corners in view, the points where the checker's colour
+// changes along it (points that can be found again in other images).
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/geometry/camera_model.h"
+#include "core/io/rig.h"
+
+namespace trisense::core {
+
+struct PlateSighting {
+  // Corners in undistorted normalised coordinates, in order around the
+  // outline; a corner hidden by the image border is absent (valid false).
+  std::vector<Eigen::Vector2d> corners;
+  std::vector<bool> corner_valid;
+  // For side i (corner i to corner i+1, both valid): the checker's colour
+  // changes, as fractions along the side in (0, 1), and their normalised points.
+  std::vector<std::vector<double>> junction_fraction;
+  std::vector<std::vector<Eigen::Vector2d>> junctions;
+  double area_px = 0.0;
+};
+
+struct PlateDetectorOptions {
+  double colour_distance = 70.0;  // RGB distance to a catalogue colour that counts as plate
+  double min_area_px = 1500.0;
+  double min_colour_share = 0.2;  // each colour covers at least this share of a region
+};
+
+std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera, const LandmarkCatalogue& catalogue,
+                                        const PlateDetectorOptions& options = {});
+
+}  // namespace trisense::core

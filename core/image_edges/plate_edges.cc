@@ -1,0 +1,285 @@
+#include "core/image_edges/plate_edges.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+
+namespace trisense::core {
+
+namespace {
+
+constexpr double kCornerRadius = 0.06;    // x camera height: corners closer than this are one corner
+constexpr double kJunctionTolerance = 0.05;  // fraction of an edge: colour changes closer than this are one
+
+struct UnionFind {
+  std::vector<int> parent;
+  int Find(int a) { return parent[a] == a ? a : parent[a] = Find(parent[a]); }
+  void Join(int a, int b) { parent[Find(a)] = Find(b); }
+};
+
+std::optional<Eigen::Vector3d> OnPlane(const Rigid3d& cam_from_world, const Eigen::Vector2d& n, const Eigen::Vector3d& normal,
+                                       double offset) {
+  const Rigid3d world_from_cam = cam_from_world.Inverse();
+  const Eigen::Vector3d c = world_from_cam.translation;
+  const Eigen::Vector3d d = world_from_cam.rotation * Eigen::Vector3d(n.x(), n.y(), 1.0);
+  const double denom = normal.dot(d);
+  if (std::abs(denom) < 1e-9) return std::nullopt;
+  const double t = (offset - normal.dot(c)) / denom;
+  if (t <= 0) return std::nullopt;
+  return c + t * d;
+}
+
+}  // namespace
+
+bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer, Eigen::Vector3d* normal, double* offset) {
+  if (points.size() < 3) return false;
+  std::mt19937 gen(7);
+  std::uniform_int_distribution<size_t> pick(0, points.size() - 1);
+  // Spread of the points sets the inlier band.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  double spread = 0.0;
+  for (const auto& p : points) spread += (p - mean).norm() / points.size();
+  const double band = 0.01 * spread;
+  size_t best_count = 0;
+  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  double best_o = 0.0;
+  for (int it = 0; it < 300; ++it) {
+    const Eigen::Vector3d& a = points[pick(gen)];
+    const Eigen::Vector3d& b = points[pick(gen)];
+    const Eigen::Vector3d& c = points[pick(gen)];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-12) continue;
+    n.normalize();
+    const double o = n.dot(a);
+    size_t count = 0;
+    for (const auto& p : points) count += std::abs(n.dot(p) - o) < band;
+    if (count > best_count) {
+      best_count = count;
+      best_n = n;
+      best_o = o;
+    }
+  }
+  // Least squares on the inliers.
+  std::vector<Eigen::Vector3d> inliers;
+  for (const auto& p : points) {
+    if (std::abs(best_n.dot(p) - best_o) < 3 * band) inliers.push_back(p);
+  }
+  if (inliers.size() < 3) return false;
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const auto& p : inliers) m += p;
+  m /= static_cast<double>(inliers.size());
+  Eigen::MatrixXd a(inliers.size(), 3);
+  for (size_t i = 0; i < inliers.size(); ++i) a.row(i) = (inliers[i] - m).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinV);
+  Eigen::Vector3d n = svd.matrixV().col(2);
+  if (n.dot(viewer - m) < 0) n = -n;
+  *normal = n;
+  *offset = n.dot(m);
+  return true;
+}
+
+PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings, const std::vector<Rigid3d>& poses,
+                         const std::vector<char>& has_pose, const std::vector<Eigen::Vector3d>& deck_points) {
+  PlateMap map;
+  Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
+  std::vector<double> heights;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    if (has_pose[k]) {
+      viewer = poses[k].Inverse().translation;
+      break;
+    }
+  }
+  if (!FitPlane(deck_points, viewer, &map.deck_normal, &map.deck_offset)) return map;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    if (has_pose[k]) heights.push_back(map.deck_normal.dot(poses[k].Inverse().translation) - map.deck_offset);
+  }
+  if (heights.empty()) return map;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  const double radius = kCornerRadius * heights[heights.size() / 2];
+
+  // Canonical corners: running means of the corners' footprints on the deck.
+  struct Corner {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    std::vector<int> frames;
+    std::vector<Eigen::Vector2d> normalized;
+    Eigen::Vector3d Mean() const { return sum / count; }
+  };
+  std::vector<Corner> corners;
+  UnionFind groups;
+  // Per sighting, the canonical corner of each of its corners (or -1).
+  std::vector<std::vector<std::vector<int>>> assigned(sightings.size());
+  for (size_t k = 0; k < sightings.size(); ++k) {
+    assigned[k].resize(sightings[k].size());
+    if (!has_pose[k]) continue;
+    for (size_t s = 0; s < sightings[k].size(); ++s) {
+      const PlateSighting& sight = sightings[k][s];
+      assigned[k][s].assign(sight.corners.size(), -1);
+      int first = -1;
+      for (size_t c = 0; c < sight.corners.size(); ++c) {
+        if (!sight.corner_valid[c]) continue;
+        const std::optional<Eigen::Vector3d> x = OnPlane(poses[k], sight.corners[c], map.deck_normal, map.deck_offset);
+        if (!x) continue;
+        int best = -1;
+        double best_d = radius;
+        for (size_t i = 0; i < corners.size(); ++i) {
+          const double d = (corners[i].Mean() - *x).norm();
+          if (d < best_d) {
+            best_d = d;
+            best = static_cast<int>(i);
+          }
+        }
+        if (best < 0) {
+          corners.emplace_back();
+          groups.parent.push_back(static_cast<int>(groups.parent.size()));
+          best = static_cast<int>(corners.size()) - 1;
+        }
+        corners[best].sum += *x;
+        ++corners[best].count;
+        corners[best].frames.push_back(static_cast<int>(k));
+        corners[best].normalized.push_back(sight.corners[c]);
+        assigned[k][s][c] = best;
+        if (first >= 0) groups.Join(first, best);
+        first = best;
+      }
+    }
+  }
+  // Plates: groups of corners seen together; keep the four seen most often.
+  std::map<int, std::vector<int>> by_group;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    if (corners[i].count >= 2) by_group[groups.Find(static_cast<int>(i))].push_back(static_cast<int>(i));
+  }
+  std::vector<int> plate_of_corner(corners.size(), -1), index_in_plate(corners.size(), -1);
+  for (auto& [root, members] : by_group) {
+    if (members.size() < 4) continue;
+    std::sort(members.begin(), members.end(), [&](int a, int b) { return corners[a].count > corners[b].count; });
+    members.resize(4);
+    // Counter-clockwise seen from above (from the cameras' side of the deck).
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int m : members) centre += corners[m].Mean() / 4.0;
+    const Eigen::Vector3d u = (corners[members[0]].Mean() - centre).normalized();
+    const Eigen::Vector3d v = map.deck_normal.cross(u);
+    std::sort(members.begin(), members.end(), [&](int a, int b) {
+      const Eigen::Vector3d da = corners[a].Mean() - centre, db = corners[b].Mean() - centre;
+      return std::atan2(da.dot(v), da.dot(u)) < std::atan2(db.dot(v), db.dot(u));
+    });
+    PlateEdges plate;
+    plate.id = static_cast<int>(map.plates.size());
+    for (int c = 0; c < 4; ++c) {
+      EdgePoint p;
+      p.plate = plate.id;
+      p.corner = c;
+      p.frames = corners[members[c]].frames;
+      p.normalized = corners[members[c]].normalized;
+      plate.corner_point[c] = static_cast<int>(map.points.size());
+      map.points.push_back(std::move(p));
+      plate_of_corner[members[c]] = plate.id;
+      index_in_plate[members[c]] = c;
+    }
+    map.plates.push_back(plate);
+  }
+  // Colour changes on each edge, matched by their fraction along it.
+  struct Junction {
+    double fraction_sum = 0.0;
+    int count = 0;
+    int point = -1;
+  };
+  std::map<std::pair<int, int>, std::vector<Junction>> junctions;  // (plate, side) -> clusters
+  for (size_t k = 0; k < sightings.size(); ++k) {
+    if (!has_pose[k]) continue;
+    for (size_t s = 0; s < sightings[k].size(); ++s) {
+      const PlateSighting& sight = sightings[k][s];
+      const size_t m = sight.corners.size();
+      for (size_t i = 0; i < m; ++i) {
+        const int a = assigned[k][s][i], b = assigned[k][s][(i + 1) % m];
+        if (a < 0 || b < 0 || plate_of_corner[a] < 0 || plate_of_corner[a] != plate_of_corner[b]) continue;
+        const int plate = plate_of_corner[a];
+        const int ia = index_in_plate[a], ib = index_in_plate[b];
+        int side;
+        bool reversed;
+        if ((ia + 1) % 4 == ib) {
+          side = ia;
+          reversed = false;
+        } else if ((ib + 1) % 4 == ia) {
+          side = ib;
+          reversed = true;
+        } else {
+          continue;  // a diagonal: not an edge
+        }
+        for (size_t q = 0; q < sight.junction_fraction[i].size(); ++q) {
+          const double f = reversed ? 1.0 - sight.junction_fraction[i][q] : sight.junction_fraction[i][q];
+          std::vector<Junction>& list = junctions[{plate, side}];
+          Junction* hit = nullptr;
+          for (Junction& j : list) {
+            if (std::abs(j.fraction_sum / j.count - f) < kJunctionTolerance) hit = &j;
+          }
+          if (!hit) {
+            list.emplace_back();
+            hit = &list.back();
+            EdgePoint p;
+            p.plate = plate;
+            p.side = side;
+            hit->point = static_cast<int>(map.points.size());
+            map.points.push_back(p);
+          }
+          hit->fraction_sum += f;
+          ++hit->count;
+          map.points[hit->point].frames.push_back(static_cast<int>(k));
+          map.points[hit->point].normalized.push_back(sight.junctions[i][q]);
+        }
+      }
+    }
+  }
+  return map;
+}
+
+void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses) {
+  for (EdgePoint& p : map.points) {
+    p.valid = false;
+    if (p.frames.size() < 3) continue;
+    std::vector<ViewRay> views;
+    for (size_t i = 0; i < p.frames.size(); ++i) views.push_back({poses[p.frames[i]], p.normalized[i]});
+    const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
+    if (!x) continue;
+    bool in_front = true;
+    for (const ViewRay& v : views) in_front = in_front && DepthIn(v.cam_from_world, *x) > 0;
+    if (!in_front) continue;
+    p.xyz = *x;
+    p.valid = true;
+  }
+  for (PlateEdges& plate : map.plates) {
+    for (int side = 0; side < 4; ++side) {
+      EdgeLine& line = plate.edges[side];
+      line = EdgeLine();
+      const EdgePoint& a = map.points[plate.corner_point[side]];
+      const EdgePoint& b = map.points[plate.corner_point[(side + 1) % 4]];
+      std::vector<Eigen::Vector3d> pts;
+      if (a.valid) pts.push_back(a.xyz);
+      if (b.valid) pts.push_back(b.xyz);
+      for (const EdgePoint& p : map.points) {
+        if (p.plate == plate.id && p.side == side && p.valid) pts.push_back(p.xyz);
+      }
+      if (!a.valid || !b.valid || pts.size() < 2) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& x : pts) mean += x / static_cast<double>(pts.size());
+      Eigen::MatrixXd m(pts.size(), 3);
+      for (size_t i = 0; i < pts.size(); ++i) m.row(i) = (pts[i] - mean).transpose();
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(m, Eigen::ComputeThinV);
+      Eigen::Vector3d d = svd.matrixV().col(0);
+      if (d.dot(b.xyz - a.xyz) < 0) d = -d;
+      line.point = mean;
+      line.direction = d;
+      line.t_begin = d.dot(a.xyz - mean);
+      line.t_end = d.dot(b.xyz - mean);
+      line.points = static_cast<int>(pts.size());
+      line.valid = true;
+    }
+  }
+}
+
+}  // namespace trisense::core

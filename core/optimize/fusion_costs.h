@@ -1,0 +1,133 @@
+#pragma once
+// The penalty terms of the paper's eq. (10), as Ceres cost functors on camera
+// poses (cam_from_world: Eigen quaternion x y z w, translation). The GPR
+// origin of a pose is g = R^T (o - t), o the origin in the camera frame
+// (T_cam_from_gpr's translation, metres).
+//
+// F (eq. 7), one per pair of consecutive frames:
+//   r_F = (|g_k - g_(k-1)| - dl_k) / dl_k,   dl_k = (l_(j_k) - l_(j_(k-1))) / kappa from the sync.
+// G (eq. 9), one per pair of consecutive TSSMs p-1, p:
+//   r_G = ((d_v(p) - d_v(p-1)) - dl_p) / dl_p,   dl_p = (l_(j_p) - l_(j_(p-1))) / kappa
+// with d_v(p) - d_v(p-1) the GPR track's length from virtual pose p-1 to
+// virtual pose p (eq. 8): the partial first segment, the whole segments,
+// the partial last one, at the virtual poses' fixed fractions. kappa is the
+// encoder's scale factor (1, or estimated when the plate size is used). The
+// weights alpha and beta multiply the squared residuals through a scaled
+// loss, so the continuation can raise them without rebuilding the problem.
+
+#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/autodiff_cost_function.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace trisense::core {
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> GprOriginOf(const T* rotation, const T* translation, const Eigen::Vector3d& origin_in_cam) {
+  const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
+  return q.conjugate() * (origin_in_cam.cast<T>() - t);
+}
+
+// A length that stays differentiable at zero.
+template <typename T>
+T SafeNorm(const Eigen::Matrix<T, 3, 1>& v) {
+  return sqrt(v.squaredNorm() + T(1e-18));
+}
+
+class EncoderIncrementCost {
+ public:
+  EncoderIncrementCost(const Eigen::Vector3d& origin_in_cam, double dl_m) : origin_(origin_in_cam), dl_(dl_m) {}
+
+  template <typename T>
+  bool operator()(const T* q0, const T* t0, const T* q1, const T* t1, const T* kappa, T* residual) const {
+    const Eigen::Matrix<T, 3, 1> step = GprOriginOf(q1, t1, origin_) - GprOriginOf(q0, t0, origin_);
+    const T dl = T(dl_) / kappa[0];
+    residual[0] = (SafeNorm(step) - dl) / dl;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector3d& origin_in_cam, double dl_m) {
+    return new ceres::AutoDiffCostFunction<EncoderIncrementCost, 1, 4, 3, 4, 3, 1>(new EncoderIncrementCost(origin_in_cam, dl_m));
+  }
+
+ private:
+  Eigen::Vector3d origin_;
+  double dl_;
+};
+
+// Parameter blocks: (rotation, translation) of frames k_a .. k_b + 1, then kappa.
+class EdgeDistanceCost {
+ public:
+  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b, double dl_m)
+      : origin_(origin_in_cam), frames_(frames), alpha_a_(alpha_a), alpha_b_(alpha_b), dl_(dl_m) {}
+
+  template <typename T>
+  bool operator()(T const* const* p, T* residual) const {
+    std::vector<Eigen::Matrix<T, 3, 1>> g;
+    for (int i = 0; i < frames_; ++i) g.push_back(GprOriginOf(p[2 * i], p[2 * i + 1], origin_));
+    const T kappa = p[2 * frames_][0];
+    // Frames k_a .. k_b + 1: the virtual pose p-1 lies between g[0] and g[1],
+    // the virtual pose p between g[n-2] and g[n-1].
+    const int n = frames_;
+    const Eigen::Matrix<T, 3, 1> va = g[0] + T(alpha_a_) * (g[1] - g[0]);
+    const Eigen::Matrix<T, 3, 1> vb = g[n - 2] + T(alpha_b_) * (g[n - 1] - g[n - 2]);
+    T length;
+    if (n == 2) {
+      length = SafeNorm<T>(vb - va);
+    } else {
+      length = SafeNorm<T>(g[1] - va);
+      for (int i = 1; i + 2 < n; ++i) length += SafeNorm<T>(g[i + 1] - g[i]);
+      length += SafeNorm<T>(vb - g[n - 2]);
+    }
+    const T dl = T(dl_) / kappa;
+    residual[0] = (length - dl) / dl;
+    return true;
+  }
+
+  // `frames` = k_b - k_a + 2 poses.
+  static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b,
+                                            double dl_m) {
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeDistanceCost, 4>(
+        new EdgeDistanceCost(origin_in_cam, frames, alpha_a, alpha_b, dl_m));
+    for (int i = 0; i < frames; ++i) {
+      cost->AddParameterBlock(4);
+      cost->AddParameterBlock(3);
+    }
+    cost->AddParameterBlock(1);
+    cost->SetNumResiduals(1);
+    return cost;
+  }
+
+ private:
+  Eigen::Vector3d origin_;
+  int frames_;
+  double alpha_a_, alpha_b_;
+  double dl_;
+};
+
+// The plate size seen by the camera: two points of a plate's pattern (its
+// checker's colour changes along one edge) lie a known distance apart:
+//   r_S = (|X_a - X_b| - D) / D.
+class PatternDistanceCost {
+ public:
+  explicit PatternDistanceCost(double distance_m) : distance_(distance_m) {}
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> xa(a), xb(b);
+    residual[0] = (SafeNorm<T>(xa - xb) - T(distance_)) / T(distance_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double distance_m) {
+    return new ceres::AutoDiffCostFunction<PatternDistanceCost, 1, 3, 3>(new PatternDistanceCost(distance_m));
+  }
+
+ private:
+  double distance_;
+};
+
+}  // namespace trisense::core

@@ -1,0 +1,198 @@
+#include "core/optimize/fusion_optimizer.h"
+
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "core/optimize/fusion_costs.h"
+#include "core/vo/reprojection_error.h"
+
+namespace trisense::core {
+
+namespace {
+
+struct PoseBlocks {
+  std::vector<std::array<double, 4>> q;
+  std::vector<std::array<double, 3>> t;
+};
+
+PoseBlocks ToBlocks(const CameraTrack& track) {
+  PoseBlocks b;
+  for (const Rigid3d& p : track.cam_from_world) {
+    b.q.push_back({p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()});
+    b.t.push_back({p.translation.x(), p.translation.y(), p.translation.z()});
+  }
+  return b;
+}
+
+// The G terms' frames: TSSM pair (a, b) spans track indices k_a .. k_b + 1.
+bool Span(const Tssm& a, const Tssm& b, int frames, int* first, int* count) {
+  *first = a.crossing.k;
+  const int last = std::min(frames - 1, b.crossing.k + 1);
+  *count = last - *first + 1;
+  return *count >= 2 && b.l_m > a.l_m;
+}
+
+double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const Tssm& a, const Tssm& b, double kappa) {
+  int first = 0, count = 0;
+  if (!Span(a, b, static_cast<int>(blocks.q.size()), &first, &count)) return 0.0;
+  const EdgeDistanceCost cost(origin, count, a.crossing.alpha, b.crossing.alpha, b.l_m - a.l_m);
+  std::vector<const double*> p;
+  for (int i = 0; i < count; ++i) {
+    p.push_back(blocks.q[first + i].data());
+    p.push_back(blocks.t[first + i].data());
+  }
+  p.push_back(&kappa);
+  double r = 0.0;
+  cost(p.data(), &r);
+  return r;
+}
+
+}  // namespace
+
+std::vector<double> GResiduals(const Eq10Problem& problem) {
+  const PoseBlocks blocks = ToBlocks(*problem.track);
+  std::vector<double> out;
+  for (size_t p = 1; p < problem.tssms->size(); ++p) {
+    out.push_back(GResidual(blocks, problem.gpr_origin_in_cam, (*problem.tssms)[p - 1], (*problem.tssms)[p], problem.kappa));
+  }
+  return out;
+}
+
+std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
+  std::vector<Eq10Step> steps;
+  CameraTrack& track = *pr.track;
+  const int n = static_cast<int>(track.cam_from_world.size());
+  PoseBlocks blocks = ToBlocks(track);
+  double kappa = pr.kappa;
+
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::HuberLoss huber(std::sqrt(kChi2Of2Dof95));
+  // C: every frame's reprojections (points seen at least twice).
+  std::vector<int> seen(pr.points->size(), 0);
+  for (const TrackObservation& ob : *pr.observations) ++seen[ob.point];
+  for (const TrackObservation& ob : *pr.observations) {
+    if (seen[ob.point] < 2 || !(*pr.points)[ob.point].allFinite()) continue;
+    problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px), &huber,
+                             blocks.q[ob.track].data(), blocks.t[ob.track].data(), (*pr.points)[ob.point].data());
+  }
+  // F: consecutive frames.
+  ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+  for (int k = 1; k < n; ++k) {
+    const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
+    if (dl < 1e-4) continue;  // a standing cart has no increment to match
+    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss, blocks.q[k - 1].data(),
+                             blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(), &kappa);
+  }
+  // G: consecutive TSSMs.
+  ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+  const std::vector<Tssm>& tssms = *pr.tssms;
+  for (size_t p = 1; p < tssms.size(); ++p) {
+    int first = 0, count = 0;
+    if (!Span(tssms[p - 1], tssms[p], n, &first, &count)) continue;
+    std::vector<double*> blocks_of;
+    for (int i = 0; i < count; ++i) {
+      blocks_of.push_back(blocks.q[first + i].data());
+      blocks_of.push_back(blocks.t[first + i].data());
+    }
+    blocks_of.push_back(&kappa);
+    problem.AddResidualBlock(EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.alpha,
+                                                      tssms[p].crossing.alpha, tssms[p].l_m - tssms[p - 1].l_m),
+                             &g_loss, blocks_of);
+  }
+  // Plate size: the pattern points' reprojections and their known spacing.
+  ceres::ScaledLoss pattern_loss(nullptr, o.pattern_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+  if (pr.use_plate_size && pr.pattern_points && !pr.pattern_distances->empty()) {
+    for (const TrackObservation& ob : *pr.pattern_observations) {
+      problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px), &huber,
+                               blocks.q[ob.track].data(), blocks.t[ob.track].data(), (*pr.pattern_points)[ob.point].data());
+    }
+    for (const PatternDistance& d : *pr.pattern_distances) {
+      problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss, (*pr.pattern_points)[d.a].data(),
+                               (*pr.pattern_points)[d.b].data());
+    }
+  }
+  if (problem.HasParameterBlock(&kappa) && !(pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty())) {
+    problem.SetParameterBlockConstant(&kappa);
+  }
+  for (int k = 0; k < n; ++k) {
+    if (problem.HasParameterBlock(blocks.q[k].data())) problem.SetManifold(blocks.q[k].data(), new ceres::EigenQuaternionManifold);
+  }
+  // The first frame is the world frame.
+  if (problem.HasParameterBlock(blocks.q[0].data())) {
+    problem.SetParameterBlockConstant(blocks.q[0].data());
+    problem.SetParameterBlockConstant(blocks.t[0].data());
+  }
+
+  ceres::Solver::Options so;
+  // Eliminate only the map points (their residuals are all 2-dimensional
+  // reprojections of one pose and one point, Ceres's fast Schur case); poses,
+  // kappa and the plate pattern points stay in the reduced system.
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (Eigen::Vector3d& x : *pr.points) {
+    if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 0);
+  }
+  for (int k = 0; k < n; ++k) {
+    if (problem.HasParameterBlock(blocks.q[k].data())) ordering->AddElementToGroup(blocks.q[k].data(), 1);
+    if (problem.HasParameterBlock(blocks.t[k].data())) ordering->AddElementToGroup(blocks.t[k].data(), 1);
+  }
+  if (problem.HasParameterBlock(&kappa)) ordering->AddElementToGroup(&kappa, 1);
+  if (pr.use_plate_size && pr.pattern_points) {
+    for (Eigen::Vector3d& x : *pr.pattern_points) {
+      if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 1);
+    }
+  }
+  so.linear_solver_ordering = ordering;
+  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  so.max_num_iterations = o.iterations;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  double alpha = o.alpha0, beta = o.beta0;
+  for (;;) {
+    const auto start = std::chrono::steady_clock::now();
+    f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+    g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    Eq10Step step;
+    step.alpha = alpha;
+    step.beta = beta;
+    step.iterations = static_cast<int>(summary.iterations.size());
+    step.initial_cost = summary.initial_cost;
+    step.final_cost = summary.final_cost;
+    step.kappa = kappa;
+    step.termination = ceres::TerminationTypeToString(summary.termination_type);
+    for (size_t p = 1; p < tssms.size(); ++p) {
+      step.max_g = std::max(step.max_g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p], kappa)));
+    }
+    double f2 = 0.0;
+    int nf = 0;
+    for (int k = 1; k < n; ++k) {
+      const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
+      if (dl < 1e-4) continue;
+      const EncoderIncrementCost cost(pr.gpr_origin_in_cam, dl);
+      double r = 0.0;
+      cost(blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(), &kappa, &r);
+      f2 += r * r;
+      ++nf;
+    }
+    step.rms_f = nf ? std::sqrt(f2 / nf) : 0.0;
+    step.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    steps.push_back(step);
+    if (step.max_g < o.g_tolerance || beta >= o.beta_max) break;
+    alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
+    beta *= o.growth;
+  }
+  for (int k = 0; k < n; ++k) {
+    track.cam_from_world[k] = Rigid3d(Eigen::Quaterniond(blocks.q[k][3], blocks.q[k][0], blocks.q[k][1], blocks.q[k][2]),
+                                      Eigen::Vector3d(blocks.t[k][0], blocks.t[k][1], blocks.t[k][2]));
+  }
+  pr.kappa = kappa;
+  return steps;
+}
+
+}  // namespace trisense::core

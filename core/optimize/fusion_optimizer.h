@@ -1,0 +1,82 @@
+#pragma once
+// The paper's eq. (10): min C(X, R, T) + alpha F(X, T) + beta G(X, T) over the
+// map points and every frame's pose, in Ceres. C is the robust (Huber)
+// reprojection error of every frame's observations; F and G are the encoder
+// penalties of fusion_costs.h. As the paper does, alpha and beta start small
+// and grow by a factor per step, each solve warm-started from the last, until
+// G's largest relative residual is below a tolerance (G is the hard
+// constraint, beta > alpha, and beta grows faster). The first frame's pose is held fixed: it is the
+// world frame W (the remaining gauge once F and G fix the scale).
+//
+// With the plate size, two more things enter: the encoder's scale factor
+// kappa (dividing every encoder distance) and the plates' pattern points,
+// whose reprojections join C and whose known spacing ties the map to metres;
+// the GPR bars' encoder lengths then make kappa observable through G.
+
+#include <string>
+#include <vector>
+
+#include "core/correspondence/correspondence.h"
+#include "core/sync/sync.h"
+#include "core/virtual_poses/virtual_poses.h"
+
+namespace trisense::core {
+
+struct TrackObservation {
+  int track = 0;  // track index
+  int point = 0;
+  Eigen::Vector2d normalized = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+};
+
+// A known distance between two pattern points (indices into pattern_points).
+struct PatternDistance {
+  int a = 0, b = 0;
+  double distance_m = 0.0;
+};
+
+struct Eq10Problem {
+  CameraTrack* track = nullptr;
+  std::vector<Eigen::Vector3d>* points = nullptr;
+  const std::vector<TrackObservation>* observations = nullptr;
+  Eigen::Vector3d gpr_origin_in_cam = Eigen::Vector3d::Zero();
+  const std::vector<Tssm>* tssms = nullptr;
+  const FrameSync* sync = nullptr;
+  double fx = 500.0, fy = 500.0;
+  // Plate size (optional).
+  bool use_plate_size = false;
+  std::vector<Eigen::Vector3d>* pattern_points = nullptr;
+  const std::vector<TrackObservation>* pattern_observations = nullptr;  // point = index into pattern_points
+  const std::vector<PatternDistance>* pattern_distances = nullptr;
+  double kappa = 1.0;  // in/out: the encoder's scale factor
+};
+
+struct Eq10Options {
+  double alpha0 = 1e2;        // first weight of F (it grows by sqrt(growth) per step: F stays soft)
+  double alpha_max = 1e5;     // last weight of F
+  double beta0 = 1e4;         // first weight of G (it grows by growth per step: G becomes hard)
+  double growth = 100.0;      // factor per continuation step
+  double beta_max = 1e8;      // last weight of G
+  double g_tolerance = 1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
+  int iterations = 6;         // Levenberg-Marquardt iterations per step
+  double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
+};
+
+struct Eq10Step {
+  double alpha = 0.0, beta = 0.0;
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  double max_g = 0.0;   // largest |r_G| after the step
+  double rms_f = 0.0;   // rms r_F after the step
+  double kappa = 1.0;
+  double seconds = 0.0;
+  std::string termination;
+};
+
+// Solves in place; returns one report per continuation step.
+std::vector<Eq10Step> SolveEq10(Eq10Problem& problem, const Eq10Options& options);
+
+// The unweighted relative G residuals of the current poses (one per TSSM pair).
+std::vector<double> GResiduals(const Eq10Problem& problem);
+
+}  // namespace trisense::core

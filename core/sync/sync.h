@@ -1,0 +1,22 @@
+#pragma once
+// Synchronisation (paper eqs. 3-5): each camera frame gets an encoder reading
+// by distance matching. With the scale rectified, the GPR origin's track
+// length from the first virtual pose,
+//   d_0(k) = |g_(k0+1) - g*_1| + sum_(k0+1)^(k-1) |g_(k+1) - g_k|,
+// plus the encoder reading there, is the frame's encoder reading:
+//   l_(j_k) = l_0 + d_0(k),   j_k = l_(j_k) * scans_per_m (a fractional scan).
+
+#include <vector>
+
+#include "core/correspondence/correspondence.h"
+
+namespace trisense::core {
+
+struct FrameSync {
+  std::vector<double> l_m;   // encoder reading per track index
+  std::vector<double> scan;  // fractional GPR scan per track index
+};
+
+FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track, double scans_per_m);
+
+}  // namespace trisense::core

@@ -1,0 +1,94 @@
+#include "core/virtual_poses/virtual_poses.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trisense::core {
+
+Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr, double metres_per_unit) {
+  // x_w = (cam_from_world)^-1 * (cam_from_gpr * 0), the offset rescaled into map units.
+  return cam_from_world.rotation.conjugate() * (cam_from_gpr.translation / metres_per_unit - cam_from_world.translation);
+}
+
+std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr, double metres_per_unit) {
+  std::vector<Eigen::Vector3d> g;
+  g.reserve(track.cam_from_world.size());
+  for (const Rigid3d& pose : track.cam_from_world) g.push_back(GprOrigin(pose, cam_from_gpr, metres_per_unit));
+  return g;
+}
+
+std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
+                                                    const Eigen::Vector3d& p2, const Eigen::Vector3d& d2) {
+  const Eigen::Vector3d n1 = d1.cross(d1.cross(d2));
+  const double denom = d2.dot(n1);
+  if (std::abs(denom) < 1e-15 * d1.squaredNorm() * d2.squaredNorm()) return std::nullopt;
+  SkewLineClosest out;
+  out.s = (p1 - p2).dot(n1) / denom;
+  out.point = p2 + out.s * d2;
+  return out;
+}
+
+double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_a, int k_b, double alpha_b) {
+  if (k_b + alpha_b < k_a + alpha_a) return -TrackLength(g, k_b, alpha_b, k_a, alpha_a);
+  const auto at = [&](int k, double alpha) {
+    return k + 1 < static_cast<int>(g.size()) ? Eigen::Vector3d((1 - alpha) * g[k] + alpha * g[k + 1]) : g[k];
+  };
+  if (k_a == k_b) return (at(k_b, alpha_b) - at(k_a, alpha_a)).norm();
+  double length = (g[k_a + 1] - at(k_a, alpha_a)).norm();
+  for (int k = k_a + 1; k < k_b; ++k) length += (g[k + 1] - g[k]).norm();
+  return length + (at(k_b, alpha_b) - g[k_b]).norm();
+}
+
+double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr, const Eigen::Vector3d& deck_normal,
+                               double deck_offset) {
+  std::vector<double> ratios;
+  for (const Rigid3d& pose : track.cam_from_world) {
+    const double height_units = deck_normal.dot(pose.Inverse().translation) - deck_offset;
+    const double height_m = -(pose.rotation * deck_normal).dot(cam_from_gpr.translation);
+    if (height_units > 0 && height_m > 0) ratios.push_back(height_m / height_units);
+  }
+  if (ratios.empty()) return 1.0;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track, const Rigid3d& cam_from_gpr,
+                                    double metres_per_unit) {
+  std::vector<Crossing> out;
+  const std::vector<Eigen::Vector3d> g = GprTrack(track, cam_from_gpr, metres_per_unit);
+  for (const PlateEdges& plate : plates.plates) {
+    for (int side = 0; side < 4; ++side) {
+      const EdgeLine& edge = plate.edges[side];
+      if (!edge.valid) continue;
+      // The plate's inside is to the left of the edge, seen from above.
+      const Eigen::Vector3d inward = plates.deck_normal.cross(edge.direction);
+      const double margin = 0.02 * (edge.t_end - edge.t_begin);
+      for (size_t k = 0; k + 1 < g.size(); ++k) {
+        const Eigen::Vector3d d2 = g[k + 1] - g[k];
+        // A quick side test before eq. (1): the two origins on either side of the edge.
+        const double a = inward.dot(g[k] - edge.point), b = inward.dot(g[k + 1] - edge.point);
+        if ((a < 0) == (b < 0)) continue;
+        const std::optional<SkewLineClosest> c = ClosestOnSegmentLine(edge.point, edge.direction, g[k], d2);
+        if (!c || c->s < 0.0 || c->s > 1.0) continue;
+        const double t = edge.direction.dot(c->point - edge.point);
+        if (t < edge.t_begin - margin || t > edge.t_end + margin) continue;
+        Crossing x;
+        x.plate = plate.id;
+        x.side = side;
+        x.k = static_cast<int>(k);
+        x.alpha = c->s;
+        x.entering = a < 0;
+        x.t_s = track.t_s[k] + c->s * (track.t_s[k + 1] - track.t_s[k]);
+        x.gpr = c->point;
+        x.cam_from_world = Interpolate(track.cam_from_world[k], track.cam_from_world[k + 1], c->s);
+        const Eigen::Vector3d on_edge = edge.point + t * edge.direction;
+        x.line_distance = (c->point - on_edge).norm();
+        out.push_back(x);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) { return x.k + x.alpha < y.k + y.alpha; });
+  return out;
+}
+
+}  // namespace trisense::core

@@ -1,0 +1,225 @@
+#include "eval/metrics/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "core/geometry/alignment.h"
+#include "core/io/csv.h"
+#include "core/io/file_util.h"
+#include "core/io/tum.h"
+
+namespace trisense::eval {
+
+namespace fs = std::filesystem;
+using core::Expected;
+using core::Status;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr double kPairingToleranceM = 0.05;  // fused and true TSSM encoder readings closer than this pair up
+
+struct TrueTssm {
+  int p;
+  double l_m;
+  Eigen::Vector3d xyz;
+};
+
+Expected<json> ReadJson(const fs::path& path) {
+  Expected<std::string> text = core::ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  try {
+    return json::parse(*text);
+  } catch (const json::exception& e) {
+    return Status::Error(path.string() + ": not JSON: " + e.what());
+  }
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+json Summary(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  double mean = 0.0, sq = 0.0;
+  for (double x : v) {
+    mean += x / v.size();
+    sq += x * x / v.size();
+  }
+  return {{"rmse", std::sqrt(sq)}, {"mean", mean}, {"median", Percentile(v, 0.5)}, {"p95", Percentile(v, 0.95)},
+          {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+// For each true TSSM, the fused one nearest by encoder reading within tolerance.
+std::map<int, Eigen::Vector3d> Pair(const std::vector<TrueTssm>& truth, const json& fused_tssms) {
+  std::map<int, Eigen::Vector3d> out;
+  for (const TrueTssm& t : truth) {
+    double best = kPairingToleranceM;
+    for (const json& f : fused_tssms) {
+      const double d = std::abs(f["l_m"].get<double>() - t.l_m);
+      if (d < best) {
+        best = d;
+        const auto g = f["gpr_m"].get<std::vector<double>>();
+        out[t.p] = Eigen::Vector3d(g[0], g[1], g[2]);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Expected<json> EvaluateRun(const fs::path& run) {
+  const fs::path truth_dir = run / "truth", fused_dir = run / "fused";
+  Expected<json> truth = ReadJson(truth_dir / "truth.json");
+  if (!truth.ok()) return truth.status();
+  Expected<core::CsvTable> ttssm = core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "l_m", "x_m", "y_m", "z_m"});
+  if (!ttssm.ok()) return ttssm.status();
+  std::vector<TrueTssm> true_tssms;
+  for (size_t r = 0; r < ttssm->rows(); ++r) {
+    true_tssms.push_back({static_cast<int>(*ttssm->Integer(r, "p")), *ttssm->Double(r, "l_m"),
+                          Eigen::Vector3d(*ttssm->Double(r, "x_m"), *ttssm->Double(r, "y_m"), *ttssm->Double(r, "z_m"))});
+  }
+  json m;
+  const bool has_span = (*truth)["span"].is_object();
+  const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
+  m["d_gt_m"] = has_span ? json(d_gt) : json(nullptr);
+  m["e_wheel_m"] = has_span ? (*truth)["e_wheel_m"] : json(nullptr);
+  m["e_wheel_pct"] = has_span ? (*truth)["e_wheel_pct"] : json(nullptr);
+  m["e_max_m"] = has_span ? (*truth)["e_max_m"] : json(nullptr);
+  m["e_max_pct"] = has_span ? (*truth)["e_max_pct"] : json(nullptr);
+  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
+  if (!fusion.ok()) return fusion.status();
+  const auto fail = [&](const std::string& reason) {
+    m["e_tri_m"] = nullptr;
+    m["e_tri_pct"] = nullptr;
+    m["status"] = "failed";
+    m["reason"] = reason;
+    return m;
+  };
+  if ((*fusion)["status"] != "ok") return fail((*fusion).value("reason", std::string("fusion failed")));
+  if (!has_span) return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
+  const int p_first = (*truth)["span"]["p_first"].get<int>(), p_last = (*truth)["span"]["p_last"].get<int>();
+  const json& stages = (*fusion)["stages"];
+  const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
+  const auto e_tri_of = [&](const json& tssms, int a, int b, double reference) -> json {
+    const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, tssms);
+    if (!paired.count(a) || !paired.count(b)) return nullptr;
+    return std::abs((paired.at(b) - paired.at(a)).norm() - reference);
+  };
+  const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
+  if (!paired.count(p_first) || !paired.count(p_last)) return fail("the first pass's first or last TSSM was not found by the fusion");
+  const double e_tri = std::abs((paired.at(p_last) - paired.at(p_first)).norm() - d_gt);
+  m["e_tri_m"] = e_tri;
+  m["e_tri_pct"] = 100.0 * e_tri / d_gt;
+  m["status"] = "ok";
+  m["reason"] = "";
+  // The whole survey: first to last true TSSM.
+  const TrueTssm& first_all = true_tssms.front();
+  const TrueTssm& last_all = true_tssms.back();
+  m["e_tri_all_m"] = e_tri_of(final_tssms, first_all.p, last_all.p, (last_all.xyz - first_all.xyz).norm());
+  m["tssm_true"] = true_tssms.size();
+  m["tssm_fused"] = final_tssms.size();
+  m["tssm_missed"] = true_tssms.size() - paired.size();
+  // The stages, for the ablation: e_tri after each.
+  json ablation;
+  for (const char* stage : {"global_scale", "scale", "optimized"}) {
+    const json e = stages.contains(stage) ? e_tri_of(stages[stage]["tssms"], p_first, p_last, d_gt) : json(nullptr);
+    ablation[stage] = e.is_null() ? json(nullptr) : json(100.0 * e.get<double>() / d_gt);
+  }
+  ablation["resynced"] = 100.0 * e_tri / d_gt;
+  m["e_tri_pct_by_stage"] = ablation;
+
+  // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
+  Expected<core::CsvTable> fscans = core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
+  if (!fscans.ok()) return fscans.status();
+  Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m"});
+  if (!tscans.ok()) return tscans.status();
+  std::vector<Eigen::Vector3d> a, b;
+  const size_t n = std::min(fscans->rows(), tscans->rows());
+  for (size_t r = 0; r < n; ++r) {
+    a.push_back({*fscans->Double(r, "x_m"), *fscans->Double(r, "y_m"), *fscans->Double(r, "z_m")});
+    b.push_back({*tscans->Double(r, "x_m"), *tscans->Double(r, "y_m"), *tscans->Double(r, "z_m")});
+  }
+  const core::Sim3d to_deck = core::AlignUmeyama(a, b, false);
+  std::vector<double> gpr_err;
+  for (size_t i = 0; i < a.size(); ++i) gpr_err.push_back((to_deck * a[i] - b[i]).norm());
+  m["ate_gpr_m"] = Summary(gpr_err);
+  // TSSM localisation in the same alignment.
+  std::vector<double> tssm_err;
+  for (const TrueTssm& t : true_tssms) {
+    if (paired.count(t.p)) tssm_err.push_back(1000.0 * (to_deck * paired.at(t.p) - t.xyz).norm());
+  }
+  m["tssm_error_mm"] = Summary(tssm_err);
+  // Camera centres.
+  Expected<std::vector<core::StampedPose>> fcam = core::ReadTum(fused_dir / "camera_trajectory.tum");
+  if (!fcam.ok()) return fcam.status();
+  Expected<std::vector<core::StampedPose>> tcam = core::ReadTum(truth_dir / "camera_poses.tum");
+  if (!tcam.ok()) return tcam.status();
+  std::map<long long, Eigen::Vector3d> true_centre;
+  for (const core::StampedPose& p : *tcam) true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
+  std::vector<Eigen::Vector3d> ca, cb;
+  for (const core::StampedPose& p : *fcam) {
+    const auto it = true_centre.find(std::llround(p.t_s * 1e6));
+    if (it == true_centre.end()) continue;
+    ca.push_back(p.world_from_sensor.translation);
+    cb.push_back(it->second);
+  }
+  if (ca.size() >= 3) {
+    const core::Sim3d cam_to_deck = core::AlignUmeyama(ca, cb, false);
+    std::vector<double> cam_err;
+    for (size_t i = 0; i < ca.size(); ++i) cam_err.push_back((cam_to_deck * ca[i] - cb[i]).norm());
+    m["ate_camera_m"] = Summary(cam_err);
+  }
+  // Sync: each frame's fused scan against the scan the GPR origin truly was at.
+  const auto& tt = (*truth)["T_cam_from_gpr_true"];
+  const auto tr = tt["translation_m"].get<std::vector<double>>();
+  const auto tq = tt["rotation_xyzw"].get<std::vector<double>>();
+  const core::Rigid3d cam_from_gpr(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]), Eigen::Vector3d(tr[0], tr[1], tr[2]));
+  const double spm = *tscans->Double(tscans->rows() - 1, "j") / *tscans->Double(tscans->rows() - 1, "l_m");
+  const std::vector<double> frame_scans = (*fusion)["frame_scans"].get<std::vector<double>>();
+  const std::vector<int> frame_index = (*fusion)["frame_index"].get<std::vector<int>>();
+  std::vector<double> sync_err;
+  size_t cursor = 0;
+  for (size_t k = 0; k < frame_index.size(); ++k) {
+    const Eigen::Vector3d g = ((*tcam)[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
+    // Nearest true scan position, searched a metre forward from the last
+    // frame's (the track comes back over itself on later passes, so a
+    // global search would find the wrong pass).
+    const size_t reach = static_cast<size_t>(spm);
+    size_t best = cursor;
+    double best_d = 1e18;
+    for (size_t j = cursor; j < b.size() && j < cursor + reach; ++j) {
+      const double d = (b[j] - g).head<2>().squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+    cursor = best;
+    // Sub-scan: project onto the segment towards the neighbour.
+    double fraction = 0.0;
+    if (best + 1 < b.size()) {
+      const Eigen::Vector2d seg = (b[best + 1] - b[best]).head<2>();
+      if (seg.squaredNorm() > 0) fraction = std::clamp((g - b[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
+    }
+    sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
+  }
+  m["sync_error_mm"] = Summary(sync_err);
+  json walls;
+  for (const auto& [name, stage] : stages.items()) {
+    if (stage.contains("wall_s")) walls[name] = stage["wall_s"];
+  }
+  m["stage_wall_s"] = walls;
+  m["fusion_wall_s"] = (*fusion)["wall_s"];
+  m["frames"] = (*fusion)["vo"]["frames"];
+  m["frames_tracked"] = (*fusion)["vo"]["frames_tracked"];
+  m["encoder_scale"] = (*fusion)["encoder_scale"];
+  return m;
+}
+
+}  // namespace trisense::eval

@@ -1,0 +1,23 @@
+#pragma once
+// Scoring a fused run against the simulator's truth (DESIGN.md section 5):
+// the paper's end-to-end distance errors over the first pass (eqs. 11, 12),
+// the same over the whole survey, the ATE of the georeferenced GPR scans and
+// of the camera centres after an SE(3) alignment (no scale), how far the
+// fused TSSMs lie from the true crossings, how well frames are synchronised
+// to scans, and the fusion's own statistics. Fused TSSMs are paired with the
+// true ones by encoder reading; a true TSSM without a partner is missed.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/status.h"
+
+namespace trisense::eval {
+
+// metrics.json for RUN_DIR (with RUN_DIR/fused and RUN_DIR/truth). A failed
+// fusion scores status "failed" with its reason and the wheel-only figures.
+core::Expected<nlohmann::ordered_json> EvaluateRun(const std::filesystem::path& run_dir);
+
+}  // namespace trisense::eval
