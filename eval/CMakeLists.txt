@@ -1,4 +1,5 @@
 # eval/: scoring against truth, studies and the command line. May use sim/
 # and core/; never re-implements what core/ does.
 add_subdirectory(metrics)
+add_subdirectory(study)
 add_subdirectory(cli)

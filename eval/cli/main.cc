@@ -44,6 +44,16 @@ int main(int argc, char** argv) {
   CLI::App* evaluate = app.add_subcommand("evaluate", "score RUN_DIR/fused against RUN_DIR/truth: RUN_DIR/metrics.json");
   evaluate->add_option("run_dir", evaluate_dir, "a run folder (dataset/, truth/, fused/)")->required();
 
+  AblationArgs ab;
+  CLI::App* ablation = app.add_subcommand("ablation", "the fusion's stages and the plate size over seeds: DIR/ablation.md");
+  ablation->add_option("scenario", ab.scenario, "scenario YAML file (default: built-in paper_bridge)");
+  ablation->add_option("--out", ab.out, "output folder")->required();
+  ablation->add_option("--seeds", ab.seeds, "number of seeds (default 20)");
+  ablation->add_option("--first-seed", ab.first_seed, "first seed (default 1)");
+  ablation->add_option("--set", ab.sets, "override a scenario key");
+  ablation->add_option("--threads", ab.threads, "simulation threads (0: all cores)");
+  ablation->add_flag("--keep-images", ab.keep_images, "keep the rendered images of every seed");
+
   CLI::App* keys = app.add_subcommand("keys", "list every scenario key with its type, default and unit");
 
   RadargramArgs rg;
@@ -68,6 +78,7 @@ int main(int argc, char** argv) {
   if (run->parsed()) return RunRun(run_args);
   if (fuse->parsed()) return RunFuse(fuse_args);
   if (evaluate->parsed()) return RunEvaluate(evaluate_dir);
+  if (ablation->parsed()) return RunAblationCommand(ab);
   if (keys->parsed()) return RunKeys();
   if (radargram->parsed()) return RunRadargram(rg);
   return 2;

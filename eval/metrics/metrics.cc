@@ -73,8 +73,9 @@ std::map<int, Eigen::Vector3d> Pair(const std::vector<TrueTssm>& truth, const js
 
 }  // namespace
 
-Expected<json> EvaluateRun(const fs::path& run) {
-  const fs::path truth_dir = run / "truth", fused_dir = run / "fused";
+Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
+
+Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   Expected<json> truth = ReadJson(truth_dir / "truth.json");
   if (!truth.ok()) return truth.status();
   Expected<core::CsvTable> ttssm = core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "l_m", "x_m", "y_m", "z_m"});
