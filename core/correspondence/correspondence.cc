@@ -44,8 +44,8 @@ CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::v
   const auto step_cost = [&](int i0, int j0, int i, int j) {
     const double camera = length(t[i0].enter, t[i].enter);
     const double wheel = bars[j].start_m - bars[j0].start_m;
-    if (wheel <= 0) return std::numeric_limits<double>::infinity();
-    return std::abs(wheel - camera) / wheel;
+    const double error = std::abs(wheel - camera) / wheel;
+    return wheel > 0 && error <= o.max_step_error ? error : std::numeric_limits<double>::infinity();
   };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> best(n, std::vector<double>(m, inf));

@@ -26,6 +26,7 @@ struct Tssm {
 struct CorrespondenceOptions {
   double skip_cost = 0.5;        // for leaving a bar or a traversal unmatched
   double max_length_error = 0.3; // a pair whose lengths differ more (relative) is not a match
+  double max_step_error = 0.3;   // nor one whose distance from the previous pair differs more
 };
 
 struct CorrespondenceResult {

@@ -26,6 +26,89 @@ double Crossing(const std::vector<double>& e, double level, int from, int to) {
   return static_cast<double>(to);
 }
 
+// Early-time energy of each scan against the background trace: per sample,
+// the median over a running window of +-half scans, leaving out the scans
+// marked in `skip` (unless too few would be left), evaluated every `stride`
+// scans and held in between.
+std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half, const std::vector<char>& skip) {
+  const int n = b.scans;
+  const int stride = std::max(1, half / 20);
+  std::vector<double> energy(n, 0.0);
+  std::vector<double> background(k1 - k0 + 1);
+  std::vector<int> rows;
+  std::vector<double> column;
+  for (int c = 0; c < n; c += stride) {
+    const int lo = std::max(0, c - half), hi = std::min(n - 1, c + half);
+    const int every = std::max(1, (hi - lo) / 200);
+    rows.clear();
+    for (int j = lo; j <= hi; j += every) {
+      if (!skip[j]) rows.push_back(j);
+    }
+    if (static_cast<int>(rows.size()) < 10) {
+      rows.clear();
+      for (int j = lo; j <= hi; j += every) rows.push_back(j);
+    }
+    for (int k = k0; k <= k1; ++k) {
+      column.clear();
+      for (int j : rows) column.push_back(b.At(j, k));
+      background[k - k0] = Median(column);
+    }
+    for (int j = c; j < std::min(n, c + stride); ++j) {
+      double e = 0.0;
+      for (int k = k0; k <= k1; ++k) e += std::pow(b.At(j, k) - background[k - k0], 2);
+      energy[j] = e;
+    }
+  }
+  return energy;
+}
+
+// Bars: runs above a quarter of a robust maximum, their ends where the
+// energy crosses half the bar's own level.
+std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm, const GprEventOptions& o) {
+  std::vector<PlateBar> bars;
+  const int n = static_cast<int>(energy.size());
+  std::vector<double> sorted = energy;
+  std::sort(sorted.begin(), sorted.end());
+  const double high = sorted[static_cast<size_t>(0.995 * (sorted.size() - 1))];
+  const double floor_level = Median(energy);
+  const double threshold = floor_level + 0.25 * (high - floor_level);
+  const int max_gap = std::max(1, static_cast<int>(o.max_gap_m * spm));
+  const int min_len = static_cast<int>(o.min_bar_m * spm);
+  int j = 0;
+  while (j < n) {
+    if (energy[j] < threshold) {
+      ++j;
+      continue;
+    }
+    int end = j;
+    int gap = 0;
+    for (int k = j + 1; k < n; ++k) {
+      if (energy[k] >= threshold) {
+        end = k;
+        gap = 0;
+      } else if (++gap > max_gap) {
+        break;
+      }
+    }
+    if (end - j + 1 >= min_len) {
+      // The bar's own level from its middle half, then half-level crossings.
+      std::vector<double> middle(energy.begin() + j + (end - j) / 4, energy.begin() + end - (end - j) / 4 + 1);
+      const double level = Median(middle);
+      const double half_level = floor_level + 0.5 * (level - floor_level);
+      PlateBar bar;
+      bar.level = level;
+      const int mid = (j + end) / 2;
+      bar.start_scan = Crossing(energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
+      bar.end_scan = Crossing(energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
+      bar.start_m = bar.start_scan / spm;
+      bar.end_m = bar.end_scan / spm;
+      if (bar.length_m() >= o.min_bar_m) bars.push_back(bar);
+    }
+    j = end + 1;
+  }
+  return bars;
+}
+
 }  // namespace
 
 Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o) {
@@ -38,66 +121,23 @@ Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o
   out.time_zero_sample = FindTimeZero(b);
   const int k0 = std::max(2, out.time_zero_sample - static_cast<int>(o.window_before_ns / b.dt_ns));
   const int k1 = std::min(b.samples - 1, out.time_zero_sample + static_cast<int>(o.window_after_ns / b.dt_ns));
-  // Background: per sample, the median over a running window of scans,
-  // evaluated every `stride` scans and held in between.
   const int half = std::max(5, static_cast<int>(0.5 * o.background_window_m * spm));
-  const int stride = std::max(1, half / 20);
-  const int n = b.scans;
-  out.energy.assign(n, 0.0);
-  std::vector<double> background(k1 - k0 + 1);
-  std::vector<double> column;
-  for (int c = 0; c < n; c += stride) {
-    const int lo = std::max(0, c - half), hi = std::min(n - 1, c + half);
-    for (int k = k0; k <= k1; ++k) {
-      column.clear();
-      for (int j = lo; j <= hi; j += std::max(1, (hi - lo) / 200)) column.push_back(b.At(j, k));
-      background[k - k0] = Median(column);
-    }
-    for (int j = c; j < std::min(n, c + stride); ++j) {
-      double e = 0.0;
-      for (int k = k0; k <= k1; ++k) e += std::pow(b.At(j, k) - background[k - k0], 2);
-      out.energy[j] = e;
-    }
+  // First pass: the background from every scan; where plates cover much of
+  // a short line, it leans towards them, but the bars still stand out. The
+  // second pass leaves the scans of those bars out of the background, so it
+  // is the bare deck's trace and the bars' level is even from end to end.
+  std::vector<char> on_bar(b.scans, 0);
+  out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
+  out.bars = FindBars(out.energy, spm, o);
+  const int margin = static_cast<int>(o.min_bar_m * spm);
+  for (const PlateBar& bar : out.bars) {
+    const int lo = std::max(0, static_cast<int>(bar.start_scan) - margin);
+    const int hi = std::min(b.scans - 1, static_cast<int>(bar.end_scan) + margin);
+    for (int j = lo; j <= hi; ++j) on_bar[j] = 1;
   }
-  // Candidate bars: runs above a quarter of a robust maximum.
-  std::vector<double> sorted = out.energy;
-  std::sort(sorted.begin(), sorted.end());
-  const double high = sorted[static_cast<size_t>(0.995 * (sorted.size() - 1))];
-  const double floor_level = Median(out.energy);
-  const double threshold = floor_level + 0.25 * (high - floor_level);
-  const int max_gap = std::max(1, static_cast<int>(o.max_gap_m * spm));
-  const int min_len = static_cast<int>(o.min_bar_m * spm);
-  int j = 0;
-  while (j < n) {
-    if (out.energy[j] < threshold) {
-      ++j;
-      continue;
-    }
-    int end = j;
-    int gap = 0;
-    for (int k = j + 1; k < n; ++k) {
-      if (out.energy[k] >= threshold) {
-        end = k;
-        gap = 0;
-      } else if (++gap > max_gap) {
-        break;
-      }
-    }
-    if (end - j + 1 >= min_len) {
-      // The bar's own level from its middle half, then half-level crossings.
-      std::vector<double> middle(out.energy.begin() + j + (end - j) / 4, out.energy.begin() + end - (end - j) / 4 + 1);
-      const double level = Median(middle);
-      const double half_level = floor_level + 0.5 * (level - floor_level);
-      PlateBar bar;
-      bar.level = level;
-      const int mid = (j + end) / 2;
-      bar.start_scan = Crossing(out.energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
-      bar.end_scan = Crossing(out.energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
-      bar.start_m = bar.start_scan / spm;
-      bar.end_m = bar.end_scan / spm;
-      if (bar.length_m() >= o.min_bar_m) out.bars.push_back(bar);
-    }
-    j = end + 1;
+  if (!out.bars.empty()) {
+    out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
+    out.bars = FindBars(out.energy, spm, o);
   }
   return out;
 }

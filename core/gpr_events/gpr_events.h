@@ -3,9 +3,11 @@
 // gives a strong, flat bar early in the radargram, from the scan where the
 // antenna reaches the plate's edge to the scan where it leaves the other
 // edge. Bars are found on the early-time energy of each scan after removing
-// the deck's background trace (a running median over scans, so rebar, noise
-// and the plates themselves do not bias it); their start and end are where
-// the energy crosses half the bar's own level, interpolated between scans.
+// the deck's background trace: a running median over scans, so rebar and
+// noise do not bias it, taken again without the scans of the bars a first
+// pass found, so the plates do not either, however much of a short line
+// they cover. Their start and end are where the energy crosses half the
+// bar's own level, interpolated between scans.
 // Rebar echoes arrive later than the window, so they do not make bars.
 
 #include <string>

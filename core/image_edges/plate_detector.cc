@@ -31,6 +31,72 @@ std::optional<Eigen::Vector2d> Intersect(const Side& a, const Side& b) {
   return a.point + t.x() * a.direction;
 }
 
+
+// Bilinear sample of red minus green (the checker's two colours differ most
+// there) at an ideal pixel, read from the distorted image.
+std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera, const Eigen::Vector2d& ideal) {
+  const Eigen::Vector2d px = camera.NormalizedToPixel(ToNormalized(camera, ideal));
+  const int x0 = static_cast<int>(std::floor(px.x())), y0 = static_cast<int>(std::floor(px.y()));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return std::nullopt;
+  const double fx = px.x() - x0, fy = px.y() - y0;
+  const auto at = [&](int x, int y) {
+    const cv::Vec3b& v = bgr.at<cv::Vec3b>(y, x);
+    return static_cast<double>(v[2]) - static_cast<double>(v[1]);
+  };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+}
+
+// Where the checker's colour changes along the side from ideal pixel a to b,
+// as fractions of the side: a strip 3 to 6 px inside the edge (clear of the
+// cells' dots) is sampled every half pixel, and each change is where the
+// strip's redness crosses half-way between its black and red levels,
+// interpolated between samples; a change counts once the signal has gone
+// most of the way to the other level, so noise does not make changes.
+std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera, const Eigen::Vector2d& a,
+                                  const Eigen::Vector2d& b, const Eigen::Vector2d& centroid) {
+  const Eigen::Vector2d along = b - a;
+  Eigen::Vector2d inward(-along.y(), along.x());
+  inward.normalize();
+  if (inward.dot(centroid - a) < 0) inward = -inward;
+  const int steps = static_cast<int>(2.0 * along.norm());
+  std::vector<double> f, v;
+  for (int k = 8; k < steps - 8; ++k) {
+    const double fk = static_cast<double>(k) / steps;
+    double sum = 0.0;
+    int n = 0;
+    for (double depth : {3.0, 4.0, 5.0, 6.0}) {
+      if (const std::optional<double> r = Redness(bgr, camera, a + fk * along + depth * inward)) {
+        sum += *r;
+        ++n;
+      }
+    }
+    if (n == 4) {
+      f.push_back(fk);
+      v.push_back(sum / n);
+    }
+  }
+  std::vector<double> out;
+  if (v.size() < 8) return out;
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const double low = sorted[sorted.size() / 10], high = sorted[sorted.size() * 9 / 10];
+  if (high - low < 40.0) return out;  // one colour only: no change on this side
+  const double mid = 0.5 * (low + high), band = 0.3 * (high - low);
+  int state = v[0] > mid ? 1 : 0;
+  size_t last_cross = 0;  // the latest sample pair that crossed mid
+  for (size_t k = 1; k < v.size(); ++k) {
+    if ((v[k - 1] > mid) != (v[k] > mid)) last_cross = k;
+    const int now = v[k] > mid + band ? 1 : v[k] < mid - band ? 0 : state;
+    if (now != state && last_cross > 0) {
+      const size_t c = last_cross;
+      const double t = (mid - v[c - 1]) / (v[c] - v[c - 1]);
+      out.push_back(f[c - 1] + t * (f[c] - f[c - 1]));
+      state = now;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera, const LandmarkCatalogue& catalogue,
@@ -132,29 +198,9 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
       if (!s.corner_valid[i] || !s.corner_valid[j]) continue;
       const Eigen::Vector2d a(camera.fx * s.corners[i].x() + camera.cx, camera.fy * s.corners[i].y() + camera.cy);
       const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx, camera.fy * s.corners[j].y() + camera.cy);
-      const Eigen::Vector2d along = b - a;
-      Eigen::Vector2d inward(-along.y(), along.x());
-      inward.normalize();
-      if (inward.dot(centroid - a) < 0) inward = -inward;  // towards the plate
-      const int steps = static_cast<int>(along.norm());
-      int previous = -1;
-      double previous_f = 0.0;
-      for (int k = 4; k < steps - 4; ++k) {
-        const double f = static_cast<double>(k) / steps;
-        const Eigen::Vector2d ideal = a + f * along + 4.0 * inward;
-        // Back to the distorted image to read the colour.
-        const Eigen::Vector2d px = camera.NormalizedToPixel(ToNormalized(camera, ideal));
-        const int x = static_cast<int>(std::lround(px.x())), y = static_cast<int>(std::lround(px.y()));
-        if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
-        const int cls = red.at<std::uint8_t>(y, x) ? 1 : black.at<std::uint8_t>(y, x) ? 0 : -1;
-        if (cls < 0) continue;
-        if (previous >= 0 && cls != previous) {
-          const double fj = 0.5 * (f + previous_f);
-          s.junction_fraction[i].push_back(fj);
-          s.junctions[i].push_back(ToNormalized(camera, a + fj * along));
-        }
-        previous = cls;
-        previous_f = f;
+      for (double f : ColourChanges(bgr, camera, a, b, centroid)) {
+        s.junction_fraction[i].push_back(f);
+        s.junctions[i].push_back(ToNormalized(camera, a + f * (b - a)));
       }
     }
     out.push_back(std::move(s));

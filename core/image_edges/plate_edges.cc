@@ -32,6 +32,38 @@ std::optional<Eigen::Vector3d> OnPlane(const Rigid3d& cam_from_world, const Eige
   return c + t * d;
 }
 
+// A colour change on a side parallel to the camera's travel is found along
+// the side to about a pixel, and along the baseline that error becomes
+// depth: centimetres for a few frames. The plate's top is a plane the four
+// corners fix well (each is found in both image directions), so such points
+// are placed where their rays meet that plane, averaged over their frames.
+void OntoPlateTop(PlateMap& map, const PlateEdges& plate, const std::vector<Rigid3d>& poses) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int c : plate.corner_point) {
+    if (c >= 0 && map.points[c].valid) corners.push_back(map.points[c].xyz);
+  }
+  if (corners.size() < 3) return;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& x : corners) mean += x / static_cast<double>(corners.size());
+  Eigen::MatrixXd m(corners.size(), 3);
+  for (size_t i = 0; i < corners.size(); ++i) m.row(i) = (corners[i] - mean).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(m, Eigen::ComputeFullV);
+  const Eigen::Vector3d normal = svd.matrixV().col(2);
+  const double offset = normal.dot(mean);
+  for (EdgePoint& p : map.points) {
+    if (p.plate != plate.id || p.side < 0 || !p.valid) continue;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i = 0; i < p.frames.size(); ++i) {
+      if (const std::optional<Eigen::Vector3d> x = OnPlane(poses[p.frames[i]], p.normalized[i], normal, offset)) {
+        sum += *x;
+        ++n;
+      }
+    }
+    if (n > 0) p.xyz = sum / n;
+  }
+}
+
 }  // namespace
 
 bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer, Eigen::Vector3d* normal, double* offset) {
@@ -253,6 +285,7 @@ void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses) {
     p.valid = true;
   }
   for (PlateEdges& plate : map.plates) {
+    OntoPlateTop(map, plate, poses);
     for (int side = 0; side < 4; ++side) {
       EdgeLine& line = plate.edges[side];
       line = EdgeLine();

@@ -56,7 +56,8 @@ struct PlateMap {
 PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings, const std::vector<Rigid3d>& poses,
                          const std::vector<char>& has_pose, const std::vector<Eigen::Vector3d>& deck_points);
 
-// Triangulates every point with the given poses and fits the edge lines.
+// Triangulates every point with the given poses (the colour changes on the
+// plate's top plane through its corners) and fits the edge lines.
 void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses);
 
 // Plane through points by RANSAC and least squares: normal . x = offset, normal towards `viewer`.

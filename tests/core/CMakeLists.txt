@@ -16,3 +16,16 @@ trisense_test(NAME core/vo/visual_odometry SOURCES vo/visual_odometry_test.cc
   DEPS trisense_core_vo trisense_sim_dataset LABELS integration)
 trisense_test(NAME core/vo/accuracy SOURCES vo/vo_accuracy_test.cc
   DEPS trisense_core_vo trisense_sim_dataset LABELS slow TIMEOUT 3600)
+trisense_test(NAME core/virtual_poses/virtual_poses SOURCES virtual_poses/virtual_poses_test.cc
+  DEPS trisense_core_virtual_poses LABELS unit)
+trisense_test(NAME core/scale/local_scale SOURCES scale/local_scale_test.cc DEPS trisense_core_scale LABELS unit)
+trisense_test(NAME core/sync/sync SOURCES sync/sync_test.cc DEPS trisense_core_sync LABELS unit)
+trisense_test(NAME core/correspondence/correspondence SOURCES correspondence/correspondence_test.cc
+  DEPS trisense_core_correspondence LABELS unit)
+trisense_test(NAME core/optimize/fusion_costs SOURCES optimize/fusion_costs_test.cc DEPS trisense_core_optimize LABELS unit)
+trisense_test(NAME core/optimize/fusion_optimizer SOURCES optimize/fusion_optimizer_test.cc
+  DEPS trisense_core_optimize LABELS unit)
+trisense_test(NAME core/gpr_events/gpr_events SOURCES gpr_events/gpr_events_test.cc
+  DEPS trisense_core_gpr_events trisense_core_io trisense_sim_dataset LABELS integration)
+trisense_test(NAME core/image_edges/image_edges SOURCES image_edges/image_edges_test.cc
+  DEPS trisense_core_image_edges trisense_core_io trisense_sim_dataset yaml-cpp opencv_imgcodecs LABELS integration)

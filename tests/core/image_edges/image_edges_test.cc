@@ -1,0 +1,162 @@
+// The plates' tops found in rendered frames of straight_line, against the
+// truth: every detected corner within 1 px of the true corner projected with
+// the true pose; every colour change on a side at a checker cell boundary;
+// and from all frames with the true poses, each plate corner triangulated
+// within 2 mm and each edge line within 2 mm of the true edge's ends.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/image_edges/plate_detector.h"
+#include "core/image_edges/plate_edges.h"
+#include "core/io/camera_dataset.h"
+#include "core/io/rig.h"
+#include "core/io/tum.h"
+#include "tests/sim/dataset/simulated.h"
+
+namespace trisense::core {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+struct Survey {
+  CameraModel camera;
+  Rig rig;
+  std::vector<FrameRecord> frames;
+  std::vector<Rigid3d> cam_from_deck;
+  std::vector<std::array<Vector3d, 4>> plates;
+  std::vector<std::vector<PlateSighting>> sightings;
+};
+
+const Survey& Straight() {
+  static const Survey run = [] {
+    const fs::path out = sim::SimulateOnce("straight_line", "edges_straight", 0);
+    Survey r;
+    r.camera = ReadCalib(out / "dataset/camera/calib.yaml").value();
+    r.rig = ReadRig(out / "dataset/rig.yaml").value();
+    r.frames = ReadFrames(out / "dataset/camera/frames.csv").value();
+    const std::vector<StampedPose> poses = ReadTum(out / "truth/camera_poses.tum").value();
+    for (const StampedPose& p : poses) r.cam_from_deck.push_back(p.world_from_sensor.Inverse());
+    for (const YAML::Node& p : YAML::LoadFile((out / "truth/landmarks.yaml").string())["plates"]) {
+      std::array<Vector3d, 4> c;
+      for (int i = 0; i < 4; ++i) c[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(), p["corners"][i][2].as<double>()};
+      r.plates.push_back(c);
+    }
+    for (const FrameRecord& f : r.frames) {
+      const cv::Mat bgr = cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_COLOR);
+      r.sightings.push_back(DetectPlates(bgr, r.camera, r.rig.landmarks));
+    }
+    return r;
+  }();
+  return run;
+}
+
+// Undistorted normalised coordinates of a deck point in frame k.
+Eigen::Vector2d Normalized(const Survey& r, size_t k, const Vector3d& x) {
+  const Vector3d c = r.cam_from_deck[k] * x;
+  return c.head<2>() / c.z();
+}
+
+TEST(DetectPlates, CornersFallOnTheTrueCorners) {
+  const Survey& r = Straight();
+  int checked = 0, frames_with_plates = 0;
+  double worst = 0.0;
+  for (size_t k = 0; k < r.frames.size(); ++k) {
+    frames_with_plates += !r.sightings[k].empty();
+    for (const PlateSighting& s : r.sightings[k]) {
+      for (size_t c = 0; c < s.corners.size(); ++c) {
+        if (!s.corner_valid[c]) continue;
+        double best = 1e9;
+        for (const auto& plate : r.plates) {
+          for (const Vector3d& corner : plate) best = std::min(best, r.camera.fx * (Normalized(r, k, corner) - s.corners[c]).norm());
+        }
+        EXPECT_LT(best, 1.0) << "frame " << k << " corner " << c;
+        worst = std::max(worst, best);
+        ++checked;
+      }
+    }
+  }
+  std::printf("%d corners in %d frames, worst %.3f px from the truth\n", checked, frames_with_plates, worst);
+  EXPECT_GT(checked, 40);
+}
+
+TEST(DetectPlates, ColourChangesSitOnCheckerCellBoundaries) {
+  // Each colour change lies within 1 px of a cell boundary on a true side,
+  // projected with the true pose.
+  const Survey& r = Straight();
+  const double cell = r.rig.landmarks.checker_cell_m;
+  int checked = 0;
+  double worst = 0.0;
+  for (size_t k = 0; k < r.frames.size(); ++k) {
+    std::vector<Eigen::Vector2d> boundaries;
+    for (const auto& plate : r.plates) {
+      for (int i = 0; i < 4; ++i) {
+        const Vector3d a = plate[i], b = plate[(i + 1) % 4];
+        const int cells = static_cast<int>(std::lround((b - a).norm() / cell));
+        for (int c = 1; c < cells; ++c) boundaries.push_back(Normalized(r, k, a + (b - a) * c / cells));
+      }
+    }
+    for (const PlateSighting& s : r.sightings[k]) {
+      for (const std::vector<Eigen::Vector2d>& side : s.junctions) {
+        for (const Eigen::Vector2d& x : side) {
+          double best = 1e9;
+          for (const Eigen::Vector2d& b : boundaries) best = std::min(best, r.camera.fx * (x - b).norm());
+          EXPECT_LT(best, 1.0) << "frame " << k;
+          worst = std::max(worst, best);
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("%d colour changes, worst %.3f px from a cell boundary\n", checked, worst);
+  EXPECT_GT(checked, 40);
+}
+
+TEST(PlateEdges, TriangulatedFromTheTruePosesMatchTheTruePlates) {
+  const Survey& r = Straight();
+  std::vector<Vector3d> deck;
+  for (double x = 0.0; x <= 4.0; x += 0.05) {
+    for (double y = -1.0; y <= 1.0; y += 0.05) deck.push_back({x, y, 0.0});
+  }
+  const std::vector<char> has(r.frames.size(), 1);
+  PlateMap map = AssociatePlates(r.sightings, r.cam_from_deck, has, deck);
+  TriangulatePlates(map, r.cam_from_deck);
+  ASSERT_EQ(map.plates.size(), r.plates.size());
+  EXPECT_LT((map.deck_normal - Vector3d::UnitZ()).norm(), 1e-3);
+  double worst_corner = 0.0, worst_line = 0.0;
+  int edges = 0;
+  for (const PlateEdges& plate : map.plates) {
+    for (int c = 0; c < 4; ++c) {
+      if (plate.corner_point[c] < 0 || !map.points[plate.corner_point[c]].valid) continue;
+      const Vector3d x = map.points[plate.corner_point[c]].xyz;
+      double best = 1e9;
+      for (const auto& truth : r.plates) {
+        for (const Vector3d& corner : truth) best = std::min(best, (x - corner).norm());
+      }
+      EXPECT_LT(best, 2e-3) << "plate " << plate.id << " corner " << c;
+      worst_corner = std::max(worst_corner, best);
+    }
+    for (const EdgeLine& e : plate.edges) {
+      if (!e.valid) continue;
+      // The true edge nearest to the line; the line passes within 2 mm of
+      // both its ends, which is what eq. (1) needs of it.
+      const auto from_line = [&](const Vector3d& x) { return ((x - e.point) - e.direction.dot(x - e.point) * e.direction).norm(); };
+      double best = 1e9;
+      for (const auto& truth : r.plates) {
+        for (int i = 0; i < 4; ++i) best = std::min(best, std::max(from_line(truth[i]), from_line(truth[(i + 1) % 4])));
+      }
+      EXPECT_LT(best, 2e-3);
+      worst_line = std::max(worst_line, best);
+      ++edges;
+    }
+  }
+  std::printf("%d edge lines; corners within %.2f mm, lines within %.2f mm of the true edges' ends\n", edges, 1e3 * worst_corner,
+              1e3 * worst_line);
+  EXPECT_GE(edges, 6);
+}
+
+}  // namespace
+}  // namespace trisense::core

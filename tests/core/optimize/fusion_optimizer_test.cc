@@ -1,0 +1,187 @@
+// Eq. (10) on a synthetic survey with a known answer: a camera 1.2 m above a
+// textured deck, 40 frames 0.1 m apart, two plates and an exact encoder. The
+// map it starts from is the truth shrunk by 3 % with a 1 % drift (what a
+// monocular map looks like after a rough scale) and tilted a little; the
+// continuation must bring every camera centre back to the truth (within G's
+// tolerance) and every G residual under it. With the plate size, an encoder that
+// over-counts by 3 % is found out: kappa comes back as 1.03.
+#include "core/optimize/fusion_optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace trisense::core {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr int kFrames = 40;
+const Vector3d kOriginInCam(0.03, 0.0, 1.2);  // the GPR origin on the deck, 3 cm ahead
+
+struct Survey {
+  CameraTrack truth, start;
+  std::vector<Vector3d> points_truth, points;
+  std::vector<TrackObservation> observations;
+  std::vector<Tssm> tssms;
+  FrameSync sync;
+  std::vector<Vector3d> pattern_truth, pattern;
+  std::vector<TrackObservation> pattern_observations;
+  std::vector<PatternDistance> pattern_distances;
+};
+
+Eigen::Vector3d Centre(const Rigid3d& cam_from_world) { return cam_from_world.Inverse().translation; }
+
+std::optional<Eigen::Vector2d> Normalized(const Rigid3d& cam_from_world, const Vector3d& x) {
+  const Vector3d c = cam_from_world * x;
+  const Eigen::Vector2d n = c.head<2>() / c.z();
+  if (c.z() <= 0 || std::abs(n.x()) > 0.5 || std::abs(n.y()) > 0.38) return std::nullopt;
+  return n;
+}
+
+std::vector<TrackObservation> Observe(const CameraTrack& track, const std::vector<Vector3d>& points) {
+  std::vector<TrackObservation> out;
+  for (int k = 0; k < kFrames; ++k) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (const auto n = Normalized(track.cam_from_world[k], points[i])) out.push_back({k, static_cast<int>(i), *n, 1.0});
+    }
+  }
+  return out;
+}
+
+Survey MakeSurvey(double encoder_scale) {
+  Survey s;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI, Vector3d::UnitX()));
+  for (int k = 0; k < kFrames; ++k) {
+    const double x = 0.1 * k;
+    const Vector3d centre(x, 0.02 * std::sin(x), 1.2);
+    const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.01 * std::cos(x), Vector3d::UnitZ()));
+    s.truth.frame.push_back(k);
+    s.truth.t_s.push_back(0.2 * k);
+    s.truth.cam_from_world.push_back(Rigid3d(down * yaw.conjugate(), -(down * yaw.conjugate() * centre)));
+  }
+  for (int i = 0; i < 600; ++i) s.points_truth.push_back({2.0 + 2.6 * u(rng), 0.7 * u(rng), 0.005 * u(rng)});
+  s.observations = Observe(s.truth, s.points_truth);
+  // The GPR origin's true track, its crossings of the plates' edges at
+  // x = 1.0, 1.6, 2.5, 3.1, and the encoder: 10 m at the start, times encoder_scale.
+  std::vector<Vector3d> g;
+  for (const Rigid3d& p : s.truth.cam_from_world) g.push_back(p.rotation.conjugate() * (kOriginInCam - p.translation));
+  std::vector<double> along = {0.0};
+  for (int k = 1; k < kFrames; ++k) along.push_back(along.back() + (g[k] - g[k - 1]).norm());
+  const double edges[4] = {1.0, 1.6, 2.5, 3.1};
+  for (int e = 0; e < 4; ++e) {
+    int k = 0;
+    while (g[k + 1].x() < edges[e]) ++k;
+    Tssm t;
+    t.p = e + 1;
+    t.crossing.k = k;
+    t.crossing.alpha = (edges[e] - g[k].x()) / (g[k + 1].x() - g[k].x());
+    t.crossing.entering = e % 2 == 0;
+    t.l_m = 10.0 + encoder_scale * (along[k] + t.crossing.alpha * (along[k + 1] - along[k]));
+    t.scan = 390.0 * t.l_m;
+    s.tssms.push_back(t);
+  }
+  for (int k = 0; k < kFrames; ++k) {
+    s.sync.l_m.push_back(10.0 + encoder_scale * along[k]);
+    s.sync.scan.push_back(390.0 * s.sync.l_m.back());
+  }
+  // The plates' corners as pattern points, 0.6 m apart along x.
+  for (double x : {1.0, 1.6, 2.5, 3.1}) {
+    for (double y : {-0.15, 0.15}) s.pattern_truth.push_back({x, y, 0.0});
+  }
+  s.pattern_observations = Observe(s.truth, s.pattern_truth);
+  for (int a : {0, 1, 4, 5}) s.pattern_distances.push_back({a, a + 2, 0.6});
+  // The start: shrunk about the first centre by 3 % growing to 4 %, each
+  // orientation off by up to 0.3 degrees; the points with the same scale.
+  const Vector3d c0 = Centre(s.truth.cam_from_world[0]);
+  s.start = s.truth;
+  for (int k = 1; k < kFrames; ++k) {
+    const double shrink = 0.97 - 0.01 * k / kFrames;
+    const Rigid3d& p = s.truth.cam_from_world[k];
+    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.005 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    const Eigen::Quaterniond r = (tilt * p.rotation).normalized();
+    s.start.cam_from_world[k] = Rigid3d(r, -(r * (c0 + shrink * (Centre(p) - c0))));
+  }
+  for (const Vector3d& x : s.points_truth) s.points.push_back(c0 + 0.965 * (x - c0));
+  for (const Vector3d& x : s.pattern_truth) s.pattern.push_back(c0 + 0.965 * (x - c0));
+  return s;
+}
+
+Eq10Problem ProblemOf(Survey& s, CameraTrack& track) {
+  Eq10Problem p;
+  p.track = &track;
+  p.points = &s.points;
+  p.observations = &s.observations;
+  p.gpr_origin_in_cam = kOriginInCam;
+  p.tssms = &s.tssms;
+  p.sync = &s.sync;
+  p.fx = p.fy = 554.0;
+  return p;
+}
+
+double WorstCentreError(const CameraTrack& a, const CameraTrack& b) {
+  double worst = 0.0;
+  for (int k = 0; k < kFrames; ++k) worst = std::max(worst, (Centre(a.cam_from_world[k]) - Centre(b.cam_from_world[k])).norm());
+  return worst;
+}
+
+TEST(SolveEq10, ContinuationRecoversTheMetricTrajectory) {
+  Survey s = MakeSurvey(1.0);
+  CameraTrack track = s.start;
+  Eq10Problem problem = ProblemOf(s, track);
+  const double before = WorstCentreError(track, s.truth);
+  // Weights that start far too small, so the continuation has to raise them.
+  Eq10Options options;
+  options.alpha0 = 1e-2;
+  options.beta0 = 1e-1;
+  const std::vector<Eq10Step> steps = SolveEq10(problem, options);
+  ASSERT_GE(steps.size(), 3u);
+  const double after = WorstCentreError(track, s.truth);
+  std::printf("worst centre error %.1f mm before, %.3f mm after, %zu steps, max |r_G| %.2e\n", 1e3 * before, 1e3 * after,
+              steps.size(), steps.back().max_g);
+  // G holds each plate-to-plate distance to g_tolerance (relative), so no
+  // centre can be further off than that share of the survey's length.
+  const double length = (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
+  EXPECT_GT(before, 0.1);
+  EXPECT_LT(after, options.g_tolerance * length);
+  EXPECT_LT(steps.back().max_g, options.g_tolerance);
+  for (double r : GResiduals(problem)) EXPECT_LT(std::abs(r), options.g_tolerance);
+  // The weights grow from step to step, G's faster than F's, and G's
+  // residual falls with them.
+  for (size_t i = 1; i < steps.size(); ++i) {
+    EXPECT_GT(steps[i].beta / steps[i - 1].beta, steps[i].alpha / steps[i - 1].alpha);
+    EXPECT_GT(steps[i].alpha, steps[i - 1].alpha);
+    EXPECT_LT(steps[i].max_g, steps[i - 1].max_g);
+  }
+  EXPECT_DOUBLE_EQ(problem.kappa, 1.0);  // held without the plate size
+}
+
+TEST(SolveEq10, PlateSizeMakesTheEncoderScaleObservable) {
+  Survey s = MakeSurvey(1.03);
+  CameraTrack track = s.start;
+  Eq10Problem problem = ProblemOf(s, track);
+  problem.use_plate_size = true;
+  problem.pattern_points = &s.pattern;
+  problem.pattern_observations = &s.pattern_observations;
+  problem.pattern_distances = &s.pattern_distances;
+  SolveEq10(problem, Eq10Options{});
+  std::printf("kappa %.5f, worst centre error %.3f mm\n", problem.kappa, 1e3 * WorstCentreError(track, s.truth));
+  EXPECT_NEAR(problem.kappa, 1.03, 0.002);
+  EXPECT_LT(WorstCentreError(track, s.truth), 3e-3);
+}
+
+TEST(SolveEq10, WithoutThePlateSizeAWrongEncoderScaleStays) {
+  // The same encoder, no plate size: the map follows the encoder, 3 % long.
+  Survey s = MakeSurvey(1.03);
+  CameraTrack track = s.start;
+  Eq10Problem problem = ProblemOf(s, track);
+  SolveEq10(problem, Eq10Options{});
+  const double last = (Centre(track.cam_from_world.back()) - Centre(track.cam_from_world.front())).norm();
+  const double truth = (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
+  EXPECT_NEAR(last / truth, 1.03, 0.002);
+}
+
+}  // namespace
+}  // namespace trisense::core
