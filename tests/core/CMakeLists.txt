@@ -29,3 +29,4 @@ trisense_test(NAME core/gpr_events/gpr_events SOURCES gpr_events/gpr_events_test
   DEPS trisense_core_gpr_events trisense_core_io trisense_sim_dataset LABELS integration)
 trisense_test(NAME core/image_edges/image_edges SOURCES image_edges/image_edges_test.cc
   DEPS trisense_core_image_edges trisense_core_io trisense_sim_dataset yaml-cpp opencv_imgcodecs LABELS integration)
+trisense_test(NAME core/georef/georef SOURCES georef/georef_test.cc DEPS trisense_core_georef LABELS unit)
