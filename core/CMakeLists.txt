@@ -1,5 +1,5 @@
 # core/: the fusion core. May use Eigen, Ceres, OpenCV and its own io/ and
-# geometry/; never sim/ or eval/, never truth/.
+# geometry/; never sim/ or eval/, and never the ground truth.
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(gpr)

@@ -48,4 +48,23 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera, const E
 // Hamming distance of two 32-byte ORB descriptors.
 int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b);
 
+// The nearest and second-nearest descriptor distances among candidates, for
+// the ratio test: a match counts when the nearest is close enough and
+// clearly nearer than the next.
+struct NearestTwo {
+  int best = 256, second = 256;
+  int index = -1;  // the nearest candidate
+
+  void Offer(int distance, int candidate) {
+    if (distance < best) {
+      second = best;
+      best = distance;
+      index = candidate;
+    } else if (distance < second) {
+      second = distance;
+    }
+  }
+  bool Accept(int max_distance, double ratio) const { return index >= 0 && best <= max_distance && best <= ratio * second; }
+};
+
 }  // namespace trisense::core

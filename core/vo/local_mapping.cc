@@ -55,22 +55,16 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours, c
       const int level = a.features.keypoints[i].octave;
       const Eigen::Vector3d line = e * ray;  // epipolar line in b's normalised plane
       const double line_norm = std::hypot(line.x(), line.y());
-      int best = 256, second = 256, best_j = -1;
+      NearestTwo nearest;
       for (int j : b.features.InRadius(mid, radius, level - 1, level + 1)) {
         if (b_used[j]) continue;
         const Eigen::Vector2d& nb2 = b.features.normalized[j];
         const double dist_px = std::abs(line.dot(Eigen::Vector3d(nb2.x(), nb2.y(), 1.0))) / line_norm * camera.fx;
         if (dist_px > 2.0 * b.features.SigmaPx(j)) continue;
-        const int d = DescriptorDistance(a.features.Descriptor(i), b.features.Descriptor(j));
-        if (d < best) {
-          second = best;
-          best = d;
-          best_j = j;
-        } else if (d < second) {
-          second = d;
-        }
+        nearest.Offer(DescriptorDistance(a.features.Descriptor(i), b.features.Descriptor(j)), j);
       }
-      if (best_j < 0 || best > kMaxTriangulationDistance || best > 0.9 * second) continue;
+      if (!nearest.Accept(kMaxTriangulationDistance, 0.9)) continue;
+      const int best_j = nearest.index;
       const std::vector<ViewRay> views = {{a.cam_from_world, na}, {b.cam_from_world, b.features.normalized[best_j]}};
       const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
       if (!x || DepthIn(a.cam_from_world, *x) <= 0 || DepthIn(b.cam_from_world, *x) <= 0) continue;

@@ -22,22 +22,15 @@ std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector
     const int level = ref.features.keypoints[p.descriptor_kp].octave;
     const double radius = o.radius_px * std::pow(features.scale_factor, level);
     const std::uint8_t* desc = map.Descriptor(id);
-    int best = 256, second = 256, best_kp = -1;
+    NearestTwo nearest;
     for (int kp : features.InRadius(*px, radius, level - 1, level + 1)) {
       if (o.skip_keypoints && (*o.skip_keypoints)[kp]) continue;
-      const int d = DescriptorDistance(desc, features.Descriptor(kp));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_kp = kp;
-      } else if (d < second) {
-        second = d;
-      }
+      nearest.Offer(DescriptorDistance(desc, features.Descriptor(kp)), kp);
     }
-    if (best_kp < 0 || best > o.max_distance || best > o.ratio * second) continue;
-    if (best < best_dist[best_kp]) {
-      best_dist[best_kp] = best;
-      best_point[best_kp] = id;
+    if (!nearest.Accept(o.max_distance, o.ratio)) continue;
+    if (nearest.best < best_dist[nearest.index]) {
+      best_dist[nearest.index] = nearest.best;
+      best_point[nearest.index] = id;
     }
   }
   std::vector<ProjectedMatch> out;

@@ -13,20 +13,13 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
   const Keyframe& k = map.keyframes()[kf];
   std::vector<ProjectedMatch> candidates;
   for (size_t j = 0; j < features.size(); ++j) {
-    int best = 256, second = 256, best_id = -1;
+    NearestTwo nearest;
     for (size_t i = 0; i < k.features.size(); ++i) {
       const int id = k.point_of[i];
       if (id < 0 || map.points()[id].bad) continue;
-      const int d = DescriptorDistance(features.Descriptor(j), k.features.Descriptor(i));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_id = id;
-      } else if (d < second) {
-        second = d;
-      }
+      nearest.Offer(DescriptorDistance(features.Descriptor(j), k.features.Descriptor(i)), id);
     }
-    if (best_id >= 0 && best <= 50 && best < 0.75 * second) candidates.push_back({best_id, static_cast<int>(j), best});
+    if (nearest.Accept(50, 0.75)) candidates.push_back({nearest.index, static_cast<int>(j), nearest.best});
   }
   if (static_cast<int>(candidates.size()) < min_inliers) return out;
   std::vector<cv::Point3d> object;

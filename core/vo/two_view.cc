@@ -109,21 +109,14 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
   std::vector<int> dist_of_b(b.size(), 256);
   for (size_t i = 0; i < a.size(); ++i) {
     const cv::KeyPoint& kp = a.keypoints[i];
-    int best = 256, second = 256, best_j = -1;
+    NearestTwo nearest;
     for (int j : b.InRadius({kp.pt.x, kp.pt.y}, o.search_radius_px, kp.octave - 1, kp.octave + 1)) {
-      const int d = DescriptorDistance(a.Descriptor(i), b.Descriptor(j));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_j = j;
-      } else if (d < second) {
-        second = d;
-      }
+      nearest.Offer(DescriptorDistance(a.Descriptor(i), b.Descriptor(j)), j);
     }
-    if (best_j < 0 || best > o.max_descriptor_distance || best > o.ratio * second) continue;
-    if (best < dist_of_b[best_j]) {
-      dist_of_b[best_j] = best;
-      best_of_b[best_j] = static_cast<int>(i);
+    if (!nearest.Accept(o.max_descriptor_distance, o.ratio)) continue;
+    if (nearest.best < dist_of_b[nearest.index]) {
+      dist_of_b[nearest.index] = nearest.best;
+      best_of_b[nearest.index] = static_cast<int>(i);
     }
   }
   std::vector<std::pair<int, int>> matches;
