@@ -151,14 +151,9 @@ std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
 nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion, const EncoderModel& encoder,
                                     const std::vector<TrueCrossing>& crossings, size_t frames, size_t scans) {
   nlohmann::ordered_json j;
-  const TrueCrossing* first = nullptr;
-  const TrueCrossing* last = nullptr;
-  for (const TrueCrossing& c : crossings) {
-    if (c.pass != 0) continue;
-    if (!first) first = &c;
-    last = &c;
-  }
-  if (first && last && first != last) {
+  if (const std::optional<CrossingSpan> span = FirstPassSpan(crossings)) {
+    const TrueCrossing* first = span->first;
+    const TrueCrossing* last = span->last;
     const double d_gt = (last->xyz_m - first->xyz_m).norm();
     const double l_span = last->l_m - first->l_m;
     const double e_wheel = std::abs(l_span - d_gt);

@@ -47,4 +47,15 @@ std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& mo
   return out;
 }
 
+std::optional<CrossingSpan> FirstPassSpan(const std::vector<TrueCrossing>& crossings) {
+  CrossingSpan span;
+  for (const TrueCrossing& c : crossings) {
+    if (c.pass != 0) continue;
+    if (!span.first) span.first = &c;
+    span.last = &c;
+  }
+  if (!span.first || span.first == span.last) return std::nullopt;
+  return span;
+}
+
 }  // namespace trisense::sim

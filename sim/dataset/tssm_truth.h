@@ -3,6 +3,7 @@
 // edge by the GPR origin's ground track, in travel order, with the time, the
 // position, the true path length and the encoder reading at the crossing.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct TrueCrossing {
 };
 
 std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& motion, const EncoderModel& encoder);
+
+// The span of the paper's Table I: the first and the last crossing of the
+// first pass; nullopt when that pass crosses fewer than two edges.
+struct CrossingSpan {
+  const TrueCrossing* first = nullptr;
+  const TrueCrossing* last = nullptr;
+};
+std::optional<CrossingSpan> FirstPassSpan(const std::vector<TrueCrossing>& crossings);
 
 // `edge` column of truth/tssm.csv: plate * 4 + side.
 inline int EdgeId(const TrueCrossing& c) { return c.plate * 4 + c.side; }

@@ -25,15 +25,11 @@ Span FirstPass(const Scenario& s) {
   const CartMotion motion(s);
   const EncoderModel encoder(s.encoder, motion.path(), s.seed);
   const std::vector<TrueCrossing> crossings = FindCrossings(world, motion, encoder);
-  const TrueCrossing* first = nullptr;
-  const TrueCrossing* last = nullptr;
-  for (const TrueCrossing& c : crossings) {
-    if (c.pass != 0) continue;
-    if (!first) first = &c;
-    last = &c;
-  }
-  EXPECT_TRUE(first && last && first != last);
-  return {(last->xyz_m - first->xyz_m).norm(), last->s_m - first->s_m, last->l_m - first->l_m};
+  const std::optional<CrossingSpan> span = FirstPassSpan(crossings);
+  EXPECT_TRUE(span);
+  if (!span) return {0.0, 0.0, 0.0};
+  return {(span->last->xyz_m - span->first->xyz_m).norm(), span->last->s_m - span->first->s_m,
+          span->last->l_m - span->first->l_m};
 }
 
 TEST(WheelCalibration, PaperBridgeWheelErrorIsLikeTheDecksOfThePaper) {
