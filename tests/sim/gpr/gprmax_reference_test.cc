@@ -30,9 +30,8 @@ struct Findings {
   double edge50_left_m, edge50_right_m, ramp_width_m, rebar_apex_after_t0_ns;
 };
 
-// Early-time energy of each trace after removing the mean trace of the bare
-// deck (traces 8 to 15 cm from the plate, far from the rebar).
-std::vector<double> EarlyEnergy(const BScan& b) {
+// The mean trace of the bare deck (traces 8 to 15 cm from the plate, far from the rebar).
+std::vector<double> BareDeckMean(const BScan& b) {
   std::vector<double> mean(b.traces[0].size(), 0.0);
   int bare = 0;
   for (size_t i = 0; i < b.x_m.size(); ++i) {
@@ -42,6 +41,12 @@ std::vector<double> EarlyEnergy(const BScan& b) {
     }
   }
   for (double& m : mean) m /= bare;
+  return mean;
+}
+
+// Early-time energy of each trace after removing the bare deck's mean trace.
+std::vector<double> EarlyEnergy(const BScan& b) {
+  const std::vector<double> mean = BareDeckMean(b);
   const int k0 = static_cast<int>((b.t0_ns - 0.4) / b.dt_ns);
   const int k1 = static_cast<int>((b.t0_ns + 0.8) / b.dt_ns);
   std::vector<double> energy;
@@ -83,19 +88,12 @@ Findings Measure(const BScan& b) {
   for (size_t i = 0; i < b.x_m.size(); ++i) {
     if (std::abs(b.x_m[i] - 0.65) < std::abs(b.x_m[over] - 0.65)) over = i;
   }
-  std::vector<double> mean(b.traces[0].size(), 0.0);
-  int bare = 0;
-  for (size_t i = 0; i < b.x_m.size(); ++i) {
-    if (b.x_m[i] <= 0.17) {
-      for (size_t k = 0; k < mean.size(); ++k) mean[k] += b.traces[i][k];
-      ++bare;
-    }
-  }
+  const std::vector<double> mean = BareDeckMean(b);
   const int k0 = static_cast<int>((b.t0_ns + 0.9) / b.dt_ns);
   const int k1 = static_cast<int>((b.t0_ns + 2.2) / b.dt_ns);
   double weighted = 0.0, total = 0.0;
   for (int k = k0; k <= k1; ++k) {
-    const double e = std::pow(b.traces[over][k] - mean[k] / bare, 2);
+    const double e = std::pow(b.traces[over][k] - mean[k], 2);
     weighted += k * b.dt_ns * e;
     total += e;
   }
