@@ -5,6 +5,8 @@
 // made on both B-scans.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -172,9 +174,37 @@ TEST_F(GprmaxReference, OurMeasurementsReproduceTheReferenceFindings) {
   EXPECT_NEAR(f.rebar_apex_after_t0_ns, findings["rebar_apex_after_t0_ns"].get<double>(), reference_.dt_ns);
 }
 
+// The two early-time energy profiles across the plate, each over its own
+// level on the plate, every 1 cm: R the reference, F the fast model, * both.
+void PlotProfiles(const BScan& reference, const BScan& model) {
+  const auto normalised = [](std::vector<double> e) {
+    std::vector<double> sorted = e;
+    std::sort(sorted.begin(), sorted.end());
+    const double top = sorted[sorted.size() * 9 / 10];
+    for (double& v : e) v /= top;
+    return e;
+  };
+  const std::vector<double> r = normalised(EarlyEnergy(reference)), f = normalised(EarlyEnergy(model));
+  constexpr int kWidth = 50;
+  std::printf("x m     ref   fast  0%*s100 %%\n", kWidth - 1, "");
+  double next = reference.x_m.front();
+  for (size_t i = 0; i < reference.x_m.size(); ++i) {
+    if (reference.x_m[i] + 1e-9 < next) continue;
+    next += 0.01;
+    std::string line(kWidth + 1, ' ');
+    const int cr = std::clamp(static_cast<int>(std::lround(r[i] * kWidth)), 0, kWidth);
+    const int cf = std::clamp(static_cast<int>(std::lround(f[i] * kWidth)), 0, kWidth);
+    line[cr] = 'R';
+    line[cf] = cf == cr ? '*' : 'F';
+    std::printf("%.3f  %4.2f  %4.2f  |%s\n", reference.x_m[i], r[i], f[i], line.c_str());
+  }
+}
+
 TEST_F(GprmaxReference, FastModelMatchesTheReference) {
   const Findings ref = Measure(reference_);
-  const Findings model = Measure(Model(meta_, true));
+  const BScan fast = Model(meta_, true);
+  const Findings model = Measure(fast);
+  PlotProfiles(reference_, fast);
   std::printf("                      reference   fast model\n");
   std::printf("50%% energy, left m    %.4f      %.4f\n", ref.edge50_left_m, model.edge50_left_m);
   std::printf("50%% energy, right m   %.4f      %.4f\n", ref.edge50_right_m, model.edge50_right_m);
