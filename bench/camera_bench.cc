@@ -23,13 +23,13 @@ struct Fixture {
 
   static Scenario Load(int w, int h) {
     Scenario s = trisense::sim::LoadScenario("", {{"camera.width_px", std::to_string(w)},
-                                                   {"camera.height_px", std::to_string(h)}})
+                                                  {"camera.height_px", std::to_string(h)}})
                      .value();
     return s;
   }
   static trisense::core::CameraModel Camera(const Scenario& s) {
-    trisense::core::CameraModel c =
-        trisense::core::CameraModel::FromHfov(s.camera.width_px, s.camera.height_px, s.camera.hfov_deg);
+    trisense::core::CameraModel c = trisense::core::CameraModel::FromHfov(
+        s.camera.width_px, s.camera.height_px, s.camera.hfov_deg);
     c.k1 = s.camera.k1;
     c.k2 = s.camera.k2;
     return c;
@@ -46,22 +46,33 @@ struct Fixture {
 void BM_EmbreePrimaryRays(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(f.renderer.TraceOnly(f.pose, 1));
-  const double rays = static_cast<double>(state.range(0) * state.range(1)) * f.scenario.camera.supersampling *
-                      f.scenario.camera.supersampling;
-  state.counters["rays_per_s"] = benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
+  const double rays = static_cast<double>(state.range(0) * state.range(1)) *
+                      f.scenario.camera.supersampling * f.scenario.camera.supersampling;
+  state.counters["rays_per_s"] =
+      benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_RenderFrame(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    trisense::core::ImageRgb8 image = f.renderer.Render(f.pose, f.scenario.camera.noise_sigma, 7, 1);
+    trisense::core::ImageRgb8 image =
+        f.renderer.Render(f.pose, f.scenario.camera.noise_sigma, 7, 1);
     benchmark::DoNotOptimize(image.data.data());
   }
-  state.counters["frames_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-BENCHMARK(BM_EmbreePrimaryRays)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderFrame)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreePrimaryRays)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderFrame)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

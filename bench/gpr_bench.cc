@@ -20,13 +20,14 @@ std::vector<AntennaPose> Line(int scans, double spm) {
 }
 
 void BM_SimulateBscan(benchmark::State& state) {
-  const Scenario s = trisense::sim::LoadScenario("", {{"gpr.samples", std::to_string(state.range(0))}}).value();
+  const Scenario s =
+      trisense::sim::LoadScenario("", {{"gpr.samples", std::to_string(state.range(0))}}).value();
   const World world(s);
   const GprModel model(s.gpr, world);
   const std::vector<AntennaPose> poses = Line(2000, s.gpr.scans_per_m);
   for (auto _ : state) benchmark::DoNotOptimize(model.BScan(poses, 1, 1).data());
-  state.counters["scans_per_s"] =
-      benchmark::Counter(static_cast<double>(poses.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(poses.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_SimulateBscan)->Arg(1024)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();

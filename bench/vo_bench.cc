@@ -29,9 +29,11 @@ const Frames& Rendered(int width, int height) {
   static std::map<std::pair<int, int>, Frames> cache;
   auto [it, fresh] = cache.try_emplace({width, height});
   if (!fresh) return it->second;
-  const sim::Scenario s = sim::LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
-                                            {{"camera.width_px", std::to_string(width)}, {"camera.height_px", std::to_string(height)}})
-                              .value();
+  const sim::Scenario s =
+      sim::LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
+                        {{"camera.width_px", std::to_string(width)},
+                         {"camera.height_px", std::to_string(height)}})
+          .value();
   const sim::World world(s);
   const sim::CartMotion motion(s);
   Frames& f = it->second;
@@ -39,9 +41,12 @@ const Frames& Rendered(int width, int height) {
   f.fps = s.camera.fps;
   const sim::CameraRenderer renderer(world, f.camera, s.camera.supersampling);
   for (int k = 0; k < 40; ++k) {
-    const core::ImageRgb8 rgb = renderer.Render(motion.DeckFromCamera(k / s.camera.fps), s.camera.noise_sigma, k, 0);
+    const core::ImageRgb8 rgb =
+        renderer.Render(motion.DeckFromCamera(k / s.camera.fps), s.camera.noise_sigma, k, 0);
     cv::Mat gray;
-    cv::cvtColor(cv::Mat(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data())), gray, cv::COLOR_RGB2GRAY);
+    cv::cvtColor(
+        cv::Mat(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data())), gray,
+        cv::COLOR_RGB2GRAY);
     f.gray.push_back(gray);
   }
   return f;
@@ -53,9 +58,11 @@ void BM_OrbExtract(benchmark::State& state) {
   const core::ExtractorOptions options;
   size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(core::ExtractFeatures(f.gray[k++ % f.gray.size()], f.camera, options).size());
+    benchmark::DoNotOptimize(
+        core::ExtractFeatures(f.gray[k++ % f.gray.size()], f.camera, options).size());
   }
-  state.counters["frames_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // One pass over the frames per iteration, timed per frame.
@@ -64,18 +71,23 @@ void BM_TrackFrame(benchmark::State& state) {
   const Frames& f = Rendered(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
     core::VisualOdometry vo(f.camera, core::VoOptions());
-    for (size_t k = 0; k < f.gray.size(); ++k) vo.AddFrame(static_cast<int>(k), k / f.fps, f.gray[k]);
+    for (size_t k = 0; k < f.gray.size(); ++k)
+      vo.AddFrame(static_cast<int>(k), k / f.fps, f.gray[k]);
     benchmark::DoNotOptimize(vo.map().keyframes().size());
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * f.gray.size()));
-  state.counters["frames_per_s"] =
-      benchmark::Counter(static_cast<double>(f.gray.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["camera_rate_x"] = benchmark::Counter(static_cast<double>(f.gray.size()) / f.fps,
-                                                       benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(f.gray.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["camera_rate_x"] = benchmark::Counter(
+      static_cast<double>(f.gray.size()) / f.fps, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_OrbExtract)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TrackFrame)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_TrackFrame)
+    ->Args({640, 480})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
 
 }  // namespace
 

@@ -28,15 +28,19 @@ std::vector<Traversal> Traversals(const std::vector<Crossing>& crossings) {
 
 }  // namespace
 
-CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::vector<Crossing>& crossings,
-                                 const std::vector<Eigen::Vector3d>& g, double metres_per_unit, const CorrespondenceOptions& o) {
+CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars,
+                                 const std::vector<Crossing>& crossings,
+                                 const std::vector<Eigen::Vector3d>& g, double metres_per_unit,
+                                 const CorrespondenceOptions& o) {
   CorrespondenceResult result;
   const std::vector<Traversal> t = Traversals(crossings);
   const int n = static_cast<int>(t.size()), m = static_cast<int>(bars.size());
   result.bars = m;
   result.traversals = n;
   if (n == 0 || m == 0) return result;
-  const auto length = [&](const Crossing& a, const Crossing& b) { return metres_per_unit * TrackLength(g, a.k, a.alpha, b.k, b.alpha); };
+  const auto length = [&](const Crossing& a, const Crossing& b) {
+    return metres_per_unit * TrackLength(g, a.k, a.alpha, b.k, b.alpha);
+  };
   const auto pair_cost = [&](int i, int j) {
     const double camera = length(t[i].enter, t[i].leave);
     return std::abs(bars[j].length_m() - camera) / bars[j].length_m();
@@ -49,7 +53,8 @@ CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::v
   };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> best(n, std::vector<double>(m, inf));
-  std::vector<std::vector<std::pair<int, int>>> from(n, std::vector<std::pair<int, int>>(m, {-1, -1}));
+  std::vector<std::vector<std::pair<int, int>>> from(n,
+                                                     std::vector<std::pair<int, int>>(m, {-1, -1}));
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < m; ++j) {
       const double c = pair_cost(i, j);
@@ -60,7 +65,8 @@ CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::v
       for (int i0 = 0; i0 < i; ++i0) {
         for (int j0 = 0; j0 < j; ++j0) {
           if (best[i0][j0] == inf) continue;
-          const double cand = best[i0][j0] + c + step_cost(i0, j0, i, j) + o.skip_cost * ((i - i0 - 1) + (j - j0 - 1));
+          const double cand = best[i0][j0] + c + step_cost(i0, j0, i, j) +
+                              o.skip_cost * ((i - i0 - 1) + (j - j0 - 1));
           if (cand < b) {
             b = cand;
             f = {i0, j0};
@@ -84,7 +90,8 @@ CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::v
     }
   }
   std::vector<std::pair<int, int>> pairs;
-  for (std::pair<int, int> at = end; at.first >= 0; at = from[at.first][at.second]) pairs.push_back(at);
+  for (std::pair<int, int> at = end; at.first >= 0; at = from[at.first][at.second])
+    pairs.push_back(at);
   std::reverse(pairs.begin(), pairs.end());
   for (const auto& [i, j] : pairs) {
     result.tssms.push_back({0, t[i].enter, bars[j].start_scan, bars[j].start_m});

@@ -17,16 +17,16 @@ namespace trisense::core {
 
 // A three-sensor synchronisation moment: a camera crossing matched to a bar end.
 struct Tssm {
-  int p = 0;                // 1-based, in travel order
-  Crossing crossing;        // camera side (virtual pose)
-  double scan = 0.0;        // GPR side: fractional scan j_p
-  double l_m = 0.0;         // encoder reading l_(j_p)
+  int p = 0;          // 1-based, in travel order
+  Crossing crossing;  // camera side (virtual pose)
+  double scan = 0.0;  // GPR side: fractional scan j_p
+  double l_m = 0.0;   // encoder reading l_(j_p)
 };
 
 struct CorrespondenceOptions {
-  double skip_cost = 0.5;        // for leaving a bar or a traversal unmatched
-  double max_length_error = 0.3; // a pair whose lengths differ more (relative) is not a match
-  double max_step_error = 0.3;   // nor one whose distance from the previous pair differs more
+  double skip_cost = 0.5;         // for leaving a bar or a traversal unmatched
+  double max_length_error = 0.3;  // a pair whose lengths differ more (relative) is not a match
+  double max_step_error = 0.3;    // nor one whose distance from the previous pair differs more
 };
 
 struct CorrespondenceResult {
@@ -34,8 +34,9 @@ struct CorrespondenceResult {
   int bars = 0, traversals = 0, matched = 0;
 };
 
-CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars, const std::vector<Crossing>& crossings,
-                                 const std::vector<Eigen::Vector3d>& gpr_track, double metres_per_unit,
-                                 const CorrespondenceOptions& options = {});
+CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars,
+                                 const std::vector<Crossing>& crossings,
+                                 const std::vector<Eigen::Vector3d>& gpr_track,
+                                 double metres_per_unit, const CorrespondenceOptions& options = {});
 
 }  // namespace trisense::core

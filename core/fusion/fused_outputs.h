@@ -18,8 +18,10 @@ Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrac
 // j,l_m,x_m,y_m,z_m,qx,qy,qz,qw: the GPR frame's pose in W for every scan.
 Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans);
 // p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin.
-Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms, const CameraTrack& track);
+Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,
+                  const CameraTrack& track);
 // Map points (grey) and plate pattern points (red), metric, frame W.
-Status WriteLandmarksPly(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points, const PlateMap& plates);
+Status WriteLandmarksPly(const std::filesystem::path& path,
+                         const std::vector<Eigen::Vector3d>& points, const PlateMap& plates);
 
 }  // namespace trisense::core

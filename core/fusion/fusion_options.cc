@@ -16,7 +16,8 @@ Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
   if (!root->IsMap()) return Status::Error(file + ": expected a map of fusion keys");
   // Each key and the field it sets.
   const std::map<std::string, std::function<Status(const YAML::Node&, const std::string&)>> keys = {
-      {"use_plate_size", [&](const YAML::Node& n, const std::string& where) {
+      {"use_plate_size",
+       [&](const YAML::Node& n, const std::string& where) {
          try {
            o.use_plate_size = n.as<bool>();
            return Status::Ok();
@@ -24,7 +25,8 @@ Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
            return Status::Error(where + ": expected true or false");
          }
        }},
-      {"vo_import", [&](const YAML::Node& n, const std::string&) {
+      {"vo_import",
+       [&](const YAML::Node& n, const std::string&) {
          o.vo_import = n.as<std::string>();
          return Status::Ok();
        }},

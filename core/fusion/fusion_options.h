@@ -18,7 +18,8 @@ struct FusionOptions {
   bool use_plate_size = false;  // the catalogue's nominal plate size as a metric constraint
   Eq10Options eq10;             // the penalised optimisation and its continuation
   int max_resync_rounds = 3;    // re-sync and re-optimise at most this many times
-  int observations_per_frame = 40;  // reprojections a non-keyframe brings to C (keyframes bring all)
+  int observations_per_frame =
+      40;  // reprojections a non-keyframe brings to C (keyframes bring all)
   double resync_tolerance_scans = 0.1;  // stop when no frame's scan moves more than this
 };
 

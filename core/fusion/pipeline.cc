@@ -72,9 +72,9 @@ struct State {
   Rig rig;
   VoResult vo;
   CameraTrack track;
-  std::vector<int> track_of_frame;          // -1 where the frame has no pose
+  std::vector<int> track_of_frame;  // -1 where the frame has no pose
   std::vector<Eigen::Vector3d> points;
-  std::vector<int> anchor;                  // first track index that sees each point
+  std::vector<int> anchor;  // first track index that sees each point
   std::vector<TrackObservation> observations;
   PlateMap plates;
   std::vector<Tssm> tssms;
@@ -98,12 +98,16 @@ std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has) {
 void Refresh(State& s) {
   std::vector<char> has;
   TriangulatePlates(s.plates, FramePoses(s, &has));
-  const std::vector<Crossing> crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  const std::vector<Crossing> crossings =
+      FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
   for (Tssm& t : s.tssms) {
     const Crossing* best = nullptr;
     for (const Crossing& c : crossings) {
-      if (c.plate != t.crossing.plate || c.side != t.crossing.side || c.entering != t.crossing.entering) continue;
-      if (!best || std::abs(c.t_s - t.crossing.t_s) < std::abs(best->t_s - t.crossing.t_s)) best = &c;
+      if (c.plate != t.crossing.plate || c.side != t.crossing.side ||
+          c.entering != t.crossing.entering)
+        continue;
+      if (!best || std::abs(c.t_s - t.crossing.t_s) < std::abs(best->t_s - t.crossing.t_s))
+        best = &c;
     }
     if (best && std::abs(best->t_s - t.crossing.t_s) < 1.0) t.crossing = *best;
   }
@@ -111,7 +115,8 @@ void Refresh(State& s) {
 
 // The plates' pattern for the plate-size constraint: each edge's colour
 // changes lie a whole number of checker cells from its first corner.
-void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz, std::vector<TrackObservation>* obs,
+void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
+                        std::vector<TrackObservation>* obs,
                         std::vector<PatternDistance>* distances) {
   const double cell = s.rig.landmarks.checker_cell_m;
   std::vector<int> slot(s.plates.points.size(), -1);
@@ -124,7 +129,8 @@ void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz, std::
       for (size_t i = 0; i < s.plates.points.size(); ++i) {
         const EdgePoint& p = s.plates.points[i];
         if (p.plate != plate.id || p.side != side || !p.valid) continue;
-        const int index = static_cast<int>(std::lround(edge.direction.dot(p.xyz - corner.xyz) / cell));
+        const int index =
+            static_cast<int>(std::lround(edge.direction.dot(p.xyz - corner.xyz) / cell));
         if (index <= 0) continue;
         if (slot[i] < 0) {
           slot[i] = static_cast<int>(xyz->size());
@@ -148,8 +154,8 @@ void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz, std::
 
 }  // namespace
 
-Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, const FusionOptions& options,
-                             const StageProgressFn& progress) {
+Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
+                             const FusionOptions& options, const StageProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   Expected<StagedDir> fused = StagedDir::Create(out_dir / "fused");
   if (!fused.ok()) return fused.status();
@@ -186,7 +192,10 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
   // vo
   auto t0 = std::chrono::steady_clock::now();
   Expected<VoResult> vo = options.vo_import.empty()
-                              ? RunVisualOdometry(dataset, options.vo, [&](size_t d, size_t n) { if (progress) progress("vo", d, n); })
+                              ? RunVisualOdometry(dataset, options.vo,
+                                                  [&](size_t d, size_t n) {
+                                                    if (progress) progress("vo", d, n);
+                                                  })
                               : ImportVisualOdometry(options.vo_import, s.camera, *frames);
   if (!vo.ok()) return vo.status();
   s.vo = std::move(*vo);
@@ -210,19 +219,26 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
     const FrameResult& f = s.vo.frames[s.track.frame[k]];
     // Keyframes bring all their observations to C; the frames between them a
     // spread-out subset, enough to hold their pose (and keep the problem small).
-    const size_t stride = f.keyframe ? 1 : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
+    const size_t stride =
+        f.keyframe ? 1
+                   : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
     for (size_t i = 0; i < f.observations.size(); ++i) {
       const FrameObservation& o = f.observations[i];
       if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
-      if (i % stride == 0) s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
+      if (i % stride == 0)
+        s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
     }
   }
 
   // gpr_events
   t0 = std::chrono::steady_clock::now();
   Expected<GprEvents> events = DetectPlateBars(*dzt, GprEventOptions());
-  if (!events.ok()) return Status::Error((dataset / "gpr" / "line.dzt").string() + ": " + events.status().message());
-  stages["gpr_events"] = {{"wall_s", Since(t0)}, {"bars", events->bars.size()}, {"time_zero_sample", events->time_zero_sample}};
+  if (!events.ok())
+    return Status::Error((dataset / "gpr" / "line.dzt").string() + ": " +
+                         events.status().message());
+  stages["gpr_events"] = {{"wall_s", Since(t0)},
+                          {"bars", events->bars.size()},
+                          {"time_zero_sample", events->time_zero_sample}};
   if (events->bars.empty()) return finish("no plate bars found in the radargram");
 
   // image_edges
@@ -250,27 +266,40 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
   for (const PlateEdges& p : s.plates.plates) {
     for (const EdgeLine& e : p.edges) edges += e.valid;
   }
-  stages["image_edges"] = {{"wall_s", Since(t0)}, {"sightings", sighted}, {"plates", s.plates.plates.size()}, {"edge_lines", edges}};
+  stages["image_edges"] = {{"wall_s", Since(t0)},
+                           {"sightings", sighted},
+                           {"plates", s.plates.plates.size()},
+                           {"edge_lines", edges}};
   if (edges == 0) return finish("no plate edges found in the images");
 
   // virtual_poses and correspondence, at the scale the camera height suggests.
   t0 = std::chrono::steady_clock::now();
-  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.deck_normal, s.plates.deck_offset);
-  const std::vector<Crossing> crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
-  stages["virtual_poses"] = {{"wall_s", Since(t0)}, {"crossings", crossings.size()}, {"metres_per_unit_from_height", s.metres_per_unit}};
+  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.deck_normal,
+                                              s.plates.deck_offset);
+  const std::vector<Crossing> crossings =
+      FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  stages["virtual_poses"] = {{"wall_s", Since(t0)},
+                             {"crossings", crossings.size()},
+                             {"metres_per_unit_from_height", s.metres_per_unit}};
   t0 = std::chrono::steady_clock::now();
   const CorrespondenceResult corr =
-      MatchEvents(events->bars, crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit), s.metres_per_unit);
+      MatchEvents(events->bars, crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
+                  s.metres_per_unit);
   s.tssms = corr.tssms;
-  stages["correspondence"] = {{"wall_s", Since(t0)}, {"bars", corr.bars}, {"traversals", corr.traversals}, {"matched_plates", corr.matched},
+  stages["correspondence"] = {{"wall_s", Since(t0)},
+                              {"bars", corr.bars},
+                              {"traversals", corr.traversals},
+                              {"matched_plates", corr.matched},
                               {"tssms", s.tssms.size()}};
-  if (corr.matched < 2) return finish("fewer than two plate crossings matched between camera and GPR");
+  if (corr.matched < 2)
+    return finish("fewer than two plate crossings matched between camera and GPR");
 
   // scale: one global scale first (for the ablation), then the paper's local scales.
   t0 = std::chrono::steady_clock::now();
   {
     State global = s;
-    ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr, global.metres_per_unit)),
+    ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr,
+                                                           global.metres_per_unit)),
                 global.track, global.points, global.anchor);
     global.metres_per_unit = 1.0;
     Refresh(global);
@@ -279,13 +308,16 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
   json segments = json::array();
   for (int pass = 0; pass < 2; ++pass) {
     // The second pass corrects what the first left over (the GPR offset is now metric).
-    const LocalScales scales = EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
+    const LocalScales scales =
+        EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
     if (scales.per_track.empty()) return finish("the matched crossings give no local scale");
     ApplyScales(scales, s.track, s.points, s.anchor);
     s.metres_per_unit = 1.0;
     Refresh(s);
     if (pass == 0) {
-      for (const ScaleSegment& seg : scales.segments) segments.push_back({{"p_from", seg.p_from}, {"p_to", seg.p_to}, {"metres_per_unit", seg.scale}});
+      for (const ScaleSegment& seg : scales.segments)
+        segments.push_back(
+            {{"p_from", seg.p_from}, {"p_to", seg.p_to}, {"metres_per_unit", seg.scale}});
     }
   }
   stages["scale"] = {{"wall_s", Since(t0)}, {"segments", segments}, {"tssms", TssmJson(s.tssms)}};
@@ -320,29 +352,41 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir, c
     Refresh(s);
     json solves = json::array();
     for (const Eq10Step& st : steps) {
-      solves.push_back({{"alpha", st.alpha}, {"beta", st.beta}, {"iterations", st.iterations}, {"initial_cost", st.initial_cost},
-                        {"final_cost", st.final_cost}, {"max_g", st.max_g}, {"rms_f", st.rms_f}, {"kappa", st.kappa},
-                        {"seconds", st.seconds}, {"termination", st.termination}});
+      solves.push_back({{"alpha", st.alpha},
+                        {"beta", st.beta},
+                        {"iterations", st.iterations},
+                        {"initial_cost", st.initial_cost},
+                        {"final_cost", st.final_cost},
+                        {"max_g", st.max_g},
+                        {"rms_f", st.rms_f},
+                        {"kappa", st.kappa},
+                        {"seconds", st.seconds},
+                        {"termination", st.termination}});
     }
     // Re-sync: the association of frames to scans from the optimised track.
     const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), spm);
     double change = 0.0;
-    for (size_t k = 0; k < next.scan.size(); ++k) change = std::max(change, std::abs(next.scan[k] - sync.scan[k]));
+    for (size_t k = 0; k < next.scan.size(); ++k)
+      change = std::max(change, std::abs(next.scan[k] - sync.scan[k]));
     sync = next;
-    rounds.push_back({{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
+    rounds.push_back(
+        {{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
     if (round == 0) stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
     // Later rounds start where the last one ended.
     eq10.alpha0 = steps.back().alpha;
     eq10.beta0 = steps.back().beta;
     if (change < options.resync_tolerance_scans) break;
   }
-  stages["optimize"] = {{"wall_s", Since(t0)}, {"rounds", rounds}, {"kappa", problem.kappa},
+  stages["optimize"] = {{"wall_s", Since(t0)},
+                        {"rounds", rounds},
+                        {"kappa", problem.kappa},
                         {"pattern_distances", pattern_distances.size()}};
   summary.encoder_scale = problem.kappa;
 
   // georef
   t0 = std::chrono::steady_clock::now();
-  const std::vector<GeorefScan> scans = Georeference(dzt->scans(), spm, s.track, sync, s.rig.cam_from_gpr);
+  const std::vector<GeorefScan> scans =
+      Georeference(dzt->scans(), spm, s.track, sync, s.rig.cam_from_gpr);
   stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}};
   TS_RETURN_IF_ERROR(WriteCameraTrajectory(fused->path() / "camera_trajectory.tum", s.track));
   TS_RETURN_IF_ERROR(WriteGprScans(fused->path() / "gpr_scans.csv", scans));

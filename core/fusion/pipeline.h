@@ -18,9 +18,9 @@ using StageProgressFn = std::function<void(const std::string& stage, size_t done
 
 struct FusionSummary {
   bool ok = false;
-  std::string reason;      // why the fusion failed, when !ok (a result, not a crash)
+  std::string reason;  // why the fusion failed, when !ok (a result, not a crash)
   VoStats vo;
-  int tssms = 0;           // matched three-sensor synchronisation moments
+  int tssms = 0;               // matched three-sensor synchronisation moments
   double encoder_scale = 1.0;  // kappa: encoder distance / true distance (1 unless estimated)
   double wall_s = 0.0;
 };
@@ -28,7 +28,8 @@ struct FusionSummary {
 // Runs the fusion on `dataset` and writes `out_dir`/fused. Bad input (a
 // missing or malformed file) is an error; a fusion that cannot reach a
 // result returns ok = false with the reason, and writes what it has.
-Expected<FusionSummary> Fuse(const std::filesystem::path& dataset, const std::filesystem::path& out_dir,
-                             const FusionOptions& options, const StageProgressFn& progress = {});
+Expected<FusionSummary> Fuse(const std::filesystem::path& dataset,
+                             const std::filesystem::path& out_dir, const FusionOptions& options,
+                             const StageProgressFn& progress = {});
 
 }  // namespace trisense::core

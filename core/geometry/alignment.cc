@@ -6,7 +6,8 @@
 
 namespace trisense::core {
 
-Sim3d AlignUmeyama(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, bool with_scale) {
+Sim3d AlignUmeyama(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                   bool with_scale) {
   TS_CHECK(a.size() == b.size() && a.size() >= 3) << "alignment needs three or more point pairs";
   const double n = static_cast<double>(a.size());
   Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();

@@ -9,17 +9,17 @@
 namespace trisense::core {
 
 struct CameraModel {
-  int width = 640;      // image width in pixels
-  int height = 480;     // image height in pixels
-  double fx = 500.0;    // focal length along x, pixels
-  double fy = 500.0;    // focal length along y, pixels
-  double cx = 319.5;    // principal point x, pixels
-  double cy = 239.5;    // principal point y, pixels
-  double k1 = 0.0;      // radial distortion, r^2 term
-  double k2 = 0.0;      // radial distortion, r^4 term
-  double p1 = 0.0;      // tangential distortion
-  double p2 = 0.0;      // tangential distortion
-  double fps = 10.0;    // frame rate of the camera clock, Hz
+  int width = 640;    // image width in pixels
+  int height = 480;   // image height in pixels
+  double fx = 500.0;  // focal length along x, pixels
+  double fy = 500.0;  // focal length along y, pixels
+  double cx = 319.5;  // principal point x, pixels
+  double cy = 239.5;  // principal point y, pixels
+  double k1 = 0.0;    // radial distortion, r^2 term
+  double k2 = 0.0;    // radial distortion, r^4 term
+  double p1 = 0.0;    // tangential distortion
+  double p2 = 0.0;    // tangential distortion
+  double fps = 10.0;  // frame rate of the camera clock, Hz
 
   // A camera with the given horizontal field of view and a centred principal point.
   static CameraModel FromHfov(int width_px, int height_px, double hfov_deg);

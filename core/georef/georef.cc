@@ -4,8 +4,8 @@
 
 namespace trisense::core {
 
-std::vector<GeorefScan> Georeference(int scans, double spm, const CameraTrack& track, const FrameSync& sync,
-                                     const Rigid3d& cam_from_gpr) {
+std::vector<GeorefScan> Georeference(int scans, double spm, const CameraTrack& track,
+                                     const FrameSync& sync, const Rigid3d& cam_from_gpr) {
   std::vector<GeorefScan> out;
   if (track.cam_from_world.empty() || sync.scan.size() != track.cam_from_world.size()) return out;
   // The frames' scans, made non-decreasing (a standing cart may step back by rounding).
@@ -25,7 +25,10 @@ std::vector<GeorefScan> Georeference(int scans, double spm, const CameraTrack& t
       cam_from_world = track.cam_from_world.back();
       s.clamped = j > scan.back();
     } else {
-      const size_t k = static_cast<size_t>(std::upper_bound(scan.begin(), scan.end(), static_cast<double>(j)) - scan.begin()) - 1;
+      const size_t k =
+          static_cast<size_t>(std::upper_bound(scan.begin(), scan.end(), static_cast<double>(j)) -
+                              scan.begin()) -
+          1;
       const size_t k1 = std::min(k + 1, n - 1);
       const double span = scan[k1] - scan[k];
       const double a = span > 0 ? (j - scan[k]) / span : 0.0;

@@ -20,7 +20,7 @@ struct GeorefScan {
   bool clamped = false;  // outside the frames' span
 };
 
-std::vector<GeorefScan> Georeference(int scans, double scans_per_m, const CameraTrack& track, const FrameSync& sync,
-                                     const Rigid3d& cam_from_gpr);
+std::vector<GeorefScan> Georeference(int scans, double scans_per_m, const CameraTrack& track,
+                                     const FrameSync& sync, const Rigid3d& cam_from_gpr);
 
 }  // namespace trisense::core

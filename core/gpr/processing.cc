@@ -51,7 +51,8 @@ void ApplyTimeZero(Bscan& b, int zero_sample) {
   const int samples = b.samples - zero_sample;
   std::vector<float> out(static_cast<size_t>(samples) * b.scans);
   for (int s = 0; s < b.scans; ++s) {
-    std::copy_n(&b.data[static_cast<size_t>(s) * b.samples + zero_sample], samples, &out[static_cast<size_t>(s) * samples]);
+    std::copy_n(&b.data[static_cast<size_t>(s) * b.samples + zero_sample], samples,
+                &out[static_cast<size_t>(s) * samples]);
   }
   b.data = std::move(out);
   b.samples = samples;
@@ -89,7 +90,8 @@ void RemoveBackground(Bscan& b, int window_scans) {
   std::vector<double> prefix(static_cast<size_t>(b.scans + 1) * b.samples, 0.0);
   for (int s = 0; s < b.scans; ++s) {
     for (int k = 0; k < b.samples; ++k) {
-      prefix[static_cast<size_t>(s + 1) * b.samples + k] = prefix[static_cast<size_t>(s) * b.samples + k] + in.At(s, k);
+      prefix[static_cast<size_t>(s + 1) * b.samples + k] =
+          prefix[static_cast<size_t>(s) * b.samples + k] + in.At(s, k);
     }
   }
   const int half = window_scans / 2;
@@ -97,7 +99,8 @@ void RemoveBackground(Bscan& b, int window_scans) {
     const int lo = std::max(0, s - half);
     const int hi = std::min(b.scans, s + half + 1);
     for (int k = 0; k < b.samples; ++k) {
-      const double sum = prefix[static_cast<size_t>(hi) * b.samples + k] - prefix[static_cast<size_t>(lo) * b.samples + k];
+      const double sum = prefix[static_cast<size_t>(hi) * b.samples + k] -
+                         prefix[static_cast<size_t>(lo) * b.samples + k];
       b.At(s, k) = static_cast<float>(in.At(s, k) - sum / (hi - lo));
     }
   }
@@ -117,7 +120,8 @@ void GainAgc(Bscan& b, double window_ns) {
   std::vector<double> prefix(b.samples + 1);
   for (int s = 0; s < b.scans; ++s) {
     prefix[0] = 0.0;
-    for (int k = 0; k < b.samples; ++k) prefix[k + 1] = prefix[k] + static_cast<double>(b.At(s, k)) * b.At(s, k);
+    for (int k = 0; k < b.samples; ++k)
+      prefix[k + 1] = prefix[k] + static_cast<double>(b.At(s, k)) * b.At(s, k);
     std::vector<float> out(b.samples);
     for (int k = 0; k < b.samples; ++k) {
       const int lo = std::max(0, k - half);

@@ -12,9 +12,9 @@ namespace trisense::core {
 struct Bscan {
   int samples = 0;
   int scans = 0;
-  double dt_ns = 0.0;             // sample interval
-  double t_first_ns = 0.0;        // time of sample 0 relative to time zero
-  std::vector<float> data;        // data[scan * samples + k]
+  double dt_ns = 0.0;       // sample interval
+  double t_first_ns = 0.0;  // time of sample 0 relative to time zero
+  std::vector<float> data;  // data[scan * samples + k]
 
   float& At(int scan, int k) { return data[static_cast<size_t>(scan) * samples + k]; }
   float At(int scan, int k) const { return data[static_cast<size_t>(scan) * samples + k]; }

@@ -32,21 +32,25 @@ std::string Number(double v) {
 ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
   const int plot_w = std::max(1, std::min(b.scans, style.max_width_px));
   const int plot_h = style.height_px;
-  cv::Mat canvas(plot_h + kTop + kBottom, plot_w + kLeft + kRight, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat canvas(plot_h + kTop + kBottom, plot_w + kLeft + kRight, CV_8UC3,
+                 cv::Scalar(255, 255, 255));
   // Clip level from the amplitude distribution.
   std::vector<float> mags;
   mags.reserve(b.data.size() / 7 + 1);
   for (size_t i = 0; i < b.data.size(); i += 7) mags.push_back(std::abs(b.data[i]));
   float clip = 1.0f;
   if (!mags.empty()) {
-    const size_t idx = std::min(mags.size() - 1, static_cast<size_t>(style.clip_percentile / 100.0 * mags.size()));
+    const size_t idx =
+        std::min(mags.size() - 1, static_cast<size_t>(style.clip_percentile / 100.0 * mags.size()));
     std::nth_element(mags.begin(), mags.begin() + idx, mags.end());
     clip = std::max(1e-12f, mags[idx]);
   }
   for (int y = 0; y < plot_h; ++y) {
-    const int k = std::min(b.samples - 1, static_cast<int>(static_cast<double>(y) * b.samples / plot_h));
+    const int k =
+        std::min(b.samples - 1, static_cast<int>(static_cast<double>(y) * b.samples / plot_h));
     for (int x = 0; x < plot_w; ++x) {
-      const int s = std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / plot_w));
+      const int s =
+          std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / plot_w));
       const float v = std::clamp(b.At(s, k) / clip, -1.0f, 1.0f);
       const auto g = static_cast<std::uint8_t>(std::lround(127.5 + 127.5 * v));
       canvas.at<cv::Vec3b>(y + kTop, x + kLeft) = cv::Vec3b(g, g, g);
@@ -65,7 +69,8 @@ ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
     cv::line(canvas, cv::Point(x, kTop + plot_h), cv::Point(x, kTop + plot_h + 5), ink);
     text(Number(v), x - 8, kTop + plot_h + 18);
   }
-  text(style.scans_per_m > 0 ? "distance (m)" : "scan", kLeft + plot_w / 2 - 30, kTop + plot_h + 38);
+  text(style.scans_per_m > 0 ? "distance (m)" : "scan", kLeft + plot_w / 2 - 30,
+       kTop + plot_h + 38);
   // Time axis on the left.
   const double t_span = b.samples * b.dt_ns;
   const double step_t = TickStep(t_span, 8);

@@ -13,10 +13,10 @@
 namespace trisense::core {
 
 struct RadargramStyle {
-  double scans_per_m = 0.0;    // 0: the x axis counts scans
-  double eps_r = 0.0;          // 0: no depth axis
+  double scans_per_m = 0.0;       // 0: the x axis counts scans
+  double eps_r = 0.0;             // 0: no depth axis
   double clip_percentile = 99.0;  // amplitudes beyond this percentile saturate
-  int max_width_px = 2400;     // longer radargrams are decimated across scans
+  int max_width_px = 2400;        // longer radargrams are decimated across scans
   int height_px = 600;
   std::string title;
 };

@@ -30,7 +30,8 @@ double Crossing(const std::vector<double>& e, double level, int from, int to) {
 // the median over a running window of +-half scans, leaving out the scans
 // marked in `skip` (unless too few would be left), evaluated every `stride`
 // scans and held in between.
-std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half, const std::vector<char>& skip) {
+std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half,
+                                const std::vector<char>& skip) {
   const int n = b.scans;
   const int stride = std::max(1, half / 20);
   std::vector<double> energy(n, 0.0);
@@ -64,7 +65,8 @@ std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half, const 
 
 // Bars: runs above a quarter of a robust maximum, their ends where the
 // energy crosses half the bar's own level.
-std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm, const GprEventOptions& o) {
+std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
+                               const GprEventOptions& o) {
   std::vector<PlateBar> bars;
   const int n = static_cast<int>(energy.size());
   std::vector<double> sorted = energy;
@@ -92,14 +94,17 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm, co
     }
     if (end - j + 1 >= min_len) {
       // The bar's own level from its middle half, then half-level crossings.
-      std::vector<double> middle(energy.begin() + j + (end - j) / 4, energy.begin() + end - (end - j) / 4 + 1);
+      std::vector<double> middle(energy.begin() + j + (end - j) / 4,
+                                 energy.begin() + end - (end - j) / 4 + 1);
       const double level = Median(middle);
       const double half_level = floor_level + 0.5 * (level - floor_level);
       PlateBar bar;
       bar.level = level;
       const int mid = (j + end) / 2;
-      bar.start_scan = Crossing(energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
-      bar.end_scan = Crossing(energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
+      bar.start_scan =
+          Crossing(energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
+      bar.end_scan =
+          Crossing(energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
       bar.start_m = bar.start_scan / spm;
       bar.end_m = bar.end_scan / spm;
       if (bar.length_m() >= o.min_bar_m) bars.push_back(bar);
@@ -112,15 +117,19 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm, co
 }  // namespace
 
 Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o) {
-  if (dzt.channels.empty() || dzt.scans() < 10) return Status::Error("GPR: too few scans to find plates");
+  if (dzt.channels.empty() || dzt.scans() < 10)
+    return Status::Error("GPR: too few scans to find plates");
   const double spm = dzt.headers[0].rhf_spm;
-  if (spm <= 0.0) return Status::Error("GPR: rhf_spm is 0: the file is not distance-triggered, plates cannot be placed");
+  if (spm <= 0.0)
+    return Status::Error(
+        "GPR: rhf_spm is 0: the file is not distance-triggered, plates cannot be placed");
   Bscan b = ToBscan(dzt, 0);
   GprEvents out;
   out.scans_per_m = spm;
   out.time_zero_sample = FindTimeZero(b);
   const int k0 = std::max(2, out.time_zero_sample - static_cast<int>(o.window_before_ns / b.dt_ns));
-  const int k1 = std::min(b.samples - 1, out.time_zero_sample + static_cast<int>(o.window_after_ns / b.dt_ns));
+  const int k1 =
+      std::min(b.samples - 1, out.time_zero_sample + static_cast<int>(o.window_after_ns / b.dt_ns));
   const int half = std::max(5, static_cast<int>(0.5 * o.background_window_m * spm));
   // First pass: the background from every scan; where plates cover much of
   // a short line, it leans towards them, but the bars still stand out. The

@@ -19,7 +19,7 @@
 namespace trisense::core {
 
 struct GprEventOptions {
-  double window_before_ns = 0.3;   // early-time window around the direct wave
+  double window_before_ns = 0.3;  // early-time window around the direct wave
   double window_after_ns = 0.7;
   double background_window_m = 4.0;  // running median length, metres of encoder distance
   double min_bar_m = 0.10;           // shorter bars are not plates
@@ -34,7 +34,7 @@ struct PlateBar {
   double end_scan = 0.0;    // of the leaving edge
   double start_m = 0.0;     // encoder distance, start_scan / spm
   double end_m = 0.0;
-  double level = 0.0;       // median early-time energy on the bar
+  double level = 0.0;  // median early-time energy on the bar
   double length_m() const { return end_m - start_m; }
 };
 

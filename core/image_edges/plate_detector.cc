@@ -31,10 +31,10 @@ std::optional<Eigen::Vector2d> Intersect(const Side& a, const Side& b) {
   return a.point + t.x() * a.direction;
 }
 
-
 // Bilinear sample of red minus green (the checker's two colours differ most
 // there) at an ideal pixel, read from the distorted image.
-std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera, const Eigen::Vector2d& ideal) {
+std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera,
+                              const Eigen::Vector2d& ideal) {
   const Eigen::Vector2d px = camera.NormalizedToPixel(ToNormalized(camera, ideal));
   const int x0 = static_cast<int>(std::floor(px.x())), y0 = static_cast<int>(std::floor(px.y()));
   if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return std::nullopt;
@@ -43,7 +43,8 @@ std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera, con
     const cv::Vec3b& v = bgr.at<cv::Vec3b>(y, x);
     return static_cast<double>(v[2]) - static_cast<double>(v[1]);
   };
-  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
 }
 
 // Where the checker's colour changes along the side from ideal pixel a to b,
@@ -52,8 +53,9 @@ std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera, con
 // strip's redness crosses half-way between its black and red levels,
 // interpolated between samples; a change counts once the signal has gone
 // most of the way to the other level, so noise does not make changes.
-std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera, const Eigen::Vector2d& a,
-                                  const Eigen::Vector2d& b, const Eigen::Vector2d& centroid) {
+std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
+                                  const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                  const Eigen::Vector2d& centroid) {
   const Eigen::Vector2d along = b - a;
   Eigen::Vector2d inward(-along.y(), along.x());
   inward.normalize();
@@ -99,7 +101,8 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
 
 }  // namespace
 
-std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera, const LandmarkCatalogue& catalogue,
+std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
+                                        const LandmarkCatalogue& catalogue,
                                         const PlateDetectorOptions& o) {
   const auto& c = catalogue.top_colors_rgb;
   cv::Mat black(bgr.size(), CV_8U), red(bgr.size(), CV_8U);
@@ -108,7 +111,9 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
     for (int x = 0; x < bgr.cols; ++x) {
       const double b = row[x][0], g = row[x][1], r = row[x][2];
-      const auto dist = [&](int k) { return std::pow(r - c[k][0], 2) + std::pow(g - c[k][1], 2) + std::pow(b - c[k][2], 2); };
+      const auto dist = [&](int k) {
+        return std::pow(r - c[k][0], 2) + std::pow(g - c[k][1], 2) + std::pow(b - c[k][2], 2);
+      };
       const double d0 = dist(0), d1 = dist(1);
       black.at<std::uint8_t>(y, x) = d0 < d2 && d0 <= d1 ? 255 : 0;
       red.at<std::uint8_t>(y, x) = d1 < d2 && d1 < d0 ? 255 : 0;
@@ -122,7 +127,9 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   std::vector<PlateSighting> out;
-  const auto on_border = [&](const cv::Point& p) { return p.x <= 2 || p.y <= 2 || p.x >= bgr.cols - 3 || p.y >= bgr.rows - 3; };
+  const auto on_border = [&](const cv::Point& p) {
+    return p.x <= 2 || p.y <= 2 || p.x >= bgr.cols - 3 || p.y >= bgr.rows - 3;
+  };
   for (const auto& contour : contours) {
     const double area = cv::contourArea(contour);
     if (area < o.min_area_px) continue;
@@ -136,7 +143,8 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     // Each polygon side: fit a line to the (undistorted) contour points between its vertices.
     std::vector<int> vertex_at(poly.size(), -1);
     for (size_t v = 0; v < poly.size(); ++v) {
-      vertex_at[v] = static_cast<int>(std::find(contour.begin(), contour.end(), poly[v]) - contour.begin());
+      vertex_at[v] =
+          static_cast<int>(std::find(contour.begin(), contour.end(), poly[v]) - contour.begin());
     }
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const cv::Point& p : poly) centroid += Ideal(camera, {p.x, p.y});
@@ -161,7 +169,8 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
       Side side;
       if (pts.size() < 8 || border > 0.3 * total) {
         side.real = false;
-        const Eigen::Vector2d pa(poly[v].x, poly[v].y), pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
+        const Eigen::Vector2d pa(poly[v].x, poly[v].y),
+            pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
         side.point = pa;
         side.direction = (pb - pa).normalized();
       } else {
@@ -188,7 +197,8 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     for (size_t i = 0; i < m; ++i) {
       const Side& before = sides[(i + m - 1) % m];
       const Side& after = sides[i];
-      const std::optional<Eigen::Vector2d> x = before.real && after.real ? Intersect(before, after) : std::nullopt;
+      const std::optional<Eigen::Vector2d> x =
+          before.real && after.real ? Intersect(before, after) : std::nullopt;
       s.corner_valid[i] = x.has_value();
       if (x) s.corners[i] = ToNormalized(camera, *x);
     }
@@ -196,8 +206,10 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     for (size_t i = 0; i < m; ++i) {
       const size_t j = (i + 1) % m;
       if (!s.corner_valid[i] || !s.corner_valid[j]) continue;
-      const Eigen::Vector2d a(camera.fx * s.corners[i].x() + camera.cx, camera.fy * s.corners[i].y() + camera.cy);
-      const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx, camera.fy * s.corners[j].y() + camera.cy);
+      const Eigen::Vector2d a(camera.fx * s.corners[i].x() + camera.cx,
+                              camera.fy * s.corners[i].y() + camera.cy);
+      const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx,
+                              camera.fy * s.corners[j].y() + camera.cy);
       for (double f : ColourChanges(bgr, camera, a, b, centroid)) {
         s.junction_fraction[i].push_back(f);
         s.junctions[i].push_back(ToNormalized(camera, a + f * (b - a)));

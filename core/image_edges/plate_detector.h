@@ -35,7 +35,8 @@ struct PlateDetectorOptions {
   double min_colour_share = 0.2;  // each colour covers at least this share of a region
 };
 
-std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera, const LandmarkCatalogue& catalogue,
+std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
+                                        const LandmarkCatalogue& catalogue,
                                         const PlateDetectorOptions& options = {});
 
 }  // namespace trisense::core

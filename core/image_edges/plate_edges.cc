@@ -11,8 +11,9 @@ namespace trisense::core {
 
 namespace {
 
-constexpr double kCornerRadius = 0.06;    // x camera height: corners closer than this are one corner
-constexpr double kJunctionTolerance = 0.05;  // fraction of an edge: colour changes closer than this are one
+constexpr double kCornerRadius = 0.06;  // x camera height: corners closer than this are one corner
+constexpr double kJunctionTolerance =
+    0.05;  // fraction of an edge: colour changes closer than this are one
 
 struct UnionFind {
   std::vector<int> parent;
@@ -20,8 +21,8 @@ struct UnionFind {
   void Join(int a, int b) { parent[Find(a)] = Find(b); }
 };
 
-std::optional<Eigen::Vector3d> OnPlane(const Rigid3d& cam_from_world, const Eigen::Vector2d& n, const Eigen::Vector3d& normal,
-                                       double offset) {
+std::optional<Eigen::Vector3d> OnPlane(const Rigid3d& cam_from_world, const Eigen::Vector2d& n,
+                                       const Eigen::Vector3d& normal, double offset) {
   const Rigid3d world_from_cam = cam_from_world.Inverse();
   const Eigen::Vector3d c = world_from_cam.translation;
   const Eigen::Vector3d d = world_from_cam.rotation * Eigen::Vector3d(n.x(), n.y(), 1.0);
@@ -55,7 +56,8 @@ void OntoPlateTop(PlateMap& map, const PlateEdges& plate, const std::vector<Rigi
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int n = 0;
     for (size_t i = 0; i < p.frames.size(); ++i) {
-      if (const std::optional<Eigen::Vector3d> x = OnPlane(poses[p.frames[i]], p.normalized[i], normal, offset)) {
+      if (const std::optional<Eigen::Vector3d> x =
+              OnPlane(poses[p.frames[i]], p.normalized[i], normal, offset)) {
         sum += *x;
         ++n;
       }
@@ -66,7 +68,8 @@ void OntoPlateTop(PlateMap& map, const PlateEdges& plate, const std::vector<Rigi
 
 }  // namespace
 
-bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer, Eigen::Vector3d* normal, double* offset) {
+bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer,
+              Eigen::Vector3d* normal, double* offset) {
   if (points.size() < 3) return false;
   std::mt19937 gen(7);
   std::uniform_int_distribution<size_t> pick(0, points.size() - 1);
@@ -115,8 +118,9 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
   return true;
 }
 
-PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings, const std::vector<Rigid3d>& poses,
-                         const std::vector<char>& has_pose, const std::vector<Eigen::Vector3d>& deck_points) {
+PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
+                         const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
+                         const std::vector<Eigen::Vector3d>& deck_points) {
   PlateMap map;
   Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
   std::vector<double> heights;
@@ -128,7 +132,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
   }
   if (!FitPlane(deck_points, viewer, &map.deck_normal, &map.deck_offset)) return map;
   for (size_t k = 0; k < poses.size(); ++k) {
-    if (has_pose[k]) heights.push_back(map.deck_normal.dot(poses[k].Inverse().translation) - map.deck_offset);
+    if (has_pose[k])
+      heights.push_back(map.deck_normal.dot(poses[k].Inverse().translation) - map.deck_offset);
   }
   if (heights.empty()) return map;
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
@@ -155,7 +160,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
       int first = -1;
       for (size_t c = 0; c < sight.corners.size(); ++c) {
         if (!sight.corner_valid[c]) continue;
-        const std::optional<Eigen::Vector3d> x = OnPlane(poses[k], sight.corners[c], map.deck_normal, map.deck_offset);
+        const std::optional<Eigen::Vector3d> x =
+            OnPlane(poses[k], sight.corners[c], map.deck_normal, map.deck_offset);
         if (!x) continue;
         int best = -1;
         double best_d = radius;
@@ -184,12 +190,14 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
   // Plates: groups of corners seen together; keep the four seen most often.
   std::map<int, std::vector<int>> by_group;
   for (size_t i = 0; i < corners.size(); ++i) {
-    if (corners[i].count >= 2) by_group[groups.Find(static_cast<int>(i))].push_back(static_cast<int>(i));
+    if (corners[i].count >= 2)
+      by_group[groups.Find(static_cast<int>(i))].push_back(static_cast<int>(i));
   }
   std::vector<int> plate_of_corner(corners.size(), -1), index_in_plate(corners.size(), -1);
   for (auto& [root, members] : by_group) {
     if (members.size() < 4) continue;
-    std::sort(members.begin(), members.end(), [&](int a, int b) { return corners[a].count > corners[b].count; });
+    std::sort(members.begin(), members.end(),
+              [&](int a, int b) { return corners[a].count > corners[b].count; });
     members.resize(4);
     // Counter-clockwise seen from above (from the cameras' side of the deck).
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -229,7 +237,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
       const size_t m = sight.corners.size();
       for (size_t i = 0; i < m; ++i) {
         const int a = assigned[k][s][i], b = assigned[k][s][(i + 1) % m];
-        if (a < 0 || b < 0 || plate_of_corner[a] < 0 || plate_of_corner[a] != plate_of_corner[b]) continue;
+        if (a < 0 || b < 0 || plate_of_corner[a] < 0 || plate_of_corner[a] != plate_of_corner[b])
+          continue;
         const int plate = plate_of_corner[a];
         const int ia = index_in_plate[a], ib = index_in_plate[b];
         int side;
@@ -244,7 +253,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
           continue;  // a diagonal: not an edge
         }
         for (size_t q = 0; q < sight.junction_fraction[i].size(); ++q) {
-          const double f = reversed ? 1.0 - sight.junction_fraction[i][q] : sight.junction_fraction[i][q];
+          const double f =
+              reversed ? 1.0 - sight.junction_fraction[i][q] : sight.junction_fraction[i][q];
           std::vector<Junction>& list = junctions[{plate, side}];
           Junction* hit = nullptr;
           for (Junction& j : list) {
@@ -275,7 +285,8 @@ void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses) {
     p.valid = false;
     if (p.frames.size() < 3) continue;
     std::vector<ViewRay> views;
-    for (size_t i = 0; i < p.frames.size(); ++i) views.push_back({poses[p.frames[i]], p.normalized[i]});
+    for (size_t i = 0; i < p.frames.size(); ++i)
+      views.push_back({poses[p.frames[i]], p.normalized[i]});
     const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
     if (!x) continue;
     bool in_front = true;

@@ -20,48 +20,51 @@ namespace trisense::core {
 // A plate point seen in several frames: a corner or a colour change on an edge.
 struct EdgePoint {
   int plate = 0;
-  int side = -1;                     // -1 for a corner
-  int corner = -1;                   // for a corner, its index around the plate
-  std::vector<int> frames;           // frames it was seen in
+  int side = -1;            // -1 for a corner
+  int corner = -1;          // for a corner, its index around the plate
+  std::vector<int> frames;  // frames it was seen in
   std::vector<Eigen::Vector2d> normalized;
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // triangulated, map frame
   bool valid = false;
 };
 
 struct EdgeLine {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();      // p1: the mean of its points
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitX(); // d1: unit, from corner `side` to corner `side + 1`
-  double t_begin = 0.0, t_end = 0.0;                    // extent of the edge along d1 (the corners)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // p1: the mean of its points
+  Eigen::Vector3d direction =
+      Eigen::Vector3d::UnitX();       // d1: unit, from corner `side` to corner `side + 1`
+  double t_begin = 0.0, t_end = 0.0;  // extent of the edge along d1 (the corners)
   int points = 0;
   bool valid = false;
 };
 
 struct PlateEdges {
   int id = 0;
-  std::array<int, 4> corner_point{{-1, -1, -1, -1}};  // EdgePoint index of each corner, counter-clockwise seen from above
-  std::array<EdgeLine, 4> edges;                      // edge i from corner i to corner i + 1
+  std::array<int, 4> corner_point{
+      {-1, -1, -1, -1}};  // EdgePoint index of each corner, counter-clockwise seen from above
+  std::array<EdgeLine, 4> edges;  // edge i from corner i to corner i + 1
 };
 
 struct PlateMap {
   std::vector<EdgePoint> points;
   std::vector<PlateEdges> plates;
   Eigen::Vector3d deck_normal = Eigen::Vector3d::UnitZ();  // unit, towards the cameras
-  double deck_offset = 0.0;                                 // plane: normal . x = offset
+  double deck_offset = 0.0;                                // plane: normal . x = offset
 };
 
 // Groups the sightings of all frames (sightings[k], camera poses poses[k];
 // frames without a pose have empty sightings) into plates and points.
 // `deck_points` are map points (for the deck plane); `cell_scale` is the
 // size below which two ground points count as one (map units).
-PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings, const std::vector<Rigid3d>& poses,
-                         const std::vector<char>& has_pose, const std::vector<Eigen::Vector3d>& deck_points);
+PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
+                         const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
+                         const std::vector<Eigen::Vector3d>& deck_points);
 
 // Triangulates every point with the given poses (the colour changes on the
 // plate's top plane through its corners) and fits the edge lines.
 void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses);
 
 // Plane through points by RANSAC and least squares: normal . x = offset, normal towards `viewer`.
-bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer, Eigen::Vector3d* normal,
-              double* offset);
+bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& viewer,
+              Eigen::Vector3d* normal, double* offset);
 
 }  // namespace trisense::core

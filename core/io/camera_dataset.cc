@@ -6,13 +6,15 @@
 namespace trisense::core {
 
 std::string FormatCalib(const CameraModel& c) {
-  std::string out = "# pinhole + radial-tangential (OpenCV k1 k2 p1 p2), pixel centres at integers\n";
+  std::string out =
+      "# pinhole + radial-tangential (OpenCV k1 k2 p1 p2), pixel centres at integers\n";
   out += "width: " + std::to_string(c.width) + "\n";
   out += "height: " + std::to_string(c.height) + "\n";
   const std::pair<const char*, double> fields[] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx},
                                                    {"cy", c.cy}, {"k1", c.k1}, {"k2", c.k2},
                                                    {"p1", c.p1}, {"p2", c.p2}, {"fps", c.fps}};
-  for (const auto& [name, value] : fields) out += std::string(name) + ": " + FormatDouble(value) + "\n";
+  for (const auto& [name, value] : fields)
+    out += std::string(name) + ": " + FormatDouble(value) + "\n";
   return out;
 }
 

@@ -133,7 +133,8 @@ CsvWriter& CsvWriter::Add(const std::string& value) {
 }
 
 void CsvWriter::EndRow() {
-  TS_CHECK(in_row_ == columns_) << "row has " << in_row_ << " values for " << columns_ << " columns";
+  TS_CHECK(in_row_ == columns_) << "row has " << in_row_ << " values for " << columns_
+                                << " columns";
   text_ += '\n';
   in_row_ = 0;
 }

@@ -37,7 +37,9 @@ std::string FixedString(const std::uint8_t* p, size_t n) {
 std::int64_t Offset(int bits) { return bits == 8 ? 0x80 : bits == 16 ? 0x8000 : 0; }
 
 // GSSI tags: the low byte 0xff (0x00ff, 0xfnff), or 0x0n00 as SIR-3000 firmware writes.
-bool KnownTag(std::uint16_t tag) { return (tag & 0x00ff) == 0x00ff || ((tag & 0x00ff) == 0 && (tag >> 8) >= 1 && (tag >> 8) <= 15); }
+bool KnownTag(std::uint16_t tag) {
+  return (tag & 0x00ff) == 0x00ff || ((tag & 0x00ff) == 0 && (tag >> 8) >= 1 && (tag >> 8) <= 15);
+}
 
 Expected<DztHeader> ParseHeader(const std::uint8_t* h, const std::string& name, int channel) {
   const std::string where = name + ": channel " + std::to_string(channel) + " header: ";
@@ -73,12 +75,15 @@ Expected<DztHeader> ParseHeader(const std::uint8_t* h, const std::string& name, 
     return fail("rh_bits", "= " + std::to_string(out.rh_bits) + " is not 8, 16 or 32");
   }
   if (out.rh_nchan < 1 || out.rh_nchan > kMaxChannels) {
-    return fail("rh_nchan", "= " + std::to_string(out.rh_nchan) + " is not 1 to " + std::to_string(kMaxChannels));
+    return fail("rh_nchan", "= " + std::to_string(out.rh_nchan) + " is not 1 to " +
+                                std::to_string(kMaxChannels));
   }
-  if (!std::isfinite(out.rhf_range) || out.rhf_range <= 0.0f) return fail("rhf_range", "is not a positive time window");
-  if (!std::isfinite(out.rhf_spm) || out.rhf_spm < 0.0f) return fail("rhf_spm", "is negative or not a number");
-  if (!std::isfinite(out.rhf_sps) || !std::isfinite(out.rhf_mpm) || !std::isfinite(out.rhf_position) ||
-      !std::isfinite(out.rhf_epsr)) {
+  if (!std::isfinite(out.rhf_range) || out.rhf_range <= 0.0f)
+    return fail("rhf_range", "is not a positive time window");
+  if (!std::isfinite(out.rhf_spm) || out.rhf_spm < 0.0f)
+    return fail("rhf_spm", "is negative or not a number");
+  if (!std::isfinite(out.rhf_sps) || !std::isfinite(out.rhf_mpm) ||
+      !std::isfinite(out.rhf_position) || !std::isfinite(out.rhf_epsr)) {
     return fail("rhf_sps/rhf_mpm/rhf_position/rhf_epsr", "not a number");
   }
   return out;
@@ -106,7 +111,8 @@ void EncodeHeader(const DztHeader& in, std::uint8_t* h) {
   std::memcpy(h + 114, in.rh_name.data(), std::min<size_t>(in.rh_name.size(), 12));
   // Checksum: the sum of the header's first 64 16-bit words with the checksum word zero.
   std::uint16_t sum = 0;
-  for (size_t i = 0; i < 128; i += 2) sum = static_cast<std::uint16_t>(sum + Get<std::uint16_t>(h + i));
+  for (size_t i = 0; i < 128; i += 2)
+    sum = static_cast<std::uint16_t>(sum + Get<std::uint16_t>(h + i));
   Put<std::uint16_t>(h + 126, sum);
 }
 
@@ -118,7 +124,8 @@ std::int64_t DztFullScale(int bits) {
 
 Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::string& name) {
   if (bytes.size() < kHeaderSize) {
-    return Status::Error(name + ": short header: " + std::to_string(bytes.size()) + " bytes, a DZT header has 1024");
+    return Status::Error(name + ": short header: " + std::to_string(bytes.size()) +
+                         " bytes, a DZT header has 1024");
   }
   Expected<DztHeader> first = ParseHeader(bytes.data(), name, 0);
   if (!first.ok()) return first.status();
@@ -132,22 +139,28 @@ Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::st
   for (int c = 1; c < nchan; ++c) {
     Expected<DztHeader> h = ParseHeader(bytes.data() + kHeaderSize * c, name, c);
     if (!h.ok()) return h.status();
-    if (h->rh_bits != first->rh_bits) return Status::Error(name + ": channel " + std::to_string(c) + " header: rh_bits differs from channel 0");
+    if (h->rh_bits != first->rh_bits)
+      return Status::Error(name + ": channel " + std::to_string(c) +
+                           " header: rh_bits differs from channel 0");
     file.headers.push_back(*h);
   }
   // Where the data starts: rh_data is a byte offset, or (below 1024) a count of 1024-byte headers.
-  const size_t offset = first->rh_data >= kHeaderSize ? first->rh_data : kHeaderSize * std::max<size_t>(first->rh_data, nchan);
+  const size_t offset = first->rh_data >= kHeaderSize
+                            ? first->rh_data
+                            : kHeaderSize * std::max<size_t>(first->rh_data, nchan);
   if (offset > bytes.size()) {
-    return Status::Error(name + ": rh_data: data offset " + std::to_string(offset) + " is past the end of the file (" +
-                         std::to_string(bytes.size()) + " bytes)");
+    return Status::Error(name + ": rh_data: data offset " + std::to_string(offset) +
+                         " is past the end of the file (" + std::to_string(bytes.size()) +
+                         " bytes)");
   }
   const size_t word = static_cast<size_t>(first->rh_bits / 8);
   size_t scan_bytes = 0;
   for (const DztHeader& h : file.headers) scan_bytes += word * static_cast<size_t>(h.rh_nsamp);
   const size_t data_bytes = bytes.size() - offset;
   if (data_bytes % scan_bytes != 0) {
-    return Status::Error(name + ": data: " + std::to_string(data_bytes) + " bytes is not a whole number of scans of " +
-                         std::to_string(scan_bytes) + " bytes (rh_nsamp, rh_bits, rh_nchan)");
+    return Status::Error(name + ": data: " + std::to_string(data_bytes) +
+                         " bytes is not a whole number of scans of " + std::to_string(scan_bytes) +
+                         " bytes (rh_nsamp, rh_bits, rh_nchan)");
   }
   const int scans = static_cast<int>(data_bytes / scan_bytes);
   const std::int64_t zero = Offset(first->rh_bits);
@@ -172,7 +185,8 @@ Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::st
       }
     }
     // Sample 1 holds the mark word (raw, before the offset) on marked scans.
-    if (file.channels[0].data[static_cast<size_t>(s) * file.channels[0].samples + 1] + zero != 0) file.marks.push_back(s);
+    if (file.channels[0].data[static_cast<size_t>(s) * file.channels[0].samples + 1] + zero != 0)
+      file.marks.push_back(s);
   }
   return file;
 }
@@ -180,25 +194,30 @@ Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::st
 Expected<DztFile> ReadDzt(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error(path.string() + ": cannot open");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
   return ParseDzt(bytes, path.string());
 }
 
 Expected<std::vector<std::uint8_t>> EncodeDzt(const DztFile& file) {
   const size_t nchan = file.headers.size();
   if (nchan == 0 || nchan != file.channels.size() || nchan > static_cast<size_t>(kMaxChannels)) {
-    return Status::Error("DZT: headers and channels disagree (" + std::to_string(nchan) + " headers, " +
-                         std::to_string(file.channels.size()) + " channels)");
+    return Status::Error("DZT: headers and channels disagree (" + std::to_string(nchan) +
+                         " headers, " + std::to_string(file.channels.size()) + " channels)");
   }
   const int bits = file.headers[0].rh_bits;
   for (size_t c = 0; c < nchan; ++c) {
     const DztHeader& h = file.headers[c];
     const Radargram& r = file.channels[c];
-    if (h.rh_bits != bits || (bits != 8 && bits != 16 && bits != 32)) return Status::Error("DZT: rh_bits must be 8, 16 or 32, the same in every channel");
-    if (h.rh_nsamp != r.samples || r.scans != file.channels[0].scans || r.data.size() != static_cast<size_t>(r.samples) * r.scans) {
-      return Status::Error("DZT: channel " + std::to_string(c) + " data does not match rh_nsamp and the scan count");
+    if (h.rh_bits != bits || (bits != 8 && bits != 16 && bits != 32))
+      return Status::Error("DZT: rh_bits must be 8, 16 or 32, the same in every channel");
+    if (h.rh_nsamp != r.samples || r.scans != file.channels[0].scans ||
+        r.data.size() != static_cast<size_t>(r.samples) * r.scans) {
+      return Status::Error("DZT: channel " + std::to_string(c) +
+                           " data does not match rh_nsamp and the scan count");
     }
-    if (static_cast<size_t>(h.rh_nchan) != nchan) return Status::Error("DZT: rh_nchan must equal the number of channels");
+    if (static_cast<size_t>(h.rh_nchan) != nchan)
+      return Status::Error("DZT: rh_nchan must equal the number of channels");
     if (h.rh_nsamp < 2) return Status::Error("DZT: rh_nsamp must be at least 2");
   }
   const size_t word = static_cast<size_t>(bits / 8);

@@ -18,24 +18,24 @@ namespace trisense::core {
 
 // The header fields trisense reads and writes (byte offsets in brackets).
 struct DztHeader {
-  std::uint16_t rh_tag = 0x00ff;    // [0] header tag
-  std::uint16_t rh_data = 1024;     // [2] offset to the data (bytes, or 1024-byte blocks if < 1024)
-  int rh_nsamp = 512;               // [4] samples per scan
-  int rh_bits = 16;                 // [6] bits per sample: 8, 16 or 32
-  int rh_zero = 0;                  // [8] binary offset, or repeats per sample on some systems
-  float rhf_sps = 0.0f;             // [10] scans per second (0 for distance-triggered surveys)
-  float rhf_spm = 0.0f;             // [14] scans per metre
-  float rhf_mpm = 0.0f;             // [18] metres per mark
-  float rhf_position = 0.0f;        // [22] position of the first sample relative to time zero, ns
-  float rhf_range = 0.0f;           // [26] time window, ns
-  int rh_npass = 0;                 // [30] passes for 2-D files
-  int rh_nchan = 1;                 // [52] channels
-  float rhf_epsr = 1.0f;            // [54] relative permittivity used for depths
-  float rhf_top = 0.0f;             // [58] position, metres
-  float rhf_depth = 0.0f;           // [62] range, metres
-  std::string rh_antname;           // [98] antenna name, up to 14 characters
-  int rh_system = 0;                // [113] system code (upper five bits)
-  std::string rh_name;              // [114] initial file name, up to 12 characters
+  std::uint16_t rh_tag = 0x00ff;  // [0] header tag
+  std::uint16_t rh_data = 1024;   // [2] offset to the data (bytes, or 1024-byte blocks if < 1024)
+  int rh_nsamp = 512;             // [4] samples per scan
+  int rh_bits = 16;               // [6] bits per sample: 8, 16 or 32
+  int rh_zero = 0;                // [8] binary offset, or repeats per sample on some systems
+  float rhf_sps = 0.0f;           // [10] scans per second (0 for distance-triggered surveys)
+  float rhf_spm = 0.0f;           // [14] scans per metre
+  float rhf_mpm = 0.0f;           // [18] metres per mark
+  float rhf_position = 0.0f;      // [22] position of the first sample relative to time zero, ns
+  float rhf_range = 0.0f;         // [26] time window, ns
+  int rh_npass = 0;               // [30] passes for 2-D files
+  int rh_nchan = 1;               // [52] channels
+  float rhf_epsr = 1.0f;          // [54] relative permittivity used for depths
+  float rhf_top = 0.0f;           // [58] position, metres
+  float rhf_depth = 0.0f;         // [62] range, metres
+  std::string rh_antname;         // [98] antenna name, up to 14 characters
+  int rh_system = 0;              // [113] system code (upper five bits)
+  std::string rh_name;            // [114] initial file name, up to 12 characters
 };
 
 // One channel's radargram: scan-major, data[scan * samples + k], as signed
@@ -45,7 +45,9 @@ struct Radargram {
   int scans = 0;
   std::vector<std::int32_t> data;
 
-  std::int32_t At(int scan, int sample) const { return data[static_cast<size_t>(scan) * samples + sample]; }
+  std::int32_t At(int scan, int sample) const {
+    return data[static_cast<size_t>(scan) * samples + sample];
+  }
 };
 
 struct DztFile {

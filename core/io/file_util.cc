@@ -1,9 +1,9 @@
 #include "core/io/file_util.h"
 
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace trisense::core {
 
@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 Status WriteTextFile(const fs::path& path, const std::string& content) {
   std::error_code ec;
   if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-  if (ec) return Status::Error(path.parent_path().string() + ": cannot create folder: " + ec.message());
+  if (ec)
+    return Status::Error(path.parent_path().string() + ": cannot create folder: " + ec.message());
   const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -11,7 +11,8 @@ namespace trisense::core {
 
 std::vector<std::uint8_t> EncodePng(const ImageRgb8& image) {
   TS_CHECK(static_cast<size_t>(image.width) * image.height * 3 == image.data.size());
-  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.data.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> bytes;

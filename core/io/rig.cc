@@ -18,7 +18,8 @@ std::string List(std::initializer_list<double> values) {
 std::string FormatRig(const Rig& rig) {
   const Eigen::Vector3d& t = rig.cam_from_gpr.translation;
   const Eigen::Quaterniond& q = rig.cam_from_gpr.rotation;
-  std::string out = "# camera-GPR extrinsics from calibration: x_in_cam = T_cam_from_gpr * x_in_gpr\n";
+  std::string out =
+      "# camera-GPR extrinsics from calibration: x_in_cam = T_cam_from_gpr * x_in_gpr\n";
   out += "T_cam_from_gpr:\n";
   out += "  translation_m: " + List({t.x(), t.y(), t.z()}) + "\n";
   out += "  rotation_xyzw: " + List({q.x(), q.y(), q.z(), q.w()}) + "\n";
@@ -32,7 +33,8 @@ std::string FormatRig(const Rig& rig) {
   if (rig.landmarks.plate_types.empty()) out += " []";
   out += "\n";
   for (const PlateType& p : rig.landmarks.plate_types) {
-    out += "    - {length_m: " + FormatDouble(p.length_m) + ", width_m: " + FormatDouble(p.width_m) + "}\n";
+    out += "    - {length_m: " + FormatDouble(p.length_m) +
+           ", width_m: " + FormatDouble(p.width_m) + "}\n";
   }
   return out;
 }
@@ -59,16 +61,19 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   if (!lm || !lm.IsMap()) return Status::Error(file + ": landmarks: missing");
   const YAML::Node colors = lm["top_colors_rgb"];
   if (!colors || !colors.IsSequence() || colors.size() != 2) {
-    return Status::Error(YamlWhere(file, lm, "landmarks.top_colors_rgb") + ": expected two [r, g, b]");
+    return Status::Error(YamlWhere(file, lm, "landmarks.top_colors_rgb") +
+                         ": expected two [r, g, b]");
   }
   for (size_t i = 0; i < 2; ++i) {
     if (!colors[i].IsSequence() || colors[i].size() != 3) {
-      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") + ": expected [r, g, b]");
+      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") +
+                           ": expected [r, g, b]");
     }
     try {
       for (size_t k = 0; k < 3; ++k) rig.landmarks.top_colors_rgb[i][k] = colors[i][k].as<int>();
     } catch (const YAML::Exception&) {
-      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") + ": expected integers");
+      return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") +
+                           ": expected integers");
     }
   }
   Expected<double> cell = YamlDouble(file, lm, "checker_cell_m");
@@ -84,7 +89,8 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
       if (!l.ok()) return l.status();
       Expected<double> w = YamlDouble(file, p, "width_m");
       if (!w.ok()) return w.status();
-      if (*l <= 0 || *w <= 0) return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be > 0");
+      if (*l <= 0 || *w <= 0)
+        return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be > 0");
       rig.landmarks.plate_types.push_back({*l, *w});
     }
   }

@@ -34,7 +34,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : storage_(std::move(value)) {}  // NOLINT: implicit by design
+  Expected(T value) : storage_(std::move(value)) {}      // NOLINT: implicit by design
   Expected(Status error) : storage_(std::move(error)) {  // NOLINT: implicit by design
     TS_CHECK(!std::get<Status>(storage_).ok()) << "Expected built from an ok Status";
   }
@@ -68,8 +68,8 @@ class [[nodiscard]] Expected {
 }  // namespace trisense::core
 
 // Propagates a non-ok Status from an expression returning Status.
-#define TS_RETURN_IF_ERROR(expr)               \
-  do {                                         \
+#define TS_RETURN_IF_ERROR(expr)                  \
+  do {                                            \
     ::trisense::core::Status ts_status_ = (expr); \
-    if (!ts_status_.ok()) return ts_status_;   \
+    if (!ts_status_.ok()) return ts_status_;      \
   } while (0)

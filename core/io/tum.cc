@@ -44,7 +44,8 @@ Expected<std::vector<StampedPose>> ReadTum(const std::filesystem::path& path) {
     }
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3) {
-      return Status::Error(path.string() + ":" + std::to_string(line_no) + ": quaternion is not unit");
+      return Status::Error(path.string() + ":" + std::to_string(line_no) +
+                           ": quaternion is not unit");
     }
     poses.push_back({v[0], Rigid3d(q, Eigen::Vector3d(v[1], v[2], v[3]))});
   }

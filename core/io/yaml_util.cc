@@ -21,7 +21,8 @@ Expected<YAML::Node> LoadYamlFile(const std::string& file) {
   }
 }
 
-Expected<double> YamlDouble(const std::string& file, const YAML::Node& map, const std::string& key) {
+Expected<double> YamlDouble(const std::string& file, const YAML::Node& map,
+                            const std::string& key) {
   const YAML::Node node = map[key];
   if (!node) return Status::Error(YamlWhere(file, map, key) + ": missing");
   try {

@@ -15,8 +15,8 @@
 // weights alpha and beta multiply the squared residuals through a scaled
 // loss, so the continuation can raise them without rebuilding the problem.
 
-#include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -25,7 +25,8 @@
 namespace trisense::core {
 
 template <typename T>
-Eigen::Matrix<T, 3, 1> GprOriginOf(const T* rotation, const T* translation, const Eigen::Vector3d& origin_in_cam) {
+Eigen::Matrix<T, 3, 1> GprOriginOf(const T* rotation, const T* translation,
+                                   const Eigen::Vector3d& origin_in_cam) {
   const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
   const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
   return q.conjugate() * (origin_in_cam.cast<T>() - t);
@@ -39,10 +40,12 @@ T SafeNorm(const Eigen::Matrix<T, 3, 1>& v) {
 
 class EncoderIncrementCost {
  public:
-  EncoderIncrementCost(const Eigen::Vector3d& origin_in_cam, double dl_m) : origin_(origin_in_cam), dl_(dl_m) {}
+  EncoderIncrementCost(const Eigen::Vector3d& origin_in_cam, double dl_m)
+      : origin_(origin_in_cam), dl_(dl_m) {}
 
   template <typename T>
-  bool operator()(const T* q0, const T* t0, const T* q1, const T* t1, const T* kappa, T* residual) const {
+  bool operator()(const T* q0, const T* t0, const T* q1, const T* t1, const T* kappa,
+                  T* residual) const {
     const Eigen::Matrix<T, 3, 1> step = GprOriginOf(q1, t1, origin_) - GprOriginOf(q0, t0, origin_);
     const T dl = T(dl_) / kappa[0];
     residual[0] = (SafeNorm(step) - dl) / dl;
@@ -50,7 +53,8 @@ class EncoderIncrementCost {
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& origin_in_cam, double dl_m) {
-    return new ceres::AutoDiffCostFunction<EncoderIncrementCost, 1, 4, 3, 4, 3, 1>(new EncoderIncrementCost(origin_in_cam, dl_m));
+    return new ceres::AutoDiffCostFunction<EncoderIncrementCost, 1, 4, 3, 4, 3, 1>(
+        new EncoderIncrementCost(origin_in_cam, dl_m));
   }
 
  private:
@@ -61,7 +65,8 @@ class EncoderIncrementCost {
 // Parameter blocks: (rotation, translation) of frames k_a .. k_b + 1, then kappa.
 class EdgeDistanceCost {
  public:
-  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b, double dl_m)
+  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b,
+                   double dl_m)
       : origin_(origin_in_cam), frames_(frames), alpha_a_(alpha_a), alpha_b_(alpha_b), dl_(dl_m) {}
 
   template <typename T>
@@ -88,8 +93,8 @@ class EdgeDistanceCost {
   }
 
   // `frames` = k_b - k_a + 2 poses.
-  static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b,
-                                            double dl_m) {
+  static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames,
+                                            double alpha_a, double alpha_b, double dl_m) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeDistanceCost, 4>(
         new EdgeDistanceCost(origin_in_cam, frames, alpha_a, alpha_b, dl_m));
     for (int i = 0; i < frames; ++i) {
@@ -123,7 +128,8 @@ class PatternDistanceCost {
   }
 
   static ceres::CostFunction* Create(double distance_m) {
-    return new ceres::AutoDiffCostFunction<PatternDistanceCost, 1, 3, 3>(new PatternDistanceCost(distance_m));
+    return new ceres::AutoDiffCostFunction<PatternDistanceCost, 1, 3, 3>(
+        new PatternDistanceCost(distance_m));
   }
 
  private:

@@ -35,7 +35,8 @@ bool Span(const Tssm& a, const Tssm& b, int frames, int* first, int* count) {
   return *count >= 2 && b.l_m > a.l_m;
 }
 
-double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const Tssm& a, const Tssm& b, double kappa) {
+double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const Tssm& a,
+                 const Tssm& b, double kappa) {
   int first = 0, count = 0;
   if (!Span(a, b, static_cast<int>(blocks.q.size()), &first, &count)) return 0.0;
   const EdgeDistanceCost cost(origin, count, a.crossing.alpha, b.crossing.alpha, b.l_m - a.l_m);
@@ -56,7 +57,8 @@ std::vector<double> GResiduals(const Eq10Problem& problem) {
   const PoseBlocks blocks = ToBlocks(*problem.track);
   std::vector<double> out;
   for (size_t p = 1; p < problem.tssms->size(); ++p) {
-    out.push_back(GResidual(blocks, problem.gpr_origin_in_cam, (*problem.tssms)[p - 1], (*problem.tssms)[p], problem.kappa));
+    out.push_back(GResidual(blocks, problem.gpr_origin_in_cam, (*problem.tssms)[p - 1],
+                            (*problem.tssms)[p], problem.kappa));
   }
   return out;
 }
@@ -77,19 +79,23 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   for (const TrackObservation& ob : *pr.observations) ++seen[ob.point];
   for (const TrackObservation& ob : *pr.observations) {
     if (seen[ob.point] < 2 || !(*pr.points)[ob.point].allFinite()) continue;
-    problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px), &huber,
-                             blocks.q[ob.track].data(), blocks.t[ob.track].data(), (*pr.points)[ob.point].data());
+    problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
+                             &huber, blocks.q[ob.track].data(), blocks.t[ob.track].data(),
+                             (*pr.points)[ob.point].data());
   }
   // F: consecutive frames.
-  ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+  ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP),
+                                    ceres::TAKE_OWNERSHIP);
   for (int k = 1; k < n; ++k) {
     const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
     if (dl < 1e-4) continue;  // a standing cart has no increment to match
-    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss, blocks.q[k - 1].data(),
-                             blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(), &kappa);
+    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss,
+                             blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(),
+                             blocks.t[k].data(), &kappa);
   }
   // G: consecutive TSSMs.
-  ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+  ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
+                                    ceres::TAKE_OWNERSHIP);
   const std::vector<Tssm>& tssms = *pr.tssms;
   for (size_t p = 1; p < tssms.size(); ++p) {
     int first = 0, count = 0;
@@ -100,27 +106,31 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
       blocks_of.push_back(blocks.t[first + i].data());
     }
     blocks_of.push_back(&kappa);
-    problem.AddResidualBlock(EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.alpha,
-                                                      tssms[p].crossing.alpha, tssms[p].l_m - tssms[p - 1].l_m),
-                             &g_loss, blocks_of);
+    problem.AddResidualBlock(
+        EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.alpha,
+                                 tssms[p].crossing.alpha, tssms[p].l_m - tssms[p - 1].l_m),
+        &g_loss, blocks_of);
   }
   // Plate size: the pattern points' reprojections and their known spacing.
   ceres::ScaledLoss pattern_loss(nullptr, o.pattern_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
   if (pr.use_plate_size && pr.pattern_points && !pr.pattern_distances->empty()) {
     for (const TrackObservation& ob : *pr.pattern_observations) {
-      problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px), &huber,
-                               blocks.q[ob.track].data(), blocks.t[ob.track].data(), (*pr.pattern_points)[ob.point].data());
+      problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
+                               &huber, blocks.q[ob.track].data(), blocks.t[ob.track].data(),
+                               (*pr.pattern_points)[ob.point].data());
     }
     for (const PatternDistance& d : *pr.pattern_distances) {
-      problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss, (*pr.pattern_points)[d.a].data(),
-                               (*pr.pattern_points)[d.b].data());
+      problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss,
+                               (*pr.pattern_points)[d.a].data(), (*pr.pattern_points)[d.b].data());
     }
   }
-  if (problem.HasParameterBlock(&kappa) && !(pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty())) {
+  if (problem.HasParameterBlock(&kappa) &&
+      !(pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty())) {
     problem.SetParameterBlockConstant(&kappa);
   }
   for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.q[k].data())) problem.SetManifold(blocks.q[k].data(), new ceres::EigenQuaternionManifold);
+    if (problem.HasParameterBlock(blocks.q[k].data()))
+      problem.SetManifold(blocks.q[k].data(), new ceres::EigenQuaternionManifold);
   }
   // The first frame is the world frame.
   if (problem.HasParameterBlock(blocks.q[0].data())) {
@@ -137,8 +147,10 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 0);
   }
   for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.q[k].data())) ordering->AddElementToGroup(blocks.q[k].data(), 1);
-    if (problem.HasParameterBlock(blocks.t[k].data())) ordering->AddElementToGroup(blocks.t[k].data(), 1);
+    if (problem.HasParameterBlock(blocks.q[k].data()))
+      ordering->AddElementToGroup(blocks.q[k].data(), 1);
+    if (problem.HasParameterBlock(blocks.t[k].data()))
+      ordering->AddElementToGroup(blocks.t[k].data(), 1);
   }
   if (problem.HasParameterBlock(&kappa)) ordering->AddElementToGroup(&kappa, 1);
   if (pr.use_plate_size && pr.pattern_points) {
@@ -154,8 +166,10 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   double alpha = o.alpha0, beta = o.beta0;
   for (;;) {
     const auto start = std::chrono::steady_clock::now();
-    f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
-    g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP), ceres::TAKE_OWNERSHIP);
+    f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
+                 ceres::TAKE_OWNERSHIP);
+    g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
+                 ceres::TAKE_OWNERSHIP);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     Eq10Step step;
@@ -167,7 +181,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     step.kappa = kappa;
     step.termination = ceres::TerminationTypeToString(summary.termination_type);
     for (size_t p = 1; p < tssms.size(); ++p) {
-      step.max_g = std::max(step.max_g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p], kappa)));
+      step.max_g = std::max(step.max_g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam,
+                                                           tssms[p - 1], tssms[p], kappa)));
     }
     double f2 = 0.0;
     int nf = 0;
@@ -176,7 +191,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
       if (dl < 1e-4) continue;
       const EncoderIncrementCost cost(pr.gpr_origin_in_cam, dl);
       double r = 0.0;
-      cost(blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(), &kappa, &r);
+      cost(blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(),
+           &kappa, &r);
       f2 += r * r;
       ++nf;
     }
@@ -188,8 +204,9 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     beta *= o.growth;
   }
   for (int k = 0; k < n; ++k) {
-    track.cam_from_world[k] = Rigid3d(Eigen::Quaterniond(blocks.q[k][3], blocks.q[k][0], blocks.q[k][1], blocks.q[k][2]),
-                                      Eigen::Vector3d(blocks.t[k][0], blocks.t[k][1], blocks.t[k][2]));
+    track.cam_from_world[k] =
+        Rigid3d(Eigen::Quaterniond(blocks.q[k][3], blocks.q[k][0], blocks.q[k][1], blocks.q[k][2]),
+                Eigen::Vector3d(blocks.t[k][0], blocks.t[k][1], blocks.t[k][2]));
   }
   pr.kappa = kappa;
   return steps;

@@ -46,19 +46,21 @@ struct Eq10Problem {
   // Plate size (optional).
   bool use_plate_size = false;
   std::vector<Eigen::Vector3d>* pattern_points = nullptr;
-  const std::vector<TrackObservation>* pattern_observations = nullptr;  // point = index into pattern_points
+  const std::vector<TrackObservation>* pattern_observations =
+      nullptr;  // point = index into pattern_points
   const std::vector<PatternDistance>* pattern_distances = nullptr;
   double kappa = 1.0;  // in/out: the encoder's scale factor
 };
 
 struct Eq10Options {
-  double alpha0 = 1e2;        // first weight of F (it grows by sqrt(growth) per step: F stays soft)
-  double alpha_max = 1e5;     // last weight of F
-  double beta0 = 1e4;         // first weight of G (it grows by growth per step: G becomes hard)
-  double growth = 100.0;      // factor per continuation step
-  double beta_max = 1e8;      // last weight of G
-  double g_tolerance = 1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
-  int iterations = 6;         // Levenberg-Marquardt iterations per step
+  double alpha0 = 1e2;     // first weight of F (it grows by sqrt(growth) per step: F stays soft)
+  double alpha_max = 1e5;  // last weight of F
+  double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
+  double growth = 100.0;   // factor per continuation step
+  double beta_max = 1e8;   // last weight of G
+  double g_tolerance =
+      1e-3;            // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
+  int iterations = 6;  // Levenberg-Marquardt iterations per step
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
 };
 
@@ -66,8 +68,8 @@ struct Eq10Step {
   double alpha = 0.0, beta = 0.0;
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;
-  double max_g = 0.0;   // largest |r_G| after the step
-  double rms_f = 0.0;   // rms r_F after the step
+  double max_g = 0.0;  // largest |r_G| after the step
+  double rms_f = 0.0;  // rms r_F after the step
   double kappa = 1.0;
   double seconds = 0.0;
   std::string termination;

@@ -23,19 +23,21 @@ struct ScaleSegment {
 };
 
 struct LocalScales {
-  std::vector<double> per_track;      // scale of each track index's step from the previous one
+  std::vector<double> per_track;  // scale of each track index's step from the previous one
   std::vector<ScaleSegment> segments;
 };
 
 // Needs two leading edges at least; returns empty per_track otherwise.
-LocalScales EstimateLocalScales(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track);
+LocalScales EstimateLocalScales(const std::vector<Tssm>& tssms,
+                                const std::vector<Eigen::Vector3d>& gpr_track);
 
 // One scale for the whole track: from the first to the last leading edge.
-LocalScales EstimateGlobalScale(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track);
+LocalScales EstimateGlobalScale(const std::vector<Tssm>& tssms,
+                                const std::vector<Eigen::Vector3d>& gpr_track);
 
 // Applies per-step scales to the track (camera centres) and to the map points
 // (each with the track index it is anchored to, -1 for none).
-void ApplyScales(const LocalScales& scales, CameraTrack& track, std::vector<Eigen::Vector3d>& points,
-                 const std::vector<int>& anchor);
+void ApplyScales(const LocalScales& scales, CameraTrack& track,
+                 std::vector<Eigen::Vector3d>& points, const std::vector<int>& anchor);
 
 }  // namespace trisense::core

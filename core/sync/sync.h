@@ -17,6 +17,7 @@ struct FrameSync {
   std::vector<double> scan;  // fractional GPR scan per track index
 };
 
-FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track, double scans_per_m);
+FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track,
+                     double scans_per_m);
 
 }  // namespace trisense::core

@@ -5,20 +5,26 @@
 
 namespace trisense::core {
 
-Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr, double metres_per_unit) {
+Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr,
+                          double metres_per_unit) {
   // x_w = (cam_from_world)^-1 * (cam_from_gpr * 0), the offset rescaled into map units.
-  return cam_from_world.rotation.conjugate() * (cam_from_gpr.translation / metres_per_unit - cam_from_world.translation);
+  return cam_from_world.rotation.conjugate() *
+         (cam_from_gpr.translation / metres_per_unit - cam_from_world.translation);
 }
 
-std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr, double metres_per_unit) {
+std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr,
+                                      double metres_per_unit) {
   std::vector<Eigen::Vector3d> g;
   g.reserve(track.cam_from_world.size());
-  for (const Rigid3d& pose : track.cam_from_world) g.push_back(GprOrigin(pose, cam_from_gpr, metres_per_unit));
+  for (const Rigid3d& pose : track.cam_from_world)
+    g.push_back(GprOrigin(pose, cam_from_gpr, metres_per_unit));
   return g;
 }
 
-std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                                                    const Eigen::Vector3d& p2, const Eigen::Vector3d& d2) {
+std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1,
+                                                    const Eigen::Vector3d& d1,
+                                                    const Eigen::Vector3d& p2,
+                                                    const Eigen::Vector3d& d2) {
   const Eigen::Vector3d n1 = d1.cross(d1.cross(d2));
   const double denom = d2.dot(n1);
   if (std::abs(denom) < 1e-15 * d1.squaredNorm() * d2.squaredNorm()) return std::nullopt;
@@ -28,10 +34,13 @@ std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1, c
   return out;
 }
 
-double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_a, int k_b, double alpha_b) {
+double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_a, int k_b,
+                   double alpha_b) {
   if (k_b + alpha_b < k_a + alpha_a) return -TrackLength(g, k_b, alpha_b, k_a, alpha_a);
   const auto at = [&](int k, double alpha) {
-    return k + 1 < static_cast<int>(g.size()) ? Eigen::Vector3d((1 - alpha) * g[k] + alpha * g[k + 1]) : g[k];
+    return k + 1 < static_cast<int>(g.size())
+               ? Eigen::Vector3d((1 - alpha) * g[k] + alpha * g[k + 1])
+               : g[k];
   };
   if (k_a == k_b) return (at(k_b, alpha_b) - at(k_a, alpha_a)).norm();
   double length = (g[k_a + 1] - at(k_a, alpha_a)).norm();
@@ -39,8 +48,8 @@ double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_
   return length + (at(k_b, alpha_b) - g[k_b]).norm();
 }
 
-double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr, const Eigen::Vector3d& deck_normal,
-                               double deck_offset) {
+double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr,
+                               const Eigen::Vector3d& deck_normal, double deck_offset) {
   std::vector<double> ratios;
   for (const Rigid3d& pose : track.cam_from_world) {
     const double height_units = deck_normal.dot(pose.Inverse().translation) - deck_offset;
@@ -52,8 +61,8 @@ double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from
   return ratios[ratios.size() / 2];
 }
 
-std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track, const Rigid3d& cam_from_gpr,
-                                    double metres_per_unit) {
+std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track,
+                                    const Rigid3d& cam_from_gpr, double metres_per_unit) {
   std::vector<Crossing> out;
   const std::vector<Eigen::Vector3d> g = GprTrack(track, cam_from_gpr, metres_per_unit);
   for (const PlateEdges& plate : plates.plates) {
@@ -68,7 +77,8 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
         // A quick side test before eq. (1): the two origins on either side of the edge.
         const double a = inward.dot(g[k] - edge.point), b = inward.dot(g[k + 1] - edge.point);
         if ((a < 0) == (b < 0)) continue;
-        const std::optional<SkewLineClosest> c = ClosestOnSegmentLine(edge.point, edge.direction, g[k], d2);
+        const std::optional<SkewLineClosest> c =
+            ClosestOnSegmentLine(edge.point, edge.direction, g[k], d2);
         if (!c || c->s < 0.0 || c->s > 1.0) continue;
         const double t = edge.direction.dot(c->point - edge.point);
         if (t < edge.t_begin - margin || t > edge.t_end + margin) continue;
@@ -87,7 +97,8 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
       }
     }
   }
-  std::sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) { return x.k + x.alpha < y.k + y.alpha; });
+  std::sort(out.begin(), out.end(),
+            [](const Crossing& x, const Crossing& y) { return x.k + x.alpha < y.k + y.alpha; });
   return out;
 }
 

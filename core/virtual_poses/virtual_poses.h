@@ -19,15 +19,17 @@ namespace trisense::core {
 
 // The frames that have a pose, in time order.
 struct CameraTrack {
-  std::vector<int> frame;              // index in the dataset's frames
+  std::vector<int> frame;  // index in the dataset's frames
   std::vector<double> t_s;
   std::vector<Rigid3d> cam_from_world;
 };
 
 // World position of the GPR origin for a camera pose; the calibration's
 // translation is in metres, the map in units of `metres_per_unit`.
-Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr, double metres_per_unit);
-std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr, double metres_per_unit);
+Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr,
+                          double metres_per_unit);
+std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr,
+                                      double metres_per_unit);
 
 // Eq. (1): the fraction s along segment p2 + s d2 closest to line p1 + t d1
 // (nullopt for parallel lines), and the point.
@@ -35,18 +37,20 @@ struct SkewLineClosest {
   double s = 0.0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
-std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1, const Eigen::Vector3d& d1,
-                                                    const Eigen::Vector3d& p2, const Eigen::Vector3d& d2);
+std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1,
+                                                    const Eigen::Vector3d& d1,
+                                                    const Eigen::Vector3d& p2,
+                                                    const Eigen::Vector3d& d2);
 
 struct Crossing {
   int plate = 0;
   int side = 0;
-  int k = 0;                // track index of the frame before the crossing
-  double alpha = 0.0;       // fraction towards track index k + 1
-  bool entering = false;    // into the plate
-  double t_s = 0.0;         // camera clock
+  int k = 0;                                      // track index of the frame before the crossing
+  double alpha = 0.0;                             // fraction towards track index k + 1
+  bool entering = false;                          // into the plate
+  double t_s = 0.0;                               // camera clock
   Eigen::Vector3d gpr = Eigen::Vector3d::Zero();  // virtual GPR origin
-  Rigid3d cam_from_world;   // virtual camera pose
+  Rigid3d cam_from_world;                         // virtual camera pose
   double line_distance = 0.0;  // between the edge and the track at the crossing (map units)
 };
 
@@ -54,17 +58,18 @@ struct Crossing {
 // alpha_b after point k_b (paper eqs. 2, 4, 8: the first partial segment,
 // the whole segments between, the last partial segment). Negative if b is
 // before a.
-double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double alpha_a, int k_b, double alpha_b);
+double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double alpha_a, int k_b,
+                   double alpha_b);
 
 // Metres per map unit from the camera's height: the GPR origin touches the
 // deck, so the calibration's camera-to-GPR offset along the deck normal is the
 // camera's height in metres, and the frames' distance to the deck plane is
 // the same height in map units.
-double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr, const Eigen::Vector3d& deck_normal,
-                               double deck_offset);
+double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr,
+                               const Eigen::Vector3d& deck_normal, double deck_offset);
 
 // Every crossing of a valid plate edge by the GPR origin's track, in time order.
-std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track, const Rigid3d& cam_from_gpr,
-                                    double metres_per_unit);
+std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track,
+                                    const Rigid3d& cam_from_gpr, double metres_per_unit);
 
 }  // namespace trisense::core

@@ -45,7 +45,8 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
         std::copy(p.translation.data(), p.translation.data() + 3, it->second.t);
       }
       const Features& f = map.keyframes()[o.keyframe].features;
-      problem.AddResidualBlock(ReprojectionError::Create(f.normalized[o.keypoint], camera.fx, camera.fy, f.SigmaPx(o.keypoint)),
+      problem.AddResidualBlock(ReprojectionError::Create(f.normalized[o.keypoint], camera.fx,
+                                                         camera.fy, f.SigmaPx(o.keypoint)),
                                loss, it->second.q, it->second.t, xyz[id].data());
       residuals.push_back({o.keyframe, o.keypoint, id});
     }
@@ -75,7 +76,8 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
   for (auto& [kf, block] : poses) {
     if (!free.count(kf)) continue;
     map.keyframes()[kf].cam_from_world =
-        Rigid3d(Eigen::Quaterniond(block.q[3], block.q[0], block.q[1], block.q[2]), Eigen::Vector3d(block.t[0], block.t[1], block.t[2]));
+        Rigid3d(Eigen::Quaterniond(block.q[3], block.q[0], block.q[1], block.q[2]),
+                Eigen::Vector3d(block.t[0], block.t[1], block.t[2]));
   }
   for (int id : points) map.points()[id].xyz = xyz[id];
   if (options.remove_outliers) {

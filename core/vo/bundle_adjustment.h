@@ -10,7 +10,7 @@
 namespace trisense::core {
 
 struct BundleAdjustmentOptions {
-  int max_iterations = 10;    // Levenberg-Marquardt iterations
+  int max_iterations = 10;      // Levenberg-Marquardt iterations
   bool remove_outliers = true;  // drop observations failing the chi-square test afterwards
 };
 

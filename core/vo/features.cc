@@ -18,12 +18,15 @@ void Features::BuildGrid(int width, int height) {
   }
 }
 
-std::vector<int> Features::InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level, int max_level) const {
+std::vector<int> Features::InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
+                                    int max_level) const {
   std::vector<int> out;
   const int x0 = std::max(0, static_cast<int>(std::floor((pixel.x() - radius_px) / kCellPx)));
-  const int x1 = std::min(cols_ - 1, static_cast<int>(std::floor((pixel.x() + radius_px) / kCellPx)));
+  const int x1 =
+      std::min(cols_ - 1, static_cast<int>(std::floor((pixel.x() + radius_px) / kCellPx)));
   const int y0 = std::max(0, static_cast<int>(std::floor((pixel.y() - radius_px) / kCellPx)));
-  const int y1 = std::min(rows_ - 1, static_cast<int>(std::floor((pixel.y() + radius_px) / kCellPx)));
+  const int y1 =
+      std::min(rows_ - 1, static_cast<int>(std::floor((pixel.y() + radius_px) / kCellPx)));
   const double r2 = radius_px * radius_px;
   for (int cy = y0; cy <= y1; ++cy) {
     for (int cx = x0; cx <= x1; ++cx) {
@@ -49,25 +52,29 @@ int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b) {
   return d;
 }
 
-Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera, const ExtractorOptions& o) {
+Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
+                         const ExtractorOptions& o) {
   // Detect twice the features wanted, then keep the strongest of each grid
   // cell up to its share, and fill the rest with the strongest left anywhere.
   thread_local cv::Ptr<cv::ORB> orb;
   if (!orb || orb->getMaxFeatures() != 2 * o.features || orb->getNLevels() != o.levels) {
-    orb = cv::ORB::create(2 * o.features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2, cv::ORB::HARRIS_SCORE,
-                          31, o.fast_threshold);
+    orb = cv::ORB::create(2 * o.features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
+                          cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
   }
   std::vector<cv::KeyPoint> detected;
   orb->detect(gray, detected);
-  std::sort(detected.begin(), detected.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  std::sort(detected.begin(), detected.end(),
+            [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
   const int cells = o.grid_cols * o.grid_rows;
   const int share = std::max(1, o.features / cells);
   std::vector<int> in_cell(cells, 0);
   std::vector<cv::KeyPoint> kept;
   std::vector<char> taken(detected.size(), 0);
   for (size_t i = 0; i < detected.size(); ++i) {
-    const int cx = std::clamp(static_cast<int>(detected[i].pt.x * o.grid_cols / gray.cols), 0, o.grid_cols - 1);
-    const int cy = std::clamp(static_cast<int>(detected[i].pt.y * o.grid_rows / gray.rows), 0, o.grid_rows - 1);
+    const int cx = std::clamp(static_cast<int>(detected[i].pt.x * o.grid_cols / gray.cols), 0,
+                              o.grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(detected[i].pt.y * o.grid_rows / gray.rows), 0,
+                              o.grid_rows - 1);
     if (in_cell[cy * o.grid_cols + cx] < share) {
       ++in_cell[cy * o.grid_cols + cx];
       kept.push_back(detected[i]);
@@ -83,7 +90,8 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera, const E
   orb->compute(gray, kept, f.descriptors);
   f.keypoints = std::move(kept);
   f.normalized.reserve(f.keypoints.size());
-  for (const cv::KeyPoint& kp : f.keypoints) f.normalized.push_back(camera.PixelToNormalized({kp.pt.x, kp.pt.y}));
+  for (const cv::KeyPoint& kp : f.keypoints)
+    f.normalized.push_back(camera.PixelToNormalized({kp.pt.x, kp.pt.y}));
   f.BuildGrid(gray.cols, gray.rows);
   return f;
 }

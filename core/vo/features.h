@@ -14,8 +14,8 @@
 namespace trisense::core {
 
 struct ExtractorOptions {
-  int features = 1000;        // keypoints kept per image
-  int grid_cols = 8;          // spreading grid (features are balanced over its cells)
+  int features = 1000;  // keypoints kept per image
+  int grid_cols = 8;    // spreading grid (features are balanced over its cells)
   int grid_rows = 6;
   int levels = 8;             // pyramid levels
   double scale_factor = 1.2;  // pyramid scale step
@@ -29,12 +29,15 @@ struct Features {
   double scale_factor = 1.2;
 
   size_t size() const { return keypoints.size(); }
-  const std::uint8_t* Descriptor(size_t i) const { return descriptors.ptr<std::uint8_t>(static_cast<int>(i)); }
+  const std::uint8_t* Descriptor(size_t i) const {
+    return descriptors.ptr<std::uint8_t>(static_cast<int>(i));
+  }
   // Pixel standard deviation of keypoint i's position (grows with its pyramid level).
   double SigmaPx(size_t i) const { return level_sigma_[keypoints[i].octave]; }
   std::vector<double> level_sigma_;  // scale_factor^level
   // Keypoints within `radius_px` of `pixel` on pyramid levels [min_level, max_level].
-  std::vector<int> InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level, int max_level) const;
+  std::vector<int> InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
+                            int max_level) const;
 
   // Radius-search grid, built by Extract.
   void BuildGrid(int width, int height);
@@ -43,7 +46,8 @@ struct Features {
   std::vector<std::vector<int>> cells_;
 };
 
-Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera, const ExtractorOptions& options);
+Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
+                         const ExtractorOptions& options);
 
 // Hamming distance of two 32-byte ORB descriptors.
 int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b);
@@ -64,7 +68,9 @@ struct NearestTwo {
       second = distance;
     }
   }
-  bool Accept(int max_distance, double ratio) const { return index >= 0 && best <= max_distance && best <= ratio * second; }
+  bool Accept(int max_distance, double ratio) const {
+    return index >= 0 && best <= max_distance && best <= ratio * second;
+  }
 };
 
 }  // namespace trisense::core

@@ -20,14 +20,16 @@ double MedianDepth(const Map& map, int kf) {
   const Keyframe& k = map.keyframes()[kf];
   std::vector<double> depths;
   for (int id : k.point_of) {
-    if (id >= 0 && !map.points()[id].bad) depths.push_back(DepthIn(k.cam_from_world, map.points()[id].xyz));
+    if (id >= 0 && !map.points()[id].bad)
+      depths.push_back(DepthIn(k.cam_from_world, map.points()[id].xyz));
   }
   if (depths.empty()) return 1.0;
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   return depths[depths.size() / 2];
 }
 
-int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours, const CameraModel& camera) {
+int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
+                         const CameraModel& camera) {
   int made = 0;
   const double depth = MedianDepth(map, kf);
   for (int nb : neighbours) {
@@ -59,13 +61,15 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours, c
       for (int j : b.features.InRadius(mid, radius, level - 1, level + 1)) {
         if (b_used[j]) continue;
         const Eigen::Vector2d& nb2 = b.features.normalized[j];
-        const double dist_px = std::abs(line.dot(Eigen::Vector3d(nb2.x(), nb2.y(), 1.0))) / line_norm * camera.fx;
+        const double dist_px =
+            std::abs(line.dot(Eigen::Vector3d(nb2.x(), nb2.y(), 1.0))) / line_norm * camera.fx;
         if (dist_px > 2.0 * b.features.SigmaPx(j)) continue;
         nearest.Offer(DescriptorDistance(a.features.Descriptor(i), b.features.Descriptor(j)), j);
       }
       if (!nearest.Accept(kMaxTriangulationDistance, 0.9)) continue;
       const int best_j = nearest.index;
-      const std::vector<ViewRay> views = {{a.cam_from_world, na}, {b.cam_from_world, b.features.normalized[best_j]}};
+      const std::vector<ViewRay> views = {{a.cam_from_world, na},
+                                          {b.cam_from_world, b.features.normalized[best_j]}};
       const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
       if (!x || DepthIn(a.cam_from_world, *x) <= 0 || DepthIn(b.cam_from_world, *x) <= 0) continue;
       if (MaxParallaxRad(views, *x) < kMinParallaxRad) continue;
@@ -100,8 +104,8 @@ int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const Camera
     for (const Observation& ob : p.observations) seen = seen || ob.keyframe == kf;
     if (!seen) candidates.push_back(id);
   }
-  const std::vector<ProjectedMatch> matches =
-      SearchByProjection(map, candidates, map.keyframes()[kf].features, map.keyframes()[kf].cam_from_world, camera, o);
+  const std::vector<ProjectedMatch> matches = SearchByProjection(
+      map, candidates, map.keyframes()[kf].features, map.keyframes()[kf].cam_from_world, camera, o);
   int fused = 0;
   for (const ProjectedMatch& m : matches) {
     MapPoint& p = map.points()[m.point];
@@ -111,7 +115,8 @@ int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const Camera
     const Eigen::Vector3d c = k.cam_from_world * p.xyz;
     const Eigen::Vector2d& n = k.features.normalized[m.keypoint];
     const double sigma = k.features.SigmaPx(m.keypoint);
-    const double chi2 = (std::pow(camera.fx * (n.x() - c.x() / c.z()), 2) + std::pow(camera.fy * (n.y() - c.y() / c.z()), 2)) /
+    const double chi2 = (std::pow(camera.fx * (n.x() - c.x() / c.z()), 2) +
+                         std::pow(camera.fy * (n.y() - c.y() / c.z()), 2)) /
                         (sigma * sigma);
     if (chi2 > kChi2Of2Dof95) continue;
     const int existing = k.point_of[m.keypoint];

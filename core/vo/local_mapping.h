@@ -17,7 +17,8 @@ double MedianDepth(const Map& map, int kf);
 // each neighbour: candidates along the epipolar segment of depths 0.4 to 2.5
 // times the median depth, descriptor check, then DLT with the chi-square,
 // depth and parallax checks. Returns the number of points made.
-int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours, const CameraModel& camera);
+int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
+                         const CameraModel& camera);
 
 // Projects `point_ids` into keyframe `kf` and fuses them with what they land
 // on: a free keypoint gains the observation, a keypoint with another point

@@ -43,8 +43,9 @@ void Map::AddObservation(int id, int kf, int kp) {
 
 void Map::RemoveObservation(int id, int kf, int kp) {
   MapPoint& p = points_[id];
-  auto it = std::find_if(p.observations.begin(), p.observations.end(),
-                         [&](const Observation& o) { return o.keyframe == kf && o.keypoint == kp; });
+  auto it = std::find_if(p.observations.begin(), p.observations.end(), [&](const Observation& o) {
+    return o.keyframe == kf && o.keypoint == kp;
+  });
   if (it == p.observations.end()) return;
   p.observations.erase(it);
   keyframes_[kf].point_of[kp] = -1;
@@ -77,7 +78,8 @@ const std::uint8_t* Map::Descriptor(int id) const {
 }
 
 int Map::GoodPoints() const {
-  return static_cast<int>(std::count_if(points_.begin(), points_.end(), [](const MapPoint& p) { return !p.bad; }));
+  return static_cast<int>(
+      std::count_if(points_.begin(), points_.end(), [](const MapPoint& p) { return !p.bad; }));
 }
 
 }  // namespace trisense::core

@@ -16,10 +16,10 @@ namespace trisense::core {
 
 struct Keyframe {
   int id = 0;
-  int frame = 0;                 // index of the camera frame it was made from
+  int frame = 0;  // index of the camera frame it was made from
   Rigid3d cam_from_world;
   Features features;
-  std::vector<int> point_of;     // map point id per keypoint, -1 for none
+  std::vector<int> point_of;  // map point id per keypoint, -1 for none
 
   Eigen::Vector3d Centre() const { return cam_from_world.Inverse().translation; }
 };
@@ -33,11 +33,11 @@ struct MapPoint {
   int id = 0;
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
   std::vector<Observation> observations;
-  int descriptor_kf = 0;         // the observation whose descriptor stands for the point
+  int descriptor_kf = 0;  // the observation whose descriptor stands for the point
   int descriptor_kp = 0;
   int first_keyframe = 0;
-  int visible = 0;               // frames where it projected into the image
-  int found = 0;                 // frames where it was matched
+  int visible = 0;  // frames where it projected into the image
+  int found = 0;    // frames where it was matched
   bool bad = false;
 };
 

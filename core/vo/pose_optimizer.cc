@@ -19,8 +19,9 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 Rigid3d ExpLeft(const Eigen::Matrix<double, 6, 1>& delta) {
   const Eigen::Vector3d w = delta.head<3>();
   const double angle = w.norm();
-  const Eigen::Quaterniond q = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle))
-                                             : Eigen::Quaterniond(1, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+  const Eigen::Quaterniond q =
+      angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle))
+                    : Eigen::Quaterniond(1, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
   return Rigid3d(q, delta.tail<3>());
 }
 
@@ -39,7 +40,8 @@ int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const PoseOpt
         const Eigen::Vector3d p = r * ob.point_in_world + pose.translation;
         if (p.z() <= 1e-6) continue;
         const double sx = o.fx / ob.sigma_px, sy = o.fy / ob.sigma_px;
-        const Eigen::Vector2d e(sx * (ob.normalized.x() - p.x() / p.z()), sy * (ob.normalized.y() - p.y() / p.z()));
+        const Eigen::Vector2d e(sx * (ob.normalized.x() - p.x() / p.z()),
+                                sy * (ob.normalized.y() - p.y() / p.z()));
         // de/dp = -S dpi/dp; dp/d(delta) = [-[p]x | I] for the left perturbation.
         Eigen::Matrix<double, 2, 3> dpi;
         dpi << 1.0 / p.z(), 0, -p.x() / (p.z() * p.z()), 0, 1.0 / p.z(), -p.y() / (p.z() * p.z());

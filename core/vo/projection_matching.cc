@@ -4,9 +4,12 @@
 
 namespace trisense::core {
 
-std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector<int>& point_ids, const Features& features,
-                                               const Rigid3d& cam_from_world, const CameraModel& camera,
-                                               const ProjectionSearchOptions& o, std::vector<int>* visible) {
+std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector<int>& point_ids,
+                                               const Features& features,
+                                               const Rigid3d& cam_from_world,
+                                               const CameraModel& camera,
+                                               const ProjectionSearchOptions& o,
+                                               std::vector<int>* visible) {
   std::vector<int> best_point(features.size(), -1);
   std::vector<int> best_dist(features.size(), 256);
   const Eigen::Matrix3d r = cam_from_world.RotationMatrix();

@@ -18,15 +18,18 @@ struct ProjectedMatch {
 };
 
 struct ProjectionSearchOptions {
-  double radius_px = 12.0;          // search radius at pyramid level 0
-  int max_distance = 64;            // Hamming
-  double ratio = 0.8;               // best / second best
+  double radius_px = 12.0;                            // search radius at pyramid level 0
+  int max_distance = 64;                              // Hamming
+  double ratio = 0.8;                                 // best / second best
   const std::vector<char>* skip_keypoints = nullptr;  // keypoints that already have a point
 };
 
 // `visible` (optional) receives the points that project into the image.
-std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector<int>& point_ids, const Features& features,
-                                               const Rigid3d& cam_from_world, const CameraModel& camera,
-                                               const ProjectionSearchOptions& options, std::vector<int>* visible = nullptr);
+std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector<int>& point_ids,
+                                               const Features& features,
+                                               const Rigid3d& cam_from_world,
+                                               const CameraModel& camera,
+                                               const ProjectionSearchOptions& options,
+                                               std::vector<int>* visible = nullptr);
 
 }  // namespace trisense::core

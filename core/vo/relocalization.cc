@@ -7,8 +7,8 @@
 
 namespace trisense::core {
 
-Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features, const CameraModel& camera,
-                                     int min_inliers) {
+Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features,
+                                     const CameraModel& camera, int min_inliers) {
   Localization out;
   const Keyframe& k = map.keyframes()[kf];
   std::vector<ProjectedMatch> candidates;
@@ -19,7 +19,8 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
       if (id < 0 || map.points()[id].bad) continue;
       nearest.Offer(DescriptorDistance(features.Descriptor(j), k.features.Descriptor(i)), id);
     }
-    if (nearest.Accept(50, 0.75)) candidates.push_back({nearest.index, static_cast<int>(j), nearest.best});
+    if (nearest.Accept(50, 0.75))
+      candidates.push_back({nearest.index, static_cast<int>(j), nearest.best});
   }
   if (static_cast<int>(candidates.size()) < min_inliers) return out;
   std::vector<cv::Point3d> object;
@@ -33,8 +34,8 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
   const cv::Matx33d kmat(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, kmat, cv::noArray(), rvec, tvec, false, 300, 3.0f, 0.99, inliers,
-                          cv::SOLVEPNP_EPNP) ||
+  if (!cv::solvePnPRansac(object, image, kmat, cv::noArray(), rvec, tvec, false, 300, 3.0f, 0.99,
+                          inliers, cv::SOLVEPNP_EPNP) ||
       static_cast<int>(inliers.size()) < min_inliers) {
     return out;
   }
@@ -48,7 +49,8 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
   std::vector<PoseObservation> obs;
   for (int i : inliers) {
     const ProjectedMatch& m = candidates[i];
-    obs.push_back({map.points()[m.point].xyz, features.normalized[m.keypoint], features.SigmaPx(m.keypoint), true});
+    obs.push_back({map.points()[m.point].xyz, features.normalized[m.keypoint],
+                   features.SigmaPx(m.keypoint), true});
   }
   PoseOptimizerOptions po;
   po.fx = camera.fx;

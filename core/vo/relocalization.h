@@ -15,10 +15,11 @@ namespace trisense::core {
 struct Localization {
   bool ok = false;
   Rigid3d cam_from_world;
-  std::vector<ProjectedMatch> inliers;  // map point and image keypoint pairs that agree with the pose
+  std::vector<ProjectedMatch>
+      inliers;  // map point and image keypoint pairs that agree with the pose
 };
 
-Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features, const CameraModel& camera,
-                                     int min_inliers);
+Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features,
+                                     const CameraModel& camera, int min_inliers);
 
 }  // namespace trisense::core

@@ -4,7 +4,8 @@
 
 namespace trisense::core {
 
-bool ReprojectionError::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool ReprojectionError::Evaluate(double const* const* parameters, double* residuals,
+                                 double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
   const Eigen::Map<const Eigen::Vector3d> t(parameters[1]);
   const Eigen::Map<const Eigen::Vector3d> x(parameters[2]);
@@ -24,7 +25,8 @@ bool ReprojectionError::Evaluate(double const* const* parameters, double* residu
     Eigen::Matrix3d skew_x;
     skew_x << 0, -x.z(), x.y(), x.z(), 0, -x.x(), -x.y(), x.x(), 0;
     Eigen::Matrix<double, 3, 4> dp_dq;
-    dp_dq.leftCols<3>() = -2.0 * w * skew_x + 2.0 * (v.dot(x) * Eigen::Matrix3d::Identity() + v * x.transpose() - 2.0 * x * v.transpose());
+    dp_dq.leftCols<3>() = -2.0 * w * skew_x + 2.0 * (v.dot(x) * Eigen::Matrix3d::Identity() +
+                                                     v * x.transpose() - 2.0 * x * v.transpose());
     dp_dq.col(3) = 2.0 * vx;
     Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> j(jacobians[0]);
     j = dr_dp * dp_dq;

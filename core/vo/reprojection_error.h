@@ -18,12 +18,15 @@ namespace trisense::core {
 
 class ReprojectionError : public ceres::SizedCostFunction<2, 4, 3, 3> {
  public:
-  ReprojectionError(const Eigen::Vector2d& observed_normalized, double fx, double fy, double sigma_px)
+  ReprojectionError(const Eigen::Vector2d& observed_normalized, double fx, double fy,
+                    double sigma_px)
       : observed_(observed_normalized), scale_x_(fx / sigma_px), scale_y_(fy / sigma_px) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
-  static ceres::CostFunction* Create(const Eigen::Vector2d& observed_normalized, double fx, double fy, double sigma_px) {
+  static ceres::CostFunction* Create(const Eigen::Vector2d& observed_normalized, double fx,
+                                     double fy, double sigma_px) {
     return new ReprojectionError(observed_normalized, fx, fy, sigma_px);
   }
 

@@ -12,14 +12,16 @@ namespace trisense::core {
 namespace {
 
 // Ideal (undistorted) pixel of a normalised point.
-cv::Point2d Ideal(const CameraModel& c, const Eigen::Vector2d& n) { return {c.fx * n.x() + c.cx, c.fy * n.y() + c.cy}; }
+cv::Point2d Ideal(const CameraModel& c, const Eigen::Vector2d& n) {
+  return {c.fx * n.x() + c.cx, c.fy * n.y() + c.cy};
+}
 
 cv::Matx33d K(const CameraModel& c) { return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1}; }
 
 // ORB-SLAM's scores: the sum over matches of (threshold - error^2) for every
 // transfer error below its chi-square threshold, in pixels (sigma 1).
-double ScoreHomography(const cv::Matx33d& h, const std::vector<cv::Point2d>& p1, const std::vector<cv::Point2d>& p2,
-                       std::vector<char>* inlier) {
+double ScoreHomography(const cv::Matx33d& h, const std::vector<cv::Point2d>& p1,
+                       const std::vector<cv::Point2d>& p2, std::vector<char>* inlier) {
   const cv::Matx33d hinv = h.inv();
   double score = 0.0;
   inlier->assign(p1.size(), 0);
@@ -36,15 +38,15 @@ double ScoreHomography(const cv::Matx33d& h, const std::vector<cv::Point2d>& p1,
   return score;
 }
 
-double ScoreFundamental(const cv::Matx33d& f, const std::vector<cv::Point2d>& p1, const std::vector<cv::Point2d>& p2,
-                        std::vector<char>* inlier) {
+double ScoreFundamental(const cv::Matx33d& f, const std::vector<cv::Point2d>& p1,
+                        const std::vector<cv::Point2d>& p2, std::vector<char>* inlier) {
   constexpr double kChi2Of1Dof95 = 3.841;
   double score = 0.0;
   inlier->assign(p1.size(), 0);
   for (size_t i = 0; i < p1.size(); ++i) {
     const cv::Vec3d x1(p1[i].x, p1[i].y, 1.0), x2(p2[i].x, p2[i].y, 1.0);
-    const cv::Vec3d l2 = f * x1;             // epipolar line in image 2
-    const cv::Vec3d l1 = f.t() * x2;         // in image 1
+    const cv::Vec3d l2 = f * x1;      // epipolar line in image 2
+    const cv::Vec3d l1 = f.t() * x2;  // in image 1
     const double d2 = std::pow(l2.dot(x2), 2) / (l2[0] * l2[0] + l2[1] * l2[1]);
     const double d1 = std::pow(l1.dot(x1), 2) / (l1[0] * l1[0] + l1[1] * l1[1]);
     if (d1 < kChi2Of1Dof95 && d2 < kChi2Of1Dof95) {
@@ -64,8 +66,9 @@ struct Candidate {
 
 // Triangulates the inlier matches for one motion; keeps the points in front
 // of both cameras that reproject within the chi-square threshold.
-Candidate Check(const Rigid3d& cam2_from_cam1, const std::vector<std::pair<int, int>>& matches, const std::vector<char>& inlier,
-                const Features& a, const Features& b, const CameraModel& c) {
+Candidate Check(const Rigid3d& cam2_from_cam1, const std::vector<std::pair<int, int>>& matches,
+                const std::vector<char>& inlier, const Features& a, const Features& b,
+                const CameraModel& c) {
   Candidate out;
   out.cam2_from_cam1 = cam2_from_cam1;
   std::vector<double> parallax;
@@ -78,8 +81,10 @@ Candidate Check(const Rigid3d& cam2_from_cam1, const std::vector<std::pair<int, 
     if (!x) continue;
     const Eigen::Vector3d x2 = cam2_from_cam1 * *x;
     if (x->z() <= 0 || x2.z() <= 0) continue;
-    const double e1 = std::pow(c.fx * (n1.x() - x->x() / x->z()), 2) + std::pow(c.fy * (n1.y() - x->y() / x->z()), 2);
-    const double e2 = std::pow(c.fx * (n2.x() - x2.x() / x2.z()), 2) + std::pow(c.fy * (n2.y() - x2.y() / x2.z()), 2);
+    const double e1 = std::pow(c.fx * (n1.x() - x->x() / x->z()), 2) +
+                      std::pow(c.fy * (n1.y() - x->y() / x->z()), 2);
+    const double e2 = std::pow(c.fx * (n2.x() - x2.x() / x2.z()), 2) +
+                      std::pow(c.fy * (n2.y() - x2.y() / x2.z()), 2);
     if (e1 > 4.0 * kChi2Of2Dof95 || e2 > 4.0 * kChi2Of2Dof95) continue;
     out.good.push_back(static_cast<int>(i));
     out.points.push_back(*x);
@@ -104,7 +109,8 @@ Rigid3d FromCv(const cv::Mat& r, const cv::Mat& t) {
 
 }  // namespace
 
-std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b, const TwoViewOptions& o) {
+std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b,
+                                                        const TwoViewOptions& o) {
   std::vector<int> best_of_b(b.size(), -1);
   std::vector<int> dist_of_b(b.size(), 256);
   for (size_t i = 0; i < a.size(); ++i) {
@@ -126,8 +132,8 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
   return matches;
 }
 
-TwoViewResult InitializeTwoView(const Features& first, const Features& second, const CameraModel& camera,
-                                const TwoViewOptions& o) {
+TwoViewResult InitializeTwoView(const Features& first, const Features& second,
+                                const CameraModel& camera, const TwoViewOptions& o) {
   TwoViewResult result;
   const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, o);
   if (static_cast<int>(matches.size()) < o.min_matches) {
@@ -170,9 +176,11 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second, c
       }
     }
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.good.size() > b.good.size(); });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.good.size() > b.good.size(); });
   if (candidates.empty() || static_cast<int>(candidates[0].good.size()) < o.min_points) {
-    result.reason = "too few points triangulate (" + std::to_string(candidates.empty() ? 0 : candidates[0].good.size()) + ")";
+    result.reason = "too few points triangulate (" +
+                    std::to_string(candidates.empty() ? 0 : candidates[0].good.size()) + ")";
     return result;
   }
   if (candidates.size() > 1 && candidates[1].good.size() > 0.75 * candidates[0].good.size()) {

@@ -19,31 +19,32 @@
 namespace trisense::core {
 
 struct TwoViewOptions {
-  double search_radius_px = 120.0;  // where a feature may have moved between the views
-  int max_descriptor_distance = 50; // Hamming
-  double ratio = 0.9;               // best / second-best descriptor distance
+  double search_radius_px = 120.0;   // where a feature may have moved between the views
+  int max_descriptor_distance = 50;  // Hamming
+  double ratio = 0.9;                // best / second-best descriptor distance
   int min_matches = 100;
-  int min_points = 60;              // triangulated points the winner must have
-  double min_parallax_deg = 1.0;    // median parallax of the triangulated points
-  double homography_ratio = 0.45;   // R_H above this: homography
+  int min_points = 60;             // triangulated points the winner must have
+  double min_parallax_deg = 1.0;   // median parallax of the triangulated points
+  double homography_ratio = 0.45;  // R_H above this: homography
 };
 
 struct TwoViewResult {
   bool ok = false;
-  std::string reason;                       // why not, when !ok
-  bool homography = false;                  // which model won
-  double score_ratio = 0.0;                 // R_H
-  Rigid3d cam2_from_cam1;                   // translation of unit length
-  std::vector<std::pair<int, int>> matches; // keypoints (view 1, view 2) of each point
-  std::vector<Eigen::Vector3d> points;      // in the first camera's frame
+  std::string reason;                        // why not, when !ok
+  bool homography = false;                   // which model won
+  double score_ratio = 0.0;                  // R_H
+  Rigid3d cam2_from_cam1;                    // translation of unit length
+  std::vector<std::pair<int, int>> matches;  // keypoints (view 1, view 2) of each point
+  std::vector<Eigen::Vector3d> points;       // in the first camera's frame
   double median_parallax_deg = 0.0;
 };
 
 // Features matched between two views: best descriptor within the search radius,
 // ratio test, one-to-one.
-std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b, const TwoViewOptions& o);
+std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b,
+                                                        const TwoViewOptions& o);
 
-TwoViewResult InitializeTwoView(const Features& first, const Features& second, const CameraModel& camera,
-                                const TwoViewOptions& options);
+TwoViewResult InitializeTwoView(const Features& first, const Features& second,
+                                const CameraModel& camera, const TwoViewOptions& options);
 
 }  // namespace trisense::core

@@ -46,7 +46,8 @@ const char* ToString(FrameStatus status) {
   return "unknown";
 }
 
-VisualOdometry::VisualOdometry(const CameraModel& camera, const VoOptions& options) : camera_(camera), options_(options) {}
+VisualOdometry::VisualOdometry(const CameraModel& camera, const VoOptions& options)
+    : camera_(camera), options_(options) {}
 
 void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
   const auto start = std::chrono::steady_clock::now();
@@ -80,7 +81,8 @@ void VisualOdometry::TryInitialize(int current) {
     return;
   }
   const int ref = init_reference_;
-  const TwoViewResult r = InitializeTwoView(frames_[ref].features, frames_[current].features, camera_, options_.two_view);
+  const TwoViewResult r = InitializeTwoView(frames_[ref].features, frames_[current].features,
+                                            camera_, options_.two_view);
   if (!r.ok) return;
   ++stats_.initializations;
   // Scale: median depth of the first view's points = 1.
@@ -91,7 +93,8 @@ void VisualOdometry::TryInitialize(int current) {
   const Rigid3d second(r.cam2_from_cam1.rotation, scale * r.cam2_from_cam1.translation);
   map_.AddKeyframe(frames_[ref].index, Rigid3d(), frames_[ref].features);
   map_.AddKeyframe(frames_[current].index, second, frames_[current].features);
-  for (size_t i = 0; i < r.points.size(); ++i) map_.AddPoint(scale * r.points[i], {{0, r.matches[i].first}, {1, r.matches[i].second}});
+  for (size_t i = 0; i < r.points.size(); ++i)
+    map_.AddPoint(scale * r.points[i], {{0, r.matches[i].first}, {1, r.matches[i].second}});
   BundleAdjustmentOptions ba;
   ba.max_iterations = 20;
   // Only the second keyframe moves; its baseline then sets the scale.
@@ -118,9 +121,11 @@ void VisualOdometry::TryInitialize(int current) {
   last_tracked_ = current;
   for (int j = ref + 1; j < current; ++j) {
     const double a = static_cast<double>(j - ref) / (current - ref);
-    TrackFrom(j, Interpolate(frames_[ref].cam_from_world, frames_[current].cam_from_world, a), false);
+    TrackFrom(j, Interpolate(frames_[ref].cam_from_world, frames_[current].cam_from_world, a),
+              false);
   }
-  prev_tracked_ = current - 1 > ref && frames_[current - 1].status == FrameStatus::kTracked ? current - 1 : ref;
+  prev_tracked_ =
+      current - 1 > ref && frames_[current - 1].status == FrameStatus::kTracked ? current - 1 : ref;
 }
 
 bool VisualOdometry::Track(int current) {
@@ -160,7 +165,8 @@ std::vector<int> VisualOdometry::PointsOf(const std::vector<int>& keyframes) con
   return ids;
 }
 
-std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rigid3d& guess, int* inliers) {
+std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rigid3d& guess,
+                                                     int* inliers) {
   const std::vector<int> points = PointsOf(LocalKeyframes(guess.Inverse().translation));
   PoseOptimizerOptions po;
   po.fx = camera_.fx;
@@ -179,7 +185,8 @@ std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rig
     }
     obs.clear();
     for (const ProjectedMatch& m : matches) {
-      obs.push_back({map_.points()[m.point].xyz, frame.features.normalized[m.keypoint], frame.features.SigmaPx(m.keypoint), true});
+      obs.push_back({map_.points()[m.point].xyz, frame.features.normalized[m.keypoint],
+                     frame.features.SigmaPx(m.keypoint), true});
     }
     if (obs.size() < 6) break;
     OptimizePose(pose, obs, po);
@@ -230,11 +237,12 @@ bool VisualOdometry::Relocalize(int current) {
   if (last_tracked_ < 0) return false;
   const Eigen::Vector3d centre = frames_[last_tracked_].cam_from_world.Inverse().translation;
   std::vector<std::pair<double, int>> by_distance;
-  for (const Keyframe& kf : map_.keyframes()) by_distance.push_back({(kf.Centre() - centre).norm(), kf.id});
+  for (const Keyframe& kf : map_.keyframes())
+    by_distance.push_back({(kf.Centre() - centre).norm(), kf.id});
   std::sort(by_distance.begin(), by_distance.end());
   for (size_t i = 0; i < std::min<size_t>(6, by_distance.size()); ++i) {
-    const Localization loc = LocalizeAgainstKeyframe(map_, by_distance[i].second, frames_[current].features, camera_,
-                                                     options_.min_tracked);
+    const Localization loc = LocalizeAgainstKeyframe(
+        map_, by_distance[i].second, frames_[current].features, camera_, options_.min_tracked);
     if (loc.ok && TrackFrom(current, loc.cam_from_world, true)) {
       ++stats_.relocalizations;
       return true;
@@ -247,9 +255,11 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   FrameData& f = frames_[current];
   const Keyframe& last = map_.keyframes()[last_keyframe_];
   const double baseline = (f.cam_from_world.Inverse().translation - last.Centre()).norm();
-  const double rotation_deg = RotationAngleRad(f.cam_from_world.rotation, last.cam_from_world.rotation) * 180.0 / M_PI;
+  const double rotation_deg =
+      RotationAngleRad(f.cam_from_world.rotation, last.cam_from_world.rotation) * 180.0 / M_PI;
   const int tracked = static_cast<int>(frame_matches_[current].size());
-  const bool need = baseline > options_.keyframe_baseline * scene_depth_ || rotation_deg > options_.keyframe_rotation_deg ||
+  const bool need = baseline > options_.keyframe_baseline * scene_depth_ ||
+                    rotation_deg > options_.keyframe_rotation_deg ||
                     tracked < options_.keyframe_track_ratio * last_keyframe_tracked_;
   if (!need) return;
   const auto start = std::chrono::steady_clock::now();
@@ -257,7 +267,9 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   f.keyframe = kf;
   for (const auto& [point, kp] : frame_matches_[current]) map_.AddObservation(point, kf, kp);
   std::vector<int> neighbours;
-  for (int k = kf - 1; k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k) neighbours.push_back(k);
+  for (int k = kf - 1;
+       k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k)
+    neighbours.push_back(k);
   TriangulateNewPoints(map_, kf, neighbours, camera_);
   FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
   PlaceRecognition(kf);
@@ -295,7 +307,8 @@ void VisualOdometry::PlaceRecognition(int kf) {
     for (const Observation& o : map_.points()[id].observations) shared += o.keyframe == best;
   }
   if (shared > options_.place_recognition_min_inliers) return;
-  const Localization loc = LocalizeAgainstKeyframe(map_, best, k.features, camera_, options_.place_recognition_min_inliers);
+  const Localization loc = LocalizeAgainstKeyframe(map_, best, k.features, camera_,
+                                                   options_.place_recognition_min_inliers);
   if (!loc.ok) return;
   for (const ProjectedMatch& m : loc.inliers) {
     const int existing = map_.keyframes()[kf].point_of[m.keypoint];
@@ -325,7 +338,8 @@ VoResult VisualOdometry::Finish() {
     const auto ba_start = std::chrono::steady_clock::now();
     BundleAdjustmentOptions ba;
     ba.max_iterations = options_.global_ba_iterations;
-    BundleAdjust(map_, camera_, FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1), ba);
+    BundleAdjust(map_, camera_, FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1),
+                 ba);
     stats_.global_ba_s += Seconds(ba_start);
   }
   // Every frame against the final map: keyframes take their optimised pose,
@@ -342,10 +356,12 @@ VoResult VisualOdometry::Finish() {
     } else {
       // Nearest keyframes in time, tried in turn.
       std::vector<std::pair<int, int>> by_gap;
-      for (const Keyframe& kf : map_.keyframes()) by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
+      for (const Keyframe& kf : map_.keyframes())
+        by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
       std::sort(by_gap.begin(), by_gap.end());
       for (size_t c = 0; c < std::min<size_t>(4, by_gap.size()); ++c) {
-        const Localization loc = LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features, camera_, options_.min_tracked);
+        const Localization loc = LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features,
+                                                         camera_, options_.min_tracked);
         if (!loc.ok) continue;
         int inliers = 0;
         Refine(f, loc.cam_from_world, &inliers);
@@ -366,7 +382,8 @@ VoResult VisualOdometry::Finish() {
     }
   }
   const Rigid3d old_from_world = world_from_old.Inverse();
-  result.points.assign(map_.points().size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  result.points.assign(map_.points().size(),
+                       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   for (const MapPoint& p : map_.points()) {
     if (!p.bad) result.points[p.id] = world_from_old * p.xyz;
   }
@@ -381,7 +398,8 @@ VoResult VisualOdometry::Finish() {
     if (r.has_pose()) {
       r.cam_from_world = f.cam_from_world * old_from_world;
       for (const auto& [point, kp] : frame_matches_[i]) {
-        if (!map_.points()[point].bad) r.observations.push_back({point, f.features.normalized[kp], f.features.SigmaPx(kp)});
+        if (!map_.points()[point].bad)
+          r.observations.push_back({point, f.features.normalized[kp], f.features.SigmaPx(kp)});
       }
       ++stats_.tracked;
       if (lost_from >= 0) stats_.lost_spans.push_back({lost_from, static_cast<int>(i) - 1});
@@ -391,7 +409,8 @@ VoResult VisualOdometry::Finish() {
     }
     result.frames.push_back(std::move(r));
   }
-  if (lost_from >= 0) stats_.lost_spans.push_back({lost_from, static_cast<int>(frames_.size()) - 1});
+  if (lost_from >= 0)
+    stats_.lost_spans.push_back({lost_from, static_cast<int>(frames_.size()) - 1});
   stats_.frames = static_cast<int>(frames_.size());
   stats_.keyframes = static_cast<int>(map_.keyframes().size());
   stats_.points = map_.GoodPoints();

@@ -26,15 +26,17 @@ namespace trisense::core {
 struct VoOptions {
   ExtractorOptions extractor;
   TwoViewOptions two_view;
-  int init_max_gap = 12;              // frames tried against one reference before moving it on
-  int min_tracked = 25;               // inliers below this and the track is lost
-  double keyframe_baseline = 0.15;    // new keyframe after this translation, as a fraction of scene depth
-  double keyframe_rotation_deg = 8.0; // or after this rotation
-  double keyframe_track_ratio = 0.6;  // or when fewer than this share of the last keyframe's points are tracked
-  int local_window = 7;               // keyframes refined by local bundle adjustment
-  int triangulation_neighbours = 3;   // earlier keyframes to triangulate new points with
-  double near_radius = 0.6;           // keyframes whose centres lie within this x depth join the local map
-  int recent_keyframes = 10;          // the local map always holds the points of these
+  int init_max_gap = 12;  // frames tried against one reference before moving it on
+  int min_tracked = 25;   // inliers below this and the track is lost
+  double keyframe_baseline =
+      0.15;  // new keyframe after this translation, as a fraction of scene depth
+  double keyframe_rotation_deg = 8.0;  // or after this rotation
+  double keyframe_track_ratio =
+      0.6;               // or when fewer than this share of the last keyframe's points are tracked
+  int local_window = 7;  // keyframes refined by local bundle adjustment
+  int triangulation_neighbours = 3;  // earlier keyframes to triangulate new points with
+  double near_radius = 0.6;   // keyframes whose centres lie within this x depth join the local map
+  int recent_keyframes = 10;  // the local map always holds the points of these
   int local_ba_iterations = 6;
   int global_ba_iterations = 15;
   int place_recognition_min_inliers = 50;
@@ -54,21 +56,23 @@ struct FrameResult {
   int index = 0;
   double t_s = 0.0;
   FrameStatus status = FrameStatus::kNotInitialized;
-  Rigid3d cam_from_world;                    // valid unless lost or not initialised
+  Rigid3d cam_from_world;  // valid unless lost or not initialised
   bool keyframe = false;
   std::vector<FrameObservation> observations;  // inliers after the final refinement
 
-  bool has_pose() const { return status == FrameStatus::kTracked || status == FrameStatus::kRelocalized; }
+  bool has_pose() const {
+    return status == FrameStatus::kTracked || status == FrameStatus::kRelocalized;
+  }
 };
 
 struct VoStats {
   int frames = 0;
-  int tracked = 0;                // frames with a pose
+  int tracked = 0;  // frames with a pose
   int keyframes = 0;
   int points = 0;
-  int initializations = 0;        // two-view initialisations attempted before success
+  int initializations = 0;  // two-view initialisations attempted before success
   int relocalizations = 0;
-  int place_recognitions = 0;     // later passes joined to earlier map points
+  int place_recognitions = 0;                   // later passes joined to earlier map points
   std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
   double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
 };
@@ -120,7 +124,8 @@ class VisualOdometry {
   int last_tracked_ = -1;
   int prev_tracked_ = -1;
   double scene_depth_ = 1.0;
-  std::vector<std::vector<std::pair<int, int>>> frame_matches_;    // per frame: (point, keypoint) inliers
+  std::vector<std::vector<std::pair<int, int>>>
+      frame_matches_;  // per frame: (point, keypoint) inliers
   VoStats stats_;
 };
 

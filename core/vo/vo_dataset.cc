@@ -11,12 +11,14 @@ namespace trisense::core {
 
 namespace fs = std::filesystem;
 
-Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options, const FrameProgressFn& progress) {
+Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options,
+                                     const FrameProgressFn& progress) {
   Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
   Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
   if (!frames.ok()) return frames.status();
-  if (frames->size() < 2) return Status::Error((dataset / "camera" / "frames.csv").string() + ": fewer than two frames");
+  if (frames->size() < 2)
+    return Status::Error((dataset / "camera" / "frames.csv").string() + ": fewer than two frames");
   VisualOdometry vo(*camera, options);
   for (size_t i = 0; i < frames->size(); ++i) {
     const FrameRecord& f = (*frames)[i];
@@ -24,8 +26,9 @@ Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& o
     const cv::Mat gray = cv::imread(image.string(), cv::IMREAD_GRAYSCALE);
     if (gray.empty()) return Status::Error(image.string() + ": cannot read image");
     if (gray.cols != camera->width || gray.rows != camera->height) {
-      return Status::Error(image.string() + ": image is " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
-                           ", calib.yaml says " + std::to_string(camera->width) + "x" + std::to_string(camera->height));
+      return Status::Error(image.string() + ": image is " + std::to_string(gray.cols) + "x" +
+                           std::to_string(gray.rows) + ", calib.yaml says " +
+                           std::to_string(camera->width) + "x" + std::to_string(camera->height));
     }
     vo.AddFrame(f.index, f.t_s, gray);
     if (progress) progress(i + 1, frames->size());
@@ -44,7 +47,11 @@ Status WriteVoTrajectory(const fs::path& path, const VoResult& result) {
 Status WriteVoFrames(const fs::path& path, const VoResult& result) {
   CsvWriter csv({"index", "t_s", "status", "keyframe", "observations"});
   for (const FrameResult& f : result.frames) {
-    csv.Add(f.index).Add(f.t_s).Add(std::string(ToString(f.status))).Add(f.keyframe ? 1 : 0).Add(f.observations.size());
+    csv.Add(f.index)
+        .Add(f.t_s)
+        .Add(std::string(ToString(f.status)))
+        .Add(f.keyframe ? 1 : 0)
+        .Add(f.observations.size());
     csv.EndRow();
   }
   return WriteTextFile(path, csv.text());

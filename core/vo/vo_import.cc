@@ -11,7 +11,8 @@ namespace trisense::core {
 
 namespace fs = std::filesystem;
 
-Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraModel& camera, const std::vector<FrameRecord>& frames) {
+Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraModel& camera,
+                                        const std::vector<FrameRecord>& frames) {
   Expected<std::vector<StampedPose>> trajectory = ReadTum(folder / "trajectory.tum");
   if (!trajectory.ok()) return trajectory.status();
   VoResult result;
@@ -46,7 +47,8 @@ Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraMode
       result.points.push_back(x);
     }
     if (fs::exists(folder / "observations.csv")) {
-      Expected<CsvTable> obs = CsvTable::Read(folder / "observations.csv", {"frame", "point", "u_px", "v_px"});
+      Expected<CsvTable> obs =
+          CsvTable::Read(folder / "observations.csv", {"frame", "point", "u_px", "v_px"});
       if (!obs.ok()) return obs.status();
       for (size_t r = 0; r < obs->rows(); ++r) {
         Expected<long long> frame = obs->Integer(r, "frame");
@@ -58,10 +60,12 @@ Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraMode
         if (!u.ok()) return u.status();
         if (!v.ok()) return v.status();
         if (*frame < 0 || *frame >= static_cast<long long>(frames.size()) || !slot.count(*point)) {
-          return Status::Error((folder / "observations.csv").string() + ":" + std::to_string(r + 2) +
+          return Status::Error((folder / "observations.csv").string() + ":" +
+                               std::to_string(r + 2) +
                                ": frame or point not in the trajectory or points.csv");
         }
-        result.frames[*frame].observations.push_back({slot[*point], camera.PixelToNormalized({*u, *v}), 1.0});
+        result.frames[*frame].observations.push_back(
+            {slot[*point], camera.PixelToNormalized({*u, *v}), 1.0});
       }
     }
   }

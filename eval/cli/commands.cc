@@ -54,8 +54,10 @@ std::optional<sim::Scenario> ResolveScenario(const SimulateArgs& args) {
 }
 
 // The resolved scenario, seed and version beside a run's results.
-core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario, const std::string& command) {
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "scenario.resolved.yaml", sim::FormatScenario(scenario)));
+core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario,
+                          const std::string& command) {
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(out / "scenario.resolved.yaml", sim::FormatScenario(scenario)));
   const nlohmann::ordered_json info = {{"command", command},
                                        {"scenario", scenario.name},
                                        {"seed", scenario.seed},
@@ -63,7 +65,8 @@ core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario, co
   return core::WriteTextFile(out / "run.json", info.dump(2) + "\n");
 }
 
-int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, const std::string& command) {
+int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads,
+                 const std::string& command) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) return Fail(out.string() + ": cannot create folder: " + ec.message(), kExitBadInput);
@@ -72,13 +75,17 @@ int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads
   Progress progress;
   sim::SimulateOptions options;
   options.threads = threads;
-  options.progress = [&](const std::string& stage, size_t done, size_t total) { progress.Update(stage, done, total); };
+  options.progress = [&](const std::string& stage, size_t done, size_t total) {
+    progress.Update(stage, done, total);
+  };
   core::Expected<sim::SimulateSummary> summary = sim::Simulate(scenario, out, options);
   progress.Finish();
   if (!summary.ok()) return Fail(summary.status().message(), kExitFailed);
-  std::fprintf(stderr, "simulated %s (seed %llu): %zu frames, %zu GPR scans, %.1f s, %.2f m of track -> %s\n",
-               scenario.name.c_str(), static_cast<unsigned long long>(scenario.seed), summary->frames, summary->scans,
-               summary->duration_s, summary->path_length_m, out.string().c_str());
+  std::fprintf(
+      stderr,
+      "simulated %s (seed %llu): %zu frames, %zu GPR scans, %.1f s, %.2f m of track -> %s\n",
+      scenario.name.c_str(), static_cast<unsigned long long>(scenario.seed), summary->frames,
+      summary->scans, summary->duration_s, summary->path_length_m, out.string().c_str());
   return 0;
 }
 
@@ -93,8 +100,8 @@ int RunSimulate(const SimulateArgs& args) {
 int RunKeys() {
   std::printf("| key | type | default | unit | meaning |\n|---|---|---|---|---|\n");
   for (const sim::KeyDoc& k : sim::ScenarioKeyDocs()) {
-    std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(), k.default_value.c_str(),
-                k.unit.c_str(), k.description.c_str());
+    std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
+                k.default_value.c_str(), k.unit.c_str(), k.description.c_str());
   }
   return 0;
 }
@@ -116,11 +123,14 @@ int RunFuse(const FuseArgs& args) {
   Progress progress;
   cv::setNumThreads(1);
   core::Expected<core::FusionSummary> summary = core::Fuse(
-      args.dataset, args.out, options, [&](const std::string& stage, size_t done, size_t total) { progress.Update(stage, done, total); });
+      args.dataset, args.out, options, [&](const std::string& stage, size_t done, size_t total) {
+        progress.Update(stage, done, total);
+      });
   progress.Finish();
   if (!summary.ok()) return Fail(summary.status().message(), kExitBadInput);
-  std::fprintf(stderr, "fused %s: %d of %d frames tracked, %d keyframes, %d points -> %s/fused\n", args.dataset.c_str(),
-               summary->vo.tracked, summary->vo.frames, summary->vo.keyframes, summary->vo.points, args.out.c_str());
+  std::fprintf(stderr, "fused %s: %d of %d frames tracked, %d keyframes, %d points -> %s/fused\n",
+               args.dataset.c_str(), summary->vo.tracked, summary->vo.frames, summary->vo.keyframes,
+               summary->vo.points, args.out.c_str());
   if (!summary->ok) return Fail("fusion failed: " + summary->reason, kExitFailed);
   return 0;
 }
@@ -128,11 +138,15 @@ int RunFuse(const FuseArgs& args) {
 int RunEvaluate(const std::string& run_dir) {
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(run_dir);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitBadInput);
-  const core::Status written = core::WriteTextFile(fs::path(run_dir) / "metrics.json", metrics->dump(2) + "\n");
+  const core::Status written =
+      core::WriteTextFile(fs::path(run_dir) / "metrics.json", metrics->dump(2) + "\n");
   if (!written.ok()) return Fail(written.message(), kExitFailed);
-  const auto num = [&](const char* key) { return (*metrics)[key].is_number() ? (*metrics)[key].get<double>() : NAN; };
-  std::fprintf(stderr, "%s: status %s, e_tri %.4f m (%.2f %%), e_wheel %.4f m (%.2f %%)\n", run_dir.c_str(),
-               (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"), num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
+  const auto num = [&](const char* key) {
+    return (*metrics)[key].is_number() ? (*metrics)[key].get<double>() : NAN;
+  };
+  std::fprintf(stderr, "%s: status %s, e_tri %.4f m (%.2f %%), e_wheel %.4f m (%.2f %%)\n",
+               run_dir.c_str(), (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"),
+               num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 
@@ -147,7 +161,8 @@ int RunAblationCommand(const AblationArgs& args) {
   // Check the scenario once before the long run.
   const core::Expected<sim::Scenario> check = sim::LoadScenario(o.scenario, o.overrides);
   if (!check.ok()) return Fail(check.status().message(), kExitBadInput);
-  if (args.seeds < 1) return Fail("--seeds " + std::to_string(args.seeds) + ": must be at least 1", kExitBadInput);
+  if (args.seeds < 1)
+    return Fail("--seeds " + std::to_string(args.seeds) + ": must be at least 1", kExitBadInput);
   o.seeds = args.seeds;
   o.first_seed = args.first_seed;
   o.threads = args.threads;
@@ -179,8 +194,8 @@ int RunRadargram(const RadargramArgs& args) {
     } catch (const std::exception&) {
     }
     if (sample < 0 || sample >= b.samples) {
-      return Fail("--time-zero " + args.time_zero + ": expected auto, none or a sample index below " +
-                      std::to_string(b.samples),
+      return Fail("--time-zero " + args.time_zero +
+                      ": expected auto, none or a sample index below " + std::to_string(b.samples),
                   kExitBadInput);
     }
     core::ApplyTimeZero(b, sample);
@@ -203,11 +218,12 @@ int RunRadargram(const RadargramArgs& args) {
   style.scans_per_m = h.rhf_spm;
   style.eps_r = h.rhf_epsr;
   style.clip_percentile = args.clip_percentile;
-  style.title = fs::path(args.dzt).filename().string() + "  " + h.rh_antname + "  " + std::to_string(b.scans) + " scans";
+  style.title = fs::path(args.dzt).filename().string() + "  " + h.rh_antname + "  " +
+                std::to_string(b.scans) + " scans";
   const core::Status written = core::WritePng(args.out, core::RenderRadargram(b, style));
   if (!written.ok()) return Fail(written.message(), kExitFailed);
-  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(), b.scans, b.samples,
-               args.out.c_str());
+  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(), b.scans,
+               b.samples, args.out.c_str());
   return 0;
 }
 
@@ -220,9 +236,13 @@ void PrintTableI(const nlohmann::ordered_json& m) {
   std::printf("                 e_tri      e_wheel    e_max\n");
   std::printf("paper  Error(m)  0.0310     0.0745     0.0816\n");
   std::printf("paper  Acc.(%%)   0.76       1.83       2.00\n");
-  std::printf("ours   Error(m)  %-10.4f %-10.4f %-10.4f\n", num("e_tri_m"), num("e_wheel_m"), num("e_max_m"));
-  std::printf("ours   Acc.(%%)   %-10.2f %-10.2f %-10.2f\n", num("e_tri_pct"), num("e_wheel_pct"), num("e_max_pct"));
-  if (m["status"] != "ok") std::printf("status: %s (%s)\n", m["status"].get<std::string>().c_str(), m["reason"].get<std::string>().c_str());
+  std::printf("ours   Error(m)  %-10.4f %-10.4f %-10.4f\n", num("e_tri_m"), num("e_wheel_m"),
+              num("e_max_m"));
+  std::printf("ours   Acc.(%%)   %-10.2f %-10.2f %-10.2f\n", num("e_tri_pct"), num("e_wheel_pct"),
+              num("e_max_pct"));
+  if (m["status"] != "ok")
+    std::printf("status: %s (%s)\n", m["status"].get<std::string>().c_str(),
+                m["reason"].get<std::string>().c_str());
 }
 
 }  // namespace
@@ -236,18 +256,21 @@ int RunRun(const SimulateArgs& args) {
   options.use_plate_size = scenario->fusion.use_plate_size;
   Progress progress;
   cv::setNumThreads(1);
-  core::Expected<core::FusionSummary> fused = core::Fuse(fs::path(args.out) / "dataset", args.out, options,
-                                                         [&](const std::string& stage, size_t done, size_t total) {
-                                                           progress.Update(stage, done, total);
-                                                         });
+  core::Expected<core::FusionSummary> fused =
+      core::Fuse(fs::path(args.out) / "dataset", args.out, options,
+                 [&](const std::string& stage, size_t done, size_t total) {
+                   progress.Update(stage, done, total);
+                 });
   progress.Finish();
   if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);
-  const core::Status written = core::WriteTextFile(fs::path(args.out) / "metrics.json", metrics->dump(2) + "\n");
+  const core::Status written =
+      core::WriteTextFile(fs::path(args.out) / "metrics.json", metrics->dump(2) + "\n");
   if (!written.ok()) return Fail(written.message(), kExitFailed);
   PrintTableI(*metrics);
-  std::fprintf(stderr, "results in %s (metrics.json, fused/, dataset/, truth/)\n", args.out.c_str());
+  std::fprintf(stderr, "results in %s (metrics.json, fused/, dataset/, truth/)\n",
+               args.out.c_str());
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 

@@ -14,10 +14,10 @@
 namespace trisense::eval {
 
 struct SimulateArgs {
-  std::string scenario;              // empty: the built-in paper_bridge
+  std::string scenario;  // empty: the built-in paper_bridge
   std::string out;
   std::optional<std::uint64_t> seed;
-  std::vector<std::string> sets;     // key=value
+  std::vector<std::string> sets;  // key=value
   int threads = 0;
 };
 

@@ -19,7 +19,8 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr double kPairingToleranceM = 0.05;  // fused and true TSSM encoder readings closer than this pair up
+constexpr double kPairingToleranceM =
+    0.05;  // fused and true TSSM encoder readings closer than this pair up
 
 struct TrueTssm {
   int p;
@@ -50,7 +51,10 @@ json Summary(const std::vector<double>& v) {
     mean += x / v.size();
     sq += x * x / v.size();
   }
-  return {{"rmse", std::sqrt(sq)}, {"mean", mean}, {"median", Percentile(v, 0.5)}, {"p95", Percentile(v, 0.95)},
+  return {{"rmse", std::sqrt(sq)},
+          {"mean", mean},
+          {"median", Percentile(v, 0.5)},
+          {"p95", Percentile(v, 0.95)},
           {"max", *std::max_element(v.begin(), v.end())}};
 }
 
@@ -78,12 +82,14 @@ Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth",
 Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   Expected<json> truth = ReadJson(truth_dir / "truth.json");
   if (!truth.ok()) return truth.status();
-  Expected<core::CsvTable> ttssm = core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "l_m", "x_m", "y_m", "z_m"});
+  Expected<core::CsvTable> ttssm =
+      core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "l_m", "x_m", "y_m", "z_m"});
   if (!ttssm.ok()) return ttssm.status();
   std::vector<TrueTssm> true_tssms;
   for (size_t r = 0; r < ttssm->rows(); ++r) {
     true_tssms.push_back({static_cast<int>(*ttssm->Integer(r, "p")), *ttssm->Double(r, "l_m"),
-                          Eigen::Vector3d(*ttssm->Double(r, "x_m"), *ttssm->Double(r, "y_m"), *ttssm->Double(r, "z_m"))});
+                          Eigen::Vector3d(*ttssm->Double(r, "x_m"), *ttssm->Double(r, "y_m"),
+                                          *ttssm->Double(r, "z_m"))});
   }
   json m;
   const bool has_span = (*truth)["span"].is_object();
@@ -102,9 +108,12 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     m["reason"] = reason;
     return m;
   };
-  if ((*fusion)["status"] != "ok") return fail((*fusion).value("reason", std::string("fusion failed")));
-  if (!has_span) return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
-  const int p_first = (*truth)["span"]["p_first"].get<int>(), p_last = (*truth)["span"]["p_last"].get<int>();
+  if ((*fusion)["status"] != "ok")
+    return fail((*fusion).value("reason", std::string("fusion failed")));
+  if (!has_span)
+    return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
+  const int p_first = (*truth)["span"]["p_first"].get<int>(),
+            p_last = (*truth)["span"]["p_last"].get<int>();
   const json& stages = (*fusion)["stages"];
   const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
   const auto e_tri_of = [&](const json& tssms, int a, int b, double reference) -> json {
@@ -113,7 +122,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     return std::abs((paired.at(b) - paired.at(a)).norm() - reference);
   };
   const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
-  if (!paired.count(p_first) || !paired.count(p_last)) return fail("the first pass's first or last TSSM was not found by the fusion");
+  if (!paired.count(p_first) || !paired.count(p_last))
+    return fail("the first pass's first or last TSSM was not found by the fusion");
   const double e_tri = std::abs((paired.at(p_last) - paired.at(p_first)).norm() - d_gt);
   m["e_tri_m"] = e_tri;
   m["e_tri_pct"] = 100.0 * e_tri / d_gt;
@@ -122,23 +132,27 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   // The whole survey: first to last true TSSM.
   const TrueTssm& first_all = true_tssms.front();
   const TrueTssm& last_all = true_tssms.back();
-  m["e_tri_all_m"] = e_tri_of(final_tssms, first_all.p, last_all.p, (last_all.xyz - first_all.xyz).norm());
+  m["e_tri_all_m"] =
+      e_tri_of(final_tssms, first_all.p, last_all.p, (last_all.xyz - first_all.xyz).norm());
   m["tssm_true"] = true_tssms.size();
   m["tssm_fused"] = final_tssms.size();
   m["tssm_missed"] = true_tssms.size() - paired.size();
   // The stages, for the ablation: e_tri after each.
   json ablation;
   for (const char* stage : {"global_scale", "scale", "optimized"}) {
-    const json e = stages.contains(stage) ? e_tri_of(stages[stage]["tssms"], p_first, p_last, d_gt) : json(nullptr);
+    const json e = stages.contains(stage) ? e_tri_of(stages[stage]["tssms"], p_first, p_last, d_gt)
+                                          : json(nullptr);
     ablation[stage] = e.is_null() ? json(nullptr) : json(100.0 * e.get<double>() / d_gt);
   }
   ablation["resynced"] = 100.0 * e_tri / d_gt;
   m["e_tri_pct_by_stage"] = ablation;
 
   // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
-  Expected<core::CsvTable> fscans = core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
+  Expected<core::CsvTable> fscans =
+      core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
   if (!fscans.ok()) return fscans.status();
-  Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m"});
+  Expected<core::CsvTable> tscans =
+      core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m"});
   if (!tscans.ok()) return tscans.status();
   std::vector<Eigen::Vector3d> a, b;
   const size_t n = std::min(fscans->rows(), tscans->rows());
@@ -157,12 +171,14 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   }
   m["tssm_error_mm"] = Summary(tssm_err);
   // Camera centres.
-  Expected<std::vector<core::StampedPose>> fcam = core::ReadTum(fused_dir / "camera_trajectory.tum");
+  Expected<std::vector<core::StampedPose>> fcam =
+      core::ReadTum(fused_dir / "camera_trajectory.tum");
   if (!fcam.ok()) return fcam.status();
   Expected<std::vector<core::StampedPose>> tcam = core::ReadTum(truth_dir / "camera_poses.tum");
   if (!tcam.ok()) return tcam.status();
   std::map<long long, Eigen::Vector3d> true_centre;
-  for (const core::StampedPose& p : *tcam) true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
+  for (const core::StampedPose& p : *tcam)
+    true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
   std::vector<Eigen::Vector3d> ca, cb;
   for (const core::StampedPose& p : *fcam) {
     const auto it = true_centre.find(std::llround(p.t_s * 1e6));
@@ -180,14 +196,17 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   const auto& tt = (*truth)["T_cam_from_gpr_true"];
   const auto tr = tt["translation_m"].get<std::vector<double>>();
   const auto tq = tt["rotation_xyzw"].get<std::vector<double>>();
-  const core::Rigid3d cam_from_gpr(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]), Eigen::Vector3d(tr[0], tr[1], tr[2]));
-  const double spm = *tscans->Double(tscans->rows() - 1, "j") / *tscans->Double(tscans->rows() - 1, "l_m");
+  const core::Rigid3d cam_from_gpr(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]),
+                                   Eigen::Vector3d(tr[0], tr[1], tr[2]));
+  const double spm =
+      *tscans->Double(tscans->rows() - 1, "j") / *tscans->Double(tscans->rows() - 1, "l_m");
   const std::vector<double> frame_scans = (*fusion)["frame_scans"].get<std::vector<double>>();
   const std::vector<int> frame_index = (*fusion)["frame_index"].get<std::vector<int>>();
   std::vector<double> sync_err;
   size_t cursor = 0;
   for (size_t k = 0; k < frame_index.size(); ++k) {
-    const Eigen::Vector3d g = ((*tcam)[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
+    const Eigen::Vector3d g =
+        ((*tcam)[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
     // Nearest true scan position, searched a metre forward from the last
     // frame's (the track comes back over itself on later passes, so a
     // global search would find the wrong pass).
@@ -206,7 +225,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     double fraction = 0.0;
     if (best + 1 < b.size()) {
       const Eigen::Vector2d seg = (b[best + 1] - b[best]).head<2>();
-      if (seg.squaredNorm() > 0) fraction = std::clamp((g - b[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
+      if (seg.squaredNorm() > 0)
+        fraction = std::clamp((g - b[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
     }
     sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
   }

@@ -20,6 +20,7 @@ namespace trisense::eval {
 // fusion scores status "failed" with its reason and the wheel-only figures.
 core::Expected<nlohmann::ordered_json> EvaluateRun(const std::filesystem::path& run_dir);
 // The same for a fused folder scored against a truth folder.
-core::Expected<nlohmann::ordered_json> Evaluate(const std::filesystem::path& truth_dir, const std::filesystem::path& fused_dir);
+core::Expected<nlohmann::ordered_json> Evaluate(const std::filesystem::path& truth_dir,
+                                                const std::filesystem::path& fused_dir);
 
 }  // namespace trisense::eval

@@ -20,8 +20,9 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-const char* const kVariants[] = {"wheel only", "global scale (first and last plate)", "local scale (eq. 2)",
-                                 "+ optimisation (eq. 10)", "+ re-sync", "+ plate size"};
+const char* const kVariants[] = {"wheel only",          "global scale (first and last plate)",
+                                 "local scale (eq. 2)", "+ optimisation (eq. 10)",
+                                 "+ re-sync",           "+ plate size"};
 constexpr int kVariantCount = 6;
 
 double Quantile(std::vector<double> v, double q) {
@@ -45,8 +46,9 @@ core::Expected<std::string> RunAblation(const fs::path& out, const AblationOptio
   cv::setNumThreads(1);
   std::vector<std::vector<double>> values(kVariantCount);
   int ok = 0, better = 0, trials = 0;
-  core::CsvWriter csv({"seed", "status", "e_wheel_pct", "e_tri_global_pct", "e_tri_local_pct", "e_tri_optimized_pct",
-                       "e_tri_resynced_pct", "e_tri_plate_size_pct", "encoder_scale_plate_size"});
+  core::CsvWriter csv({"seed", "status", "e_wheel_pct", "e_tri_global_pct", "e_tri_local_pct",
+                       "e_tri_optimized_pct", "e_tri_resynced_pct", "e_tri_plate_size_pct",
+                       "encoder_scale_plate_size"});
   for (int i = 0; i < o.seeds; ++i) {
     const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(i);
     std::vector<sim::Override> overrides = o.overrides;
@@ -62,7 +64,9 @@ core::Expected<std::string> RunAblation(const fs::path& out, const AblationOptio
     double plate_kappa = NAN;
     json m, mp;
     for (bool plate_size : {false, true}) {
-      if (o.log) o.log("seed " + std::to_string(seed) + (plate_size ? ": fuse with the plate size" : ": fuse"));
+      if (o.log)
+        o.log("seed " + std::to_string(seed) +
+              (plate_size ? ": fuse with the plate size" : ": fuse"));
       core::FusionOptions fo;
       fo.use_plate_size = plate_size;
       const fs::path fused_root = plate_size ? run / "plate_size" : run;
@@ -97,10 +101,13 @@ core::Expected<std::string> RunAblation(const fs::path& out, const AblationOptio
   std::string table = "| variant | median e_tri_pct | p95 e_tri_pct |\n|---|---|---|\n";
   char line[256];
   for (int v = 0; v < kVariantCount; ++v) {
-    std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", kVariants[v], Quantile(values[v], 0.5), Quantile(values[v], 0.95));
+    std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f |\n", kVariants[v],
+                  Quantile(values[v], 0.5), Quantile(values[v], 0.95));
     table += line;
   }
-  std::snprintf(line, sizeof(line), "\n%d trials, %d with status ok; the fused result (+ re-sync) beats the wheel in %d (%.0f %%).\n",
+  std::snprintf(line, sizeof(line),
+                "\n%d trials, %d with status ok; the fused result (+ re-sync) beats the wheel in "
+                "%d (%.0f %%).\n",
                 trials, ok, better, 100.0 * better / std::max(1, trials));
   table += line;
   TS_RETURN_IF_ERROR(core::WriteTextFile(out / "ablation.md", table));

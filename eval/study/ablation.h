@@ -17,17 +17,18 @@
 namespace trisense::eval {
 
 struct AblationOptions {
-  std::string scenario;                 // empty: the built-in paper_bridge
+  std::string scenario;  // empty: the built-in paper_bridge
   std::vector<sim::Override> overrides;
   std::uint64_t first_seed = 1;
   int seeds = 20;
-  int threads = 0;                      // for the simulation
-  bool keep_images = false;             // the images take most of the disk
+  int threads = 0;           // for the simulation
+  bool keep_images = false;  // the images take most of the disk
   std::function<void(const std::string&)> log;
 };
 
 // Writes DIR/ablation.csv (one row per seed) and DIR/ablation.md (the table);
 // returns the table's Markdown.
-core::Expected<std::string> RunAblation(const std::filesystem::path& out_dir, const AblationOptions& options);
+core::Expected<std::string> RunAblation(const std::filesystem::path& out_dir,
+                                        const AblationOptions& options);
 
 }  // namespace trisense::eval

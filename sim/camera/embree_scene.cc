@@ -16,7 +16,8 @@ constexpr float kGroundMarginM = 30.0f;
 }  // namespace
 
 EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(nullptr)) {
-  TS_CHECK(device_ != nullptr) << "cannot create Embree device: " << static_cast<int>(rtcGetDeviceError(nullptr));
+  TS_CHECK(device_ != nullptr) << "cannot create Embree device: "
+                               << static_cast<int>(rtcGetDeviceError(nullptr));
   rtcSetDeviceErrorFunction(device_, OnEmbreeError, nullptr);
 }
 
@@ -25,15 +26,15 @@ EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
 void EmbreeScene::AddTriangles(RTCDevice device, const std::vector<Eigen::Vector3f>& vertices,
                                const std::vector<Eigen::Vector3i>& triangles) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), vertices.size()));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size()));
   for (size_t i = 0; i < vertices.size(); ++i) {
     v[3 * i] = vertices[i].x();
     v[3 * i + 1] = vertices[i].y();
     v[3 * i + 2] = vertices[i].z();
   }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), triangles.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles.size()));
   for (size_t i = 0; i < triangles.size(); ++i) {
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(triangles[i][k]);
   }
@@ -47,19 +48,22 @@ void EmbreeScene::AddTriangles(RTCDevice device, const std::vector<Eigen::Vector
   }
 }
 
-EmbreeScene::EmbreeScene(const EmbreeDevice& device, const World& world) : scene_(rtcNewScene(device.get())) {
+EmbreeScene::EmbreeScene(const EmbreeDevice& device, const World& world)
+    : scene_(rtcNewScene(device.get())) {
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   const DeckConfig& d = world.deck();
   const float x0 = -kGroundMarginM;
   const float x1 = static_cast<float>(d.length_m) + kGroundMarginM;
   const float y0 = static_cast<float>(-0.5 * d.width_m) - kGroundMarginM;
   const float y1 = static_cast<float>(0.5 * d.width_m) + kGroundMarginM;
-  AddTriangles(device.get(), {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}}, {{0, 1, 2}, {0, 2, 3}});
+  AddTriangles(device.get(), {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}},
+               {{0, 1, 2}, {0, 2, 3}});
   for (const Plate& p : world.plates()) {
     const auto top = p.TopCorners();
     std::vector<Eigen::Vector3f> v;
     for (const auto& c : top) v.push_back(c.cast<float>());
-    for (const auto& c : top) v.push_back(Eigen::Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.0f));
+    for (const auto& c : top)
+      v.push_back(Eigen::Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.0f));
     // Primitives 0-1: top face; 2-9: the four sides (the bottom is never seen).
     std::vector<Eigen::Vector3i> tris = {{0, 1, 2}, {0, 2, 3}};
     for (int i = 0; i < 4; ++i) {

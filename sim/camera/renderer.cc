@@ -55,7 +55,8 @@ struct RowBuffers {
 
 }  // namespace
 
-CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling)
+CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& camera,
+                               int supersampling)
     : world_(world), camera_(camera), n_(supersampling), scene_(device_, world) {
   const size_t per_row = static_cast<size_t>(camera.width) * n_ * n_;
   directions_.resize(per_row * camera.height * 3);
@@ -80,7 +81,8 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
 // Traces all samples of each image row as one Embree stream and hands the
 // hits to per_row(v, hits).
 template <typename PerRow>
-void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads, PerRow&& per_row) const {
+void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
+                                PerRow&& per_row) const {
   const Eigen::Matrix3f r = deck_from_cam.RotationMatrix().cast<float>();
   const Eigen::Vector3f o = deck_from_cam.translation.cast<float>();
   const size_t per_row_samples = static_cast<size_t>(camera_.width) * n_ * n_;
@@ -111,14 +113,15 @@ void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
         h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         h.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
       }
-      rtcIntersect1M(scene_.get(), &context, hits.data(), static_cast<unsigned>(per_row_samples), sizeof(RTCRayHit));
+      rtcIntersect1M(scene_.get(), &context, hits.data(), static_cast<unsigned>(per_row_samples),
+                     sizeof(RTCRayHit));
       per_row(v, hits);
     }
   }
 }
 
-core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, double noise_sigma, std::uint64_t noise_key,
-                                       int threads) const {
+core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
+                                       std::uint64_t noise_key, int threads) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
   noise_key = Mix64(noise_key);
   const int samples = n_ * n_;
@@ -142,7 +145,8 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
       row.x[k] = h.ray.org_x + t * h.ray.dir_x;
       row.y[k] = h.ray.org_y + t * h.ray.dir_y;
     }
-    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples, row.grey.data());
+    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples,
+                                row.grey.data());
     for (int u = 0; u < camera_.width; ++u) {
       // Deck samples add up as grey and take the concrete tint once.
       const size_t first = static_cast<size_t>(u) * samples;
@@ -175,7 +179,8 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
       acc[2] += deck_grey * kConcreteTint.b;
       std::uint8_t* out = image.Pixel(u, v);
       // One keyed hash per pixel gives the noise of all three channels.
-      const std::uint64_t bits = Mix64(noise_key ^ (static_cast<std::uint64_t>(v) * camera_.width + u));
+      const std::uint64_t bits =
+          Mix64(noise_key ^ (static_cast<std::uint64_t>(v) * camera_.width + u));
       for (int ch = 0; ch < 3; ++ch) {
         float value = srgb(acc[ch] * inv_samples);
         if (sigma > 0.0f) value += sigma * normal[bits >> (12 * ch)];
@@ -210,7 +215,8 @@ std::vector<float> CameraRenderer::PlateTopCoverage(const core::Rigid3d& deck_fr
         int plate = -1;
         top += scene_.Classify(h.hit.geomID, h.hit.primID, &plate) == Surface::kPlateTop;
       }
-      coverage[static_cast<size_t>(v) * camera_.width + u] = static_cast<float>(top) / static_cast<float>(samples);
+      coverage[static_cast<size_t>(v) * camera_.width + u] =
+          static_cast<float>(top) / static_cast<float>(samples);
     }
   });
   return coverage;

@@ -22,8 +22,8 @@ class CameraRenderer {
   CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling);
 
   // One frame seen from `deck_from_cam`; noise is keyed by `noise_key`.
-  core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam, double noise_sigma, std::uint64_t noise_key,
-                         int threads) const;
+  core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
+                         std::uint64_t noise_key, int threads) const;
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;

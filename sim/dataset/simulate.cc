@@ -56,7 +56,8 @@ std::vector<FrameTiming> CameraTimes(const Scenario& s, double duration_s) {
 }
 
 std::string FormatLandmarks(const World& world) {
-  std::string out = "# top-face corners of each plate, deck frame, in order around the plate\nplates:\n";
+  std::string out =
+      "# top-face corners of each plate, deck frame, in order around the plate\nplates:\n";
   for (const Plate& p : world.plates()) {
     out += "  - id: " + std::to_string(p.id) + "\n    corners:\n";
     for (const Eigen::Vector3d& c : p.TopCorners()) {
@@ -69,13 +70,13 @@ std::string FormatLandmarks(const World& world) {
 
 // The GPR side of the survey: scan trigger positions, the B-scan, the DZT.
 struct GprSurvey {
-  std::vector<double> s_m;            // true path length of each scan
+  std::vector<double> s_m;  // true path length of each scan
   std::vector<AntennaPose> poses;
   core::DztFile dzt;
 };
 
-GprSurvey SimulateGpr(const Scenario& s, const World& world, const CartMotion& motion, const EncoderModel& encoder,
-                      int threads) {
+GprSurvey SimulateGpr(const Scenario& s, const World& world, const CartMotion& motion,
+                      const EncoderModel& encoder, int threads) {
   GprSurvey g;
   const double length = motion.path().length_m();
   for (std::int64_t j = 0;; ++j) {
@@ -99,8 +100,10 @@ GprSurvey SimulateGpr(const Scenario& s, const World& world, const CartMotion& m
   h.rhf_mpm = 1.0f;
   h.rhf_range = static_cast<float>(s.gpr.range_ns);
   h.rhf_epsr = static_cast<float>(s.deck.eps_r);
-  h.rhf_depth = static_cast<float>(s.gpr.range_ns * kSpeedOfLightMPerNs / (2.0 * std::sqrt(s.deck.eps_r)));
-  h.rh_antname = std::to_string(static_cast<int>(std::lround(s.gpr.center_freq_ghz * 1000))) + "MHz";
+  h.rhf_depth =
+      static_cast<float>(s.gpr.range_ns * kSpeedOfLightMPerNs / (2.0 * std::sqrt(s.deck.eps_r)));
+  h.rh_antname =
+      std::to_string(static_cast<int>(std::lround(s.gpr.center_freq_ghz * 1000))) + "MHz";
   h.rh_name = "TRISENSE";
   g.dzt.headers = {h};
   g.dzt.channels = {std::move(r)};
@@ -115,12 +118,14 @@ GprSurvey SimulateGpr(const Scenario& s, const World& world, const CartMotion& m
 core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World& world) {
   Rng rng(s.seed, 0, Stream::kCalibration);
   const core::Rigid3d truth = motion.gpr_from_camera().Inverse();
-  const Eigen::Vector3d dt(rng.Normal(0.0, s.rig.calib_error_m), rng.Normal(0.0, s.rig.calib_error_m),
+  const Eigen::Vector3d dt(rng.Normal(0.0, s.rig.calib_error_m),
+                           rng.Normal(0.0, s.rig.calib_error_m),
                            rng.Normal(0.0, s.rig.calib_error_m));
   const double sd = s.rig.calib_error_deg * M_PI / 180.0;
   const Eigen::Vector3d dr(rng.Normal(0.0, sd), rng.Normal(0.0, sd), rng.Normal(0.0, sd));
-  const Eigen::Quaterniond error = dr.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(dr.norm(), dr.normalized()))
-                                                 : Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond error =
+      dr.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(dr.norm(), dr.normalized()))
+                    : Eigen::Quaterniond::Identity();
   core::Rig rig;
   rig.cam_from_gpr = core::Rigid3d(error * truth.rotation, truth.translation + dt);
   rig.landmarks = world.catalogue();
@@ -140,7 +145,14 @@ std::string FormatGprScans(const GprSurvey& g, const Scenario& s) {
 std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
   core::CsvWriter csv({"p", "edge", "t_s", "x_m", "y_m", "z_m", "s_m", "l_m"});
   for (const TrueCrossing& c : crossings) {
-    csv.Add(c.p).Add(EdgeId(c)).Add(c.t_s).Add(c.xyz_m.x()).Add(c.xyz_m.y()).Add(c.xyz_m.z()).Add(c.s_m).Add(c.l_m);
+    csv.Add(c.p)
+        .Add(EdgeId(c))
+        .Add(c.t_s)
+        .Add(c.xyz_m.x())
+        .Add(c.xyz_m.y())
+        .Add(c.xyz_m.z())
+        .Add(c.s_m)
+        .Add(c.l_m);
     csv.EndRow();
   }
   return csv.text();
@@ -148,8 +160,10 @@ std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
 
 // truth.json: the span of the paper's Table I (first to last crossing of the
 // first pass) and what the wheel alone makes of it.
-nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion, const EncoderModel& encoder,
-                                    const std::vector<TrueCrossing>& crossings, size_t frames, size_t scans) {
+nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion,
+                                    const EncoderModel& encoder,
+                                    const std::vector<TrueCrossing>& crossings, size_t frames,
+                                    size_t scans) {
   nlohmann::ordered_json j;
   if (const std::optional<CrossingSpan> span = FirstPassSpan(crossings)) {
     const TrueCrossing* first = span->first;
@@ -178,22 +192,28 @@ nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion,
   j["slip_sum_m"] = encoder.SlipSum();
   nlohmann::ordered_json slips = nlohmann::ordered_json::array();
   for (const SlipEvent& e : encoder.slips()) {
-    slips.push_back({{"s_m", e.s_m}, {"length_m", e.length_m}, {"magnitude_m", e.magnitude_m}, {"in_turn", e.in_turn}});
+    slips.push_back({{"s_m", e.s_m},
+                     {"length_m", e.length_m},
+                     {"magnitude_m", e.magnitude_m},
+                     {"in_turn", e.in_turn}});
   }
   j["slips"] = slips;
   const core::Rigid3d gpr_from_cam = motion.gpr_from_camera();
   j["T_cam_from_gpr_true"] = {
-      {"translation_m", {gpr_from_cam.Inverse().translation.x(), gpr_from_cam.Inverse().translation.y(),
-                         gpr_from_cam.Inverse().translation.z()}},
-      {"rotation_xyzw", {gpr_from_cam.Inverse().rotation.x(), gpr_from_cam.Inverse().rotation.y(),
-                         gpr_from_cam.Inverse().rotation.z(), gpr_from_cam.Inverse().rotation.w()}}};
+      {"translation_m",
+       {gpr_from_cam.Inverse().translation.x(), gpr_from_cam.Inverse().translation.y(),
+        gpr_from_cam.Inverse().translation.z()}},
+      {"rotation_xyzw",
+       {gpr_from_cam.Inverse().rotation.x(), gpr_from_cam.Inverse().rotation.y(),
+        gpr_from_cam.Inverse().rotation.z(), gpr_from_cam.Inverse().rotation.w()}}};
   return j;
 }
 
 }  // namespace
 
 core::CameraModel ScenarioCamera(const Scenario& s) {
-  core::CameraModel c = core::CameraModel::FromHfov(s.camera.width_px, s.camera.height_px, s.camera.hfov_deg);
+  core::CameraModel c =
+      core::CameraModel::FromHfov(s.camera.width_px, s.camera.height_px, s.camera.hfov_deg);
   c.k1 = s.camera.k1;
   c.k2 = s.camera.k2;
   c.p1 = s.camera.p1;
@@ -202,7 +222,8 @@ core::CameraModel ScenarioCamera(const Scenario& s) {
   return c;
 }
 
-Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir, const SimulateOptions& options) {
+Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir,
+                                   const SimulateOptions& options) {
   const World world(scenario);
   const CartMotion motion(scenario);
   const core::CameraModel camera = ScenarioCamera(scenario);
@@ -225,8 +246,10 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (size_t k = 0; k < times.size(); ++k) {
     const core::Rigid3d deck_from_cam = motion.DeckFromCamera(times[k].exposure_s);
-    const std::uint64_t noise_key = HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
-    const core::ImageRgb8 image = renderer.Render(deck_from_cam, scenario.camera.noise_sigma, noise_key, 1);
+    const std::uint64_t noise_key =
+        HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
+    const core::ImageRgb8 image =
+        renderer.Render(deck_from_cam, scenario.camera.noise_sigma, noise_key, 1);
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06zu.png", k);
     const Status written = core::WritePng(cam_dir / name, image);
@@ -253,13 +276,16 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   const GprSurvey gpr = SimulateGpr(scenario, world, motion, encoder, threads);
   fs::create_directories(dataset->path() / "gpr");
   TS_RETURN_IF_ERROR(core::WriteDzt(dataset->path() / "gpr" / "line.dzt", gpr.dzt));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(dataset->path() / "rig.yaml", core::FormatRig(CalibratedRig(scenario, motion, world))));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(dataset->path() / "rig.yaml",
+                                         core::FormatRig(CalibratedRig(scenario, motion, world))));
   const std::vector<TrueCrossing> crossings = FindCrossings(world, motion, encoder);
-  TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario)));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario)));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "tssm.csv", FormatTssm(crossings)));
   const nlohmann::ordered_json summary_json =
       TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());
-  TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "truth.json", summary_json.dump(2) + "\n"));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(truth->path() / "truth.json", summary_json.dump(2) + "\n"));
   if (options.progress) options.progress("gpr", 1, 1);
 
   TS_RETURN_IF_ERROR(dataset->Commit());

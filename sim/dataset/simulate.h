@@ -19,8 +19,8 @@ namespace trisense::sim {
 using ProgressFn = std::function<void(const std::string& stage, size_t done, size_t total)>;
 
 struct SimulateOptions {
-  int threads = 0;        // worker threads; 0: all cores. Results do not depend on it.
-  ProgressFn progress;    // optional
+  int threads = 0;      // worker threads; 0: all cores. Results do not depend on it.
+  ProgressFn progress;  // optional
 };
 
 // Summary of what was written.
@@ -31,7 +31,8 @@ struct SimulateSummary {
   double path_length_m = 0.0;
 };
 
-core::Expected<SimulateSummary> Simulate(const Scenario& scenario, const std::filesystem::path& out_dir,
+core::Expected<SimulateSummary> Simulate(const Scenario& scenario,
+                                         const std::filesystem::path& out_dir,
                                          const SimulateOptions& options);
 
 // The camera model the simulator renders with (also written to calib.yaml).

@@ -5,7 +5,8 @@
 
 namespace trisense::sim {
 
-std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& motion, const EncoderModel& encoder) {
+std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& motion,
+                                        const EncoderModel& encoder) {
   std::vector<TrueCrossing> out;
   const std::vector<PathPoint>& path = motion.path().samples();
   for (const Plate& plate : world.plates()) {
@@ -42,7 +43,8 @@ std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& mo
       }
     }
   }
-  std::sort(out.begin(), out.end(), [](const TrueCrossing& x, const TrueCrossing& y) { return x.s_m < y.s_m; });
+  std::sort(out.begin(), out.end(),
+            [](const TrueCrossing& x, const TrueCrossing& y) { return x.s_m < y.s_m; });
   for (size_t i = 0; i < out.size(); ++i) out[i].p = static_cast<int>(i) + 1;
   return out;
 }

@@ -22,7 +22,8 @@ EncoderModel::EncoderModel(const EncoderConfig& config, const CartPath& path, st
     if (rng.Uniform() * max_rate < rate) {
       // Magnitude between a fifth of the maximum and the maximum, either sign;
       // it acts over four times its size so the reading never runs backwards.
-      const double magnitude = (rng.Uniform() < 0.5 ? -1.0 : 1.0) * config.slip_max_m * rng.Uniform(0.2, 1.0);
+      const double magnitude =
+          (rng.Uniform() < 0.5 ? -1.0 : 1.0) * config.slip_max_m * rng.Uniform(0.2, 1.0);
       const double length = std::max(0.02, 4.0 * std::abs(magnitude));
       slips_.push_back({s, length, magnitude, in_turn});
       // One slip at a time: the next cannot start before this one ends.
@@ -59,7 +60,8 @@ double EncoderModel::PathLengthAtReading(double reading_m) const {
 
 double EncoderModel::PathLengthOfScan(std::int64_t j, double scans_per_m) const {
   // The GPR counts pulses; scan j fires at the first whole pulse n with n / ppm >= j / spm.
-  const double pulses = std::ceil(static_cast<double>(j) * config_.pulses_per_m / scans_per_m - 1e-9);
+  const double pulses =
+      std::ceil(static_cast<double>(j) * config_.pulses_per_m / scans_per_m - 1e-9);
   return PathLengthAtReading(pulses / config_.pulses_per_m);
 }
 

@@ -89,7 +89,8 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
     // Plates in reach all have their own thickness; use the thickest nearby.
     double thickness = 0.0;
     for (const Plate& p : world_.plates()) {
-      if ((p.ToPlate(pose.xy_m).cwiseAbs() - Eigen::Vector2d(0.5 * p.length_m, 0.5 * p.width_m)).maxCoeff() < 5 * sigma_m_ + grow_m_) {
+      if ((p.ToPlate(pose.xy_m).cwiseAbs() - Eigen::Vector2d(0.5 * p.length_m, 0.5 * p.width_m))
+              .maxCoeff() < 5 * sigma_m_ + grow_m_) {
         thickness = std::max(thickness, p.thickness_m);
       }
     }
@@ -110,17 +111,19 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
     const double coupling = 0.15 + 0.85 * std::pow(axis.dot(field), 2);
     // A thin cylinder returns about sqrt(radius / range) of a plane's echo.
     const double strength = std::sqrt(0.5 * bar.diameter_m / (0.5 * bar.diameter_m + range));
-    const double amplitude = -gain * strength * coupling * cos_theta * cos_theta * spread(h + range) *
-                             std::exp(-2.0 * alpha_np_m_ * range) * shadow;
+    const double amplitude = -gain * strength * coupling * cos_theta * cos_theta *
+                             spread(h + range) * std::exp(-2.0 * alpha_np_m_ * range) * shadow;
     AddWavelet(surface_s + 2.0 * range / v, amplitude, out);
   }
   const double depth = world_.deck().slab_thickness_m;
   const double r_bottom = (n_ - 1.0) / (n_ + 1.0);
-  AddWavelet(surface_s + 2.0 * depth / v, gain * r_bottom * spread(h + depth) * std::exp(-2.0 * alpha_np_m_ * depth) * shadow,
+  AddWavelet(surface_s + 2.0 * depth / v,
+             gain * r_bottom * spread(h + depth) * std::exp(-2.0 * alpha_np_m_ * depth) * shadow,
              out);
 }
 
-std::vector<std::int32_t> GprModel::BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed, int threads) const {
+std::vector<std::int32_t> GprModel::BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed,
+                                          int threads) const {
   const int samples = gpr_.samples;
   std::vector<std::int32_t> data(poses.size() * samples);
   const double full = gpr_.bits == 8 ? 127.0 : gpr_.bits == 16 ? 32767.0 : 2147483647.0;

@@ -36,7 +36,7 @@ struct GprCalibration {
   double edge_growth_per_wavelength = 0.0688;      // plate outline grown by this / (c / f)
   double shadow_leak = 0.3;                        // amplitude that still passes under a plate
   double direct_amplitude = 0.5;                   // direct coupling, fraction of full scale
-  double reflection_gain = 0.8;                    // a perfect reflector at the antenna, fraction of full scale
+  double reflection_gain = 0.8;  // a perfect reflector at the antenna, fraction of full scale
 };
 
 // Where the antenna is: its ground-contact centre and the direction of travel.
@@ -56,7 +56,8 @@ class GprModel {
 
   // All scans, in parallel: trace j at poses[j] plus noise keyed by (seed, j),
   // quantised to `bits`. Scan-major. Results do not depend on `threads`.
-  std::vector<std::int32_t> BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed, int threads) const;
+  std::vector<std::int32_t> BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed,
+                                  int threads) const;
 
   double sample_interval_ns() const { return dt_ns_; }
   const GprConfig& config() const { return gpr_; }
@@ -68,10 +69,10 @@ class GprModel {
   const World& world_;
   GprCalibration cal_;
   double dt_ns_;
-  double n_;            // refractive index of the concrete
-  double alpha_np_m_;   // amplitude attenuation in the concrete
-  double sigma_m_;      // footprint width
-  double grow_m_;       // plate outline growth
+  double n_;           // refractive index of the concrete
+  double alpha_np_m_;  // amplitude attenuation in the concrete
+  double sigma_m_;     // footprint width
+  double grow_m_;      // plate outline growth
   // Ricker wavelet tabulated at 1/16 of a sample over its support.
   std::vector<float> ricker_;
   double ricker_step_ns_;

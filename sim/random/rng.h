@@ -31,7 +31,8 @@ constexpr std::uint64_t Mix64(std::uint64_t x) {
 }
 
 // A 64-bit key from several; order matters.
-constexpr std::uint64_t HashKey(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0, std::uint64_t d = 0) {
+constexpr std::uint64_t HashKey(std::uint64_t a, std::uint64_t b, std::uint64_t c = 0,
+                                std::uint64_t d = 0) {
   return Mix64(Mix64(Mix64(Mix64(a) ^ b) ^ c) ^ d);
 }
 

@@ -28,15 +28,18 @@ struct OsmesaRasterizer::Context {
   GLuint texture = 0;
 };
 
-OsmesaRasterizer::OsmesaRasterizer(const World& world, const core::CameraModel& camera, int supersampling)
+OsmesaRasterizer::OsmesaRasterizer(const World& world, const core::CameraModel& camera,
+                                   int supersampling)
     : world_(world), camera_(camera), n_(supersampling), context_(std::make_unique<Context>()) {
-  TS_CHECK(!camera.HasDistortion()) << "the OSMesa cross-check renders distortion-free cameras only";
+  TS_CHECK(!camera.HasDistortion())
+      << "the OSMesa cross-check renders distortion-free cameras only";
   width_ = camera.width * n_;
   height_ = camera.height * n_;
   context_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   TS_CHECK(context_->ctx != nullptr) << "OSMesaCreateContextExt failed";
   context_->buffer.resize(static_cast<size_t>(width_) * height_ * 4);
-  TS_CHECK(OSMesaMakeCurrent(context_->ctx, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_))
+  TS_CHECK(
+      OSMesaMakeCurrent(context_->ctx, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_))
       << "OSMesaMakeCurrent failed";
   glGenTextures(1, &context_->texture);
 }
@@ -58,10 +61,22 @@ void OsmesaRasterizer::SetCamera(const core::Rigid3d& deck_from_cam) {
   const double a = (kFar + kNear) / (kFar - kNear);
   const double b = -2.0 * kFar * kNear / (kFar - kNear);
   // Column-major 4x4.
-  const double projection[16] = {2.0 * fx / width_, 0, 0, 0,                          //
-                                 0, -2.0 * fy / height_, 0, 0,                         //
-                                 2.0 * cx / width_ - 1.0, 1.0 - 2.0 * cy / height_, a, 1,  //
-                                 0, 0, b, 0};
+  const double projection[16] = {2.0 * fx / width_,
+                                 0,
+                                 0,
+                                 0,  //
+                                 0,
+                                 -2.0 * fy / height_,
+                                 0,
+                                 0,  //
+                                 2.0 * cx / width_ - 1.0,
+                                 1.0 - 2.0 * cy / height_,
+                                 a,
+                                 1,  //
+                                 0,
+                                 0,
+                                 b,
+                                 0};
   glMatrixMode(GL_PROJECTION);
   glLoadMatrixd(projection);
   const Eigen::Matrix4d cam_from_deck = deck_from_cam.Inverse().Matrix();
@@ -77,9 +92,10 @@ void OsmesaRasterizer::SetCamera(const core::Rigid3d& deck_from_cam) {
 void OsmesaRasterizer::UploadDeckTexture(const core::Rigid3d& deck_from_cam) {
   // Footprint of the image on the deck plane, grown by 10 %.
   double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
-  for (const auto& corner : {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(camera_.width - 0.5, -0.5),
-                             Eigen::Vector2d(-0.5, camera_.height - 0.5),
-                             Eigen::Vector2d(camera_.width - 0.5, camera_.height - 0.5)}) {
+  for (const auto& corner :
+       {Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(camera_.width - 0.5, -0.5),
+        Eigen::Vector2d(-0.5, camera_.height - 0.5),
+        Eigen::Vector2d(camera_.width - 0.5, camera_.height - 0.5)}) {
     const Eigen::Vector3d dir = deck_from_cam.rotation * camera_.Unproject(corner);
     TS_CHECK(dir.z() < 0.0) << "the cross-check needs a camera looking at the deck";
     const double t = -deck_from_cam.translation.z() / dir.z();
@@ -115,7 +131,8 @@ void OsmesaRasterizer::UploadDeckTexture(const core::Rigid3d& deck_from_cam) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, kTextureSize, kTextureSize, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, kTextureSize, kTextureSize, 0, GL_RGB, GL_UNSIGNED_BYTE,
+               texels.data());
 }
 
 void OsmesaRasterizer::DrawDeck() {
@@ -141,7 +158,8 @@ void OsmesaRasterizer::DrawPlates(bool labels_only) {
   const double cell = world_.catalogue().checker_cell_m;
   for (const Plate& p : world_.plates()) {
     const auto to_deck = [&](double u, double v, double z) {
-      glVertex3d(p.center_m.x() + p.cos_yaw * u - p.sin_yaw * v, p.center_m.y() + p.sin_yaw * u + p.cos_yaw * v, z);
+      glVertex3d(p.center_m.x() + p.cos_yaw * u - p.sin_yaw * v,
+                 p.center_m.y() + p.sin_yaw * u + p.cos_yaw * v, z);
     };
     const double hu = 0.5 * p.length_m;
     const double hv = 0.5 * p.width_m;
@@ -218,11 +236,13 @@ core::ImageRgb8 OsmesaRasterizer::Render(const core::Rigid3d& deck_from_cam) {
       for (int j = 0; j < n_; ++j) {
         const int row = height_ - 1 - (v * n_ + j);
         for (int i = 0; i < n_; ++i) {
-          const std::uint8_t* px = &context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4];
+          const std::uint8_t* px =
+              &context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4];
           for (int c = 0; c < 3; ++c) acc[c] += px[c];
         }
       }
-      for (int c = 0; c < 3; ++c) image.Pixel(u, v)[c] = static_cast<std::uint8_t>((acc[c] + samples / 2) / samples);
+      for (int c = 0; c < 3; ++c)
+        image.Pixel(u, v)[c] = static_cast<std::uint8_t>((acc[c] + samples / 2) / samples);
     }
   }
   return image;
@@ -241,9 +261,11 @@ std::vector<float> OsmesaRasterizer::PlateTopCoverage(const core::Rigid3d& deck_
       int top = 0;
       for (int j = 0; j < n_; ++j) {
         const int row = height_ - 1 - (v * n_ + j);
-        for (int i = 0; i < n_; ++i) top += context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4] != 0;
+        for (int i = 0; i < n_; ++i)
+          top += context_->buffer[(static_cast<size_t>(row) * width_ + u * n_ + i) * 4] != 0;
       }
-      coverage[static_cast<size_t>(v) * camera_.width + u] = static_cast<float>(top) / static_cast<float>(samples);
+      coverage[static_cast<size_t>(v) * camera_.width + u] =
+          static_cast<float>(top) / static_cast<float>(samples);
     }
   }
   return coverage;

@@ -38,7 +38,8 @@ struct Range {
     const auto num = [](double v) { return core::FormatDouble(v); };
     if (hi == kInf) return std::string(lo_open ? "> " : ">= ") + num(lo);
     if (lo == -kInf) return std::string(hi_open ? "< " : "<= ") + num(hi);
-    return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+    return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+           (hi_open ? ")" : "]");
   }
 };
 
@@ -64,69 +65,128 @@ struct Field {
   std::string doc;
 };
 
-#define TS_FIELD(OWNER, KEY, TYPE, MEMBER, RANGE, UNIT, DOC) \
-  Field<OWNER>{KEY, Type::TYPE, [](OWNER& o) -> void* { return &o.MEMBER; }, RANGE, UNIT, DOC}
+#define TS_FIELD(OWNER, KEY, TYPE, MEMBER, RANGE, UNIT, DOC)                       \
+  Field<OWNER> {                                                                   \
+    KEY, Type::TYPE, [](OWNER& o) -> void* { return &o.MEMBER; }, RANGE, UNIT, DOC \
+  }
 
 const std::vector<Field<Scenario>>& ScenarioFields() {
   static const std::vector<Field<Scenario>> fields = {
       TS_FIELD(Scenario, "seed", kUint64, seed, NonNegative(), "", "seed of every random stream"),
-      TS_FIELD(Scenario, "deck.length_m", kDouble, deck.length_m, Positive(), "m", "deck length along x"),
-      TS_FIELD(Scenario, "deck.width_m", kDouble, deck.width_m, Positive(), "m", "deck width across (y from -w/2 to w/2)"),
-      TS_FIELD(Scenario, "deck.eps_r", kDouble, deck.eps_r, Between(1.0, 81.0), "", "relative permittivity of the concrete"),
-      TS_FIELD(Scenario, "deck.slab_thickness_m", kDouble, deck.slab_thickness_m, Positive(), "m", "depth of the slab bottom"),
-      TS_FIELD(Scenario, "deck.conductivity_s_per_m", kDouble, deck.conductivity_s_per_m, Between(0.0, 1.0), "S/m", "concrete conductivity (GPR attenuation)"),
-      TS_FIELD(Scenario, "deck.rebar.top_cover_m", kDouble, deck.rebar.top_cover_m, Positive(), "m", "depth of the top of the top mat's bars"),
-      TS_FIELD(Scenario, "deck.rebar.bottom_cover_m", kDouble, deck.rebar.bottom_cover_m, Positive(), "m", "cover of the bottom mat above the slab bottom"),
-      TS_FIELD(Scenario, "deck.rebar.spacing_m", kDouble, deck.rebar.spacing_m, Positive(), "m", "bar spacing in each direction"),
-      TS_FIELD(Scenario, "deck.rebar.diameter_m", kDouble, deck.rebar.diameter_m, Between(0.004, 0.05), "m", "bar diameter"),
-      TS_FIELD(Scenario, "deck.rebar.jitter_m", kDouble, deck.rebar.jitter_m, NonNegative(), "m", "bar placement tolerance (sd)"),
-      TS_FIELD(Scenario, "deck.texture.crack_count", kInt, deck.texture.crack_count, Between(0, 200), "", "hairline cracks on the deck"),
-      TS_FIELD(Scenario, "deck.texture.joint_spacing_m", kDouble, deck.texture.joint_spacing_m, NonNegative(), "m", "transverse joints every this many metres (0: none)"),
-      TS_FIELD(Scenario, "deck.texture.stain_contrast", kDouble, deck.texture.stain_contrast, Between(0.0, 0.5), "", "relative brightness swing of large stains"),
-      TS_FIELD(Scenario, "trajectory.passes", kInt, trajectory.passes, Between(1, 50), "", "straight passes joined by U-turns"),
-      TS_FIELD(Scenario, "trajectory.speed_mps", kDouble, trajectory.speed_mps, Between(0.01, 3.0), "m/s", "mean speed on the straights"),
-      TS_FIELD(Scenario, "trajectory.start_x_m", kDouble, trajectory.start_x_m, Any(), "m", "x where the first pass starts"),
-      TS_FIELD(Scenario, "trajectory.end_x_m", kDouble, trajectory.end_x_m, Any(), "m", "x where the passes turn"),
-      TS_FIELD(Scenario, "trajectory.line_y_m", kDouble, trajectory.line_y_m, Any(), "m", "y of the first pass"),
-      TS_FIELD(Scenario, "trajectory.pass_spacing_m", kDouble, trajectory.pass_spacing_m, Between(-1.0, 1.0), "m", "lateral shift from one pass to the next"),
-      TS_FIELD(Scenario, "trajectory.turn_radius_m", kDouble, trajectory.turn_radius_m, Between(0.2, 5.0), "m", "radius of the U-turn arcs"),
-      TS_FIELD(Scenario, "trajectory.turn_speed_factor", kDouble, trajectory.turn_speed_factor, LeftOpen(0.0, 1.0), "", "speed in turns relative to speed_mps"),
-      TS_FIELD(Scenario, "trajectory.speed_jitter", kDouble, trajectory.speed_jitter, Between(0.0, 0.5), "", "relative sd of the speed"),
-      TS_FIELD(Scenario, "trajectory.lateral_wander_m", kDouble, trajectory.lateral_wander_m, Between(0.0, 0.5), "m", "rms lateral wander of the cart"),
-      TS_FIELD(Scenario, "trajectory.wander_wavelength_m", kDouble, trajectory.wander_wavelength_m, Between(0.2, 100.0), "m", "typical wavelength of the wander"),
-      TS_FIELD(Scenario, "trajectory.tilt_jitter_deg", kDouble, trajectory.tilt_jitter_deg, Between(0.0, 5.0), "deg", "rms roll and pitch of the cart body"),
-      TS_FIELD(Scenario, "camera.width_px", kInt, camera.width_px, Between(16, 8192), "px", "image width"),
-      TS_FIELD(Scenario, "camera.height_px", kInt, camera.height_px, Between(16, 8192), "px", "image height"),
-      TS_FIELD(Scenario, "camera.hfov_deg", kDouble, camera.hfov_deg, RightOpen(1.0, 150.0), "deg", "horizontal field of view"),
-      TS_FIELD(Scenario, "camera.fps", kDouble, camera.fps, LeftOpen(0.0, 1000.0), "Hz", "frame rate of the camera clock"),
-      TS_FIELD(Scenario, "camera.height_m", kDouble, camera.height_m, LeftOpen(0.0, 20.0), "m", "camera centre above the deck"),
-      TS_FIELD(Scenario, "camera.pitch_deg", kDouble, camera.pitch_deg, Between(-30.0, 30.0), "deg", "forward tilt of the optical axis from straight down"),
-      TS_FIELD(Scenario, "camera.noise_sigma", kDouble, camera.noise_sigma, Between(0.0, 50.0), "DN", "sensor noise in 8-bit digital numbers"),
-      TS_FIELD(Scenario, "camera.k1", kDouble, camera.k1, Between(-0.5, 0.5), "", "radial distortion r^2"),
-      TS_FIELD(Scenario, "camera.k2", kDouble, camera.k2, Between(-0.5, 0.5), "", "radial distortion r^4"),
-      TS_FIELD(Scenario, "camera.p1", kDouble, camera.p1, Between(-0.05, 0.05), "", "tangential distortion"),
-      TS_FIELD(Scenario, "camera.p2", kDouble, camera.p2, Between(-0.05, 0.05), "", "tangential distortion"),
-      TS_FIELD(Scenario, "camera.supersampling", kInt, camera.supersampling, Between(1, 8), "", "samples per pixel along each axis"),
-      TS_FIELD(Scenario, "camera.dropped_frame_rate", kDouble, camera.dropped_frame_rate, Between(0.0, 0.5), "", "probability that a frame is lost"),
-      TS_FIELD(Scenario, "camera.timestamp_jitter_s", kDouble, camera.timestamp_jitter_s, Between(0.0, 0.1), "s", "sd of the frame timestamps"),
-      TS_FIELD(Scenario, "encoder.pulses_per_m", kDouble, encoder.pulses_per_m, Between(10.0, 1e6), "1/m", "encoder resolution"),
-      TS_FIELD(Scenario, "encoder.scale_error", kDouble, encoder.scale_error, Between(-0.2, 0.2), "", "relative error of the wheel calibration"),
-      TS_FIELD(Scenario, "encoder.slip_rate_per_m", kDouble, encoder.slip_rate_per_m, Between(0.0, 10.0), "1/m", "slip and skid events per metre on straights"),
-      TS_FIELD(Scenario, "encoder.slip_max_m", kDouble, encoder.slip_max_m, Between(0.0, 0.2), "m", "largest slip (under- or over-count)"),
-      TS_FIELD(Scenario, "encoder.turn_slip_factor", kDouble, encoder.turn_slip_factor, Between(0.0, 100.0), "", "slip rate multiplier in turns"),
-      TS_FIELD(Scenario, "gpr.scans_per_m", kDouble, gpr.scans_per_m, Between(1.0, 5000.0), "1/m", "scans per metre of encoder distance"),
-      TS_FIELD(Scenario, "gpr.samples", kInt, gpr.samples, Between(16, 16384), "", "samples per scan"),
-      TS_FIELD(Scenario, "gpr.range_ns", kDouble, gpr.range_ns, LeftOpen(0.0, 1000.0), "ns", "two-way time window"),
-      TS_FIELD(Scenario, "gpr.center_freq_ghz", kDouble, gpr.center_freq_ghz, LeftOpen(0.0, 10.0), "GHz", "antenna centre frequency"),
-      TS_FIELD(Scenario, "gpr.noise_sigma", kDouble, gpr.noise_sigma, Between(0.0, 0.5), "", "noise relative to full scale"),
-      TS_FIELD(Scenario, "gpr.antenna_height_m", kDouble, gpr.antenna_height_m, Between(0.0, 0.5), "m", "air gap between antenna and deck"),
-      TS_FIELD(Scenario, "gpr.time_zero_ns", kDouble, gpr.time_zero_ns, NonNegative(), "ns", "time of the direct wave in the window"),
-      TS_FIELD(Scenario, "gpr.bits", kInt, gpr.bits, Between(8, 32), "", "DZT sample depth: 8, 16 or 32"),
-      TS_FIELD(Scenario, "rig.calib_error_m", kDouble, rig.calib_error_m, Between(0.0, 0.5), "m", "sd of the calibrated T_cam_from_gpr translation, per axis"),
-      TS_FIELD(Scenario, "rig.calib_error_deg", kDouble, rig.calib_error_deg, Between(0.0, 20.0), "deg", "sd of its rotation, per axis"),
-      TS_FIELD(Scenario, "rig.gpr_offset_x_m", kDouble, rig.gpr_offset_x_m, Between(-1.0, 1.0), "m", "GPR origin ahead of the camera's nadir"),
-      TS_FIELD(Scenario, "rig.gpr_offset_y_m", kDouble, rig.gpr_offset_y_m, Between(-1.0, 1.0), "m", "GPR origin left of the camera's nadir"),
-      TS_FIELD(Scenario, "fusion.use_plate_size", kBool, fusion.use_plate_size, Any(), "", "nominal plate size as a metric constraint"),
+      TS_FIELD(Scenario, "deck.length_m", kDouble, deck.length_m, Positive(), "m",
+               "deck length along x"),
+      TS_FIELD(Scenario, "deck.width_m", kDouble, deck.width_m, Positive(), "m",
+               "deck width across (y from -w/2 to w/2)"),
+      TS_FIELD(Scenario, "deck.eps_r", kDouble, deck.eps_r, Between(1.0, 81.0), "",
+               "relative permittivity of the concrete"),
+      TS_FIELD(Scenario, "deck.slab_thickness_m", kDouble, deck.slab_thickness_m, Positive(), "m",
+               "depth of the slab bottom"),
+      TS_FIELD(Scenario, "deck.conductivity_s_per_m", kDouble, deck.conductivity_s_per_m,
+               Between(0.0, 1.0), "S/m", "concrete conductivity (GPR attenuation)"),
+      TS_FIELD(Scenario, "deck.rebar.top_cover_m", kDouble, deck.rebar.top_cover_m, Positive(), "m",
+               "depth of the top of the top mat's bars"),
+      TS_FIELD(Scenario, "deck.rebar.bottom_cover_m", kDouble, deck.rebar.bottom_cover_m,
+               Positive(), "m", "cover of the bottom mat above the slab bottom"),
+      TS_FIELD(Scenario, "deck.rebar.spacing_m", kDouble, deck.rebar.spacing_m, Positive(), "m",
+               "bar spacing in each direction"),
+      TS_FIELD(Scenario, "deck.rebar.diameter_m", kDouble, deck.rebar.diameter_m,
+               Between(0.004, 0.05), "m", "bar diameter"),
+      TS_FIELD(Scenario, "deck.rebar.jitter_m", kDouble, deck.rebar.jitter_m, NonNegative(), "m",
+               "bar placement tolerance (sd)"),
+      TS_FIELD(Scenario, "deck.texture.crack_count", kInt, deck.texture.crack_count,
+               Between(0, 200), "", "hairline cracks on the deck"),
+      TS_FIELD(Scenario, "deck.texture.joint_spacing_m", kDouble, deck.texture.joint_spacing_m,
+               NonNegative(), "m", "transverse joints every this many metres (0: none)"),
+      TS_FIELD(Scenario, "deck.texture.stain_contrast", kDouble, deck.texture.stain_contrast,
+               Between(0.0, 0.5), "", "relative brightness swing of large stains"),
+      TS_FIELD(Scenario, "trajectory.passes", kInt, trajectory.passes, Between(1, 50), "",
+               "straight passes joined by U-turns"),
+      TS_FIELD(Scenario, "trajectory.speed_mps", kDouble, trajectory.speed_mps, Between(0.01, 3.0),
+               "m/s", "mean speed on the straights"),
+      TS_FIELD(Scenario, "trajectory.start_x_m", kDouble, trajectory.start_x_m, Any(), "m",
+               "x where the first pass starts"),
+      TS_FIELD(Scenario, "trajectory.end_x_m", kDouble, trajectory.end_x_m, Any(), "m",
+               "x where the passes turn"),
+      TS_FIELD(Scenario, "trajectory.line_y_m", kDouble, trajectory.line_y_m, Any(), "m",
+               "y of the first pass"),
+      TS_FIELD(Scenario, "trajectory.pass_spacing_m", kDouble, trajectory.pass_spacing_m,
+               Between(-1.0, 1.0), "m", "lateral shift from one pass to the next"),
+      TS_FIELD(Scenario, "trajectory.turn_radius_m", kDouble, trajectory.turn_radius_m,
+               Between(0.2, 5.0), "m", "radius of the U-turn arcs"),
+      TS_FIELD(Scenario, "trajectory.turn_speed_factor", kDouble, trajectory.turn_speed_factor,
+               LeftOpen(0.0, 1.0), "", "speed in turns relative to speed_mps"),
+      TS_FIELD(Scenario, "trajectory.speed_jitter", kDouble, trajectory.speed_jitter,
+               Between(0.0, 0.5), "", "relative sd of the speed"),
+      TS_FIELD(Scenario, "trajectory.lateral_wander_m", kDouble, trajectory.lateral_wander_m,
+               Between(0.0, 0.5), "m", "rms lateral wander of the cart"),
+      TS_FIELD(Scenario, "trajectory.wander_wavelength_m", kDouble, trajectory.wander_wavelength_m,
+               Between(0.2, 100.0), "m", "typical wavelength of the wander"),
+      TS_FIELD(Scenario, "trajectory.tilt_jitter_deg", kDouble, trajectory.tilt_jitter_deg,
+               Between(0.0, 5.0), "deg", "rms roll and pitch of the cart body"),
+      TS_FIELD(Scenario, "camera.width_px", kInt, camera.width_px, Between(16, 8192), "px",
+               "image width"),
+      TS_FIELD(Scenario, "camera.height_px", kInt, camera.height_px, Between(16, 8192), "px",
+               "image height"),
+      TS_FIELD(Scenario, "camera.hfov_deg", kDouble, camera.hfov_deg, RightOpen(1.0, 150.0), "deg",
+               "horizontal field of view"),
+      TS_FIELD(Scenario, "camera.fps", kDouble, camera.fps, LeftOpen(0.0, 1000.0), "Hz",
+               "frame rate of the camera clock"),
+      TS_FIELD(Scenario, "camera.height_m", kDouble, camera.height_m, LeftOpen(0.0, 20.0), "m",
+               "camera centre above the deck"),
+      TS_FIELD(Scenario, "camera.pitch_deg", kDouble, camera.pitch_deg, Between(-30.0, 30.0), "deg",
+               "forward tilt of the optical axis from straight down"),
+      TS_FIELD(Scenario, "camera.noise_sigma", kDouble, camera.noise_sigma, Between(0.0, 50.0),
+               "DN", "sensor noise in 8-bit digital numbers"),
+      TS_FIELD(Scenario, "camera.k1", kDouble, camera.k1, Between(-0.5, 0.5), "",
+               "radial distortion r^2"),
+      TS_FIELD(Scenario, "camera.k2", kDouble, camera.k2, Between(-0.5, 0.5), "",
+               "radial distortion r^4"),
+      TS_FIELD(Scenario, "camera.p1", kDouble, camera.p1, Between(-0.05, 0.05), "",
+               "tangential distortion"),
+      TS_FIELD(Scenario, "camera.p2", kDouble, camera.p2, Between(-0.05, 0.05), "",
+               "tangential distortion"),
+      TS_FIELD(Scenario, "camera.supersampling", kInt, camera.supersampling, Between(1, 8), "",
+               "samples per pixel along each axis"),
+      TS_FIELD(Scenario, "camera.dropped_frame_rate", kDouble, camera.dropped_frame_rate,
+               Between(0.0, 0.5), "", "probability that a frame is lost"),
+      TS_FIELD(Scenario, "camera.timestamp_jitter_s", kDouble, camera.timestamp_jitter_s,
+               Between(0.0, 0.1), "s", "sd of the frame timestamps"),
+      TS_FIELD(Scenario, "encoder.pulses_per_m", kDouble, encoder.pulses_per_m, Between(10.0, 1e6),
+               "1/m", "encoder resolution"),
+      TS_FIELD(Scenario, "encoder.scale_error", kDouble, encoder.scale_error, Between(-0.2, 0.2),
+               "", "relative error of the wheel calibration"),
+      TS_FIELD(Scenario, "encoder.slip_rate_per_m", kDouble, encoder.slip_rate_per_m,
+               Between(0.0, 10.0), "1/m", "slip and skid events per metre on straights"),
+      TS_FIELD(Scenario, "encoder.slip_max_m", kDouble, encoder.slip_max_m, Between(0.0, 0.2), "m",
+               "largest slip (under- or over-count)"),
+      TS_FIELD(Scenario, "encoder.turn_slip_factor", kDouble, encoder.turn_slip_factor,
+               Between(0.0, 100.0), "", "slip rate multiplier in turns"),
+      TS_FIELD(Scenario, "gpr.scans_per_m", kDouble, gpr.scans_per_m, Between(1.0, 5000.0), "1/m",
+               "scans per metre of encoder distance"),
+      TS_FIELD(Scenario, "gpr.samples", kInt, gpr.samples, Between(16, 16384), "",
+               "samples per scan"),
+      TS_FIELD(Scenario, "gpr.range_ns", kDouble, gpr.range_ns, LeftOpen(0.0, 1000.0), "ns",
+               "two-way time window"),
+      TS_FIELD(Scenario, "gpr.center_freq_ghz", kDouble, gpr.center_freq_ghz, LeftOpen(0.0, 10.0),
+               "GHz", "antenna centre frequency"),
+      TS_FIELD(Scenario, "gpr.noise_sigma", kDouble, gpr.noise_sigma, Between(0.0, 0.5), "",
+               "noise relative to full scale"),
+      TS_FIELD(Scenario, "gpr.antenna_height_m", kDouble, gpr.antenna_height_m, Between(0.0, 0.5),
+               "m", "air gap between antenna and deck"),
+      TS_FIELD(Scenario, "gpr.time_zero_ns", kDouble, gpr.time_zero_ns, NonNegative(), "ns",
+               "time of the direct wave in the window"),
+      TS_FIELD(Scenario, "gpr.bits", kInt, gpr.bits, Between(8, 32), "",
+               "DZT sample depth: 8, 16 or 32"),
+      TS_FIELD(Scenario, "rig.calib_error_m", kDouble, rig.calib_error_m, Between(0.0, 0.5), "m",
+               "sd of the calibrated T_cam_from_gpr translation, per axis"),
+      TS_FIELD(Scenario, "rig.calib_error_deg", kDouble, rig.calib_error_deg, Between(0.0, 20.0),
+               "deg", "sd of its rotation, per axis"),
+      TS_FIELD(Scenario, "rig.gpr_offset_x_m", kDouble, rig.gpr_offset_x_m, Between(-1.0, 1.0), "m",
+               "GPR origin ahead of the camera's nadir"),
+      TS_FIELD(Scenario, "rig.gpr_offset_y_m", kDouble, rig.gpr_offset_y_m, Between(-1.0, 1.0), "m",
+               "GPR origin left of the camera's nadir"),
+      TS_FIELD(Scenario, "fusion.use_plate_size", kBool, fusion.use_plate_size, Any(), "",
+               "nominal plate size as a metric constraint"),
   };
   return fields;
 }
@@ -135,10 +195,14 @@ const std::vector<Field<LandmarkConfig>>& LandmarkFields() {
   static const std::vector<Field<LandmarkConfig>> fields = {
       TS_FIELD(LandmarkConfig, "x_m", kDouble, x_m, Any(), "m", "plate centre x (deck frame)"),
       TS_FIELD(LandmarkConfig, "y_m", kDouble, y_m, Any(), "m", "plate centre y (deck frame)"),
-      TS_FIELD(LandmarkConfig, "yaw_deg", kDouble, yaw_deg, Between(-180.0, 180.0), "deg", "0: the plate's length runs along x"),
-      TS_FIELD(LandmarkConfig, "length_m", kDouble, length_m, Between(0.05, 3.0), "m", "plate side along its own x"),
-      TS_FIELD(LandmarkConfig, "width_m", kDouble, width_m, Between(0.05, 3.0), "m", "plate side across"),
-      TS_FIELD(LandmarkConfig, "thickness_m", kDouble, thickness_m, Between(0.001, 0.05), "m", "plate thickness (optional)"),
+      TS_FIELD(LandmarkConfig, "yaw_deg", kDouble, yaw_deg, Between(-180.0, 180.0), "deg",
+               "0: the plate's length runs along x"),
+      TS_FIELD(LandmarkConfig, "length_m", kDouble, length_m, Between(0.05, 3.0), "m",
+               "plate side along its own x"),
+      TS_FIELD(LandmarkConfig, "width_m", kDouble, width_m, Between(0.05, 3.0), "m",
+               "plate side across"),
+      TS_FIELD(LandmarkConfig, "thickness_m", kDouble, thickness_m, Between(0.001, 0.05), "m",
+               "plate thickness (optional)"),
   };
   return fields;
 }
@@ -215,7 +279,8 @@ class Parser {
     // A key that was set, one inside a section that was set, or a section
     // holding a key that was set.
     for (const auto& [k, arg] : overridden_) {
-      if (key == k || key.rfind(k + ".", 0) == 0 || k.rfind(key + ".", 0) == 0) return "--set " + arg + ": " + key;
+      if (key == k || key.rfind(k + ".", 0) == 0 || k.rfind(key + ".", 0) == 0)
+        return "--set " + arg + ": " + key;
     }
     const YAML::Mark mark = node.Mark();
     return origin_ + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "") + ": " + key;
@@ -223,7 +288,8 @@ class Parser {
 
   Status CheckKnown(const YAML::Node& node, const std::string& prefix) const {
     if (!node.IsMap()) {
-      return Status::Error(Where(node, prefix.empty() ? "(top level)" : prefix) + ": expected a map of keys");
+      return Status::Error(Where(node, prefix.empty() ? "(top level)" : prefix) +
+                           ": expected a map of keys");
     }
     for (const auto& item : node) {
       const std::string name = item.first.as<std::string>();
@@ -231,7 +297,8 @@ class Parser {
       if (key == "landmarks") {
         TS_RETURN_IF_ERROR(CheckLandmarks(item.second));
       } else if (FindField(ScenarioFields(), key) != nullptr) {
-        if (!item.second.IsScalar()) return Status::Error(Where(item.second, key) + ": expected a single value");
+        if (!item.second.IsScalar())
+          return Status::Error(Where(item.second, key) + ": expected a single value");
       } else if (IsSectionOf(key)) {
         TS_RETURN_IF_ERROR(CheckKnown(item.second, key));
       } else {
@@ -242,10 +309,12 @@ class Parser {
   }
 
   Status CheckLandmarks(const YAML::Node& node) const {
-    if (!node.IsSequence()) return Status::Error(Where(node, "landmarks") + ": expected a list of plates");
+    if (!node.IsSequence())
+      return Status::Error(Where(node, "landmarks") + ": expected a list of plates");
     for (size_t i = 0; i < node.size(); ++i) {
       const std::string prefix = "landmarks." + std::to_string(i);
-      if (!node[i].IsMap()) return Status::Error(Where(node[i], prefix) + ": expected a map of plate keys");
+      if (!node[i].IsMap())
+        return Status::Error(Where(node[i], prefix) + ": expected a map of plate keys");
       for (const auto& item : node[i]) {
         const std::string name = item.first.as<std::string>();
         if (FindField(LandmarkFields(), name) == nullptr) {
@@ -258,7 +327,8 @@ class Parser {
   }
 
   template <typename Owner>
-  Status Read(const YAML::Node& node, const Field<Owner>& field, const std::string& key, Owner& owner) const {
+  Status Read(const YAML::Node& node, const Field<Owner>& field, const std::string& key,
+              Owner& owner) const {
     const std::string text = node.Scalar();
     try {
       switch (field.type) {
@@ -285,7 +355,7 @@ class Parser {
       }
     } catch (const YAML::Exception&) {
     }
-    const char* expected = field.type == Type::kBool      ? "true or false"
+    const char* expected = field.type == Type::kBool     ? "true or false"
                            : field.type == Type::kDouble ? "a number"
                            : field.type == Type::kInt    ? "an integer"
                                                          : "a non-negative integer";
@@ -294,7 +364,8 @@ class Parser {
 
   Status OutOfRange(const YAML::Node& node, const std::string& key, const Range& range,
                     const std::string& text) const {
-    return Status::Error(Where(node, key) + ": must be " + range.Describe() + " (got " + text + ")");
+    return Status::Error(Where(node, key) + ": must be " + range.Describe() + " (got " + text +
+                         ")");
   }
 
   Status ReadAll(const YAML::Node& root, Scenario& s) const {
@@ -312,7 +383,8 @@ class Parser {
     }
     const YAML::Node lms = root["landmarks"];
     if (!lms || lms.size() == 0) {
-      return Status::Error(Where(root, "landmarks") + ": missing: a scenario needs at least one plate");
+      return Status::Error(Where(root, "landmarks") +
+                           ": missing: a scenario needs at least one plate");
     }
     for (size_t i = 0; i < lms.size(); ++i) {
       LandmarkConfig lm;
@@ -363,9 +435,11 @@ class Parser {
       for (size_t j = 0; j < i; ++j) {
         const LandmarkConfig& other = s.landmarks[j];
         const double d = std::hypot(lm.x_m - other.x_m, lm.y_m - other.y_m);
-        const double r = 0.5 * (std::hypot(lm.length_m, lm.width_m) + std::hypot(other.length_m, other.width_m));
+        const double r =
+            0.5 * (std::hypot(lm.length_m, lm.width_m) + std::hypot(other.length_m, other.width_m));
         if (d < r) {
-          return Status::Error(Where(node, key) + ": plate overlaps or touches landmarks." + std::to_string(j));
+          return Status::Error(Where(node, key) + ": plate overlaps or touches landmarks." +
+                               std::to_string(j));
         }
       }
       if (s.camera.height_m <= lm.thickness_m + 0.05) {
@@ -392,7 +466,8 @@ class Parser {
       return fail("gpr.bits", "must be 8, 16 or 32 (got " + std::to_string(s.gpr.bits) + ")");
     }
     const RebarConfig& r = s.deck.rebar;
-    if (r.top_cover_m + 2.0 * r.diameter_m >= s.deck.slab_thickness_m - r.bottom_cover_m - r.diameter_m) {
+    if (r.top_cover_m + 2.0 * r.diameter_m >=
+        s.deck.slab_thickness_m - r.bottom_cover_m - r.diameter_m) {
       return fail("deck.rebar.top_cover_m", "the two rebar mats do not fit in the slab");
     }
     return Status::Ok();
@@ -425,7 +500,8 @@ Status ApplyOverride(YAML::Node root, const Override& o) {
       return Status::Error("--set " + arg + ": no plate " + parts[1] + " in the scenario");
     }
     if (parts.size() != 3 || FindField(LandmarkFields(), parts[2]) == nullptr) {
-      return Status::Error("--set " + arg + ": unknown key" + Suggest("landmarks.N." + (parts.size() > 2 ? parts[2] : "")));
+      return Status::Error("--set " + arg + ": unknown key" +
+                           Suggest("landmarks.N." + (parts.size() > 2 ? parts[2] : "")));
     }
     YAML::Node plate = list[index];
     plate[parts[2]] = value;
@@ -478,7 +554,8 @@ Expected<Scenario> LoadScenarioText(const std::string& text, const std::string& 
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    return Status::Error(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+    return Status::Error(origin + ":" + std::to_string(e.mark.line + 1) +
+                         ": YAML syntax: " + e.msg);
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   std::map<std::string, std::string> overridden;
@@ -498,7 +575,8 @@ Expected<Scenario> LoadScenarioText(const std::string& text, const std::string& 
 
 Expected<Scenario> LoadScenario(const std::string& path, const std::vector<Override>& overrides) {
   if (path.empty()) {
-    Expected<Scenario> s = LoadScenarioText(BuiltinScenarioText(), "paper_bridge (built-in)", overrides);
+    Expected<Scenario> s =
+        LoadScenarioText(BuiltinScenarioText(), "paper_bridge (built-in)", overrides);
     if (s.ok()) s->name = "paper_bridge";
     return s;
   }
@@ -542,7 +620,8 @@ std::string FormatScenario(const Scenario& scenario) {
       out += std::string(2 * i, ' ') + parts[i] + ":\n";
       open.push_back(parts[i]);
     }
-    out += std::string(2 * parts.size(), ' ') + leaf + ": " + FormatValue(field.type, field.member(s)) + "\n";
+    out += std::string(2 * parts.size(), ' ') + leaf + ": " +
+           FormatValue(field.type, field.member(s)) + "\n";
   }
   return out;
 }
@@ -552,15 +631,20 @@ std::vector<KeyDoc> ScenarioKeyDocs() {
   const Scenario defaults;
   Scenario s = defaults;
   const auto type_name = [](Type t) {
-    return t == Type::kBool ? "bool" : t == Type::kInt ? "int" : t == Type::kUint64 ? "uint" : "number";
+    return t == Type::kBool     ? "bool"
+           : t == Type::kInt    ? "int"
+           : t == Type::kUint64 ? "uint"
+                                : "number";
   };
   for (const auto& f : ScenarioFields()) {
-    docs.push_back({f.key, type_name(f.type), FormatValue(f.type, f.member(s)), f.unit,
-                    f.doc + (f.range.lo == -kInf && f.range.hi == kInf ? "" : "; " + f.range.Describe())});
+    docs.push_back(
+        {f.key, type_name(f.type), FormatValue(f.type, f.member(s)), f.unit,
+         f.doc + (f.range.lo == -kInf && f.range.hi == kInf ? "" : "; " + f.range.Describe())});
   }
   LandmarkConfig lm;
   for (const auto& f : LandmarkFields()) {
-    docs.push_back({"landmarks[].", type_name(f.type), FormatValue(f.type, f.member(lm)), f.unit, f.doc});
+    docs.push_back(
+        {"landmarks[].", type_name(f.type), FormatValue(f.type, f.member(lm)), f.unit, f.doc});
     docs.back().key += f.key;
   }
   return docs;

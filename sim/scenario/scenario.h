@@ -13,76 +13,76 @@
 namespace trisense::sim {
 
 struct RebarConfig {
-  double top_cover_m = 0.05;       // depth of the top of the top mat's bars below the deck surface
-  double bottom_cover_m = 0.04;    // distance from the slab bottom up to the bottom mat's bars
-  double spacing_m = 0.2;          // centre-to-centre spacing of the bars in each direction
-  double diameter_m = 0.016;       // bar diameter
-  double jitter_m = 0.01;          // placement tolerance (standard deviation)
+  double top_cover_m = 0.05;     // depth of the top of the top mat's bars below the deck surface
+  double bottom_cover_m = 0.04;  // distance from the slab bottom up to the bottom mat's bars
+  double spacing_m = 0.2;        // centre-to-centre spacing of the bars in each direction
+  double diameter_m = 0.016;     // bar diameter
+  double jitter_m = 0.01;        // placement tolerance (standard deviation)
 };
 
 struct TextureConfig {
-  int crack_count = 6;             // hairline cracks drawn on the deck
-  double joint_spacing_m = 0.0;    // transverse joints every this many metres (0: none)
-  double stain_contrast = 0.15;    // relative brightness swing of large stains
+  int crack_count = 6;           // hairline cracks drawn on the deck
+  double joint_spacing_m = 0.0;  // transverse joints every this many metres (0: none)
+  double stain_contrast = 0.15;  // relative brightness swing of large stains
 };
 
 struct DeckConfig {
-  double length_m = 10.0;          // along x
-  double width_m = 3.6;            // across (y from -width/2 to +width/2)
-  double eps_r = 7.0;              // relative permittivity of the concrete
-  double slab_thickness_m = 0.2;   // slab bottom depth
+  double length_m = 10.0;              // along x
+  double width_m = 3.6;                // across (y from -width/2 to +width/2)
+  double eps_r = 7.0;                  // relative permittivity of the concrete
+  double slab_thickness_m = 0.2;       // slab bottom depth
   double conductivity_s_per_m = 0.01;  // concrete conductivity (GPR attenuation)
   RebarConfig rebar;
   TextureConfig texture;
 };
 
 struct LandmarkConfig {
-  double x_m = 0.0;                // centre of the plate, deck frame
+  double x_m = 0.0;  // centre of the plate, deck frame
   double y_m = 0.0;
-  double yaw_deg = 0.0;            // 0: the plate's length runs along the deck's x
+  double yaw_deg = 0.0;  // 0: the plate's length runs along the deck's x
   double length_m = 0.6;
   double width_m = 0.3;
   double thickness_m = 0.006;
 };
 
 struct TrajectoryConfig {
-  int passes = 3;                  // straight passes, joined by U-turns
-  double speed_mps = 0.4;          // mean pushing speed on the straights
-  double start_x_m = 0.5;          // where the first pass starts (GPR origin)
-  double end_x_m = 9.5;            // where the passes turn
-  double line_y_m = 0.0;           // lateral position of the first pass
-  double pass_spacing_m = 0.08;    // lateral shift from one pass to the next
-  double turn_radius_m = 0.6;      // radius of the U-turn arcs
-  double turn_speed_factor = 0.6;  // speed in turns relative to speed_mps
-  double speed_jitter = 0.08;      // relative standard deviation of the speed
-  double lateral_wander_m = 0.03;  // rms lateral wander of the hand-pushed cart
+  int passes = 3;                    // straight passes, joined by U-turns
+  double speed_mps = 0.4;            // mean pushing speed on the straights
+  double start_x_m = 0.5;            // where the first pass starts (GPR origin)
+  double end_x_m = 9.5;              // where the passes turn
+  double line_y_m = 0.0;             // lateral position of the first pass
+  double pass_spacing_m = 0.08;      // lateral shift from one pass to the next
+  double turn_radius_m = 0.6;        // radius of the U-turn arcs
+  double turn_speed_factor = 0.6;    // speed in turns relative to speed_mps
+  double speed_jitter = 0.08;        // relative standard deviation of the speed
+  double lateral_wander_m = 0.03;    // rms lateral wander of the hand-pushed cart
   double wander_wavelength_m = 2.0;  // typical wavelength of the wander
-  double tilt_jitter_deg = 0.3;    // rms roll/pitch of the cart body
+  double tilt_jitter_deg = 0.3;      // rms roll/pitch of the cart body
 };
 
 struct CameraConfig {
   int width_px = 640;
   int height_px = 480;
-  double hfov_deg = 60.0;          // horizontal field of view
-  double fps = 5.0;                // frame rate of the camera clock
-  double height_m = 1.2;           // camera centre above the deck
-  double pitch_deg = 0.0;          // forward tilt of the optical axis from straight down
-  double noise_sigma = 2.0;        // sensor noise, 8-bit digital numbers
-  double k1 = -0.05;               // radial-tangential distortion (OpenCV order)
+  double hfov_deg = 60.0;    // horizontal field of view
+  double fps = 5.0;          // frame rate of the camera clock
+  double height_m = 1.2;     // camera centre above the deck
+  double pitch_deg = 0.0;    // forward tilt of the optical axis from straight down
+  double noise_sigma = 2.0;  // sensor noise, 8-bit digital numbers
+  double k1 = -0.05;         // radial-tangential distortion (OpenCV order)
   double k2 = 0.01;
   double p1 = 0.0;
   double p2 = 0.0;
-  int supersampling = 2;           // samples per pixel along each axis
-  double dropped_frame_rate = 0.0; // probability that a frame is lost
-  double timestamp_jitter_s = 0.0; // standard deviation of the frame timestamps
+  int supersampling = 2;            // samples per pixel along each axis
+  double dropped_frame_rate = 0.0;  // probability that a frame is lost
+  double timestamp_jitter_s = 0.0;  // standard deviation of the frame timestamps
 };
 
 struct EncoderConfig {
-  double pulses_per_m = 1785.0;    // encoder resolution
-  double scale_error = 0.0;        // relative error of the wheel's calibration
-  double slip_rate_per_m = 0.0;    // slip/skid events per metre on straights
-  double slip_max_m = 0.01;        // largest slip (under- or over-count)
-  double turn_slip_factor = 4.0;   // slip rate multiplier in turns
+  double pulses_per_m = 1785.0;   // encoder resolution
+  double scale_error = 0.0;       // relative error of the wheel's calibration
+  double slip_rate_per_m = 0.0;   // slip/skid events per metre on straights
+  double slip_max_m = 0.01;       // largest slip (under- or over-count)
+  double turn_slip_factor = 4.0;  // slip rate multiplier in turns
 };
 
 struct GprConfig {
@@ -97,19 +97,19 @@ struct GprConfig {
 };
 
 struct RigConfig {
-  double calib_error_m = 0.0;      // error of the calibrated T_cam_from_gpr translation (per axis, sd)
-  double calib_error_deg = 0.0;    // error of its rotation (per axis, sd)
-  double gpr_offset_x_m = 0.03;    // GPR origin ahead of the camera's nadir
-  double gpr_offset_y_m = 0.0;     // GPR origin left of the camera's nadir
+  double calib_error_m = 0.0;  // error of the calibrated T_cam_from_gpr translation (per axis, sd)
+  double calib_error_deg = 0.0;  // error of its rotation (per axis, sd)
+  double gpr_offset_x_m = 0.03;  // GPR origin ahead of the camera's nadir
+  double gpr_offset_y_m = 0.0;   // GPR origin left of the camera's nadir
 };
 
 struct FusionConfig {
-  bool use_plate_size = false;     // use the catalogue's nominal plate size as a metric constraint
+  bool use_plate_size = false;  // use the catalogue's nominal plate size as a metric constraint
 };
 
 struct Scenario {
   std::uint64_t seed = 1;
-  std::string name;                // file stem, or "paper_bridge" for the built-in default
+  std::string name;  // file stem, or "paper_bridge" for the built-in default
   DeckConfig deck;
   std::vector<LandmarkConfig> landmarks;
   TrajectoryConfig trajectory;
@@ -130,7 +130,8 @@ core::Expected<Override> ParseOverride(const std::string& argument);
 
 // Loads a scenario file, or the built-in paper_bridge when `path` is empty,
 // then applies the overrides in order and checks the result.
-core::Expected<Scenario> LoadScenario(const std::string& path, const std::vector<Override>& overrides);
+core::Expected<Scenario> LoadScenario(const std::string& path,
+                                      const std::vector<Override>& overrides);
 // Loads a scenario from YAML text; `origin` names it in messages.
 core::Expected<Scenario> LoadScenarioText(const std::string& text, const std::string& origin,
                                           const std::vector<Override>& overrides);

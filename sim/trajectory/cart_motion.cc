@@ -16,8 +16,10 @@ core::Rigid3d RigGprFromCamera(const Scenario& scenario) {
       -1, 0, 0,    //
       0, 0, -1;
   const double pitch = scenario.camera.pitch_deg * M_PI / 180.0;
-  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Vector3d centre(-scenario.rig.gpr_offset_x_m, -scenario.rig.gpr_offset_y_m, scenario.camera.height_m);
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d centre(-scenario.rig.gpr_offset_x_m, -scenario.rig.gpr_offset_y_m,
+                               scenario.camera.height_m);
   return core::Rigid3d(Eigen::Matrix3d(tilt * r0), centre);
 }
 
@@ -65,7 +67,8 @@ CartMotion::CartMotion(const Scenario& scenario)
   s_at_step_.push_back(0.0);
   while (s < length) {
     double jitter = 0.0;
-    for (int i = 0; i < 3; ++i) jitter += jitter_amp[i] * std::sin(2.0 * M_PI * t / jitter_period[i] + jitter_phase[i]);
+    for (int i = 0; i < 3; ++i)
+      jitter += jitter_amp[i] * std::sin(2.0 * M_PI * t / jitter_period[i] + jitter_phase[i]);
     const double start = std::min(1.0, 0.5 + 0.5 * t / 1.0);  // half speed at t = 0, full after 1 s
     const double turn = 1.0 - (1.0 - c.turn_speed_factor) * turn_weight(s);
     const double v = std::max(0.05 * c.speed_mps, c.speed_mps * start * turn * (1.0 + jitter));

@@ -37,7 +37,8 @@ class Wander {
   }
   double operator()(double u) const {
     double w = 0.0;
-    for (int i = 0; i < 3; ++i) w += amp_[i] * std::sin(2.0 * M_PI * u / wavelength_[i] + phase_[i]);
+    for (int i = 0; i < 3; ++i)
+      w += amp_[i] * std::sin(2.0 * M_PI * u / wavelength_[i] + phase_[i]);
     return w;
   }
 

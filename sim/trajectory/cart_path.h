@@ -14,12 +14,12 @@
 namespace trisense::sim {
 
 struct PathPoint {
-  double s_m = 0.0;        // true path length from the start
-  double x_m = 0.0;        // deck frame
+  double s_m = 0.0;  // true path length from the start
+  double x_m = 0.0;  // deck frame
   double y_m = 0.0;
   double heading_rad = 0.0;  // direction of travel, from +x towards +y
   double curvature_per_m = 0.0;
-  int pass = 0;            // pass index; -1 in a U-turn
+  int pass = 0;  // pass index; -1 in a U-turn
 };
 
 class CartPath {

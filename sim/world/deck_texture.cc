@@ -58,17 +58,16 @@ struct Octaves {
   static constexpr float kGrit = 1.0f / 0.008f;
   static constexpr float kMortar = 1.0f / 0.03f;
   static constexpr float kStain = 1.0f / 0.45f;
-  static constexpr float kCosA = 0.8660254f, kSinA = 0.5f;        // 30 degrees
+  static constexpr float kCosA = 0.8660254f, kSinA = 0.5f;         // 30 degrees
   static constexpr float kCosB = 0.4226183f, kSinB = -0.9063078f;  // -65 degrees
 };
 
 // Fine octaves (aggregate, grit) at every point; the smooth ones (mortar,
 // stains) once per group of `group` consecutive points (the samples of one
 // pixel), since they do not vary within a pixel and need no supersampling.
-__attribute__((target_clones("avx2", "default"))) void NoiseRow(const float* __restrict x, const float* __restrict y,
-                                                              int n, int group, const std::uint32_t* keys,
-                                                              float stain_gain, float* __restrict smooth,
-                                                              float* __restrict grey) {
+__attribute__((target_clones("avx2", "default"))) void NoiseRow(
+    const float* __restrict x, const float* __restrict y, int n, int group,
+    const std::uint32_t* keys, float stain_gain, float* __restrict smooth, float* __restrict grey) {
   const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3];
   const int groups = n / group;
   for (int g = 0; g < groups; ++g) {
@@ -123,10 +122,11 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed) : deck_(dec
       const double nx = x + len * std::cos(heading);
       const double ny = y + len * std::sin(heading);
       const double grow = 2.0 * half_width;
-      cracks_.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(nx), static_cast<float>(ny),
-                         static_cast<float>(half_width), static_cast<float>(std::min(x, nx) - grow),
-                         static_cast<float>(std::min(y, ny) - grow), static_cast<float>(std::max(x, nx) + grow),
-                         static_cast<float>(std::max(y, ny) + grow)});
+      cracks_.push_back(
+          {static_cast<float>(x), static_cast<float>(y), static_cast<float>(nx),
+           static_cast<float>(ny), static_cast<float>(half_width),
+           static_cast<float>(std::min(x, nx) - grow), static_cast<float>(std::min(y, ny) - grow),
+           static_cast<float>(std::max(x, nx) + grow), static_cast<float>(std::max(y, ny) + grow)});
       x = nx;
       y = ny;
     }
@@ -179,7 +179,8 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
   const Crack* near[kMaxNear];
   int n_near = 0;
   for (const Crack& c : cracks_) {
-    if (n_near < kMaxNear && c.max_x >= min_x && c.min_x <= max_x && c.max_y >= min_y && c.min_y <= max_y) {
+    if (n_near < kMaxNear && c.max_x >= min_x && c.min_x <= max_x && c.max_y >= min_y &&
+        c.min_y <= max_y) {
       near[n_near++] = &c;
     }
   }
@@ -200,7 +201,8 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
       if (x[i] < c->min_x || x[i] > c->max_x || y[i] < c->min_y || y[i] > c->max_y) continue;
       const float dx = c->bx - c->ax;
       const float dy = c->by - c->ay;
-      const float t = std::clamp(((x[i] - c->ax) * dx + (y[i] - c->ay) * dy) / (dx * dx + dy * dy), 0.0f, 1.0f);
+      const float t =
+          std::clamp(((x[i] - c->ax) * dx + (y[i] - c->ay) * dy) / (dx * dx + dy * dy), 0.0f, 1.0f);
       const float d = std::hypot(x[i] - (c->ax + t * dx), y[i] - (c->ay + t * dy));
       if (d < c->half_width_m) g *= 1.0f - 0.6f * (1.0f - d / c->half_width_m);
     }

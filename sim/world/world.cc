@@ -36,7 +36,8 @@ float LinearToSrgb(float linear) {
   return 255.0f * (c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f);
 }
 
-World::World(const Scenario& scenario) : deck_(scenario.deck), texture_(scenario.deck, scenario.seed) {
+World::World(const Scenario& scenario)
+    : deck_(scenario.deck), texture_(scenario.deck, scenario.seed) {
   for (size_t i = 0; i < scenario.landmarks.size(); ++i) {
     const LandmarkConfig& lm = scenario.landmarks[i];
     Plate p;
@@ -53,7 +54,8 @@ World::World(const Scenario& scenario) : deck_(scenario.deck), texture_(scenario
   for (const Plate& p : plates_) {
     bool known = false;
     for (const core::PlateType& t : catalogue_.plate_types) {
-      known = known || (std::abs(t.length_m - p.length_m) < 1e-9 && std::abs(t.width_m - p.width_m) < 1e-9);
+      known = known ||
+              (std::abs(t.length_m - p.length_m) < 1e-9 && std::abs(t.width_m - p.width_m) < 1e-9);
     }
     if (!known) catalogue_.plate_types.push_back({p.length_m, p.width_m});
   }
@@ -83,7 +85,9 @@ World::World(const Scenario& scenario) : deck_(scenario.deck), texture_(scenario
   }
 }
 
-World::World(const Scenario& scenario, std::vector<RebarBar> rebar) : World(scenario) { rebar_ = std::move(rebar); }
+World::World(const Scenario& scenario, std::vector<RebarBar> rebar) : World(scenario) {
+  rebar_ = std::move(rebar);
+}
 
 Rgb World::PlateTopAlbedo(const Plate& plate, double u, double v) const {
   const double cell = catalogue_.checker_cell_m;

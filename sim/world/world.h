@@ -42,9 +42,9 @@ struct Plate {
 
 // One reinforcing bar: a horizontal cylinder that spans the deck.
 struct RebarBar {
-  bool along_x = false;      // true: the bar runs along x (longitudinal)
-  double offset_m = 0.0;     // its y if along_x, else its x
-  double top_depth_m = 0.05; // depth of the top of the bar below the surface
+  bool along_x = false;       // true: the bar runs along x (longitudinal)
+  double offset_m = 0.0;      // its y if along_x, else its x
+  double top_depth_m = 0.05;  // depth of the top of the bar below the surface
   double diameter_m = 0.016;
 };
 

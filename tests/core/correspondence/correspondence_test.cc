@@ -60,7 +60,8 @@ std::vector<int> MatchedPlates(const CorrespondenceResult& r, const std::vector<
     EXPECT_FALSE(out.crossing.entering);
     EXPECT_EQ(in.crossing.plate, out.crossing.plate);
     bool found = false;
-    for (const PlateBar& b : bars) found |= b.start_m == in.l_m && b.end_m == out.l_m && b.start_scan == in.scan;
+    for (const PlateBar& b : bars)
+      found |= b.start_m == in.l_m && b.end_m == out.l_m && b.start_scan == in.scan;
     EXPECT_TRUE(found) << "TSSM " << in.p << " does not carry a bar's readings";
     plates.push_back(in.crossing.plate);
   }

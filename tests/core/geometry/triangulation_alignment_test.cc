@@ -12,7 +12,8 @@ TEST(Triangulation, DltRecoversThePointFromThreeViews) {
   const Eigen::Vector3d x(0.3, -0.2, 2.0);
   std::vector<ViewRay> views;
   for (int i = 0; i < 3; ++i) {
-    const Rigid3d cam(Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-0.2 * i, 0.01 * i, 0));
+    const Rigid3d cam(Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitY())),
+                      Eigen::Vector3d(-0.2 * i, 0.01 * i, 0));
     const Eigen::Vector3d c = cam * x;
     views.push_back({cam, c.head<2>() / c.z()});
   }

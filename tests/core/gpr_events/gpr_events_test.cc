@@ -17,7 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<sim::Override> kFewFrames = {{"camera.fps", "0.2"}, {"camera.width_px", "64"}, {"camera.height_px", "48"}};
+const std::vector<sim::Override> kFewFrames = {
+    {"camera.fps", "0.2"}, {"camera.width_px", "64"}, {"camera.height_px", "48"}};
 
 void ExpectBarsAtTheTrueCrossings(const fs::path& out) {
   const Expected<DztFile> dzt = ReadDzt(out / "dataset/gpr/line.dzt");
@@ -30,7 +31,8 @@ void ExpectBarsAtTheTrueCrossings(const fs::path& out) {
   double worst = 0.0;
   for (size_t b = 0; b < events->bars.size(); ++b) {
     const PlateBar& bar = events->bars[b];
-    const double start = *tssm.Double(2 * b, "l_m") * spm, end = *tssm.Double(2 * b + 1, "l_m") * spm;
+    const double start = *tssm.Double(2 * b, "l_m") * spm,
+                 end = *tssm.Double(2 * b + 1, "l_m") * spm;
     EXPECT_NEAR(bar.start_scan, start, 1.0) << "bar " << b;
     EXPECT_NEAR(bar.end_scan, end, 1.0) << "bar " << b;
     EXPECT_NEAR(bar.start_m, bar.start_scan / spm, 1e-9);
@@ -40,7 +42,8 @@ void ExpectBarsAtTheTrueCrossings(const fs::path& out) {
 }
 
 TEST(DetectPlateBars, StraightLine) {
-  ExpectBarsAtTheTrueCrossings(sim::SimulateOnce("straight_line", "events_straight", 0, kFewFrames));
+  ExpectBarsAtTheTrueCrossings(
+      sim::SimulateOnce("straight_line", "events_straight", 0, kFewFrames));
 }
 
 TEST(DetectPlateBars, PaperBridge) {

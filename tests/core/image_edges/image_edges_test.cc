@@ -42,7 +42,9 @@ const Survey& Straight() {
     for (const StampedPose& p : poses) r.cam_from_deck.push_back(p.world_from_sensor.Inverse());
     for (const YAML::Node& p : YAML::LoadFile((out / "truth/landmarks.yaml").string())["plates"]) {
       std::array<Vector3d, 4> c;
-      for (int i = 0; i < 4; ++i) c[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(), p["corners"][i][2].as<double>()};
+      for (int i = 0; i < 4; ++i)
+        c[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(),
+                p["corners"][i][2].as<double>()};
       r.plates.push_back(c);
     }
     for (const FrameRecord& f : r.frames) {
@@ -71,7 +73,8 @@ TEST(DetectPlates, CornersFallOnTheTrueCorners) {
         if (!s.corner_valid[c]) continue;
         double best = 1e9;
         for (const auto& plate : r.plates) {
-          for (const Vector3d& corner : plate) best = std::min(best, r.camera.fx * (Normalized(r, k, corner) - s.corners[c]).norm());
+          for (const Vector3d& corner : plate)
+            best = std::min(best, r.camera.fx * (Normalized(r, k, corner) - s.corners[c]).norm());
         }
         EXPECT_LT(best, 1.0) << "frame " << k << " corner " << c;
         worst = std::max(worst, best);
@@ -79,7 +82,8 @@ TEST(DetectPlates, CornersFallOnTheTrueCorners) {
       }
     }
   }
-  std::printf("%d corners in %d frames, worst %.3f px from the truth\n", checked, frames_with_plates, worst);
+  std::printf("%d corners in %d frames, worst %.3f px from the truth\n", checked,
+              frames_with_plates, worst);
   EXPECT_GT(checked, 40);
 }
 
@@ -96,14 +100,16 @@ TEST(DetectPlates, ColourChangesSitOnCheckerCellBoundaries) {
       for (int i = 0; i < 4; ++i) {
         const Vector3d a = plate[i], b = plate[(i + 1) % 4];
         const int cells = static_cast<int>(std::lround((b - a).norm() / cell));
-        for (int c = 1; c < cells; ++c) boundaries.push_back(Normalized(r, k, a + (b - a) * c / cells));
+        for (int c = 1; c < cells; ++c)
+          boundaries.push_back(Normalized(r, k, a + (b - a) * c / cells));
       }
     }
     for (const PlateSighting& s : r.sightings[k]) {
       for (const std::vector<Eigen::Vector2d>& side : s.junctions) {
         for (const Eigen::Vector2d& x : side) {
           double best = 1e9;
-          for (const Eigen::Vector2d& b : boundaries) best = std::min(best, r.camera.fx * (x - b).norm());
+          for (const Eigen::Vector2d& b : boundaries)
+            best = std::min(best, r.camera.fx * (x - b).norm());
           EXPECT_LT(best, 1.0) << "frame " << k;
           worst = std::max(worst, best);
           ++checked;
@@ -143,18 +149,22 @@ TEST(PlateEdges, TriangulatedFromTheTruePosesMatchTheTruePlates) {
       if (!e.valid) continue;
       // The true edge nearest to the line; the line passes within 2 mm of
       // both its ends, which is what eq. (1) needs of it.
-      const auto from_line = [&](const Vector3d& x) { return ((x - e.point) - e.direction.dot(x - e.point) * e.direction).norm(); };
+      const auto from_line = [&](const Vector3d& x) {
+        return ((x - e.point) - e.direction.dot(x - e.point) * e.direction).norm();
+      };
       double best = 1e9;
       for (const auto& truth : r.plates) {
-        for (int i = 0; i < 4; ++i) best = std::min(best, std::max(from_line(truth[i]), from_line(truth[(i + 1) % 4])));
+        for (int i = 0; i < 4; ++i)
+          best = std::min(best, std::max(from_line(truth[i]), from_line(truth[(i + 1) % 4])));
       }
       EXPECT_LT(best, 2e-3);
       worst_line = std::max(worst_line, best);
       ++edges;
     }
   }
-  std::printf("%d edge lines; corners within %.2f mm, lines within %.2f mm of the true edges' ends\n", edges, 1e3 * worst_corner,
-              1e3 * worst_line);
+  std::printf(
+      "%d edge lines; corners within %.2f mm, lines within %.2f mm of the true edges' ends\n",
+      edges, 1e3 * worst_corner, 1e3 * worst_line);
   EXPECT_GE(edges, 6);
 }
 

@@ -32,14 +32,18 @@ TEST(Calib, RoundTripsEveryField) {
 
 TEST(Calib, MissingKeyIsNamed) {
   const fs::path path = fs::temp_directory_path() / "trisense_calib_bad.yaml";
-  ASSERT_TRUE(WriteTextFile(path, "width: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 1\ncy: 1\nk1: 0\nk2: 0\np1: 0\n").ok());
+  ASSERT_TRUE(
+      WriteTextFile(
+          path, "width: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 1\ncy: 1\nk1: 0\nk2: 0\np1: 0\n")
+          .ok());
   Expected<CameraModel> back = ReadCalib(path);
   ASSERT_FALSE(back.ok());
   EXPECT_NE(back.status().message().find("p2"), std::string::npos) << back.status().message();
 }
 
 TEST(Frames, RoundTripAndMonotoneTime) {
-  const std::vector<FrameRecord> frames = {{0, 0.0, "images/000000.png"}, {1, 0.2, "images/000001.png"}};
+  const std::vector<FrameRecord> frames = {{0, 0.0, "images/000000.png"},
+                                           {1, 0.2, "images/000001.png"}};
   const fs::path path = fs::temp_directory_path() / "trisense_frames.csv";
   ASSERT_TRUE(WriteTextFile(path, FormatFrames(frames)).ok());
   Expected<std::vector<FrameRecord>> back = ReadFrames(path);

@@ -61,7 +61,8 @@ TEST(Csv, RaggedRowIsAnError) {
 }
 
 TEST(Csv, FormatDoubleRoundTripsExtremes) {
-  for (double v : {0.0, -0.0, 1.0 / 3.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::denorm_min()}) {
+  for (double v : {0.0, -0.0, 1.0 / 3.0, std::numeric_limits<double>::max(),
+                   std::numeric_limits<double>::denorm_min()}) {
     const std::string text = FormatDouble(v);
     double back = 1.0;
     std::from_chars(text.data(), text.data() + text.size(), back);

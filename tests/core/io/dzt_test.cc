@@ -100,7 +100,8 @@ TEST(Dzt, WriterReaderRoundTripIsBitExact) {
         EXPECT_EQ(b.rh_name, a.rh_name);
         // Samples 2.. are the signal, bit for bit; 0 and 1 are the trace words.
         for (int s = 0; s < f.scans(); ++s) {
-          for (int k = 2; k < a.rh_nsamp; ++k) ASSERT_EQ(back->channels[c].At(s, k), f.channels[c].At(s, k)) << bits;
+          for (int k = 2; k < a.rh_nsamp; ++k)
+            ASSERT_EQ(back->channels[c].At(s, k), f.channels[c].At(s, k)) << bits;
         }
       }
       EXPECT_EQ(back->marks, f.marks);
@@ -168,7 +169,8 @@ TEST(Dzt, FuzzedFilesNeverCrash) {
       const int flips = std::uniform_int_distribution<int>(1, 16)(gen);
       for (int i = 0; i < flips; ++i) {
         // Mostly in the header, where the fields live.
-        const size_t at = std::uniform_int_distribution<size_t>(0, mode == 1 ? 2047 : b.size() - 1)(gen);
+        const size_t at =
+            std::uniform_int_distribution<size_t>(0, mode == 1 ? 2047 : b.size() - 1)(gen);
         b[at] = static_cast<std::uint8_t>(gen());
       }
     }

@@ -13,8 +13,9 @@ namespace fs = std::filesystem;
 
 TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   Rig rig;
-  rig.cam_from_gpr = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.3, -1, 2).normalized())),
-                             Eigen::Vector3d(0.01, -0.03, 1.2));
+  rig.cam_from_gpr =
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.3, -1, 2).normalized())),
+              Eigen::Vector3d(0.01, -0.03, 1.2));
   rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
   rig.landmarks.checker_cell_m = 0.04;
   const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
@@ -31,12 +32,16 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
 
 TEST(Rig, NonUnitQuaternionIsRejected) {
   const fs::path path = fs::temp_directory_path() / "trisense_rig_bad.yaml";
-  ASSERT_TRUE(WriteTextFile(path, "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 2]\n"
-                                  "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: 0.05\n  dot_diameter_m: 0.01\n")
-                  .ok());
+  ASSERT_TRUE(
+      WriteTextFile(path,
+                    "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 2]\n"
+                    "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
+                    "0.05\n  dot_diameter_m: 0.01\n")
+          .ok());
   Expected<Rig> back = ReadRig(path);
   ASSERT_FALSE(back.ok());
-  EXPECT_NE(back.status().message().find("rotation_xyzw"), std::string::npos) << back.status().message();
+  EXPECT_NE(back.status().message().find("rotation_xyzw"), std::string::npos)
+      << back.status().message();
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ TEST(Tum, RoundTripKeepsPosesBitExact) {
   for (size_t i = 0; i < poses.size(); ++i) {
     EXPECT_EQ((*back)[i].t_s, poses[i].t_s);
     EXPECT_EQ((*back)[i].world_from_sensor.translation, poses[i].world_from_sensor.translation);
-    EXPECT_EQ((*back)[i].world_from_sensor.rotation.coeffs(), poses[i].world_from_sensor.rotation.coeffs());
+    EXPECT_EQ((*back)[i].world_from_sensor.rotation.coeffs(),
+              poses[i].world_from_sensor.rotation.coeffs());
   }
 }
 

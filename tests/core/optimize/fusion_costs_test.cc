@@ -23,7 +23,9 @@ struct Pose {
   std::array<double, 3> t;
 };
 
-Pose MakePose(const Eigen::Quaterniond& q, const Vector3d& t) { return {{q.x(), q.y(), q.z(), q.w()}, {t.x(), t.y(), t.z()}}; }
+Pose MakePose(const Eigen::Quaterniond& q, const Vector3d& t) {
+  return {{q.x(), q.y(), q.z(), q.w()}, {t.x(), t.y(), t.z()}};
+}
 
 double Evaluate(const ceres::CostFunction& cost, const std::vector<const double*>& blocks) {
   double r = 0.0;
@@ -39,10 +41,12 @@ TEST(EncoderIncrementCost, HandComputedTranslation) {
   const Pose b = MakePose(Eigen::Quaterniond::Identity(), {-3, -4, 0});
   std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, 4.0));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}), (5.0 - 4.0) / 4.0, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+              (5.0 - 4.0) / 4.0, 1e-12);
   // An encoder that over-counts by 25 %: 4 m read are 3.2 m travelled.
   kappa = 1.25;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}), (5.0 - 3.2) / 3.2, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+              (5.0 - 3.2) / 3.2, 1e-12);
 }
 
 TEST(EncoderIncrementCost, HandComputedRotation) {
@@ -50,10 +54,12 @@ TEST(EncoderIncrementCost, HandComputedRotation) {
   // (1, 0, 0) to (0, -1, 0) in the world (g = R^T o): sqrt(2) apart.
   const Vector3d origin(1, 0, 0);
   const Pose a = MakePose(Eigen::Quaterniond::Identity(), {0, 0, 0});
-  const Pose b = MakePose(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ())), {0, 0, 0});
+  const Pose b =
+      MakePose(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ())), {0, 0, 0});
   std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, 1.0));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}), std::sqrt(2.0) - 1.0, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+              std::sqrt(2.0) - 1.0, 1e-12);
 }
 
 // Origins g = -t (origin at the camera centre, identity rotations).
@@ -63,9 +69,10 @@ std::vector<Pose> PosesThrough(const std::vector<Vector3d>& g) {
   return poses;
 }
 
-double EdgeResidual(const std::vector<Pose>& poses, double alpha_a, double alpha_b, double dl, double kappa) {
-  std::unique_ptr<ceres::CostFunction> cost(
-      EdgeDistanceCost::Create(Vector3d::Zero(), static_cast<int>(poses.size()), alpha_a, alpha_b, dl));
+double EdgeResidual(const std::vector<Pose>& poses, double alpha_a, double alpha_b, double dl,
+                    double kappa) {
+  std::unique_ptr<ceres::CostFunction> cost(EdgeDistanceCost::Create(
+      Vector3d::Zero(), static_cast<int>(poses.size()), alpha_a, alpha_b, dl));
   std::vector<const double*> blocks;
   for (const Pose& p : poses) {
     blocks.push_back(p.q.data());
@@ -99,7 +106,8 @@ TEST(EdgeDistanceCost, AgreesWithTheTrackLengthOfEq8) {
     for (int i = 0; i < frames; ++i) g.push_back({n(rng), n(rng), n(rng)});
     const double a = u(rng), b = frames == 2 ? a + (1 - a) * u(rng) : u(rng);
     const double length = TrackLength(g, 0, a, frames - 2, b);
-    EXPECT_NEAR(EdgeResidual(PosesThrough(g), a, b, 2.0, 1.0), (length - 2.0) / 2.0, 1e-9) << frames << " frames";
+    EXPECT_NEAR(EdgeResidual(PosesThrough(g), a, b, 2.0, 1.0), (length - 2.0) / 2.0, 1e-9)
+        << frames << " frames";
   }
 }
 
@@ -122,16 +130,23 @@ TEST(FusionCosts, JacobiansMatchNumericDifferentiation) {
   ceres::GradientChecker::ProbeResults result;
 
   std::unique_ptr<ceres::CostFunction> f(EncoderIncrementCost::Create(origin, 0.5));
-  const std::vector<const ceres::Manifold*> f_manifolds = {&quaternion, nullptr, &quaternion, nullptr, nullptr};
-  const std::vector<const double*> f_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa};
-  EXPECT_TRUE(ceres::GradientChecker(f.get(), &f_manifolds, numeric).Probe(f_blocks.data(), 1e-6, &result)) << result.error_log;
+  const std::vector<const ceres::Manifold*> f_manifolds = {&quaternion, nullptr, &quaternion,
+                                                           nullptr, nullptr};
+  const std::vector<const double*> f_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(),
+                                               &kappa};
+  EXPECT_TRUE(
+      ceres::GradientChecker(f.get(), &f_manifolds, numeric).Probe(f_blocks.data(), 1e-6, &result))
+      << result.error_log;
 
   const Pose c = MakePose(qb, {0.9, 0.3, 1.05});
   std::unique_ptr<ceres::CostFunction> g(EdgeDistanceCost::Create(origin, 3, 0.3, 0.6, 0.9));
-  const std::vector<const ceres::Manifold*> g_manifolds = {&quaternion, nullptr, &quaternion, nullptr,
-                                                           &quaternion, nullptr, nullptr};
-  const std::vector<const double*> g_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(), c.q.data(), c.t.data(), &kappa};
-  EXPECT_TRUE(ceres::GradientChecker(g.get(), &g_manifolds, numeric).Probe(g_blocks.data(), 1e-6, &result)) << result.error_log;
+  const std::vector<const ceres::Manifold*> g_manifolds = {
+      &quaternion, nullptr, &quaternion, nullptr, &quaternion, nullptr, nullptr};
+  const std::vector<const double*> g_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(),
+                                               c.q.data(), c.t.data(), &kappa};
+  EXPECT_TRUE(
+      ceres::GradientChecker(g.get(), &g_manifolds, numeric).Probe(g_blocks.data(), 1e-6, &result))
+      << result.error_log;
 }
 
 }  // namespace

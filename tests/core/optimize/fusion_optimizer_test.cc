@@ -30,7 +30,9 @@ struct Survey {
   std::vector<PatternDistance> pattern_distances;
 };
 
-Eigen::Vector3d Centre(const Rigid3d& cam_from_world) { return cam_from_world.Inverse().translation; }
+Eigen::Vector3d Centre(const Rigid3d& cam_from_world) {
+  return cam_from_world.Inverse().translation;
+}
 
 std::optional<Eigen::Vector2d> Normalized(const Rigid3d& cam_from_world, const Vector3d& x) {
   const Vector3d c = cam_from_world * x;
@@ -39,11 +41,13 @@ std::optional<Eigen::Vector2d> Normalized(const Rigid3d& cam_from_world, const V
   return n;
 }
 
-std::vector<TrackObservation> Observe(const CameraTrack& track, const std::vector<Vector3d>& points) {
+std::vector<TrackObservation> Observe(const CameraTrack& track,
+                                      const std::vector<Vector3d>& points) {
   std::vector<TrackObservation> out;
   for (int k = 0; k < kFrames; ++k) {
     for (size_t i = 0; i < points.size(); ++i) {
-      if (const auto n = Normalized(track.cam_from_world[k], points[i])) out.push_back({k, static_cast<int>(i), *n, 1.0});
+      if (const auto n = Normalized(track.cam_from_world[k], points[i]))
+        out.push_back({k, static_cast<int>(i), *n, 1.0});
     }
   }
   return out;
@@ -60,14 +64,17 @@ Survey MakeSurvey(double encoder_scale) {
     const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.01 * std::cos(x), Vector3d::UnitZ()));
     s.truth.frame.push_back(k);
     s.truth.t_s.push_back(0.2 * k);
-    s.truth.cam_from_world.push_back(Rigid3d(down * yaw.conjugate(), -(down * yaw.conjugate() * centre)));
+    s.truth.cam_from_world.push_back(
+        Rigid3d(down * yaw.conjugate(), -(down * yaw.conjugate() * centre)));
   }
-  for (int i = 0; i < 600; ++i) s.points_truth.push_back({2.0 + 2.6 * u(rng), 0.7 * u(rng), 0.005 * u(rng)});
+  for (int i = 0; i < 600; ++i)
+    s.points_truth.push_back({2.0 + 2.6 * u(rng), 0.7 * u(rng), 0.005 * u(rng)});
   s.observations = Observe(s.truth, s.points_truth);
   // The GPR origin's true track, its crossings of the plates' edges at
   // x = 1.0, 1.6, 2.5, 3.1, and the encoder: 10 m at the start, times encoder_scale.
   std::vector<Vector3d> g;
-  for (const Rigid3d& p : s.truth.cam_from_world) g.push_back(p.rotation.conjugate() * (kOriginInCam - p.translation));
+  for (const Rigid3d& p : s.truth.cam_from_world)
+    g.push_back(p.rotation.conjugate() * (kOriginInCam - p.translation));
   std::vector<double> along = {0.0};
   for (int k = 1; k < kFrames; ++k) along.push_back(along.back() + (g[k] - g[k - 1]).norm());
   const double edges[4] = {1.0, 1.6, 2.5, 3.1};
@@ -100,7 +107,8 @@ Survey MakeSurvey(double encoder_scale) {
   for (int k = 1; k < kFrames; ++k) {
     const double shrink = 0.97 - 0.01 * k / kFrames;
     const Rigid3d& p = s.truth.cam_from_world[k];
-    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.005 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    const Eigen::Quaterniond tilt(
+        Eigen::AngleAxisd(0.005 * u(rng), Vector3d(u(rng), u(rng), u(rng)).normalized()));
     const Eigen::Quaterniond r = (tilt * p.rotation).normalized();
     s.start.cam_from_world[k] = Rigid3d(r, -(r * (c0 + shrink * (Centre(p) - c0))));
   }
@@ -123,7 +131,8 @@ Eq10Problem ProblemOf(Survey& s, CameraTrack& track) {
 
 double WorstCentreError(const CameraTrack& a, const CameraTrack& b) {
   double worst = 0.0;
-  for (int k = 0; k < kFrames; ++k) worst = std::max(worst, (Centre(a.cam_from_world[k]) - Centre(b.cam_from_world[k])).norm());
+  for (int k = 0; k < kFrames; ++k)
+    worst = std::max(worst, (Centre(a.cam_from_world[k]) - Centre(b.cam_from_world[k])).norm());
   return worst;
 }
 
@@ -139,11 +148,12 @@ TEST(SolveEq10, ContinuationRecoversTheMetricTrajectory) {
   const std::vector<Eq10Step> steps = SolveEq10(problem, options);
   ASSERT_GE(steps.size(), 3u);
   const double after = WorstCentreError(track, s.truth);
-  std::printf("worst centre error %.1f mm before, %.3f mm after, %zu steps, max |r_G| %.2e\n", 1e3 * before, 1e3 * after,
-              steps.size(), steps.back().max_g);
+  std::printf("worst centre error %.1f mm before, %.3f mm after, %zu steps, max |r_G| %.2e\n",
+              1e3 * before, 1e3 * after, steps.size(), steps.back().max_g);
   // G holds each plate-to-plate distance to g_tolerance (relative), so no
   // centre can be further off than that share of the survey's length.
-  const double length = (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
+  const double length =
+      (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
   EXPECT_GT(before, 0.1);
   EXPECT_LT(after, options.g_tolerance * length);
   EXPECT_LT(steps.back().max_g, options.g_tolerance);
@@ -167,7 +177,8 @@ TEST(SolveEq10, PlateSizeMakesTheEncoderScaleObservable) {
   problem.pattern_observations = &s.pattern_observations;
   problem.pattern_distances = &s.pattern_distances;
   SolveEq10(problem, Eq10Options{});
-  std::printf("kappa %.5f, worst centre error %.3f mm\n", problem.kappa, 1e3 * WorstCentreError(track, s.truth));
+  std::printf("kappa %.5f, worst centre error %.3f mm\n", problem.kappa,
+              1e3 * WorstCentreError(track, s.truth));
   EXPECT_NEAR(problem.kappa, 1.03, 0.002);
   EXPECT_LT(WorstCentreError(track, s.truth), 3e-3);
 }
@@ -178,8 +189,10 @@ TEST(SolveEq10, WithoutThePlateSizeAWrongEncoderScaleStays) {
   CameraTrack track = s.start;
   Eq10Problem problem = ProblemOf(s, track);
   SolveEq10(problem, Eq10Options{});
-  const double last = (Centre(track.cam_from_world.back()) - Centre(track.cam_from_world.front())).norm();
-  const double truth = (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
+  const double last =
+      (Centre(track.cam_from_world.back()) - Centre(track.cam_from_world.front())).norm();
+  const double truth =
+      (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
   EXPECT_NEAR(last / truth, 1.03, 0.002);
 }
 

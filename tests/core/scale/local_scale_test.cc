@@ -43,8 +43,8 @@ Tssm Edge(int p, int k, double alpha, bool entering, double l_m) {
 // Leading edges at frames 10, 20, 30 (1, 2, 3 m along), trailing edges 0.6 m
 // later; the encoder reads 5 m at the start and is exact.
 std::vector<Tssm> Tssms() {
-  return {Edge(1, 10, 0.0, true, 6.0), Edge(2, 16, 0.0, false, 6.6), Edge(3, 20, 0.0, true, 7.0),
-          Edge(4, 26, 0.0, false, 7.6), Edge(5, 30, 0.0, true, 8.0), Edge(6, 36, 0.0, false, 8.6)};
+  return {Edge(1, 10, 0.0, true, 6.0),  Edge(2, 16, 0.0, false, 6.6), Edge(3, 20, 0.0, true, 7.0),
+          Edge(4, 26, 0.0, false, 7.6), Edge(5, 30, 0.0, true, 8.0),  Edge(6, 36, 0.0, false, 8.6)};
 }
 
 TEST(LocalScale, EachSegmentGetsItsOwnScale) {
@@ -56,7 +56,8 @@ TEST(LocalScale, EachSegmentGetsItsOwnScale) {
   EXPECT_NEAR(s.segments[1].scale, 4.0, 1e-12);
   ASSERT_EQ(s.per_track.size(), static_cast<size_t>(kFrames));
   // Before the first and after the last leading edge: the nearest segment's.
-  for (int k = 0; k < kFrames; ++k) EXPECT_NEAR(s.per_track[k], TrueScale(k), 1e-12) << "step into frame " << k;
+  for (int k = 0; k < kFrames; ++k)
+    EXPECT_NEAR(s.per_track[k], TrueScale(k), 1e-12) << "step into frame " << k;
 }
 
 TEST(LocalScale, GlobalScaleIsTheFirstToLastRatio) {
@@ -70,7 +71,8 @@ TEST(LocalScale, EdgesBetweenFramesUseThePartialSegments) {
   // A constant 2.5 m per unit and leading edges part-way between frames.
   std::vector<Vector3d> g;
   for (int k = 0; k < kFrames; ++k) g.push_back(0.1 / 2.5 * k * kDirection);
-  const std::vector<Tssm> t = {Edge(1, 7, 0.3, true, 5.73), Edge(2, 13, 0.3, false, 6.33), Edge(3, 24, 0.9, true, 7.49)};
+  const std::vector<Tssm> t = {Edge(1, 7, 0.3, true, 5.73), Edge(2, 13, 0.3, false, 6.33),
+                               Edge(3, 24, 0.9, true, 7.49)};
   const LocalScales s = EstimateLocalScales(t, g);
   ASSERT_EQ(s.segments.size(), 1u);
   EXPECT_NEAR(s.segments[0].scale, 2.5, 1e-9);
@@ -93,12 +95,13 @@ TEST(ApplyScales, RestoresMetricCentresAndPoints) {
   }
   // Map points 0.3 m to the side of frames 5 and 25, seen first from there.
   const Vector3d side = Vector3d(-4, 3, 0) / 5.0;
-  std::vector<Vector3d> points = {map[5] + 0.3 / TrueScale(5) * side, map[25] + 0.3 / TrueScale(25) * side,
-                                  Vector3d(1, 1, 1)};
+  std::vector<Vector3d> points = {map[5] + 0.3 / TrueScale(5) * side,
+                                  map[25] + 0.3 / TrueScale(25) * side, Vector3d(1, 1, 1)};
   const std::vector<int> anchor = {5, 25, -1};
   ApplyScales(EstimateLocalScales(Tssms(), map), track, points, anchor);
   for (int k = 0; k < kFrames; ++k) {
-    EXPECT_LT((track.cam_from_world[k].Inverse().translation - metric[k]).norm(), 1e-12) << "frame " << k;
+    EXPECT_LT((track.cam_from_world[k].Inverse().translation - metric[k]).norm(), 1e-12)
+        << "frame " << k;
     EXPECT_TRUE(track.cam_from_world[k].rotation.isApprox(down));
   }
   EXPECT_LT((points[0] - (metric[5] + 0.3 * side)).norm(), 1e-12);

@@ -13,7 +13,9 @@ const CameraModel kCamera = CameraModel::FromHfov(640, 480, 60.0);
 
 TEST(PoseOptimizer, ConvergesFromAPerturbedGuessAndRejectsOutliers) {
   const std::vector<Eigen::Vector3d> pts = testing::Scene(false, 300, 5);
-  const Rigid3d truth(Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 3).normalized())), Eigen::Vector3d(0.05, -0.1, 0.2));
+  const Rigid3d truth(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(0.05, -0.1, 0.2));
   std::mt19937 gen(4);
   std::normal_distribution<double> noise(0.0, 0.7);
   std::vector<PoseObservation> obs;
@@ -24,8 +26,9 @@ TEST(PoseOptimizer, ConvergesFromAPerturbedGuessAndRejectsOutliers) {
     if (i % 5 == 0) p += Eigen::Vector2d(40.0, -25.0);  // 20 % gross outliers
     obs.push_back({pts[i], kCamera.PixelToNormalized(p), 1.0, true});
   }
-  Rigid3d pose(Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())) * truth.rotation,
-               truth.translation + Eigen::Vector3d(0.04, 0.03, -0.05));
+  Rigid3d pose(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())) * truth.rotation,
+      truth.translation + Eigen::Vector3d(0.04, 0.03, -0.05));
   PoseOptimizerOptions o;
   o.fx = kCamera.fx;
   o.fy = kCamera.fy;
@@ -45,8 +48,10 @@ TEST(Relocalization, PnpFindsTheCameraWithoutAGuess) {
   Features kf_features = testing::Project(pts, Rigid3d(), kCamera, 0.3, 60, &kept);
   map.AddKeyframe(0, Rigid3d(), kf_features);
   map.AddKeyframe(1, Rigid3d(), kf_features);  // a second view so each point has two observations
-  for (size_t k = 0; k < kept.size(); ++k) map.AddPoint(pts[kept[k]], {{0, static_cast<int>(k)}, {1, static_cast<int>(k)}});
-  const Rigid3d truth(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(0.1, 0.05, 0.1));
+  for (size_t k = 0; k < kept.size(); ++k)
+    map.AddPoint(pts[kept[k]], {{0, static_cast<int>(k)}, {1, static_cast<int>(k)}});
+  const Rigid3d truth(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+                      Eigen::Vector3d(0.1, 0.05, 0.1));
   const Features image = testing::Project(pts, truth, kCamera, 0.5, 61);
   const Localization loc = LocalizeAgainstKeyframe(map, 0, image, kCamera, 30);
   ASSERT_TRUE(loc.ok);

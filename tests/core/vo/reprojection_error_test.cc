@@ -12,13 +12,15 @@ namespace trisense::core {
 namespace {
 
 TEST(ReprojectionError, AnalyticJacobianMatchesNumericDifferentiation) {
-  const std::unique_ptr<ceres::CostFunction> cost(ReprojectionError::Create({0.12, -0.07}, 554.0, 560.0, 1.44));
+  const std::unique_ptr<ceres::CostFunction> cost(
+      ReprojectionError::Create({0.12, -0.07}, 554.0, 560.0, 1.44));
   ceres::EigenQuaternionManifold quaternion;
   const std::vector<const ceres::Manifold*> manifolds = {&quaternion, nullptr, nullptr};
   ceres::NumericDiffOptions numeric;
   const ceres::GradientChecker checker(cost.get(), &manifolds, numeric);
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 + 0.4 * trial, Eigen::Vector3d(1, -2, 0.5 + trial).normalized()));
+    const Eigen::Quaterniond q = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.3 + 0.4 * trial, Eigen::Vector3d(1, -2, 0.5 + trial).normalized()));
     double rotation[4] = {q.x(), q.y(), q.z(), q.w()};
     double translation[3] = {0.1 * trial, -0.2, 1.5};
     double point[3] = {0.3, -0.1 * trial, 0.8};
@@ -34,7 +36,8 @@ TEST(ReprojectionError, ResidualIsTheWeightedImageError) {
   const Eigen::Vector3d t(0.1, 0.0, 0.3), x(0.2, -0.3, 1.4);
   const Eigen::Vector3d p = q * x + t;
   const Eigen::Vector2d observed(p.x() / p.z() + 0.01, p.y() / p.z() - 0.02);
-  const std::unique_ptr<ceres::CostFunction> cost(ReprojectionError::Create(observed, camera.fx, camera.fy, 2.0));
+  const std::unique_ptr<ceres::CostFunction> cost(
+      ReprojectionError::Create(observed, camera.fx, camera.fy, 2.0));
   double rotation[4] = {q.x(), q.y(), q.z(), q.w()};
   const double* parameters[] = {rotation, t.data(), x.data()};
   double r[2];

@@ -11,8 +11,9 @@
 
 namespace trisense::core::testing {
 
-inline Features Project(const std::vector<Eigen::Vector3d>& points, const Rigid3d& cam_from_world, const CameraModel& camera,
-                        double noise_px, std::uint32_t seed, std::vector<int>* kept = nullptr) {
+inline Features Project(const std::vector<Eigen::Vector3d>& points, const Rigid3d& cam_from_world,
+                        const CameraModel& camera, double noise_px, std::uint32_t seed,
+                        std::vector<int>* kept = nullptr) {
   Features f;
   f.scale_factor = 1.2;
   for (int l = 0; l < 8; ++l) f.level_sigma_.push_back(std::pow(1.2, l));
@@ -35,7 +36,9 @@ inline Features Project(const std::vector<Eigen::Vector3d>& points, const Rigid3
     if (kept) kept->push_back(static_cast<int>(i));
   }
   f.descriptors = cv::Mat(static_cast<int>(descs.size()), 32, CV_8U);
-  for (size_t i = 0; i < descs.size(); ++i) std::copy(descs[i].begin(), descs[i].end(), f.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
+  for (size_t i = 0; i < descs.size(); ++i)
+    std::copy(descs[i].begin(), descs[i].end(),
+              f.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
   f.BuildGrid(camera.width, camera.height);
   return f;
 }

@@ -21,26 +21,30 @@ TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
   const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
-  std::printf("tracked %.1f %%, ATE %.4f m = %.3f %% of %.2f m, %d keyframes, %d points\n", 100 * s.tracked_fraction,
-              s.ate_rmse_m, 100 * s.ate_rmse_m / s.path_m, s.path_m, r->stats.keyframes, r->stats.points);
+  std::printf("tracked %.1f %%, ATE %.4f m = %.3f %% of %.2f m, %d keyframes, %d points\n",
+              100 * s.tracked_fraction, s.ate_rmse_m, 100 * s.ate_rmse_m / s.path_m, s.path_m,
+              r->stats.keyframes, r->stats.points);
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
   // The world frame is the first camera.
   ASSERT_TRUE(r->frames[0].has_pose());
   EXPECT_NEAR(r->frames[0].cam_from_world.translation.norm(), 0.0, 1e-9);
-  EXPECT_NEAR(r->frames[0].cam_from_world.rotation.angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-9);
+  EXPECT_NEAR(r->frames[0].cam_from_world.rotation.angularDistance(Eigen::Quaterniond::Identity()),
+              0.0, 1e-9);
 }
 
 // A return pass over the same deck matches the points of the first pass
 // (one map, one scale), rather than building a second map beside it.
 TEST(VisualOdometry, ReturnPassReusesTheFirstPassesPoints) {
   cv::setNumThreads(1);
-  const fs::path run = sim::SimulateOnce("straight_line", "vo_two_passes", 2, {{"trajectory.passes", "2"}, {"seed", "3"}});
+  const fs::path run = sim::SimulateOnce("straight_line", "vo_two_passes", 2,
+                                         {{"trajectory.passes", "2"}, {"seed", "3"}});
   const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   ASSERT_EQ(s.pass_scale.size(), 2u);
-  // Points seen on the first pass, and the share of the second pass's observations that are of them.
+  // Points seen on the first pass, and the share of the second pass's observations that are of
+  // them.
   std::vector<char> first_pass(r->points.size(), 0);
   for (size_t i = 0; i < r->frames.size(); ++i) {
     if (s.pass_of_frame[i] != 0) continue;
@@ -55,8 +59,9 @@ TEST(VisualOdometry, ReturnPassReusesTheFirstPassesPoints) {
     }
   }
   const double share = static_cast<double>(reused) / total;
-  std::printf("second pass: %.1f %% of %zu observations are of first-pass points; pass scales %.4f %.4f\n", 100 * share, total,
-              s.pass_scale[0], s.pass_scale[1]);
+  std::printf(
+      "second pass: %.1f %% of %zu observations are of first-pass points; pass scales %.4f %.4f\n",
+      100 * share, total, s.pass_scale[0], s.pass_scale[1]);
   EXPECT_GT(share, 0.3);
   EXPECT_NEAR(s.pass_scale[1] / s.pass_scale[0], 1.0, 0.02);
   EXPECT_GE(s.tracked_fraction, 0.99);

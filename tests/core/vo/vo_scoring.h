@@ -25,7 +25,8 @@ inline VoScore Score(const VoResult& r, const std::vector<StampedPose>& truth) {
   int pass = 0;
   double last_dir = 0.0;
   for (size_t i = 1; i < truth.size(); ++i) {
-    const Eigen::Vector3d d = truth[i].world_from_sensor.translation - truth[i - 1].world_from_sensor.translation;
+    const Eigen::Vector3d d =
+        truth[i].world_from_sensor.translation - truth[i - 1].world_from_sensor.translation;
     s.path_m += d.norm();
     if (d.norm() < 1e-6) continue;
     const double dir = d.x() / d.norm();

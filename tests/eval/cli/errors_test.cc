@@ -23,7 +23,8 @@ struct Result {
 
 Result RunCli(const std::string& args) {
   const fs::path err_file = testing::TempDir("cli_err") / "stderr.txt";
-  const std::string cmd = std::string(TRISENSE_CLI) + " " + args + " 2>" + err_file.string() + " >/dev/null";
+  const std::string cmd =
+      std::string(TRISENSE_CLI) + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int status = std::system(cmd.c_str());
   return {WEXITSTATUS(status), core::ReadTextFile(err_file).value()};
 }
@@ -34,7 +35,8 @@ fs::path WriteScenario(const std::string& name, const std::string& text) {
   return path;
 }
 
-const std::string kPlates = "landmarks:\n  - {x_m: 2.0, y_m: 0.0, yaw_deg: 0.0, length_m: 0.3, width_m: 0.6}\n";
+const std::string kPlates =
+    "landmarks:\n  - {x_m: 2.0, y_m: 0.0, yaw_deg: 0.0, length_m: 0.3, width_m: 0.6}\n";
 
 void ExpectOneLineError(const Result& r, const std::string& needle) {
   EXPECT_EQ(r.code, 2) << r.err;
@@ -53,29 +55,44 @@ TEST(CliErrors, UnknownKeyInFile) {
 
 TEST(CliErrors, WrongTypeOutOfRangeAndGeometry) {
   const fs::path out = testing::TempDir("cli_out_range") / "run";
-  ExpectOneLineError(RunCli("simulate " + WriteScenario("type", kPlates + "camera:\n  fps: fast\n").string() + " --out " + out.string()),
-                     "camera.fps: expected a number");
-  ExpectOneLineError(RunCli("simulate " + WriteScenario("fps", kPlates + "camera:\n  fps: 0\n").string() + " --out " + out.string()),
-                     "camera.fps: must be");
-  ExpectOneLineError(RunCli("simulate " + WriteScenario("below", kPlates + "camera:\n  height_m: -1\n").string() + " --out " + out.string()),
-                     "camera.height_m");
-  ExpectOneLineError(RunCli("simulate " + WriteScenario("off", "landmarks:\n  - {x_m: 50, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6}\n").string() +
-                         " --out " + out.string()),
-                     "landmarks.0: plate lies off the deck");
+  ExpectOneLineError(
+      RunCli("simulate " + WriteScenario("type", kPlates + "camera:\n  fps: fast\n").string() +
+             " --out " + out.string()),
+      "camera.fps: expected a number");
+  ExpectOneLineError(
+      RunCli("simulate " + WriteScenario("fps", kPlates + "camera:\n  fps: 0\n").string() +
+             " --out " + out.string()),
+      "camera.fps: must be");
+  ExpectOneLineError(
+      RunCli("simulate " + WriteScenario("below", kPlates + "camera:\n  height_m: -1\n").string() +
+             " --out " + out.string()),
+      "camera.height_m");
+  ExpectOneLineError(
+      RunCli(
+          "simulate " +
+          WriteScenario(
+              "off", "landmarks:\n  - {x_m: 50, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6}\n")
+              .string() +
+          " --out " + out.string()),
+      "landmarks.0: plate lies off the deck");
   EXPECT_FALSE(fs::exists(out / "dataset"));
 }
 
 TEST(CliErrors, SetOverridesAreChecked) {
   const fs::path out = testing::TempDir("cli_out_set") / "run";
-  ExpectOneLineError(RunCli("run --out " + out.string() + " --set camera.fps=-2"), "--set camera.fps=-2: camera.fps: must be");
-  ExpectOneLineError(RunCli("run --out " + out.string() + " --set nonsense.key=1"), "--set nonsense.key=1: unknown key");
-  ExpectOneLineError(RunCli("run --out " + out.string() + " --set camera.fps"), "expected key=value");
+  ExpectOneLineError(RunCli("run --out " + out.string() + " --set camera.fps=-2"),
+                     "--set camera.fps=-2: camera.fps: must be");
+  ExpectOneLineError(RunCli("run --out " + out.string() + " --set nonsense.key=1"),
+                     "--set nonsense.key=1: unknown key");
+  ExpectOneLineError(RunCli("run --out " + out.string() + " --set camera.fps"),
+                     "expected key=value");
   EXPECT_FALSE(fs::exists(out / "dataset"));
 }
 
 TEST(CliErrors, MissingScenarioFileIsNamed) {
   const fs::path out = testing::TempDir("cli_out_missing") / "run";
-  ExpectOneLineError(RunCli("simulate /nonexistent/x.yaml --out " + out.string()), "/nonexistent/x.yaml");
+  ExpectOneLineError(RunCli("simulate /nonexistent/x.yaml --out " + out.string()),
+                     "/nonexistent/x.yaml");
 }
 
 }  // namespace

@@ -46,8 +46,12 @@ TEST(RadargramCli, BadInputIsExitCode2) {
   const fs::path dir = testing::TempDir("radargram_bad");
   EXPECT_EQ(RunCli("radargram /nonexistent.dzt --out " + (dir / "x.png").string()), 2);
   if (fs::exists(kRealFile)) {
-    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --channel 3 --out " + (dir / "x.png").string()), 2);
-    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --time-zero 9999 --out " + (dir / "x.png").string()), 2);
+    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --channel 3 --out " +
+                     (dir / "x.png").string()),
+              2);
+    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --time-zero 9999 --out " +
+                     (dir / "x.png").string()),
+              2);
   }
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 }

@@ -28,9 +28,11 @@ struct Result {
 
 Result RunCli(const std::string& args) {
   const fs::path dir = testing::TempDir("run_cli_io");
-  const std::string cmd = std::string(TRISENSE_CLI) + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
+  const std::string cmd = std::string(TRISENSE_CLI) + " " + args + " >" + (dir / "out").string() +
+                          " 2>" + (dir / "err").string();
   const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), core::ReadTextFile(dir / "out").value(), core::ReadTextFile(dir / "err").value()};
+  return {WEXITSTATUS(status), core::ReadTextFile(dir / "out").value(),
+          core::ReadTextFile(dir / "err").value()};
 }
 
 json ReadJson(const fs::path& path) { return json::parse(core::ReadTextFile(path).value()); }
@@ -51,14 +53,17 @@ const fs::path& StraightRun() {
 TEST(Run, MetricsOfDesignSection5) {
   const json m = ReadJson(StraightRun() / "metrics.json");
   ASSERT_EQ(m["status"], "ok") << m["reason"];
-  for (const char* key : {"e_tri_m", "e_wheel_m", "e_max_m", "d_gt_m", "e_tri_pct", "e_wheel_pct", "e_max_pct", "e_tri_all_m"}) {
+  for (const char* key : {"e_tri_m", "e_wheel_m", "e_max_m", "d_gt_m", "e_tri_pct", "e_wheel_pct",
+                          "e_max_pct", "e_tri_all_m"}) {
     ASSERT_TRUE(m[key].is_number()) << key;
     EXPECT_TRUE(std::isfinite(m[key].get<double>())) << key;
   }
   const double d = m["d_gt_m"];
   EXPECT_NEAR(d, 2.0, 0.01);  // the two plates' outer edges, 2 m apart
   for (const char* e : {"e_tri", "e_wheel", "e_max"}) {
-    EXPECT_NEAR(m[std::string(e) + "_pct"].get<double>(), 100.0 * m[std::string(e) + "_m"].get<double>() / d, 1e-9) << e;
+    EXPECT_NEAR(m[std::string(e) + "_pct"].get<double>(),
+                100.0 * m[std::string(e) + "_m"].get<double>() / d, 1e-9)
+        << e;
   }
   // The wheel-only error is the simulator's own (truth.json), the fused one beats it.
   const json truth = ReadJson(StraightRun() / "truth/truth.json");
@@ -71,23 +76,28 @@ TEST(Run, MetricsOfDesignSection5) {
 
 TEST(Run, FusedOutputs) {
   const fs::path fused = StraightRun() / "fused";
-  for (const char* f : {"camera_trajectory.tum", "vo_trajectory.tum", "gpr_scans.csv", "tssm.csv", "landmarks.ply", "fusion.json"}) {
+  for (const char* f : {"camera_trajectory.tum", "vo_trajectory.tum", "gpr_scans.csv", "tssm.csv",
+                        "landmarks.ply", "fusion.json"}) {
     EXPECT_TRUE(fs::exists(fused / f)) << f;
   }
   // A metric pose for every GPR scan of the DZT.
   const core::DztFile dzt = core::ReadDzt(StraightRun() / "dataset/gpr/line.dzt").value();
-  const core::CsvTable scans = core::CsvTable::Read(fused / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m", "qw"}).value();
+  const core::CsvTable scans =
+      core::CsvTable::Read(fused / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m", "qw"})
+          .value();
   EXPECT_EQ(scans.rows(), static_cast<size_t>(dzt.scans()));
   EXPECT_EQ(core::CsvTable::Read(fused / "tssm.csv", {"p", "scan", "l_m"}).value().rows(), 4u);
   EXPECT_EQ(core::ReadTextFile(fused / "landmarks.ply").value().rfind("ply\n", 0), 0u);
   // Per-stage wall times; the optimisation no slower than the VO.
   const json f = ReadJson(fused / "fusion.json");
   EXPECT_EQ(f["status"], "ok");
-  for (const char* stage : {"vo", "gpr_events", "image_edges", "virtual_poses", "correspondence", "scale", "sync", "optimize", "georef"}) {
+  for (const char* stage : {"vo", "gpr_events", "image_edges", "virtual_poses", "correspondence",
+                            "scale", "sync", "optimize", "georef"}) {
     ASSERT_TRUE(f["stages"][stage]["wall_s"].is_number()) << stage;
     EXPECT_GE(f["stages"][stage]["wall_s"].get<double>(), 0.0) << stage;
   }
-  EXPECT_LE(f["stages"]["optimize"]["wall_s"].get<double>(), f["stages"]["vo"]["wall_s"].get<double>());
+  EXPECT_LE(f["stages"]["optimize"]["wall_s"].get<double>(),
+            f["stages"]["vo"]["wall_s"].get<double>());
 }
 
 TEST(Run, EvaluateReproducesTheMetrics) {
@@ -102,7 +112,8 @@ TEST(Run, EvaluateReproducesTheMetrics) {
 TEST(Run, PlatesNeverCrossedFailWithAReason) {
   const fs::path dir = testing::TempDir("run_no_plates") / "run";
   const Result r = RunCli("run " + kStraight + " --out " + dir.string() +
-                          " --set landmarks.0.y_m=1.2 --set landmarks.1.y_m=-1.2 --set camera.width_px=320 --set camera.height_px=240");
+                          " --set landmarks.0.y_m=1.2 --set landmarks.1.y_m=-1.2 --set "
+                          "camera.width_px=320 --set camera.height_px=240");
   EXPECT_EQ(r.code, 1) << r.err;
   const json m = ReadJson(dir / "metrics.json");
   EXPECT_EQ(m["status"], "failed");

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include <filesystem>
 #include <Eigen/Eigenvalues>
+#include <filesystem>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -38,7 +38,8 @@ Dataset Read(const fs::path& out) {
   for (const YAML::Node& p : root["plates"]) {
     std::array<Eigen::Vector3d, 4> corners;
     for (int i = 0; i < 4; ++i) {
-      corners[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(), p["corners"][i][2].as<double>()};
+      corners[i] = {p["corners"][i][0].as<double>(), p["corners"][i][1].as<double>(),
+                    p["corners"][i][2].as<double>()};
     }
     d.plates.push_back(corners);
   }
@@ -63,15 +64,19 @@ double Sample(const std::vector<float>& field, int width, const Eigen::Vector2d&
   const int x = static_cast<int>(std::floor(p.x()));
   const int y = static_cast<int>(std::floor(p.y()));
   const double ax = p.x() - x, ay = p.y() - y;
-  const auto at = [&](int u, int v) { return static_cast<double>(field[static_cast<size_t>(v) * width + u]); };
-  return (1 - ay) * ((1 - ax) * at(x, y) + ax * at(x + 1, y)) + ay * ((1 - ax) * at(x, y + 1) + ax * at(x + 1, y + 1));
+  const auto at = [&](int u, int v) {
+    return static_cast<double>(field[static_cast<size_t>(v) * width + u]);
+  };
+  return (1 - ay) * ((1 - ax) * at(x, y) + ax * at(x + 1, y)) +
+         ay * ((1 - ax) * at(x, y + 1) + ax * at(x + 1, y + 1));
 }
 
 // Points of the plate's side that leaves `corner` towards `along`, where the
 // plate-top coverage crosses one half, searched within 3 px of the side along
 // its normal (which points into the plate, towards `inward`).
-std::vector<Eigen::Vector2d> SidePoints(const std::vector<float>& coverage, int width, const Eigen::Vector2d& corner,
-                                        const Eigen::Vector2d& along, const Eigen::Vector2d& inward) {
+std::vector<Eigen::Vector2d> SidePoints(const std::vector<float>& coverage, int width,
+                                        const Eigen::Vector2d& corner, const Eigen::Vector2d& along,
+                                        const Eigen::Vector2d& inward) {
   const Eigen::Vector2d d = (along - corner).normalized();
   Eigen::Vector2d n(-d.y(), d.x());
   if (n.dot(inward - corner) < 0) n = -n;
@@ -109,7 +114,8 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> FitLine(const std::vector<Eigen::Vec
 TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
   const fs::path out = SimulateOnce("straight_line", "straight", 2);
   const Dataset d = Read(out);
-  const Scenario scenario = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", {}).value();
+  const Scenario scenario =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", {}).value();
   const World world(scenario);
   const CameraRenderer fine(world, d.camera, 8);
   int checked = 0;
@@ -122,12 +128,17 @@ TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
     for (const auto& plate : d.plates) {
       for (int c = 0; c < 4; ++c) {
         std::optional<Eigen::Vector2d> px[3];
-        for (int i = 0; i < 3; ++i) px[i] = d.camera.Project(cam_from_deck * plate[(c + 3 + i) % 4]);
+        for (int i = 0; i < 3; ++i)
+          px[i] = d.camera.Project(cam_from_deck * plate[(c + 3 + i) % 4]);
         if (!px[0] || !px[1] || !px[2]) continue;
         // px[1] is the corner, px[0] and px[2] its neighbours around the plate.
-        if (!d.camera.InImage(*px[1], 10.0) || !d.camera.InImage(*px[0], 5.0) || !d.camera.InImage(*px[2], 5.0)) continue;
-        const std::vector<Eigen::Vector2d> a = SidePoints(coverage, d.camera.width, *px[1], *px[0], *px[2]);
-        const std::vector<Eigen::Vector2d> b = SidePoints(coverage, d.camera.width, *px[1], *px[2], *px[0]);
+        if (!d.camera.InImage(*px[1], 10.0) || !d.camera.InImage(*px[0], 5.0) ||
+            !d.camera.InImage(*px[2], 5.0))
+          continue;
+        const std::vector<Eigen::Vector2d> a =
+            SidePoints(coverage, d.camera.width, *px[1], *px[0], *px[2]);
+        const std::vector<Eigen::Vector2d> b =
+            SidePoints(coverage, d.camera.width, *px[1], *px[2], *px[0]);
         ASSERT_GE(a.size(), 20u) << "frame " << k << ": side of the plate not found";
         ASSERT_GE(b.size(), 20u) << "frame " << k << ": side of the plate not found";
         const auto [pa, da] = FitLine(a);
@@ -140,10 +151,15 @@ TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
         EXPECT_LT(err, 0.25) << "frame " << k << " corner at " << px[1]->transpose();
         // In the PNG: dark plate (green < 40) 4 px inside the corner, concrete
         // (green > 50) 4 px outside.
-        const Eigen::Vector2d diagonal = ((*px[0] - *px[1]).normalized() + (*px[2] - *px[1]).normalized()).normalized();
+        const Eigen::Vector2d diagonal =
+            ((*px[0] - *px[1]).normalized() + (*px[2] - *px[1]).normalized()).normalized();
         const Eigen::Vector2d in = *px[1] + 4.0 * diagonal, outside = *px[1] - 4.0 * diagonal;
-        EXPECT_LT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(in.y())), static_cast<int>(std::lround(in.x())))[1], 40);
-        EXPECT_GT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(outside.y())), static_cast<int>(std::lround(outside.x())))[1], 50);
+        EXPECT_LT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(in.y())),
+                                    static_cast<int>(std::lround(in.x())))[1],
+                  40);
+        EXPECT_GT(bgr.at<cv::Vec3b>(static_cast<int>(std::lround(outside.y())),
+                                    static_cast<int>(std::lround(outside.x())))[1],
+                  50);
         ++checked;
       }
     }
@@ -163,21 +179,25 @@ void ExpectOrbEverywhere(const fs::path& out) {
   int min_count = 1 << 30;
   int min_cell = 1 << 30;
   for (const core::FrameRecord& f : d.frames) {
-    const cv::Mat gray = cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat gray =
+        cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_GRAYSCALE);
     ASSERT_EQ(gray.cols, 640);
     ASSERT_EQ(gray.rows, 480);
     std::vector<cv::KeyPoint> kps;
     orb->detect(gray, kps);
     int cells[4][4] = {};
-    for (const cv::KeyPoint& kp : kps) ++cells[static_cast<int>(kp.pt.y * 4 / gray.rows)][static_cast<int>(kp.pt.x * 4 / gray.cols)];
+    for (const cv::KeyPoint& kp : kps)
+      ++cells[static_cast<int>(kp.pt.y * 4 / gray.rows)][static_cast<int>(kp.pt.x * 4 / gray.cols)];
     int cell_min = 1 << 30;
-    for (auto& row : cells) for (int c : row) cell_min = std::min(cell_min, c);
+    for (auto& row : cells)
+      for (int c : row) cell_min = std::min(cell_min, c);
     EXPECT_GE(static_cast<int>(kps.size()), 450) << f.file;
     EXPECT_GE(cell_min, 1) << f.file << ": a grid cell without keypoints";
     min_count = std::min(min_count, static_cast<int>(kps.size()));
     min_cell = std::min(min_cell, cell_min);
   }
-  std::cout << d.frames.size() << " frames: fewest keypoints " << min_count << ", fewest in a cell " << min_cell << "\n";
+  std::cout << d.frames.size() << " frames: fewest keypoints " << min_count << ", fewest in a cell "
+            << min_cell << "\n";
 }
 
 TEST(CameraDataset, OrbFindsKeypointsEverywhereOnStraightLine) {
@@ -193,7 +213,8 @@ TEST(CameraDataset, SameSeedGivesIdenticalPngsForAnyThreadCount) {
   const fs::path one = SimulateOnce("straight_line", "straight_1thread", 1);
   const Dataset d = Read(two);
   for (const core::FrameRecord& f : d.frames) {
-    EXPECT_EQ(*core::ReadTextFile(two / "dataset/camera" / f.file), *core::ReadTextFile(one / "dataset/camera" / f.file))
+    EXPECT_EQ(*core::ReadTextFile(two / "dataset/camera" / f.file),
+              *core::ReadTextFile(one / "dataset/camera" / f.file))
         << f.file;
   }
 }

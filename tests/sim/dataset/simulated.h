@@ -13,14 +13,15 @@
 
 namespace trisense::sim {
 
-inline std::filesystem::path SimulateOnce(const std::string& scenario, const std::string& tag, int threads,
+inline std::filesystem::path SimulateOnce(const std::string& scenario, const std::string& tag,
+                                          int threads,
                                           const std::vector<Override>& overrides = {}) {
   static std::map<std::string, std::filesystem::path> done;
   if (done.count(tag)) return done[tag];
   const std::filesystem::path out = testing::TempDir(tag);
   done[tag] = out;
-  core::Expected<Scenario> s =
-      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", overrides);
+  core::Expected<Scenario> s = LoadScenario(
+      std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", overrides);
   EXPECT_TRUE(s.ok()) << s.status().message();
   SimulateOptions options;
   options.threads = threads;
@@ -30,6 +31,8 @@ inline std::filesystem::path SimulateOnce(const std::string& scenario, const std
 }
 
 // Frees the disk a SimulateOnce tag used (for long studies).
-inline void RemoveSimulated(const std::string& tag) { std::filesystem::remove_all(testing::TempDir(tag)); }
+inline void RemoveSimulated(const std::string& tag) {
+  std::filesystem::remove_all(testing::TempDir(tag));
+}
 
 }  // namespace trisense::sim

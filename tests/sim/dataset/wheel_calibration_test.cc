@@ -37,7 +37,10 @@ TEST(WheelCalibration, PaperBridgeWheelErrorIsLikeTheDecksOfThePaper) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const Scenario s = LoadScenario("", {{"seed", std::to_string(seed)}}).value();
     const Span span = FirstPass(s);
-    ASSERT_EQ(FindCrossings(World(s), CartMotion(s), EncoderModel(s.encoder, CartMotion(s).path(), seed)).size(), 12u)
+    ASSERT_EQ(
+        FindCrossings(World(s), CartMotion(s), EncoderModel(s.encoder, CartMotion(s).path(), seed))
+            .size(),
+        12u)
         << "seed " << seed << ": the three passes must cross the four edges";
     e_wheel.push_back(100.0 * std::abs(span.encoder - span.d_gt) / span.d_gt);
     wander.push_back(100.0 * (span.path - span.d_gt) / span.d_gt);
@@ -47,8 +50,10 @@ TEST(WheelCalibration, PaperBridgeWheelErrorIsLikeTheDecksOfThePaper) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  std::printf("median over 20 seeds: e_wheel %.2f %%, wander (path - line) %.2f %%, encoder (reading - path) %.2f %%\n",
-              median(e_wheel), median(wander), median(encoder));
+  std::printf(
+      "median over 20 seeds: e_wheel %.2f %%, wander (path - line) %.2f %%, encoder (reading - "
+      "path) %.2f %%\n",
+      median(e_wheel), median(wander), median(encoder));
   EXPECT_GE(median(e_wheel), 1.5);
   EXPECT_LE(median(e_wheel), 2.0);
   // Both contribute: the path is measurably longer than the line, and the

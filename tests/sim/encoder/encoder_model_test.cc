@@ -47,7 +47,8 @@ TEST(EncoderModel, AccumulatedErrorIsTheSumOfTheSlips) {
   const double end = path.length_m();
   EXPECT_NEAR(enc.Reading(end) - (1.0 + c.scale_error) * end, sum, 1e-9);
   // Whole pulses lose less than one pulse to quantisation.
-  EXPECT_NEAR(static_cast<double>(enc.Pulses(end)) / c.pulses_per_m, (1.0 + c.scale_error) * end + sum, 1.0 / c.pulses_per_m);
+  EXPECT_NEAR(static_cast<double>(enc.Pulses(end)) / c.pulses_per_m,
+              (1.0 + c.scale_error) * end + sum, 1.0 / c.pulses_per_m);
 }
 
 TEST(EncoderModel, ReadingNeverRunsBackwards) {

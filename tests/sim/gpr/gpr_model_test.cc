@@ -26,7 +26,8 @@ GprSetup Bare() {
 }
 
 // Energy centroid, ns, of trace `with` minus trace `without` in [t0, t1].
-double EchoTime(const std::vector<float>& with, const std::vector<float>& without, double dt, double t0, double t1) {
+double EchoTime(const std::vector<float>& with, const std::vector<float>& without, double dt,
+                double t0, double t1) {
   double w = 0.0, e = 0.0;
   for (int k = static_cast<int>(t0 / dt); k <= static_cast<int>(t1 / dt); ++k) {
     const double d = with[k] - without[k];
@@ -50,7 +51,8 @@ TEST(GprModel, RebarApexAndFlanksFollowTheTravelTimeLaw) {
     a.Trace(AntennaPose{Eigen::Vector2d(u.bar_x_m + x, 0.0), 0.0}, ta);
     b.Trace(AntennaPose{Eigen::Vector2d(u.bar_x_m + x, 0.0), 0.0}, tb);
     // t = t0 + 2h/c + 2 sqrt(d^2 + x^2) / v
-    const double expected = u.s.gpr.time_zero_ns + 2 * u.s.gpr.antenna_height_m / c + 2 * std::hypot(u.depth_top_m, x) / v;
+    const double expected = u.s.gpr.time_zero_ns + 2 * u.s.gpr.antenna_height_m / c +
+                            2 * std::hypot(u.depth_top_m, x) / v;
     const double measured = EchoTime(ta, tb, dt, expected - 0.7, expected + 0.7);
     EXPECT_NEAR(measured, expected, dt) << "offset " << x << " m";
   }
@@ -71,7 +73,10 @@ TEST(GprModel, PlateShareRampsOverTheEdge) {
     EXPECT_GE(share, previous - 1e-12);
     previous = share;
   }
-  EXPECT_NEAR(m.PlateShare({0.7 - GprCalibration().edge_growth_per_wavelength * kSpeedOfLightMPerNs / 1.6, 0.0}), 0.5, 1e-6);
+  EXPECT_NEAR(
+      m.PlateShare(
+          {0.7 - GprCalibration().edge_growth_per_wavelength * kSpeedOfLightMPerNs / 1.6, 0.0}),
+      0.5, 1e-6);
 }
 
 TEST(GprModel, PlateEchoesAtItsHeightAndBScanIsQuantisedAndDeterministic) {
@@ -91,7 +96,8 @@ TEST(GprModel, PlateEchoesAtItsHeightAndBScanIsQuantisedAndDeterministic) {
     if (std::abs(on[k] - off[k]) > std::abs(on[peak] - off[peak])) peak = k;
   }
   EXPECT_NEAR(peak * m.sample_interval_ns(), t_plate, 0.05);
-  const std::vector<AntennaPose> poses = {{Eigen::Vector2d(0.5, 0), 0}, {Eigen::Vector2d(1.0, 0), 0}};
+  const std::vector<AntennaPose> poses = {{Eigen::Vector2d(0.5, 0), 0},
+                                          {Eigen::Vector2d(1.0, 0), 0}};
   const std::vector<std::int32_t> one = m.BScan(poses, 3, 1);
   EXPECT_EQ(m.BScan(poses, 3, 2), one);
   EXPECT_NE(m.BScan(poses, 4, 1), one);

@@ -63,8 +63,11 @@ std::vector<double> EarlyEnergy(const BScan& b) {
 // Where `energy` crosses `level` between traces i (below) and the next (above) or back.
 double Crossing(const BScan& b, const std::vector<double>& energy, double level, bool rising) {
   for (size_t i = 0; i + 1 < energy.size(); ++i) {
-    const bool cross = rising ? (energy[i] < level && energy[i + 1] >= level) : (energy[i] >= level && energy[i + 1] < level);
-    if (cross) return b.x_m[i] + (level - energy[i]) / (energy[i + 1] - energy[i]) * (b.x_m[i + 1] - b.x_m[i]);
+    const bool cross = rising ? (energy[i] < level && energy[i + 1] >= level)
+                              : (energy[i] >= level && energy[i + 1] < level);
+    if (cross)
+      return b.x_m[i] +
+             (level - energy[i]) / (energy[i + 1] - energy[i]) * (b.x_m[i + 1] - b.x_m[i]);
   }
   return NAN;
 }
@@ -80,8 +83,10 @@ Findings Measure(const BScan& b) {
   const double level = on_plate[on_plate.size() / 2];
   f.edge50_left_m = Crossing(b, energy, 0.5 * level, true);
   f.edge50_right_m = Crossing(b, energy, 0.5 * level, false);
-  const double ramp_left = Crossing(b, energy, 0.9 * level, true) - Crossing(b, energy, 0.1 * level, true);
-  const double ramp_right = Crossing(b, energy, 0.1 * level, false) - Crossing(b, energy, 0.9 * level, false);
+  const double ramp_left =
+      Crossing(b, energy, 0.9 * level, true) - Crossing(b, energy, 0.1 * level, true);
+  const double ramp_right =
+      Crossing(b, energy, 0.1 * level, false) - Crossing(b, energy, 0.9 * level, false);
   f.ramp_width_m = 0.5 * (ramp_left + ramp_right);
   // Rebar apex arrival: the energy centroid of the echo in the trace over the
   // bar, after removing the bare-deck mean (the echo's lobes are uneven in
@@ -114,9 +119,11 @@ BScan LoadReference(nlohmann::json* meta) {
   const int samples = (*meta)["n_samples"].get<int>();
   std::ifstream in(kDir / "plate_rebar_bscan.f32", std::ios::binary);
   std::vector<float> raw(static_cast<size_t>(traces) * samples);
-  in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size() * sizeof(float)));
+  in.read(reinterpret_cast<char*>(raw.data()),
+          static_cast<std::streamsize>(raw.size() * sizeof(float)));
   EXPECT_TRUE(in.good());
-  for (int i = 0; i < traces; ++i) b.traces.emplace_back(raw.begin() + i * samples, raw.begin() + (i + 1) * samples);
+  for (int i = 0; i < traces; ++i)
+    b.traces.emplace_back(raw.begin() + i * samples, raw.begin() + (i + 1) * samples);
   return b;
 }
 
@@ -135,8 +142,9 @@ BScan Model(const nlohmann::json& meta, bool with_plate, const GprCalibration& c
                            meta["geometry"]["plate_thickness_m"].get<double>()});
   }
   const double radius = meta["geometry"]["rebar_radius_m"].get<double>();
-  const World world(s, {{false, meta["geometry"]["rebar_x_m"].get<double>(),
-                         meta["geometry"]["rebar_centre_depth_m"].get<double>() - radius, 2.0 * radius}});
+  const World world(
+      s, {{false, meta["geometry"]["rebar_x_m"].get<double>(),
+           meta["geometry"]["rebar_centre_depth_m"].get<double>() - radius, 2.0 * radius}});
   s.gpr.samples = meta["n_samples"].get<int>();
   s.gpr.range_ns = s.gpr.samples * meta["dt_ps"].get<double>() / 1000.0;
   s.gpr.time_zero_ns = meta["t0_ns"].get<double>();
@@ -170,8 +178,10 @@ TEST_F(GprmaxReference, OurMeasurementsReproduceTheReferenceFindings) {
   const auto& findings = meta_["findings"];
   EXPECT_NEAR(f.edge50_left_m, findings["plate_bar_energy_50pct_m"][0].get<double>(), 0.0005);
   EXPECT_NEAR(f.edge50_right_m, findings["plate_bar_energy_50pct_m"][1].get<double>(), 0.0005);
-  EXPECT_NEAR(f.ramp_width_m, findings["plate_bar_energy_10_90pct_ramp_width_m"].get<double>(), 0.002);
-  EXPECT_NEAR(f.rebar_apex_after_t0_ns, findings["rebar_apex_after_t0_ns"].get<double>(), reference_.dt_ns);
+  EXPECT_NEAR(f.ramp_width_m, findings["plate_bar_energy_10_90pct_ramp_width_m"].get<double>(),
+              0.002);
+  EXPECT_NEAR(f.rebar_apex_after_t0_ns, findings["rebar_apex_after_t0_ns"].get<double>(),
+              reference_.dt_ns);
 }
 
 // The two early-time energy profiles across the plate, each over its own
@@ -184,7 +194,8 @@ void PlotProfiles(const BScan& reference, const BScan& model) {
     for (double& v : e) v /= top;
     return e;
   };
-  const std::vector<double> r = normalised(EarlyEnergy(reference)), f = normalised(EarlyEnergy(model));
+  const std::vector<double> r = normalised(EarlyEnergy(reference)),
+                            f = normalised(EarlyEnergy(model));
   constexpr int kWidth = 50;
   std::printf("x m     ref   fast  0%*s100 %%\n", kWidth - 1, "");
   double next = reference.x_m.front();
@@ -209,7 +220,8 @@ TEST_F(GprmaxReference, FastModelMatchesTheReference) {
   std::printf("50%% energy, left m    %.4f      %.4f\n", ref.edge50_left_m, model.edge50_left_m);
   std::printf("50%% energy, right m   %.4f      %.4f\n", ref.edge50_right_m, model.edge50_right_m);
   std::printf("10-90%% ramp, m        %.4f      %.4f\n", ref.ramp_width_m, model.ramp_width_m);
-  std::printf("rebar apex - t0, ns   %.4f      %.4f\n", ref.rebar_apex_after_t0_ns, model.rebar_apex_after_t0_ns);
+  std::printf("rebar apex - t0, ns   %.4f      %.4f\n", ref.rebar_apex_after_t0_ns,
+              model.rebar_apex_after_t0_ns);
   EXPECT_NEAR(model.edge50_left_m, ref.edge50_left_m, 0.002);
   EXPECT_NEAR(model.edge50_right_m, ref.edge50_right_m, 0.002);
   EXPECT_NEAR(model.ramp_width_m, ref.ramp_width_m, 0.3 * ref.ramp_width_m);
@@ -222,15 +234,18 @@ TEST_F(GprmaxReference, PlateShadowsTheRebar) {
   const BScan with = Model(meta_, true);
   const BScan without = Model(meta_, false);
   const double rebar_x = meta_["geometry"]["rebar_x_m"].get<double>();
-  const double depth = meta_["geometry"]["rebar_centre_depth_m"].get<double>() - meta_["geometry"]["rebar_radius_m"].get<double>();
+  const double depth = meta_["geometry"]["rebar_centre_depth_m"].get<double>() -
+                       meta_["geometry"]["rebar_radius_m"].get<double>();
   const double n = std::sqrt(meta_["geometry"]["eps_r"].get<double>());
   const double h = meta_["geometry"]["antenna_height_m"].get<double>();
   double e_with = 0.0, e_without = 0.0;
   for (size_t i = 0; i < with.x_m.size(); ++i) {
     const double x = with.x_m[i] - rebar_x;
     if (with.x_m[i] < 0.35 || with.x_m[i] > 0.50) continue;  // well under the plate
-    const double t = with.t0_ns + 2 * h / kSpeedOfLightMPerNs + 2 * std::hypot(depth, x) * n / kSpeedOfLightMPerNs;
-    for (int k = static_cast<int>((t - 0.3) / with.dt_ns); k <= static_cast<int>((t + 0.3) / with.dt_ns); ++k) {
+    const double t = with.t0_ns + 2 * h / kSpeedOfLightMPerNs +
+                     2 * std::hypot(depth, x) * n / kSpeedOfLightMPerNs;
+    for (int k = static_cast<int>((t - 0.3) / with.dt_ns);
+         k <= static_cast<int>((t + 0.3) / with.dt_ns); ++k) {
       // The hyperbola alone: the trace minus the same trace without the rebar's time window is
       // not available, so compare the two models' energies in the hyperbola's window, where
       // nothing else arrives.

@@ -19,8 +19,9 @@ struct Pair {
 };
 
 Pair RenderBoth(double path_length_m) {
-  core::Expected<Scenario> s = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
-                                            {{"camera.k1", "0"}, {"camera.k2", "0"}});
+  core::Expected<Scenario> s =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
+                   {{"camera.k1", "0"}, {"camera.k2", "0"}});
   const World world(*s);
   const CartMotion motion(*s);
   Pair p;
@@ -57,7 +58,8 @@ TEST(OsmesaCrossCheck, PlateMasksAgree) {
     for (float c : p.osmesa_coverage) plate_pixels += c > 0.5f;
     ASSERT_GT(plate_pixels, 5000u) << "no plate in view at s = " << s;
     const double iou = PlateIou(p);
-    std::cout << "s = " << s << " m: plate-mask IoU " << iou << " over " << plate_pixels << " pixels\n";
+    std::cout << "s = " << s << " m: plate-mask IoU " << iou << " over " << plate_pixels
+              << " pixels\n";
     EXPECT_GE(iou, 0.98);
   }
 }

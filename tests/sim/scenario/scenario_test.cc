@@ -10,7 +10,8 @@
 namespace trisense::sim {
 namespace {
 
-const std::string kPlates = "landmarks:\n  - {x_m: 2.0, y_m: 0.0, yaw_deg: 0.0, length_m: 0.3, width_m: 0.6}\n";
+const std::string kPlates =
+    "landmarks:\n  - {x_m: 2.0, y_m: 0.0, yaw_deg: 0.0, length_m: 0.3, width_m: 0.6}\n";
 
 std::string ErrorOf(const std::string& text, const std::vector<Override>& overrides = {}) {
   core::Expected<Scenario> s = LoadScenarioText(text, "test.yaml", overrides);
@@ -40,17 +41,22 @@ TEST(Scenario, UnknownKeyNamesFileLineAndSuggests) {
 }
 
 TEST(Scenario, UnknownSectionAndPlateKeyAreErrors) {
-  EXPECT_NE(ErrorOf(kPlates + "lidar:\n  rate: 10\n").find("lidar: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 2.0, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6, colour: red}\n")
+  EXPECT_NE(ErrorOf(kPlates + "lidar:\n  rate: 10\n").find("lidar: unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 2.0, y_m: 0, yaw_deg: 0, length_m: 0.3, width_m: 0.6, "
+                    "colour: red}\n")
                 .find("landmarks.0.colour: unknown key"),
             std::string::npos);
 }
 
 TEST(Scenario, WrongTypeIsNamed) {
   const std::string msg = ErrorOf(kPlates + "camera:\n  fps: fast\n");
-  EXPECT_NE(msg.find("test.yaml:4: camera.fps: expected a number (got 'fast')"), std::string::npos) << msg;
-  EXPECT_NE(ErrorOf(kPlates + "trajectory:\n  passes: 2.5\n").find("expected an integer"), std::string::npos);
-  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  use_plate_size: maybe\n").find("expected true or false"), std::string::npos);
+  EXPECT_NE(msg.find("test.yaml:4: camera.fps: expected a number (got 'fast')"), std::string::npos)
+      << msg;
+  EXPECT_NE(ErrorOf(kPlates + "trajectory:\n  passes: 2.5\n").find("expected an integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  use_plate_size: maybe\n").find("expected true or false"),
+            std::string::npos);
 }
 
 TEST(Scenario, NonPositiveFpsIsOutOfRange) {
@@ -60,7 +66,8 @@ TEST(Scenario, NonPositiveFpsIsOutOfRange) {
 }
 
 TEST(Scenario, CameraBelowTheDeckIsRejected) {
-  EXPECT_NE(ErrorOf(kPlates + "camera:\n  height_m: -0.5\n").find("camera.height_m: must be"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "camera:\n  height_m: -0.5\n").find("camera.height_m: must be"),
+            std::string::npos);
   // Above zero but not above the plates is no better.
   EXPECT_NE(ErrorOf(kPlates + "camera:\n  height_m: 0.01\n").find("camera must be above the deck"),
             std::string::npos);
@@ -68,8 +75,10 @@ TEST(Scenario, CameraBelowTheDeckIsRejected) {
 
 TEST(Scenario, PlateOffTheDeckIsRejected) {
   const std::string msg = ErrorOf(
-      "deck:\n  length_m: 5\nlandmarks:\n  - {x_m: 4.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3}\n");
-  EXPECT_NE(msg.find("test.yaml:4: landmarks.0: plate lies off the deck"), std::string::npos) << msg;
+      "deck:\n  length_m: 5\nlandmarks:\n  - {x_m: 4.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, "
+      "width_m: 0.3}\n");
+  EXPECT_NE(msg.find("test.yaml:4: landmarks.0: plate lies off the deck"), std::string::npos)
+      << msg;
 }
 
 TEST(Scenario, OverlappingPlatesAreRejected) {
@@ -84,14 +93,19 @@ TEST(Scenario, MissingPlatesAreAnError) {
 }
 
 TEST(Scenario, SetOverridesWithTheSameChecks) {
-  core::Expected<Scenario> s = LoadScenarioText(kPlates, "test.yaml", {{"encoder.scale_error", "0.015"}});
+  core::Expected<Scenario> s =
+      LoadScenarioText(kPlates, "test.yaml", {{"encoder.scale_error", "0.015"}});
   ASSERT_TRUE(s.ok());
   EXPECT_DOUBLE_EQ(s->encoder.scale_error, 0.015);
-  EXPECT_NE(ErrorOf(kPlates, {{"camera.fps", "-1"}}).find("--set camera.fps=-1: camera.fps: must be"),
+  EXPECT_NE(
+      ErrorOf(kPlates, {{"camera.fps", "-1"}}).find("--set camera.fps=-1: camera.fps: must be"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"camera.fsp", "5"}}).find("--set camera.fsp=5: unknown key"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(kPlates, {{"camera.fsp", "5"}}).find("--set camera.fsp=5: unknown key"), std::string::npos);
-  EXPECT_NE(ErrorOf(kPlates, {{"camera.fps", "[1, 2]"}}).find("expected a single value"), std::string::npos);
-  EXPECT_NE(ErrorOf(kPlates, {{"landmarks.0.x_m", "99"}}).find("--set landmarks.0.x_m=99"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"camera.fps", "[1, 2]"}}).find("expected a single value"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates, {{"landmarks.0.x_m", "99"}}).find("--set landmarks.0.x_m=99"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(kPlates, {{"landmarks.3.x_m", "1"}}).find("no plate 3"), std::string::npos);
 }
 
@@ -105,7 +119,8 @@ TEST(Scenario, ParseOverrideNeedsKeyAndValue) {
 }
 
 TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
-  core::Expected<Scenario> s = LoadScenario("", {{"encoder.scale_error", "0.0123"}, {"seed", "77"}});
+  core::Expected<Scenario> s =
+      LoadScenario("", {{"encoder.scale_error", "0.0123"}, {"seed", "77"}});
   ASSERT_TRUE(s.ok()) << s.status().message();
   const std::string text = FormatScenario(*s);
   core::Expected<Scenario> back = LoadScenarioText(text, "resolved.yaml", {});
@@ -118,7 +133,8 @@ TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
 
 TEST(Scenario, BuiltinDefaultIsPaperBridge) {
   core::Expected<Scenario> builtin = LoadScenario("", {});
-  core::Expected<Scenario> file = LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/paper_bridge.yaml", {});
+  core::Expected<Scenario> file =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/paper_bridge.yaml", {});
   ASSERT_TRUE(builtin.ok() && file.ok());
   EXPECT_EQ(builtin->name, "paper_bridge");
   EXPECT_EQ(FormatScenario(*builtin), FormatScenario(*file));
@@ -152,7 +168,8 @@ TEST(Scenario, ReadmeDocumentsEveryKey) {
   const std::string readme = ReadSource("scenarios/README.md");
   ASSERT_FALSE(readme.empty());
   for (const KeyDoc& doc : ScenarioKeyDocs()) {
-    EXPECT_NE(readme.find("`" + doc.key + "`"), std::string::npos) << doc.key << " is not in scenarios/README.md";
+    EXPECT_NE(readme.find("`" + doc.key + "`"), std::string::npos)
+        << doc.key << " is not in scenarios/README.md";
   }
 }
 

@@ -51,7 +51,8 @@ TEST(CartPath, WanderMakesThePathLongerThanTheLine) {
   EXPECT_LT(path.length_m(), line * 1.02);
   double rms = 0.0;
   int n = 0;
-  for (double s = 0.5; s < path.length_m() - 0.5; s += 0.01, ++n) rms += std::pow(path.At(s).y_m - c.line_y_m, 2);
+  for (double s = 0.5; s < path.length_m() - 0.5; s += 0.01, ++n)
+    rms += std::pow(path.At(s).y_m - c.line_y_m, 2);
   EXPECT_NEAR(std::sqrt(rms / n), c.lateral_wander_m, 0.015);
 }
 
