@@ -71,7 +71,7 @@ TEST(OsmesaCrossCheck, PlateMasksAgree) {
 // than in linear light (up to about 2 DN where the texture has most contrast,
 // more on black/red borders), and sub-pixel coverage rules at edges. After the
 // blur these stay within a mean of 1 DN and a 99th percentile of 6 DN (measured:
-// mean 0.2, p99 3). A geometry error of one pixel is well outside the bound:
+// mean 0.34, p99 2). A geometry error of one pixel is well outside the bound:
 // the second half of the test shifts one image by a pixel and checks that the
 // bound then fails.
 TEST(OsmesaCrossCheck, BlurredImagesAgree) {
