@@ -1,5 +1,7 @@
 # eval/: scoring against truth, studies and the command line. May use sim/
 # and core/; never re-implements what core/ does.
+add_subdirectory(stats)
 add_subdirectory(metrics)
 add_subdirectory(study)
+add_subdirectory(report)
 add_subdirectory(cli)

@@ -56,6 +56,12 @@ ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
       canvas.at<cv::Vec3b>(y + kTop, x + kLeft) = cv::Vec3b(g, g, g);
     }
   }
+  for (double scan : style.marker_scans) {
+    const int x = kLeft + static_cast<int>(std::lround(scan / b.scans * plot_w));
+    if (x < kLeft || x >= kLeft + plot_w) continue;
+    cv::line(canvas, cv::Point(x, kTop), cv::Point(x, kTop + plot_h / 3), cv::Scalar(220, 30, 30),
+             1);
+  }
   const cv::Scalar ink(0, 0, 0);
   cv::rectangle(canvas, cv::Rect(kLeft - 1, kTop - 1, plot_w + 2, plot_h + 2), ink);
   const auto text = [&](const std::string& s, int x, int y) {

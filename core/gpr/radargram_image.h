@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/gpr/processing.h"
 #include "core/io/image.h"
@@ -19,6 +20,7 @@ struct RadargramStyle {
   int max_width_px = 2400;        // longer radargrams are decimated across scans
   int height_px = 600;
   std::string title;
+  std::vector<double> marker_scans;  // (fractional) scans marked by a red line, e.g. TSSMs
 };
 
 ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style);

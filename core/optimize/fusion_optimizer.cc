@@ -13,19 +13,44 @@ namespace trisense::core {
 
 namespace {
 
-struct PoseBlocks {
-  std::vector<std::array<double, 4>> q;
-  std::vector<std::array<double, 3>> t;
-};
-
-PoseBlocks ToBlocks(const CameraTrack& track) {
-  PoseBlocks b;
-  for (const Rigid3d& p : track.cam_from_world) {
-    b.q.push_back({p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()});
-    b.t.push_back({p.translation.x(), p.translation.y(), p.translation.z()});
+// The parameter blocks of the reduced system (the poses in frame order,
+// then kappa, then the plate pattern points) in one allocation. Ceres orders
+// the blocks of an ordering group by address; one buffer makes that order,
+// and with it every rounding of the solve, the same in every run, wherever
+// the allocator happens to put things.
+class PoseBlocks {
+ public:
+  PoseBlocks(const CameraTrack& track, double kappa,
+             const std::vector<Eigen::Vector3d>* pattern = nullptr)
+      : frames_(static_cast<int>(track.cam_from_world.size())),
+        v_(7 * frames_ + 1 + (pattern ? 3 * pattern->size() : 0)) {
+    for (int k = 0; k < frames_; ++k) {
+      const Rigid3d& p = track.cam_from_world[k];
+      const double qt[7] = {p.rotation.x(),    p.rotation.y(),    p.rotation.z(), p.rotation.w(),
+                            p.translation.x(), p.translation.y(), p.translation.z()};
+      std::copy(qt, qt + 7, q(k));
+    }
+    *this->kappa() = kappa;
+    for (size_t i = 0; pattern && i < pattern->size(); ++i)
+      std::copy((*pattern)[i].data(), (*pattern)[i].data() + 3, this->pattern(static_cast<int>(i)));
   }
-  return b;
-}
+  int frames() const { return frames_; }
+  double* q(int k) { return &v_[7 * k]; }  // qx qy qz qw of cam_from_world
+  double* t(int k) { return &v_[7 * k + 4]; }
+  const double* q(int k) const { return &v_[7 * k]; }
+  const double* t(int k) const { return &v_[7 * k + 4]; }
+  double* kappa() { return &v_[7 * frames_]; }
+  double* pattern(int i) { return &v_[7 * frames_ + 1 + 3 * i]; }
+  Rigid3d CamFromWorld(int k) const {
+    const double* a = q(k);
+    const double* b = t(k);
+    return Rigid3d(Eigen::Quaterniond(a[3], a[0], a[1], a[2]), Eigen::Vector3d(b[0], b[1], b[2]));
+  }
+
+ private:
+  int frames_;
+  std::vector<double> v_;
+};
 
 // The G terms' frames: TSSM pair (a, b) spans track indices k_a .. k_b + 1.
 bool Span(const Tssm& a, const Tssm& b, int frames, int* first, int* count) {
@@ -38,12 +63,12 @@ bool Span(const Tssm& a, const Tssm& b, int frames, int* first, int* count) {
 double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const Tssm& a,
                  const Tssm& b, double kappa) {
   int first = 0, count = 0;
-  if (!Span(a, b, static_cast<int>(blocks.q.size()), &first, &count)) return 0.0;
+  if (!Span(a, b, blocks.frames(), &first, &count)) return 0.0;
   const EdgeDistanceCost cost(origin, count, a.crossing.alpha, b.crossing.alpha, b.l_m - a.l_m);
   std::vector<const double*> p;
   for (int i = 0; i < count; ++i) {
-    p.push_back(blocks.q[first + i].data());
-    p.push_back(blocks.t[first + i].data());
+    p.push_back(blocks.q(first + i));
+    p.push_back(blocks.t(first + i));
   }
   p.push_back(&kappa);
   double r = 0.0;
@@ -54,7 +79,7 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
 }  // namespace
 
 std::vector<double> GResiduals(const Eq10Problem& problem) {
-  const PoseBlocks blocks = ToBlocks(*problem.track);
+  const PoseBlocks blocks(*problem.track, problem.kappa);
   std::vector<double> out;
   for (size_t p = 1; p < problem.tssms->size(); ++p) {
     out.push_back(GResidual(blocks, problem.gpr_origin_in_cam, (*problem.tssms)[p - 1],
@@ -67,8 +92,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   std::vector<Eq10Step> steps;
   CameraTrack& track = *pr.track;
   const int n = static_cast<int>(track.cam_from_world.size());
-  PoseBlocks blocks = ToBlocks(track);
-  double kappa = pr.kappa;
+  PoseBlocks blocks(track, pr.kappa, pr.use_plate_size ? pr.pattern_points : nullptr);
+  double& kappa = *blocks.kappa();
 
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -80,7 +105,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   for (const TrackObservation& ob : *pr.observations) {
     if (seen[ob.point] < 2 || !(*pr.points)[ob.point].allFinite()) continue;
     problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                             &huber, blocks.q[ob.track].data(), blocks.t[ob.track].data(),
+                             &huber, blocks.q(ob.track), blocks.t(ob.track),
                              (*pr.points)[ob.point].data());
   }
   // F: consecutive frames.
@@ -90,8 +115,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
     if (dl < 1e-4) continue;  // a standing cart has no increment to match
     problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss,
-                             blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(),
-                             blocks.t[k].data(), &kappa);
+                             blocks.q(k - 1), blocks.t(k - 1), blocks.q(k),
+                             blocks.t(k), &kappa);
   }
   // G: consecutive TSSMs.
   ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
@@ -102,8 +127,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     if (!Span(tssms[p - 1], tssms[p], n, &first, &count)) continue;
     std::vector<double*> blocks_of;
     for (int i = 0; i < count; ++i) {
-      blocks_of.push_back(blocks.q[first + i].data());
-      blocks_of.push_back(blocks.t[first + i].data());
+      blocks_of.push_back(blocks.q(first + i));
+      blocks_of.push_back(blocks.t(first + i));
     }
     blocks_of.push_back(&kappa);
     problem.AddResidualBlock(
@@ -116,12 +141,12 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   if (pr.use_plate_size && pr.pattern_points && !pr.pattern_distances->empty()) {
     for (const TrackObservation& ob : *pr.pattern_observations) {
       problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                               &huber, blocks.q[ob.track].data(), blocks.t[ob.track].data(),
-                               (*pr.pattern_points)[ob.point].data());
+                               &huber, blocks.q(ob.track), blocks.t(ob.track),
+                               blocks.pattern(ob.point));
     }
     for (const PatternDistance& d : *pr.pattern_distances) {
       problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss,
-                               (*pr.pattern_points)[d.a].data(), (*pr.pattern_points)[d.b].data());
+                               blocks.pattern(d.a), blocks.pattern(d.b));
     }
   }
   if (problem.HasParameterBlock(&kappa) &&
@@ -129,34 +154,34 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     problem.SetParameterBlockConstant(&kappa);
   }
   for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.q[k].data()))
-      problem.SetManifold(blocks.q[k].data(), new ceres::EigenQuaternionManifold);
+    if (problem.HasParameterBlock(blocks.q(k)))
+      problem.SetManifold(blocks.q(k), new ceres::EigenQuaternionManifold);
   }
   // The first frame is the world frame.
-  if (problem.HasParameterBlock(blocks.q[0].data())) {
-    problem.SetParameterBlockConstant(blocks.q[0].data());
-    problem.SetParameterBlockConstant(blocks.t[0].data());
+  if (problem.HasParameterBlock(blocks.q(0))) {
+    problem.SetParameterBlockConstant(blocks.q(0));
+    problem.SetParameterBlockConstant(blocks.t(0));
   }
 
   ceres::Solver::Options so;
   // Eliminate only the map points (their residuals are all 2-dimensional
   // reprojections of one pose and one point, Ceres's fast Schur case); poses,
-  // kappa and the plate pattern points stay in the reduced system.
+  // kappa and the plate pattern points stay in the reduced system, in the
+  // order of PoseBlocks' buffer.
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (Eigen::Vector3d& x : *pr.points) {
     if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 0);
   }
+  const auto keep = [&](double* block) {
+    if (problem.HasParameterBlock(block)) ordering->AddElementToGroup(block, 1);
+  };
   for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.q[k].data()))
-      ordering->AddElementToGroup(blocks.q[k].data(), 1);
-    if (problem.HasParameterBlock(blocks.t[k].data()))
-      ordering->AddElementToGroup(blocks.t[k].data(), 1);
+    keep(blocks.q(k));
+    keep(blocks.t(k));
   }
-  if (problem.HasParameterBlock(&kappa)) ordering->AddElementToGroup(&kappa, 1);
+  keep(&kappa);
   if (pr.use_plate_size && pr.pattern_points) {
-    for (Eigen::Vector3d& x : *pr.pattern_points) {
-      if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 1);
-    }
+    for (size_t i = 0; i < pr.pattern_points->size(); ++i) keep(blocks.pattern(static_cast<int>(i)));
   }
   so.linear_solver_ordering = ordering;
   so.linear_solver_type = ceres::SPARSE_SCHUR;
@@ -191,7 +216,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
       if (dl < 1e-4) continue;
       const EncoderIncrementCost cost(pr.gpr_origin_in_cam, dl);
       double r = 0.0;
-      cost(blocks.q[k - 1].data(), blocks.t[k - 1].data(), blocks.q[k].data(), blocks.t[k].data(),
+      cost(blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k),
            &kappa, &r);
       f2 += r * r;
       ++nf;
@@ -203,12 +228,14 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
     beta *= o.growth;
   }
-  for (int k = 0; k < n; ++k) {
-    track.cam_from_world[k] =
-        Rigid3d(Eigen::Quaterniond(blocks.q[k][3], blocks.q[k][0], blocks.q[k][1], blocks.q[k][2]),
-                Eigen::Vector3d(blocks.t[k][0], blocks.t[k][1], blocks.t[k][2]));
-  }
+  for (int k = 0; k < n; ++k) track.cam_from_world[k] = blocks.CamFromWorld(k);
   pr.kappa = kappa;
+  if (pr.use_plate_size && pr.pattern_points) {
+    for (size_t i = 0; i < pr.pattern_points->size(); ++i) {
+      const double* x = blocks.pattern(static_cast<int>(i));
+      (*pr.pattern_points)[i] = Eigen::Vector3d(x[0], x[1], x[2]);
+    }
+  }
   return steps;
 }
 

@@ -8,7 +8,8 @@
 #include <opencv2/core.hpp>
 
 #include "core/fusion/pipeline.h"
-#include "core/gpr/processing.h"
+#include "core/gpr/display_chain.h"
+#include "core/io/csv.h"
 #include "core/gpr/radargram_image.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
@@ -44,7 +45,14 @@ std::optional<sim::Scenario> ResolveScenario(const SimulateArgs& args) {
     }
     overrides.push_back(*o);
   }
-  if (args.seed) overrides.push_back({"seed", std::to_string(*args.seed)});
+  if (args.seed) {
+    const core::Expected<std::uint64_t> seed = sim::ParseSeed(*args.seed, "--seed");
+    if (!seed.ok()) {
+      Fail(seed.status().message(), kExitBadInput);
+      return std::nullopt;
+    }
+    overrides.push_back({"seed", std::to_string(*seed)});
+  }
   core::Expected<sim::Scenario> scenario = sim::LoadScenario(args.scenario, overrides);
   if (!scenario.ok()) {
     Fail(scenario.status().message(), kExitBadInput);
@@ -164,7 +172,9 @@ int RunAblationCommand(const AblationArgs& args) {
   if (args.seeds < 1)
     return Fail("--seeds " + std::to_string(args.seeds) + ": must be at least 1", kExitBadInput);
   o.seeds = args.seeds;
-  o.first_seed = args.first_seed;
+  const core::Expected<std::uint64_t> first_seed = sim::ParseSeed(args.first_seed, "--first-seed");
+  if (!first_seed.ok()) return Fail(first_seed.status().message(), kExitBadInput);
+  o.first_seed = *first_seed;
   o.threads = args.threads;
   o.keep_images = args.keep_images;
   o.log = [](const std::string& line) { std::fprintf(stderr, "ablation: %s\n", line.c_str()); };
@@ -175,55 +185,38 @@ int RunAblationCommand(const AblationArgs& args) {
 }
 
 int RunRadargram(const RadargramArgs& args) {
+  const std::string ext = fs::path(args.out).extension().string();
+  if (ext != ".png" && ext != ".PNG")
+    return Fail("--out " + args.out + ": radargrams are written as PNG (name it .png)",
+                kExitBadInput);
+  if (!std::isfinite(args.clip_percentile) || args.clip_percentile <= 50.0 ||
+      args.clip_percentile > 100.0)
+    return Fail("--clip " + core::FormatDouble(args.clip_percentile) +
+                    ": a percentile in (50, 100]",
+                kExitBadInput);
+  core::DisplayChain chain;
+  chain.time_zero = args.time_zero;
+  chain.dewow_ns = args.dewow_ns;
+  chain.background = args.background;
+  chain.tpow = args.tpow;
+  chain.agc_ns = args.agc_ns;
+  const core::Status checked = chain.Check();
+  if (!checked.ok()) return Fail(checked.message(), kExitBadInput);
   core::Expected<core::DztFile> file = core::ReadDzt(args.dzt);
   if (!file.ok()) return Fail(file.status().message(), kExitBadInput);
-  if (args.channel < 0 || args.channel >= static_cast<int>(file->channels.size())) {
-    return Fail(args.dzt + ": --channel " + std::to_string(args.channel) + ": the file has " +
-                    std::to_string(file->channels.size()) + " channel(s)",
-                kExitBadInput);
-  }
+  const core::Expected<core::Bscan> b = core::ProcessForDisplay(*file, args.channel, chain);
+  if (!b.ok()) return Fail(args.dzt + ": " + b.status().message(), kExitBadInput);
   const core::DztHeader& h = file->headers[args.channel];
-  core::Bscan b = core::ToBscan(*file, args.channel);
-  if (b.scans == 0) return Fail(args.dzt + ": no scans to show", kExitBadInput);
-  if (args.time_zero == "auto") {
-    core::ApplyTimeZero(b, core::FindTimeZero(b));
-  } else if (args.time_zero != "none") {
-    int sample = -1;
-    try {
-      sample = std::stoi(args.time_zero);
-    } catch (const std::exception&) {
-    }
-    if (sample < 0 || sample >= b.samples) {
-      return Fail("--time-zero " + args.time_zero +
-                      ": expected auto, none or a sample index below " + std::to_string(b.samples),
-                  kExitBadInput);
-    }
-    core::ApplyTimeZero(b, sample);
-  }
-  double dewow = args.dewow_ns;
-  if (dewow < 0.0) {
-    // 1.5 periods of the antenna named in the header ("400MHz"), else 2.5 ns.
-    double mhz = 0.0;
-    try {
-      mhz = std::stod(h.rh_antname);
-    } catch (const std::exception&) {
-    }
-    dewow = mhz > 0.0 ? 1.5e3 / mhz : 2.5;
-  }
-  if (dewow > 0.0) core::Dewow(b, dewow);
-  if (args.background) core::RemoveBackground(b);
-  if (args.tpow > 0.0) core::GainTpow(b, args.tpow);
-  if (args.agc_ns > 0.0) core::GainAgc(b, args.agc_ns);
   core::RadargramStyle style;
   style.scans_per_m = h.rhf_spm;
   style.eps_r = h.rhf_epsr;
   style.clip_percentile = args.clip_percentile;
   style.title = fs::path(args.dzt).filename().string() + "  " + h.rh_antname + "  " +
-                std::to_string(b.scans) + " scans";
-  const core::Status written = core::WritePng(args.out, core::RenderRadargram(b, style));
+                std::to_string(b->scans) + " scans";
+  const core::Status written = core::WritePng(args.out, core::RenderRadargram(*b, style));
   if (!written.ok()) return Fail(written.message(), kExitFailed);
-  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(), b.scans,
-               b.samples, args.out.c_str());
+  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(),
+               b->scans, b->samples, args.out.c_str());
   return 0;
 }
 

@@ -16,7 +16,7 @@ namespace trisense::eval {
 struct SimulateArgs {
   std::string scenario;  // empty: the built-in paper_bridge
   std::string out;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::string> seed;  // checked by sim::ParseSeed
   std::vector<std::string> sets;  // key=value
   int threads = 0;
 };
@@ -40,7 +40,7 @@ struct AblationArgs {
   std::string scenario;
   std::string out;
   int seeds = 20;
-  std::uint64_t first_seed = 1;
+  std::string first_seed = "1";
   std::vector<std::string> sets;
   int threads = 0;
   bool keep_images = false;
@@ -52,7 +52,7 @@ struct RadargramArgs {
   std::string out;
   int channel = 0;
   std::string time_zero = "auto";  // auto, none, or a sample index
-  double dewow_ns = -1.0;          // < 0: from the antenna's frequency; 0: off
+  std::optional<double> dewow_ns;  // unset: from the antenna's frequency; 0: off
   bool background = true;          // subtract the mean trace
   double tpow = 1.0;               // 0: off
   double agc_ns = 0.0;             // 0: off

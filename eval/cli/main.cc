@@ -10,6 +10,18 @@
 #include <vector>
 
 #include "eval/cli/commands.h"
+#include "eval/cli/study_commands.h"
+
+namespace {
+
+// The whole command line, for study.json.
+std::string CommandLine(int argc, char** argv) {
+  std::string line = "trisense";
+  for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+  return line;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace trisense::eval;
@@ -65,6 +77,44 @@ int main(int argc, char** argv) {
   ablation->add_option("--threads", ab.threads, "simulation threads (0: all cores)");
   ablation->add_flag("--keep-images", ab.keep_images, "keep the rendered images of every seed");
 
+  MonteCarloArgs mc;
+  CLI::App* montecarlo = app.add_subcommand(
+      "montecarlo", "a Monte Carlo study: DIR/trials.jsonl, DIR/summary.json, DIR/summary.md");
+  montecarlo->add_option("scenario", mc.scenario,
+                         "scenario YAML file (default: built-in paper_bridge)");
+  montecarlo->add_option("--trials", mc.trials, "trials per cell")->required();
+  montecarlo->add_option("--out", mc.out, "study folder (run again to resume)")->required();
+  montecarlo->add_option("--threads", mc.threads, "trials at once (0: one per core)");
+  montecarlo->add_option("--seed", mc.seed, "base seed; trial seeds derive from it (default 1)");
+  montecarlo->add_option("--shard", mc.shard,
+                         "run shard I of N (I/N); default from SLURM_ARRAY_TASK_* when set");
+  montecarlo->add_option("--set", mc.sets, "override a scenario key in every trial");
+  montecarlo->add_option("--sweep", mc.sweeps, "key=v1,v2,...: a grid cell per value");
+  montecarlo->add_option("--vary", mc.varies,
+                         "key=uniform(a,b)|normal(m,s)|choice(v1,...): drawn per trial");
+  montecarlo->add_flag("--keep-images", mc.keep_images, "keep every trial's rendered images");
+  montecarlo->add_flag("--allow-failures", mc.allow_failures,
+                       "exit 0 even when trials failed (they are still counted)");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  CLI::App* merge =
+      app.add_subcommand("merge", "merge the shards of one study, every trial exactly once");
+  merge->add_option("dirs", merge_dirs, "study folders (shards)")->required();
+  merge->add_option("--out", merge_out, "merged study folder")->required();
+
+  GateArgs gate_args;
+  CLI::App* gate = app.add_subcommand(
+      "gate", "check bounds on a study's summary: exit 1, DIR/gate-junit.xml, DIR/gate.md");
+  gate->add_option("dir", gate_args.dir, "study folder")->required();
+  gate->add_option("--max", gate_args.max, "metric.stat=value: fail above value");
+  gate->add_option("--min", gate_args.min, "metric.stat=value: fail below value");
+
+  std::string report_dir;
+  CLI::App* report =
+      app.add_subcommand("report", "an offline HTML report with PNG figures: DIR/report/");
+  report->add_option("dir", report_dir, "study folder or run folder")->required();
+
   CLI::App* keys =
       app.add_subcommand("keys", "list every scenario key with its type, default and unit");
 
@@ -85,6 +135,25 @@ int main(int argc, char** argv) {
   radargram->add_option("--clip", rg.clip_percentile,
                         "clip amplitudes at this percentile (default 99)");
 
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known |= sub->get_name() == word;
+    }
+    if (word == "help") {
+      std::printf("%s", app.help().c_str());
+      return 0;
+    }
+    if (!known) {
+      std::fprintf(stderr, "trisense: unknown command '%s'; the commands are: %s\n", word.c_str(),
+                   names.c_str());
+      return 2;
+    }
+  }
+  mc.command_line = CommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +165,10 @@ int main(int argc, char** argv) {
   if (fuse->parsed()) return RunFuse(fuse_args);
   if (evaluate->parsed()) return RunEvaluate(evaluate_dir);
   if (ablation->parsed()) return RunAblationCommand(ab);
+  if (montecarlo->parsed()) return RunMonteCarloCommand(mc);
+  if (merge->parsed()) return RunMergeCommand(merge_dirs, merge_out, CommandLine(argc, argv));
+  if (gate->parsed()) return RunGateCommand(gate_args);
+  if (report->parsed()) return RunReportCommand(report_dir);
   if (keys->parsed()) return RunKeys();
   if (radargram->parsed()) return RunRadargram(rg);
   return 2;

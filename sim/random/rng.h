@@ -20,6 +20,7 @@ enum class Stream : std::uint64_t {
   kCameraNoise = 6,
   kCalibration = 7,
   kFrameTiming = 8,
+  kStudyVary = 9,  // eval/study: the per-trial draws of --vary
 };
 
 // SplitMix64 finaliser: a good 64-bit mixing function.

@@ -296,6 +296,8 @@ class Parser {
       const std::string key = prefix.empty() ? name : prefix + "." + name;
       if (key == "landmarks") {
         TS_RETURN_IF_ERROR(CheckLandmarks(item.second));
+      } else if (key == "gates") {
+        TS_RETURN_IF_ERROR(CheckGates(item.second));
       } else if (FindField(ScenarioFields(), key) != nullptr) {
         if (!item.second.IsScalar())
           return Status::Error(Where(item.second, key) + ": expected a single value");
@@ -326,6 +328,32 @@ class Parser {
     return Status::Ok();
   }
 
+  // gates: {metric.stat: {max: v}, success_rate: {min: v}}
+  Status CheckGates(const YAML::Node& node) const {
+    if (!node.IsMap())
+      return Status::Error(Where(node, "gates") + ": expected a map of metric.stat: {min|max: v}");
+    for (const auto& item : node) {
+      const std::string key = "gates." + item.first.as<std::string>();
+      if (!item.second.IsMap() || item.second.size() == 0)
+        return Status::Error(Where(item.second, key) + ": expected {max: value} or {min: value}");
+      for (const auto& bound : item.second) {
+        const std::string which = bound.first.as<std::string>();
+        if (which != "min" && which != "max")
+          return Status::Error(Where(bound.first, key + "." + which) +
+                               ": unknown key (a gate takes min and max)");
+        double v = 0.0;
+        try {
+          v = bound.second.as<double>();
+        } catch (const YAML::Exception&) {
+          return Status::Error(Where(bound.second, key + "." + which) + ": expected a number");
+        }
+        if (!std::isfinite(v))
+          return Status::Error(Where(bound.second, key + "." + which) + ": must be finite");
+      }
+    }
+    return Status::Ok();
+  }
+
   template <typename Owner>
   Status Read(const YAML::Node& node, const Field<Owner>& field, const std::string& key,
               Owner& owner) const {
@@ -337,7 +365,9 @@ class Parser {
           return Status::Ok();
         case Type::kUint64: {
           if (!text.empty() && text[0] == '-') throw YAML::Exception(node.Mark(), "negative");
-          *static_cast<std::uint64_t*>(field.member(owner)) = node.as<std::uint64_t>();
+          const std::uint64_t v = node.as<std::uint64_t>();
+          if (v >= (1ULL << 63)) throw YAML::Exception(node.Mark(), "too large");
+          *static_cast<std::uint64_t*>(field.member(owner)) = v;
           return Status::Ok();
         }
         case Type::kInt: {
@@ -358,7 +388,7 @@ class Parser {
     const char* expected = field.type == Type::kBool     ? "true or false"
                            : field.type == Type::kDouble ? "a number"
                            : field.type == Type::kInt    ? "an integer"
-                                                         : "a non-negative integer";
+                                                         : "an integer in [0, 2^63)";
     return Status::Error(Where(node, key) + ": expected " + expected + " (got '" + text + "')");
   }
 
@@ -398,6 +428,12 @@ class Parser {
         }
       }
       s.landmarks.push_back(lm);
+    }
+    for (const auto& item : root["gates"]) {
+      GateSpec g{item.first.as<std::string>(), std::nullopt, std::nullopt};
+      if (item.second["min"]) g.min = item.second["min"].as<double>();
+      if (item.second["max"]) g.max = item.second["max"].as<double>();
+      s.gates.push_back(g);
     }
     return Status::Ok();
   }
@@ -548,6 +584,20 @@ Expected<Override> ParseOverride(const std::string& argument) {
   return Override{argument.substr(0, eq), argument.substr(eq + 1)};
 }
 
+Expected<std::uint64_t> ParseSeed(const std::string& text, const std::string& option) {
+  const auto bad = [&] {
+    return Status::Error(option + " " + text + ": a seed is an integer in [0, 2^63)");
+  };
+  if (text.empty() || text.size() > 19) return bad();
+  std::uint64_t v = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return bad();
+    v = v * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  if (v >= (1ULL << 63)) return bad();
+  return v;
+}
+
 Expected<Scenario> LoadScenarioText(const std::string& text, const std::string& origin,
                                     const std::vector<Override>& overrides) {
   YAML::Node root;
@@ -622,6 +672,13 @@ std::string FormatScenario(const Scenario& scenario) {
     }
     out += std::string(2 * parts.size(), ' ') + leaf + ": " +
            FormatValue(field.type, field.member(s)) + "\n";
+  }
+  if (!s.gates.empty()) out += "gates:\n";
+  for (const GateSpec& g : s.gates) {
+    out += "  " + g.metric + ": {";
+    if (g.min) out += "min: " + core::FormatDouble(*g.min) + (g.max ? ", " : "");
+    if (g.max) out += "max: " + core::FormatDouble(*g.max);
+    out += "}\n";
   }
   return out;
 }

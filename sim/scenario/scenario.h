@@ -5,6 +5,7 @@
 // out-of-range values are errors naming the file, line and key.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,13 @@ struct FusionConfig {
   bool use_plate_size = false;  // use the catalogue's nominal plate size as a metric constraint
 };
 
+// A bound of the `gates:` block: `e_tri_pct.p95: {max: 0.9}` bounds a study
+// summary's statistic (`trisense gate` reads them; sim only carries them).
+struct GateSpec {
+  std::string metric;  // "metric.stat" or "success_rate"
+  std::optional<double> min, max;
+};
+
 struct Scenario {
   std::uint64_t seed = 1;
   std::string name;  // file stem, or "paper_bridge" for the built-in default
@@ -118,6 +126,7 @@ struct Scenario {
   GprConfig gpr;
   RigConfig rig;
   FusionConfig fusion;
+  std::vector<GateSpec> gates;  // accuracy gates of studies of this scenario
 };
 
 // A `--set key=value` override.
@@ -127,6 +136,10 @@ struct Override {
 };
 // Parses "key=value"; the error names the argument.
 core::Expected<Override> ParseOverride(const std::string& argument);
+
+// A seed given on the command line (--seed, --first-seed): the one seed rule,
+// an integer in [0, 2^63); the error names `option`.
+core::Expected<std::uint64_t> ParseSeed(const std::string& text, const std::string& option);
 
 // Loads a scenario file, or the built-in paper_bridge when `path` is empty,
 // then applies the overrides in order and checks the result.

@@ -1,0 +1,3 @@
+trisense_library(NAME eval_stats
+  SOURCES quantile.cc
+  PRIVATE_DEPS trisense_core_io)
