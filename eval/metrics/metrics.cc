@@ -9,6 +9,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
+#include "eval/stats/quantile.h"
 
 namespace trisense::eval {
 
@@ -38,24 +39,10 @@ Expected<json> ReadJson(const fs::path& path) {
   }
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
-
 json Summary(const std::vector<double>& v) {
   if (v.empty()) return nullptr;
-  double mean = 0.0, sq = 0.0;
-  for (double x : v) {
-    mean += x / v.size();
-    sq += x * x / v.size();
-  }
-  return {{"rmse", std::sqrt(sq)},
-          {"mean", mean},
-          {"median", Percentile(v, 0.5)},
-          {"p95", Percentile(v, 0.95)},
-          {"max", *std::max_element(v.begin(), v.end())}};
+  const Stats s = Summarize(v);
+  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
 
 // For each true TSSM, the fused one nearest by encoder reading within tolerance.

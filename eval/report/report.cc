@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/file_util.h"
+#include "eval/report/chart.h"
 #include "eval/report/study_figures.h"
 #include "eval/stats/quantile.h"
 #include "eval/study/montecarlo.h"
@@ -174,6 +175,16 @@ Expected<fs::path> RunReport(const fs::path& run) {
       h += "<tr><td>" + Escape(stage) + "</td><td>" +
            Num(v.is_number() ? v.get<double>() : std::nan(""), 3) + "</td></tr>";
     page.Html(h + "</table>\n");
+    std::vector<std::string> labels = {"wheel alone"};
+    std::vector<double> values = {Field(m, "e_wheel_pct")};
+    for (const auto& [stage, v] : m["e_tri_pct_by_stage"].items()) {
+      labels.push_back(stage);
+      values.push_back(v.is_number() ? v.get<double>() : 0.0);
+    }
+    Chart chart("e_tri by fusion stage", "error (% of d_gt)", "");
+    chart.SetBars(labels, values, PaletteColor(0));
+    TS_RETURN_IF_ERROR(page.Figure("stages.png", chart.Render(900, 120 + 40 * labels.size()),
+                                   "e_tri_pct after each stage, the wheel's beside them"));
   }
   page.Heading("Trajectory and radargram");
   TS_RETURN_IF_ERROR(RunFigures(page, run, ""));

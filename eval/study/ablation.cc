@@ -11,6 +11,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "eval/metrics/metrics.h"
+#include "eval/stats/quantile.h"
 #include "sim/dataset/simulate.h"
 
 namespace trisense::eval {
@@ -24,16 +25,6 @@ const char* const kVariants[] = {"wheel only",          "global scale (first and
                                  "local scale (eq. 2)", "+ optimisation (eq. 10)",
                                  "+ re-sync",           "+ plate size"};
 constexpr int kVariantCount = 6;
-
-double Quantile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(pos);
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
 
 double Number(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
 

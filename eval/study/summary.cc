@@ -63,6 +63,12 @@ std::map<std::string, double> FlatMetrics(const TrialRecord& record) {
 
 json BuildSummary(const std::vector<TrialRecord>& records,
                   const std::vector<std::string>& cell_labels, int total_trials) {
+  // Metric names over the whole study, so that a cell whose every trial
+  // failed still has its e_tri (all +inf) for summaries and gates.
+  std::map<std::string, bool> names;
+  for (const TrialRecord& r : records) {
+    for (const auto& [name, v] : FlatMetrics(r)) names[name] = true;
+  }
   json cells = json::array();
   int all_ok = 0;
   for (size_t c = 0; c < cell_labels.size(); ++c) {
@@ -71,12 +77,10 @@ json BuildSummary(const std::vector<TrialRecord>& records,
       if (r.cell == static_cast<int>(c)) in_cell.push_back(&r);
     }
     std::vector<std::map<std::string, double>> flat;
-    std::map<std::string, bool> names;
     std::map<std::string, int> reasons;
     int ok = 0;
     for (const TrialRecord* r : in_cell) {
       flat.push_back(FlatMetrics(*r));
-      for (const auto& [name, v] : flat.back()) names[name] = true;
       if (r->status == "ok") {
         ++ok;
       } else {
@@ -86,6 +90,7 @@ json BuildSummary(const std::vector<TrialRecord>& records,
     all_ok += ok;
     json metrics = json::object();
     for (const auto& [name, unused] : names) {
+      if (flat.empty()) break;
       std::vector<double> values;
       for (const auto& f : flat) {
         const auto it = f.find(name);
