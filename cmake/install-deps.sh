@@ -9,6 +9,10 @@ for pkg in "${wanted[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
   [[ "$status" == "install ok installed" ]] || missing+=("$pkg")
 done
+# npm vendors the reports' front-end libraries at build time. A machine with
+# its own Node.js (e.g. NodeSource's, which bundles npm) keeps it; otherwise
+# Debian's nodejs and npm.
+command -v npm >/dev/null || missing+=(nodejs npm)
 [[ ${#missing[@]} -eq 0 ]] && exit 0
 echo "installing missing packages: ${missing[*]}" >&2
 sudo=""

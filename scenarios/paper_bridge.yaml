@@ -52,3 +52,13 @@ rig:
   gpr_offset_y_m: 0.0
 fusion:
   use_plate_size: false
+# What `trisense gate` holds a study of this scenario at its shipped settings
+# to (the CI accuracy gate, tests/eval/gate/accuracy_gate.sh; margins in
+# scenarios/README.md).
+gates:
+  e_tri_pct.median: {max: 0.65}
+  e_tri_pct.max: {max: 0.8}
+  success_rate: {min: 0.99}
+  ate_gpr_m.rmse.max: {max: 0.02}
+  tssm_error_mm.median.max: {max: 15}
+  sync_error_mm.median.max: {max: 3}

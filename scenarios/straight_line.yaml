@@ -28,3 +28,12 @@ gpr:
   samples: 1024
   range_ns: 8.0
   center_freq_ghz: 1.6
+# What `trisense gate` holds a study of this scenario at its shipped settings
+# to (the CI accuracy gate, tests/eval/gate/accuracy_gate.sh; margins in
+# scenarios/README.md).
+gates:
+  e_tri_pct.median: {max: 0.65}
+  e_tri_pct.max: {max: 0.8}
+  success_rate: {min: 0.99}
+  ate_gpr_m.rmse.max: {max: 0.008}
+  tssm_error_mm.median.max: {max: 6}

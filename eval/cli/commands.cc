@@ -16,7 +16,6 @@
 #include "core/io/image.h"
 #include "eval/cli/progress.h"
 #include "eval/metrics/metrics.h"
-#include "eval/study/ablation.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
 
@@ -156,32 +155,6 @@ int RunEvaluate(const std::string& run_dir) {
                run_dir.c_str(), (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"),
                num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
-}
-
-int RunAblationCommand(const AblationArgs& args) {
-  AblationOptions o;
-  o.scenario = args.scenario;
-  for (const std::string& s : args.sets) {
-    core::Expected<sim::Override> ov = sim::ParseOverride(s);
-    if (!ov.ok()) return Fail(ov.status().message(), kExitBadInput);
-    o.overrides.push_back(*ov);
-  }
-  // Check the scenario once before the long run.
-  const core::Expected<sim::Scenario> check = sim::LoadScenario(o.scenario, o.overrides);
-  if (!check.ok()) return Fail(check.status().message(), kExitBadInput);
-  if (args.seeds < 1)
-    return Fail("--seeds " + std::to_string(args.seeds) + ": must be at least 1", kExitBadInput);
-  o.seeds = args.seeds;
-  const core::Expected<std::uint64_t> first_seed = sim::ParseSeed(args.first_seed, "--first-seed");
-  if (!first_seed.ok()) return Fail(first_seed.status().message(), kExitBadInput);
-  o.first_seed = *first_seed;
-  o.threads = args.threads;
-  o.keep_images = args.keep_images;
-  o.log = [](const std::string& line) { std::fprintf(stderr, "ablation: %s\n", line.c_str()); };
-  const core::Expected<std::string> table = RunAblation(args.out, o);
-  if (!table.ok()) return Fail(table.status().message(), kExitFailed);
-  std::printf("%s", table->c_str());
-  return 0;
 }
 
 int RunRadargram(const RadargramArgs& args) {

@@ -36,17 +36,6 @@ int RunFuse(const FuseArgs& args);
 // RUN_DIR/metrics.json from RUN_DIR/fused and RUN_DIR/truth.
 int RunEvaluate(const std::string& run_dir);
 
-struct AblationArgs {
-  std::string scenario;
-  std::string out;
-  int seeds = 20;
-  std::string first_seed = "1";
-  std::vector<std::string> sets;
-  int threads = 0;
-  bool keep_images = false;
-};
-int RunAblationCommand(const AblationArgs& args);
-
 struct RadargramArgs {
   std::string dzt;
   std::string out;

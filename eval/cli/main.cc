@@ -65,18 +65,6 @@ int main(int argc, char** argv) {
   evaluate->add_option("run_dir", evaluate_dir, "a run folder (dataset/, truth/, fused/)")
       ->required();
 
-  AblationArgs ab;
-  CLI::App* ablation = app.add_subcommand(
-      "ablation", "the fusion's stages and the plate size over seeds: DIR/ablation.md");
-  ablation->add_option("scenario", ab.scenario,
-                       "scenario YAML file (default: built-in paper_bridge)");
-  ablation->add_option("--out", ab.out, "output folder")->required();
-  ablation->add_option("--seeds", ab.seeds, "number of seeds (default 20)");
-  ablation->add_option("--first-seed", ab.first_seed, "first seed (default 1)");
-  ablation->add_option("--set", ab.sets, "override a scenario key");
-  ablation->add_option("--threads", ab.threads, "simulation threads (0: all cores)");
-  ablation->add_flag("--keep-images", ab.keep_images, "keep the rendered images of every seed");
-
   MonteCarloArgs mc;
   CLI::App* montecarlo = app.add_subcommand(
       "montecarlo", "a Monte Carlo study: DIR/trials.jsonl, DIR/summary.json, DIR/summary.md");
@@ -95,6 +83,22 @@ int main(int argc, char** argv) {
   montecarlo->add_flag("--keep-images", mc.keep_images, "keep every trial's rendered images");
   montecarlo->add_flag("--allow-failures", mc.allow_failures,
                        "exit 0 even when trials failed (they are still counted)");
+
+  MonteCarloArgs ab;
+  ab.trials = 20;
+  CLI::App* ablation = app.add_subcommand(
+      "ablation", "the fusion stage by stage and with the plate size over seeds: DIR/ablation.md");
+  ablation->add_option("scenario", ab.scenario,
+                       "scenario YAML file (default: built-in paper_bridge)");
+  ablation->add_option("--out", ab.out, "study folder (run again to resume)")->required();
+  ablation->add_option("--seeds", ab.trials, "number of seeds (default 20)");
+  ablation->add_option("--first-seed", ab.seed, "first seed (default 1)");
+  ablation->add_option("--set", ab.sets, "override a scenario key");
+  ablation->add_option("--threads", ab.threads, "trials at once (0: one per core)");
+  ablation->add_option("--shard", ab.shard, "run shard I of N (I/N)");
+  ablation->add_flag("--keep-images", ab.keep_images, "keep every trial's rendered images");
+  ablation->add_flag("--allow-failures", ab.allow_failures,
+                     "exit 0 even when trials failed (they are still counted)");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -153,7 +157,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  mc.command_line = CommandLine(argc, argv);
+  mc.command_line = ab.command_line = CommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

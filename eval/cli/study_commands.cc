@@ -8,6 +8,7 @@
 
 #include "core/io/file_util.h"
 #include "eval/report/report.h"
+#include "eval/study/ablation.h"
 #include "eval/study/gate.h"
 #include "eval/study/merge.h"
 #include "eval/study/montecarlo.h"
@@ -82,10 +83,9 @@ class StudyProgressLine {
   double last_print_s_ = 0.0;
 };
 
-}  // namespace
-
-int RunMonteCarloCommand(const MonteCarloArgs& a) {
-  MonteCarloOptions o;
+// The options of a study from its arguments; 0, or the exit code after
+// printing the error.
+int StudyOptions(const MonteCarloArgs& a, MonteCarloOptions& o) {
   o.spec.scenario = a.scenario;
   o.spec.trials = a.trials;
   const core::Expected<std::uint64_t> seed = sim::ParseSeed(a.seed, "--seed");
@@ -125,9 +125,17 @@ int RunMonteCarloCommand(const MonteCarloArgs& a) {
   o.threads = a.threads;
   o.keep_images = a.keep_images;
   o.command_line = a.command_line;
+  o.warn = [](const std::string& w) { std::fprintf(stderr, "trisense: warning: %s\n", w.c_str()); };
+  return 0;
+}
+
+}  // namespace
+
+int RunMonteCarloCommand(const MonteCarloArgs& a) {
+  MonteCarloOptions o;
+  if (const int code = StudyOptions(a, o)) return code;
   StudyProgressLine progress;
   o.progress = [&](const StudyProgress& p) { progress.Update(p); };
-  o.warn = [](const std::string& w) { std::fprintf(stderr, "trisense: warning: %s\n", w.c_str()); };
   const core::Expected<StudyOutcome> outcome = RunMonteCarlo(o);
   if (!outcome.ok()) return Fail(outcome.status().message(), kExitBadInput);
   const core::Expected<std::string> md = core::ReadTextFile(fs::path(a.out) / "summary.md");
@@ -135,6 +143,21 @@ int RunMonteCarloCommand(const MonteCarloArgs& a) {
   std::fprintf(stderr, "montecarlo: %d trials (%d run now, %d resumed), %d failed -> %s\n",
                outcome->total, outcome->ran, outcome->resumed, outcome->failed, a.out.c_str());
   return outcome->failed > 0 && !a.allow_failures ? kExitFailed : 0;
+}
+
+int RunAblationCommand(const MonteCarloArgs& a) {
+  if (a.trials < 1) return Fail("--seeds must be at least 1", kExitBadInput);
+  MonteCarloOptions o;
+  if (const int code = StudyOptions(a, o)) return code;
+  StudyProgressLine progress;
+  o.progress = [&](const StudyProgress& p) { progress.Update(p); };
+  const core::Expected<AblationOutcome> outcome = RunAblation(o);
+  if (!outcome.ok()) return Fail(outcome.status().message(), kExitBadInput);
+  std::printf("%s", outcome->table.c_str());
+  std::fprintf(stderr, "ablation: %d trials (%d run now, %d resumed), %d failed -> %s\n",
+               outcome->study.total, outcome->study.ran, outcome->study.resumed,
+               outcome->study.failed, a.out.c_str());
+  return outcome->study.failed > 0 && !a.allow_failures ? kExitFailed : 0;
 }
 
 int RunMergeCommand(const std::vector<std::string>& dirs, const std::string& out,

@@ -21,6 +21,9 @@ struct MonteCarloArgs {
   std::string command_line;
 };
 int RunMonteCarloCommand(const MonteCarloArgs& args);
+// The ablation: `trials` seeds from `seed` on, consecutive; sweeps and
+// draws are not taken.
+int RunAblationCommand(const MonteCarloArgs& args);
 
 int RunMergeCommand(const std::vector<std::string>& dirs, const std::string& out,
                     const std::string& command_line);

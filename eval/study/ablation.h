@@ -1,34 +1,27 @@
 #pragma once
-// The ablation study of issue 5 on one scenario and a range of seeds: for
-// each seed, simulate, fuse (stage by stage: global scale, local scale,
-// + optimisation, + re-sync) and fuse again with the plate size, score all
-// against truth, and tabulate median and p95 of e_tri_pct per variant with
-// the wheel alone beside them. One command: `trisense ablation`.
+// The ablation study on one scenario over consecutive seeds: each seed's
+// fusion scored stage by stage (global scale from the first and last plate,
+// local scale, + optimisation, + re-sync) and fused again with the plate
+// size. It is a study like any other (`montecarlo` with the sweep
+// fusion.use_plate_size=false,true: the same trials.jsonl, resume, summary
+// and success rate), tabulated per variant in DIR/ablation.md and per seed in
+// DIR/ablation.csv. One command: `trisense ablation`.
 
-#include <cstdint>
-#include <filesystem>
-#include <functional>
 #include <string>
-#include <vector>
 
 #include "core/io/status.h"
-#include "sim/scenario/scenario.h"
+#include "eval/study/montecarlo.h"
 
 namespace trisense::eval {
 
-struct AblationOptions {
-  std::string scenario;  // empty: the built-in paper_bridge
-  std::vector<sim::Override> overrides;
-  std::uint64_t first_seed = 1;
-  int seeds = 20;
-  int threads = 0;           // for the simulation
-  bool keep_images = false;  // the images take most of the disk
-  std::function<void(const std::string&)> log;
+struct AblationOutcome {
+  StudyOutcome study;
+  std::string table;  // ablation.md
 };
 
-// Writes DIR/ablation.csv (one row per seed) and DIR/ablation.md (the table);
-// returns the table's Markdown.
-core::Expected<std::string> RunAblation(const std::filesystem::path& out_dir,
-                                        const AblationOptions& options);
+// `options.spec` gives the scenario, the overrides, the number of seeds
+// (trials) and the first seed (base_seed); the sweep and the seed rule are
+// the ablation's own.
+core::Expected<AblationOutcome> RunAblation(MonteCarloOptions options);
 
 }  // namespace trisense::eval

@@ -195,7 +195,9 @@ std::string StudySpec::CellLabel(int cell) const {
 
 Status CheckSpec(const StudySpec& spec) {
   if (spec.trials < 1) return Status::Error("--trials must be at least 1");
-  if (spec.base_seed >= kSeedLimit) return Status::Error("--seed must be below 2^63");
+  if (spec.base_seed >= kSeedLimit ||
+      (spec.consecutive_seeds && spec.base_seed + spec.trials > kSeedLimit))
+    return Status::Error("the study's seeds must be below 2^63");
   TS_RETURN_IF_ERROR(CheckScenario(spec, spec.sets, ""));
   if (static_cast<double>(spec.Cells()) * spec.trials > 1e7)
     return Status::Error("the study has more than 10^7 trials");
@@ -233,6 +235,7 @@ json StudyIdentity(const StudySpec& spec) {
   return {{"scenario", scenario.ok() ? sim::FormatScenario(*scenario) : std::string()},
           {"trials_per_cell", spec.trials},
           {"base_seed", spec.base_seed},
+          {"seeds", spec.consecutive_seeds ? "consecutive" : "hashed"},
           {"set", sets},
           {"sweep", sweeps},
           {"vary", varies}};
@@ -243,7 +246,8 @@ TrialPlan PlanTrial(const StudySpec& spec, int trial) {
   p.trial = trial;
   p.cell = trial / spec.trials;
   p.replicate = trial % spec.trials;
-  p.seed = TrialSeed(spec.base_seed, p.replicate);
+  p.seed = spec.consecutive_seeds ? spec.base_seed + static_cast<std::uint64_t>(p.replicate)
+                                  : TrialSeed(spec.base_seed, p.replicate);
   p.overrides = spec.sets;
   for (const sim::Override& o : CellOverrides(spec, p.cell)) p.overrides.push_back(o);
   for (const Vary& v : spec.varies)

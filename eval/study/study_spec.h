@@ -53,6 +53,9 @@ struct StudySpec {
   std::vector<sim::Override> sets;
   std::vector<Sweep> sweeps;
   std::vector<Vary> varies;
+  // Seeds base, base + 1, ... instead of hashed from (base, replicate): for
+  // studies over named seeds (the ablation's "seeds 1-20").
+  bool consecutive_seeds = false;
 
   int Cells() const;
   int TotalTrials() const { return Cells() * trials; }
@@ -79,7 +82,8 @@ struct TrialPlan {
 };
 TrialPlan PlanTrial(const StudySpec& spec, int trial);
 
-// Seed of replicate r: a hash of (base, r), below 2^63 like every seed.
+// Seed of replicate r: a hash of (base, r), below 2^63 like every seed
+// (PlanTrial uses base + r instead for consecutive_seeds).
 std::uint64_t TrialSeed(std::uint64_t base_seed, int replicate);
 
 }  // namespace trisense::eval

@@ -5,3 +5,9 @@ trisense_test(NAME eval/stats/quantile SOURCES stats/quantile_test.cc DEPS trise
 trisense_test(NAME eval/study/study_spec SOURCES study/study_spec_test.cc DEPS trisense_eval_study LABELS unit)
 trisense_test(NAME eval/study/summary SOURCES study/summary_test.cc DEPS trisense_eval_study LABELS unit)
 trisense_test(NAME eval/study/montecarlo SOURCES study/montecarlo_test.cc DEPS trisense_eval_study trisense_core_io LABELS integration)
+trisense_test(NAME eval/study/slurm SOURCES study/slurm_test.cc DEPS trisense_eval_study trisense_core_io LABELS integration)
+# The accuracy gate of CI: its verdicts (gate.md, gate-junit.xml) stay in build/gate/.
+add_test(NAME eval/gate/accuracy
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gate/accuracy_gate.sh $<TARGET_FILE:trisense>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/gate)
+set_tests_properties(eval/gate/accuracy PROPERTIES LABELS integration TIMEOUT 1200)

@@ -18,6 +18,7 @@
 #include "core/io/image.h"
 #include "eval/study/trial_log.h"
 #include "tests/cli_runner.h"
+#include "tests/eval/study/study_results.h"
 
 extern char** environ;
 
@@ -31,22 +32,6 @@ using testing::RunCli;
 const std::string kStudy =
     "montecarlo " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --trials 4 --seed 11";
 
-// trial -> the record without what measures the machine rather than the method.
-std::map<int, json> Results(const fs::path& dir) {
-  std::map<int, json> out;
-  const TrialLog log = ReadTrialLog(dir / "trials.jsonl").value();
-  for (const TrialRecord& r : log.records) {
-    json j = r.ToJson();
-    j.erase("wall_s");
-    j.erase("rss_mb");
-    j["metrics"].erase("stage_wall_s");
-    j["metrics"].erase("fusion_wall_s");
-    EXPECT_FALSE(out.count(r.trial)) << "trial " << r.trial << " twice in " << dir;
-    out[r.trial] = j;
-  }
-  return out;
-}
-
 const fs::path& Reference() {
   static const fs::path dir = [] {
     const fs::path d = testing::TempDir("mc_reference") / "study";
@@ -58,7 +43,7 @@ const fs::path& Reference() {
 }
 
 TEST(MonteCarlo, WritesOneLinePerTrialAndASummary) {
-  const std::map<int, json> ref = Results(Reference());
+  const std::map<int, json> ref = StudyResults(Reference());
   ASSERT_EQ(ref.size(), 4u);
   std::set<std::uint64_t> seeds;
   for (const auto& [t, j] : ref) {
@@ -92,7 +77,7 @@ TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
     const testing::CliResult r = RunCli(kStudy + " --threads 1 --shard " + std::to_string(i) +
                                         "/2 --out " + (root / std::to_string(i)).string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_EQ(Results(root / std::to_string(i)).size(), 2u);
+    EXPECT_EQ(StudyResults(root / std::to_string(i)).size(), 2u);
   }
   // Slurm's array variables stand for --shard.
   const testing::CliResult slurm =
@@ -104,7 +89,7 @@ TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
                                       (root / "slurm").string() + " --out " +
                                       (root / "merged").string());
   ASSERT_EQ(m.code, 0) << m.err;
-  EXPECT_EQ(Results(root / "merged"), Results(Reference()));
+  EXPECT_EQ(StudyResults(root / "merged"), StudyResults(Reference()));
   EXPECT_TRUE(fs::exists(root / "merged/trials/000001/fused/tssm.csv"));  // linked
 
   // Missing, doubled and foreign trials are refused, naming them.
@@ -159,7 +144,7 @@ TEST(MonteCarlo, AKilledStudyResumesWithEveryTrialOnce) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find(std::to_string(partial.records.size()) + " resumed"), std::string::npos)
       << again.err;
-  EXPECT_EQ(Results(out), Results(Reference()));  // threads 1, killed, resumed == threads 2
+  EXPECT_EQ(StudyResults(out), StudyResults(Reference()));  // threads 1, killed, resumed == threads 2
   // Once more: nothing left to run, nothing appended.
   const testing::CliResult done = RunCli(kStudy + " --threads 1 --out " + out.string());
   EXPECT_EQ(done.code, 0);

@@ -131,6 +131,40 @@ TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
   EXPECT_DOUBLE_EQ(back->encoder.scale_error, 0.0123);
 }
 
+TEST(Scenario, GatesAreBoundsThatReadBack) {
+  const Scenario s = LoadScenarioText(kPlates +
+                                          "gates:\n  e_tri_pct.p95: {max: 0.9}\n"
+                                          "  success_rate: {min: 0.99}\n  x.mean: {min: 1, max: 2}\n",
+                                      "test.yaml", {})
+                         .value();
+  ASSERT_EQ(s.gates.size(), 3u);
+  EXPECT_EQ(s.gates[0].metric, "e_tri_pct.p95");
+  EXPECT_DOUBLE_EQ(*s.gates[0].max, 0.9);
+  EXPECT_FALSE(s.gates[0].min);
+  EXPECT_DOUBLE_EQ(*s.gates[1].min, 0.99);
+  const std::string text = FormatScenario(s);
+  EXPECT_EQ(FormatScenario(LoadScenarioText(text, "back.yaml", {}).value()), text);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {maximum: 0.9}\n").find("test.yaml:4: gates.e_tri_pct.p95.maximum"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {max: low}\n").find("expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: 0.9\n").find("expected {max"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates: [1]\n").find("gates"), std::string::npos);
+}
+
+TEST(Scenario, SeedsAreBelow2To63) {
+  EXPECT_EQ(ParseSeed("9223372036854775807", "--seed").value(), 9223372036854775807ULL);
+  EXPECT_EQ(ParseSeed("0", "--seed").value(), 0u);
+  for (const char* bad : {"-1", "9223372036854775808", "18446744073709551615", "1e3", "", " 1", "0x1"}) {
+    const auto r = ParseSeed(bad, "--seed");
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.status().message().find("--seed"), std::string::npos);
+  }
+  EXPECT_NE(ErrorOf(kPlates + "seed: 9223372036854775808\n").find("[0, 2^63)"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "seed: -1\n").find("seed"), std::string::npos);
+}
+
 TEST(Scenario, BuiltinDefaultIsPaperBridge) {
   core::Expected<Scenario> builtin = LoadScenario("", {});
   core::Expected<Scenario> file =
