@@ -12,6 +12,7 @@
 #include "core/gpr_events/gpr_events.h"
 #include "core/image_edges/plate_edges.h"
 #include "core/io/camera_dataset.h"
+#include "core/io/content_hash.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
 #include "core/io/rig.h"
@@ -20,6 +21,7 @@
 #include "core/sync/sync.h"
 #include "core/vo/vo_dataset.h"
 #include "core/vo/vo_import.h"
+#include "trisense_version.h"
 
 namespace trisense::core {
 
@@ -174,15 +176,28 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   s.rig = *rig;
   Expected<DztFile> dzt = ReadDzt(dataset / "gpr" / "line.dzt");
   if (!dzt.ok()) return dzt.status();
+  json warnings = json::array();
+  // What this fusion came from: evaluate checks it against the truth.
+  Expected<std::string> dataset_hash = DatasetHash(dataset);
+  if (!dataset_hash.ok()) return dataset_hash.status();
+  report["provenance"] = {{"dataset_hash", *dataset_hash},
+                          {"vo_import", options.vo_import},
+                          {"version", TRISENSE_VERSION}};
+  if (dzt->partial_scan_bytes > 0)
+    warnings.push_back("gpr/line.dzt: the last scan is cut short (" +
+                       std::to_string(dzt->partial_scan_bytes) + " bytes); its " +
+                       std::to_string(dzt->scans()) + " whole scans are used");
 
   const auto finish = [&](const std::string& reason) -> Expected<FusionSummary> {
     summary.ok = reason.empty();
     summary.reason = reason;
+    for (const json& w : warnings) summary.warnings.push_back(w.get<std::string>());
     summary.tssms = static_cast<int>(s.tssms.size());
     summary.wall_s = Since(start);
     report["status"] = summary.ok ? "ok" : "failed";
     if (!summary.ok) report["reason"] = reason;
     report["stages"] = stages;
+    report["warnings"] = warnings;
     report["wall_s"] = summary.wall_s;
     TS_RETURN_IF_ERROR(WriteTextFile(fused->path() / "fusion.json", report.dump(2) + "\n"));
     TS_RETURN_IF_ERROR(fused->Commit());

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/fusion/fusion_options.h"
 #include "core/io/status.h"
@@ -23,6 +24,7 @@ struct FusionSummary {
   int tssms = 0;               // matched three-sensor synchronisation moments
   double encoder_scale = 1.0;  // kappa: encoder distance / true distance (1 unless estimated)
   double wall_s = 0.0;
+  std::vector<std::string> warnings;  // also in fusion.json: what a user should know
 };
 
 // Runs the fusion on `dataset` and writes `out_dir`/fused. Bad input (a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <set>
 
@@ -157,11 +158,15 @@ Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::st
   size_t scan_bytes = 0;
   for (const DztHeader& h : file.headers) scan_bytes += word * static_cast<size_t>(h.rh_nsamp);
   const size_t data_bytes = bytes.size() - offset;
-  if (data_bytes % scan_bytes != 0) {
+  // A field copy cut short ends in a partial scan: read every whole one.
+  if (data_bytes > 0 && data_bytes < scan_bytes) {
     return Status::Error(name + ": data: " + std::to_string(data_bytes) +
-                         " bytes is not a whole number of scans of " + std::to_string(scan_bytes) +
+                         " bytes, less than one scan of " + std::to_string(scan_bytes) +
                          " bytes (rh_nsamp, rh_bits, rh_nchan)");
   }
+  if (data_bytes / scan_bytes > static_cast<size_t>(std::numeric_limits<int>::max()))
+    return Status::Error(name + ": data: more than 2^31 scans");
+  file.partial_scan_bytes = data_bytes % scan_bytes;
   const int scans = static_cast<int>(data_bytes / scan_bytes);
   const std::int64_t zero = Offset(first->rh_bits);
   for (const DztHeader& h : file.headers) {

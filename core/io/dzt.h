@@ -54,6 +54,7 @@ struct DztFile {
   std::vector<DztHeader> headers;   // one per channel
   std::vector<Radargram> channels;  // one per channel
   std::vector<int> marks;           // scans carrying a user mark (from channel 0)
+  size_t partial_scan_bytes = 0;    // a last scan cut short (a copy that stopped), not read
 
   int scans() const { return channels.empty() ? 0 : channels[0].scans; }
   // Sample interval of channel c, ns.

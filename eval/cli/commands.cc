@@ -72,9 +72,23 @@ core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario,
   return core::WriteTextFile(out / "run.json", info.dump(2) + "\n");
 }
 
-int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads,
+// What a run folder holds; `simulate` and `run` replace it only when forced,
+// so old results are never left beside a new survey.
+const char* const kRunOutputs[] = {"dataset", "truth",    "fused",  "metrics.json",
+                                   "run.json", "scenario.resolved.yaml", "report", "viewer"};
+
+int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, bool force,
                  const std::string& command) {
   std::error_code ec;
+  std::string held;
+  for (const char* name : kRunOutputs) {
+    if (fs::exists(out / name)) held += (held.empty() ? "" : ", ") + std::string(name);
+  }
+  if (!held.empty() && !force)
+    return Fail(out.string() + " already holds a run (" + held +
+                    "); --force replaces it, or choose another --out",
+                kExitBadInput);
+  for (const char* name : kRunOutputs) fs::remove_all(out / name, ec);
   fs::create_directories(out, ec);
   if (ec) return Fail(out.string() + ": cannot create folder: " + ec.message(), kExitBadInput);
   const core::Status info = WriteRunInfo(out, scenario, command);
@@ -101,7 +115,7 @@ int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads
 int RunSimulate(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
-  return SimulateInto(*scenario, args.out, args.threads, "simulate");
+  return SimulateInto(*scenario, args.out, args.threads, args.force, "simulate");
 }
 
 int RunKeys() {
@@ -135,6 +149,8 @@ int RunFuse(const FuseArgs& args) {
       });
   progress.Finish();
   if (!summary.ok()) return Fail(summary.status().message(), kExitBadInput);
+  for (const std::string& w : summary->warnings)
+    std::fprintf(stderr, "trisense: warning: %s\n", w.c_str());
   std::fprintf(stderr, "fused %s: %d of %d frames tracked, %d keyframes, %d points -> %s/fused\n",
                args.dataset.c_str(), summary->vo.tracked, summary->vo.frames, summary->vo.keyframes,
                summary->vo.points, args.out.c_str());
@@ -177,6 +193,11 @@ int RunRadargram(const RadargramArgs& args) {
   if (!checked.ok()) return Fail(checked.message(), kExitBadInput);
   core::Expected<core::DztFile> file = core::ReadDzt(args.dzt);
   if (!file.ok()) return Fail(file.status().message(), kExitBadInput);
+  if (file->partial_scan_bytes > 0)
+    std::fprintf(stderr,
+                 "trisense: warning: %s: the last scan is cut short (%zu bytes); showing the %d "
+                 "whole scans\n",
+                 args.dzt.c_str(), file->partial_scan_bytes, file->scans());
   const core::Expected<core::Bscan> b = core::ProcessForDisplay(*file, args.channel, chain);
   if (!b.ok()) return Fail(args.dzt + ": " + b.status().message(), kExitBadInput);
   const core::DztHeader& h = file->headers[args.channel];
@@ -216,7 +237,7 @@ void PrintTableI(const nlohmann::ordered_json& m) {
 int RunRun(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
-  const int code = SimulateInto(*scenario, args.out, args.threads, "run");
+  const int code = SimulateInto(*scenario, args.out, args.threads, args.force, "run");
   if (code != 0) return code;
   core::FusionOptions options;
   options.use_plate_size = scenario->fusion.use_plate_size;

@@ -19,6 +19,7 @@ struct SimulateArgs {
   std::optional<std::string> seed;  // checked by sim::ParseSeed
   std::vector<std::string> sets;  // key=value
   int threads = 0;
+  bool force = false;  // replace a run already in `out`
 };
 
 int RunSimulate(const SimulateArgs& args);

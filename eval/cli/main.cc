@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   simulate->add_option("--seed", sim_args.seed, "seed (overrides the scenario's)");
   simulate->add_option("--set", sim_args.sets, "override a scenario key: --set camera.fps=10");
   simulate->add_option("--threads", sim_args.threads, "worker threads (0: all cores)");
+  simulate->add_flag("--force", sim_args.force, "replace a run already in the folder");
 
   SimulateArgs run_args;
   CLI::App* run =
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_args.sets,
                   "override a scenario key: --set encoder.scale_error=0.015");
   run->add_option("--threads", run_args.threads, "worker threads (0: all cores)");
+  run->add_flag("--force", run_args.force, "replace a run already in the folder");
 
   FuseArgs fuse_args;
   CLI::App* fuse = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");

@@ -6,10 +6,12 @@
 #include <map>
 
 #include "core/geometry/alignment.h"
+#include "core/io/content_hash.h"
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
 #include "eval/stats/quantile.h"
+#include "trisense_version.h"
 
 namespace trisense::eval {
 
@@ -88,6 +90,25 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["e_max_pct"] = has_span ? (*truth)["e_max_pct"] : json(nullptr);
   Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
   if (!fusion.ok()) return fusion.status();
+  // Only a fused/ made from the dataset this truth describes is scored.
+  const std::string made_from =
+      (*fusion).value("provenance", json::object()).value("dataset_hash", std::string());
+  const std::string described = (*truth).value("dataset_hash", std::string());
+  if (made_from.empty() || described.empty())
+    return Status::Error((made_from.empty() ? fused_dir / "fusion.json" : truth_dir / "truth.json")
+                             .string() +
+                         ": no dataset_hash (written by an older trisense?); run it again");
+  if (made_from != described)
+    return Status::Error(fused_dir.string() + " was made from another dataset (" + made_from +
+                         ") than " + truth_dir.string() + " describes (" + described +
+                         "); fuse that dataset again");
+  Expected<std::string> truth_hash = core::FolderHash(truth_dir);
+  if (!truth_hash.ok()) return truth_hash.status();
+  m["provenance"] = {{"dataset_hash", described},
+                     {"truth_hash", *truth_hash},
+                     {"scenario", (*truth).value("scenario", std::string())},
+                     {"seed", (*truth).value("seed", json())},
+                     {"version", TRISENSE_VERSION}};
   const auto fail = [&](const std::string& reason) {
     m["e_tri_m"] = nullptr;
     m["e_tri_pct"] = nullptr;

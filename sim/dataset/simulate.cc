@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/camera_dataset.h"
+#include "core/io/content_hash.h"
 #include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
@@ -282,8 +283,14 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   TS_RETURN_IF_ERROR(
       core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario)));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "tssm.csv", FormatTssm(crossings)));
-  const nlohmann::ordered_json summary_json =
+  nlohmann::ordered_json summary_json =
       TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());
+  // The dataset this truth describes; evaluate refuses a fused/ made from another.
+  const Expected<std::string> dataset_hash = core::DatasetHash(dataset->path());
+  if (!dataset_hash.ok()) return dataset_hash.status();
+  summary_json["dataset_hash"] = *dataset_hash;
+  summary_json["seed"] = scenario.seed;
+  summary_json["scenario"] = scenario.name;
   TS_RETURN_IF_ERROR(
       core::WriteTextFile(truth->path() / "truth.json", summary_json.dump(2) + "\n"));
   if (options.progress) options.progress("gpr", 1, 1);

@@ -48,7 +48,7 @@ DztFile Sample(int bits, int channels, int scans, int samples) {
 }
 
 TEST(Dzt, ReadsTheRealSir3000File) {
-  if (!fs::exists(kRealFile)) GTEST_SKIP() << "no ../shared/data/gssi here";
+  ASSERT_TRUE(fs::exists(kRealFile)) << "../shared/data/gssi is part of every checkout";
   Expected<DztFile> f = ReadDzt(kRealFile);
   ASSERT_TRUE(f.ok()) << f.status().message();
   ASSERT_EQ(f->headers.size(), 1u);
@@ -66,7 +66,7 @@ TEST(Dzt, ReadsTheRealSir3000File) {
 }
 
 TEST(Dzt, RealFileRoundTripsThroughTheWriter) {
-  if (!fs::exists(kRealFile)) GTEST_SKIP() << "no ../shared/data/gssi here";
+  ASSERT_TRUE(fs::exists(kRealFile)) << "../shared/data/gssi is part of every checkout";
   const DztFile f = ReadDzt(kRealFile).value();
   const std::vector<std::uint8_t> bytes = EncodeDzt(f).value();
   const DztFile back = ParseDzt(bytes, "re-encoded").value();
@@ -118,6 +118,20 @@ void ExpectError(std::vector<std::uint8_t> bytes, const std::string& field) {
   EXPECT_NE(f.status().message().find(field), std::string::npos) << f.status().message();
 }
 
+// A copy cut short mid-scan: the whole scans are read, the tail is reported.
+TEST(Dzt, APartialLastScanIsDroppedNotTheFile) {
+  const DztFile full = Sample(16, 2, 10, 32);
+  std::vector<std::uint8_t> b = EncodeDzt(full).value();
+  b.resize(b.size() - 40);  // scan 9 of 2 x 32 16-bit samples loses 40 of its 128 bytes
+  const DztFile cut = ParseDzt(b, "cut.dzt").value();
+  EXPECT_EQ(cut.scans(), 9);
+  EXPECT_EQ(cut.partial_scan_bytes, 88u);
+  for (int s = 0; s < 9; ++s) {
+    for (int k = 2; k < 32; ++k) ASSERT_EQ(cut.channels[1].At(s, k), full.channels[1].At(s, k));
+  }
+  EXPECT_EQ(ParseDzt(EncodeDzt(full).value(), "whole.dzt").value().partial_scan_bytes, 0u);
+}
+
 TEST(Dzt, MalformedFilesAreNamedErrors) {
   const std::vector<std::uint8_t> good = EncodeDzt(Sample(16, 1, 10, 32)).value();
   ExpectError(std::vector<std::uint8_t>(good.begin(), good.begin() + 500), "short header");
@@ -136,8 +150,8 @@ TEST(Dzt, MalformedFilesAreNamedErrors) {
   b[6] = 12;
   ExpectError(b, "rh_bits");
   b = good;
-  b.pop_back();
-  ExpectError(b, "not a whole number of scans");
+  b.resize(1024 + 31);  // less than one scan of 32 16-bit samples
+  ExpectError(b, "less than one scan");
   b = good;
   b[52] = 0;
   b[53] = 0;
@@ -177,9 +191,17 @@ TEST(Dzt, FuzzedFilesNeverCrash) {
     Expected<DztFile> f = ParseDzt(b, "fuzz");
     if (f.ok()) {
       ++parsed;
-      size_t expected = 0;
-      for (const Radargram& r : f->channels) expected += r.data.size();
-      EXPECT_GT(expected + 1, 0u);
+      // What was read is what the file holds: every channel scans x samples,
+      // and the scans, with any partial tail, fit in the bytes there are.
+      size_t scan_bytes = 0;
+      for (size_t c = 0; c < f->channels.size(); ++c) {
+        const Radargram& r = f->channels[c];
+        ASSERT_EQ(r.data.size(), static_cast<size_t>(r.samples) * r.scans);
+        ASSERT_EQ(r.scans, f->channels[0].scans);
+        scan_bytes += static_cast<size_t>(r.samples) * (f->headers[c].rh_bits / 8);
+      }
+      ASSERT_LE(scan_bytes * f->scans() + f->partial_scan_bytes, b.size());
+      ASSERT_LT(f->partial_scan_bytes, scan_bytes);
     } else {
       ++rejected;
       EXPECT_FALSE(f.status().message().empty());

@@ -89,6 +89,32 @@ TEST(CliErrors, SetOverridesAreChecked) {
   EXPECT_FALSE(fs::exists(out / "dataset"));
 }
 
+TEST(CliErrors, OneSeedRuleEverywhere) {
+  const fs::path out = testing::TempDir("cli_out_seed");
+  const std::string scenario = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml";
+  for (const std::string& args : std::vector<std::string>{
+           "simulate " + scenario + " --seed -1", "run --seed 9223372036854775808",
+        "run --set seed=-1", "run --seed 1e3", "montecarlo --trials 2 --seed -1",
+        "ablation --seeds 2 --first-seed -1", "ablation --seeds 2 --first-seed 18446744073709551615"}) {
+    const Result r = RunCli(args + " --out " + (out / "x").string());
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("seed"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ":\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out / "x"));
+}
+
+TEST(CliErrors, UnknownCommandsAreNamedWithTheList) {
+  const Result r = RunCli("simlate scenarios/straight_line.yaml --out /tmp/x");
+  ExpectOneLineError(r, "unknown command 'simlate'");
+  for (const char* command : {"simulate", "run", "fuse", "evaluate", "montecarlo", "merge", "gate",
+                              "report", "ablation", "keys", "radargram"})
+    EXPECT_NE(r.err.find(command), std::string::npos) << command;
+  const Result help = RunCli("help");
+  EXPECT_EQ(help.code, 0) << help.err;
+  EXPECT_EQ(RunCli("").code, 2);  // no command at all
+}
+
 TEST(CliErrors, MissingScenarioFileIsNamed) {
   const fs::path out = testing::TempDir("cli_out_missing") / "run";
   ExpectOneLineError(RunCli("simulate /nonexistent/x.yaml --out " + out.string()),

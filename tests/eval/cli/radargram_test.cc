@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/io/file_util.h"
 #include "core/io/image.h"
 #include "tests/test_util.h"
 
@@ -21,7 +22,7 @@ int RunCli(const std::string& args) {
 }
 
 TEST(RadargramCli, DrawsTheSir3000File) {
-  if (!fs::exists(kRealFile)) GTEST_SKIP() << "no ../shared/data/gssi here";
+  ASSERT_TRUE(fs::exists(kRealFile)) << "../shared/data/gssi is part of every checkout";
   const fs::path png = testing::TempDir("radargram") / "real.png";
   ASSERT_EQ(RunCli("radargram " + kRealFile.string() + " --out " + png.string()), 0);
   core::Expected<core::ImageRgb8> img = core::ReadPng(png);
@@ -44,16 +45,34 @@ TEST(RadargramCli, DrawsTheSir3000File) {
 
 TEST(RadargramCli, BadInputIsExitCode2) {
   const fs::path dir = testing::TempDir("radargram_bad");
-  EXPECT_EQ(RunCli("radargram /nonexistent.dzt --out " + (dir / "x.png").string()), 2);
-  if (fs::exists(kRealFile)) {
-    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --channel 3 --out " +
-                     (dir / "x.png").string()),
-              2);
-    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --time-zero 9999 --out " +
-                     (dir / "x.png").string()),
-              2);
+  const std::string out = " --out " + (dir / "x.png").string();
+  EXPECT_EQ(RunCli("radargram /nonexistent.dzt" + out), 2);
+  ASSERT_TRUE(fs::exists(kRealFile));
+  for (const char* option : {"--channel 3", "--time-zero 9999", "--time-zero soon", "--clip 0",
+                             "--clip -5", "--clip 150", "--dewow -3", "--tpow 50", "--tpow -1",
+                             "--agc -2"}) {
+    EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " " + option + out), 2) << option;
   }
   EXPECT_FALSE(fs::exists(dir / "x.png"));
+  // The format is the extension's: a PNG is never written under another name.
+  EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " --out " + (dir / "x.jpg").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "x.jpg"));
+}
+
+TEST(RadargramCli, AFileCutShortShowsItsWholeScans) {
+  const fs::path dir = testing::TempDir("radargram_cut");
+  std::string bytes = core::ReadTextFile(kRealFile).value();
+  bytes.resize(bytes.size() - 300);  // the copy stopped inside the last scan
+  ASSERT_TRUE(core::WriteTextFile(dir / "cut.dzt", bytes).ok());
+  const std::string cmd = std::string(TRISENSE_CLI) + " radargram " + (dir / "cut.dzt").string() +
+                          " --out " + (dir / "cut.png").string() + " 2>" + (dir / "err").string();
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  const std::string err = core::ReadTextFile(dir / "err").value();
+  EXPECT_NE(err.find("warning: " + (dir / "cut.dzt").string() + ": the last scan is cut short"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("1039 scans"), std::string::npos) << err;
+  EXPECT_EQ(core::ReadPng(dir / "cut.png").value().width, 1039 + 140);
 }
 
 }  // namespace

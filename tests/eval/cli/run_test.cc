@@ -13,6 +13,8 @@
 #include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
+
+#include <Eigen/Core>
 #include "tests/test_util.h"
 
 namespace trisense::eval {
@@ -65,9 +67,18 @@ TEST(Run, MetricsOfDesignSection5) {
                 100.0 * m[std::string(e) + "_m"].get<double>() / d, 1e-9)
         << e;
   }
-  // The wheel-only error is the simulator's own (truth.json), the fused one beats it.
-  const json truth = ReadJson(StraightRun() / "truth/truth.json");
-  EXPECT_NEAR(m["e_wheel_m"].get<double>(), truth["e_wheel_m"].get<double>(), 1e-9);
+  // Eq. (12) recomputed from the true crossings: the encoder's distance
+  // between the outer edges against the tape-measure distance.
+  const core::CsvTable tssm =
+      core::CsvTable::Read(StraightRun() / "truth/tssm.csv", {"l_m", "x_m", "y_m", "z_m"}).value();
+  const auto at = [&](size_t r) {
+    return Eigen::Vector3d(*tssm.Double(r, "x_m"), *tssm.Double(r, "y_m"), *tssm.Double(r, "z_m"));
+  };
+  const size_t last = tssm.rows() - 1;
+  const double d_gt = (at(last) - at(0)).norm();
+  EXPECT_NEAR(m["d_gt_m"].get<double>(), d_gt, 1e-9);
+  EXPECT_NEAR(m["e_wheel_m"].get<double>(),
+              std::abs(*tssm.Double(last, "l_m") - *tssm.Double(0, "l_m") - d_gt), 1e-9);
   EXPECT_LT(m["e_tri_pct"].get<double>(), m["e_wheel_pct"].get<double>());
   EXPECT_EQ(m["tssm_true"], 4);
   EXPECT_EQ(m["tssm_missed"], 0);
@@ -91,11 +102,17 @@ TEST(Run, FusedOutputs) {
   // Per-stage wall times; the optimisation no slower than the VO.
   const json f = ReadJson(fused / "fusion.json");
   EXPECT_EQ(f["status"], "ok");
+  // The stages' wall times are parts of the whole: each positive, together
+  // no more than the fusion's.
+  double stages_s = 0.0;
   for (const char* stage : {"vo", "gpr_events", "image_edges", "virtual_poses", "correspondence",
                             "scale", "sync", "optimize", "georef"}) {
     ASSERT_TRUE(f["stages"][stage]["wall_s"].is_number()) << stage;
-    EXPECT_GE(f["stages"][stage]["wall_s"].get<double>(), 0.0) << stage;
+    EXPECT_GT(f["stages"][stage]["wall_s"].get<double>(), 0.0) << stage;
+    stages_s += f["stages"][stage]["wall_s"].get<double>();
   }
+  EXPECT_LE(stages_s, f["wall_s"].get<double>());
+  EXPECT_GT(stages_s, 0.5 * f["wall_s"].get<double>());
   EXPECT_LE(f["stages"]["optimize"]["wall_s"].get<double>(),
             f["stages"]["vo"]["wall_s"].get<double>());
 }
@@ -107,6 +124,80 @@ TEST(Run, EvaluateReproducesTheMetrics) {
   EXPECT_EQ(r.code, 0) << r.err;
   json after = ReadJson(dir / "metrics.json");
   EXPECT_EQ(after, before);
+}
+
+// The files of a fused/ folder that must not depend on anything but the dataset.
+const char* const kFusedFiles[] = {"vo_trajectory.tum", "vo_frames.csv", "camera_trajectory.tum",
+                                   "gpr_scans.csv", "tssm.csv", "landmarks.ply"};
+
+json WithoutTimes(json m) {
+  m.erase("stage_wall_s");
+  m.erase("fusion_wall_s");
+  return m;
+}
+
+TEST(Run, ProvenanceTiesResultsToTheirDataset) {
+  const json m = ReadJson(StraightRun() / "metrics.json");
+  const json f = ReadJson(StraightRun() / "fused/fusion.json");
+  const std::string hash = m["provenance"]["dataset_hash"];
+  EXPECT_EQ(hash.rfind("h64:", 0), 0u);
+  EXPECT_EQ(f["provenance"]["dataset_hash"], hash);
+  EXPECT_EQ(ReadJson(StraightRun() / "truth/truth.json")["dataset_hash"], hash);
+  EXPECT_EQ(m["provenance"]["seed"], 3);
+  EXPECT_EQ(m["provenance"]["scenario"], "straight_line");
+  EXPECT_FALSE(m["provenance"]["truth_hash"].get<std::string>().empty());
+
+  // Another seed simulated beside the old fused/: evaluate refuses to score it.
+  const fs::path other = testing::TempDir("run_other") / "run";
+  Result r = RunCli("simulate " + kStraight + " --seed 4 --out " + other.string() +
+                    " --set camera.width_px=320 --set camera.height_px=240");
+  ASSERT_EQ(r.code, 0) << r.err;
+  fs::copy(StraightRun() / "fused", other / "fused", fs::copy_options::recursive);
+  r = RunCli("evaluate " + other.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("was made from another dataset"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(other / "metrics.json"));
+
+  // A folder that holds a run is not simulated into without --force, and
+  // --force removes every old output first.
+  r = RunCli("simulate " + kStraight + " --seed 5 --out " + other.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("already holds a run (dataset, truth, fused"), std::string::npos) << r.err;
+  r = RunCli("simulate " + kStraight + " --seed 5 --force --out " + other.string() +
+             " --set camera.width_px=320 --set camera.height_px=240");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(other / "fused"));
+  EXPECT_EQ(ReadJson(other / "truth/truth.json")["seed"], 5);
+}
+
+TEST(Run, FusesTheSameWithNoTruthInReach) {
+  const fs::path away = testing::TempDir("run_away");
+  fs::copy(StraightRun() / "dataset", away / "dataset", fs::copy_options::recursive);
+  const Result r = RunCli("fuse " + (away / "dataset").string() + " --out " + away.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* file : kFusedFiles) {
+    EXPECT_EQ(core::ReadTextFile(away / "fused" / file).value(),
+              core::ReadTextFile(StraightRun() / "fused" / file).value())
+        << file;
+  }
+}
+
+TEST(Run, TheSameSeedGivesTheSameFilesForAnyThreadCount) {
+  const fs::path root = testing::TempDir("run_threads");
+  for (const char* threads : {"1", "2"}) {
+    const Result r = RunCli("run " + kStraight + " --seed 3 --threads " + threads + " --out " +
+                            (root / threads).string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_EQ(WithoutTimes(ReadJson(root / "1/metrics.json")),
+            WithoutTimes(ReadJson(root / "2/metrics.json")));
+  EXPECT_EQ(WithoutTimes(ReadJson(root / "1/metrics.json")),
+            WithoutTimes(ReadJson(StraightRun() / "metrics.json")));
+  for (const char* file : kFusedFiles) {
+    EXPECT_EQ(core::ReadTextFile(root / "1/fused" / file).value(),
+              core::ReadTextFile(root / "2/fused" / file).value())
+        << file;
+  }
 }
 
 TEST(Run, PlatesNeverCrossedFailWithAReason) {

@@ -29,13 +29,34 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using testing::RunCli;
 
-const std::string kStudy =
-    "montecarlo " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --trials 4 --seed 11";
+// straight_line without its gates: block, so the gate tests below hold only
+// the bounds they give.
+std::string StraightWithoutGates() {
+  static const std::string path = [] {
+    std::string text =
+        core::ReadTextFile(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml")
+            .value();
+    text = text.substr(0, text.find("\ngates:") + 1);
+    const fs::path file = testing::TempDir("mc_scenario") / "straight_line.yaml";
+    EXPECT_TRUE(core::WriteTextFile(file, text).ok());
+    return file.string();
+  }();
+  return path;
+}
+
+const std::string kStudy = "montecarlo STRAIGHT --trials 4 --seed 11";
+
+// The study command with its scenario file filled in.
+std::string Study(const std::string& more) {
+  std::string cmd = kStudy;
+  cmd.replace(cmd.find("STRAIGHT"), 8, StraightWithoutGates());
+  return cmd + " " + more;
+}
 
 const fs::path& Reference() {
   static const fs::path dir = [] {
     const fs::path d = testing::TempDir("mc_reference") / "study";
-    const testing::CliResult r = RunCli(kStudy + " --threads 2 --out " + d.string());
+    const testing::CliResult r = RunCli(Study("--threads 2 --out " + d.string()));
     EXPECT_EQ(r.code, 0) << r.err;
     return d;
   }();
@@ -74,14 +95,14 @@ TEST(MonteCarlo, WritesOneLinePerTrialAndASummary) {
 TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
   const fs::path root = testing::TempDir("mc_shards");
   for (int i = 0; i < 2; ++i) {
-    const testing::CliResult r = RunCli(kStudy + " --threads 1 --shard " + std::to_string(i) +
-                                        "/2 --out " + (root / std::to_string(i)).string());
+    const testing::CliResult r = RunCli(Study("--threads 1 --shard " + std::to_string(i) + "/2 --out " +
+                                              (root / std::to_string(i)).string()));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(StudyResults(root / std::to_string(i)).size(), 2u);
   }
   // Slurm's array variables stand for --shard.
   const testing::CliResult slurm =
-      RunCli(kStudy + " --threads 1 --out " + (root / "slurm").string(),
+      RunCli(Study("--threads 1 --out " + (root / "slurm").string()),
              "SLURM_ARRAY_TASK_ID=7 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=6");
   ASSERT_EQ(slurm.code, 0) << slurm.err;
   EXPECT_EQ(testing::ReadJsonFile(root / "slurm/study.json")["shard"]["index"], 1);
@@ -110,7 +131,7 @@ TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
 // clean up) once it has finished its first trial.
 void KillAfterFirstTrial(const fs::path& out) {
   std::vector<std::string> words = {TRISENSE_CLI};
-  std::istringstream ss(kStudy + " --threads 1 --out " + out.string());
+  std::istringstream ss(Study("--threads 1 --out " + out.string()));
   for (std::string w; ss >> w;) words.push_back(w);
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
@@ -140,19 +161,19 @@ TEST(MonteCarlo, AKilledStudyResumesWithEveryTrialOnce) {
   EXPECT_FALSE(partial.torn_tail);
   ASSERT_GE(partial.records.size(), 1u);
   ASSERT_LT(partial.records.size(), 4u) << "the study finished before it was killed";
-  const testing::CliResult again = RunCli(kStudy + " --threads 1 --out " + out.string());
+  const testing::CliResult again = RunCli(Study("--threads 1 --out " + out.string()));
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find(std::to_string(partial.records.size()) + " resumed"), std::string::npos)
       << again.err;
   EXPECT_EQ(StudyResults(out), StudyResults(Reference()));  // threads 1, killed, resumed == threads 2
   // Once more: nothing left to run, nothing appended.
-  const testing::CliResult done = RunCli(kStudy + " --threads 1 --out " + out.string());
+  const testing::CliResult done = RunCli(Study("--threads 1 --out " + out.string()));
   EXPECT_EQ(done.code, 0);
   EXPECT_NE(done.err.find("(0 run now, 4 resumed)"), std::string::npos) << done.err;
   EXPECT_EQ(ReadTrialLog(out / "trials.jsonl").value().records.size(), 4u);
   // Another study into the same folder is refused, naming what differs.
   const testing::CliResult other =
-      RunCli(kStudy + " --threads 1 --set camera.fps=6 --out " + out.string());
+      RunCli(Study("--threads 1 --set camera.fps=6 --out " + out.string()));
   EXPECT_EQ(other.code, 2);
   EXPECT_NE(other.err.find("holds another study (its set differs)"), std::string::npos)
       << other.err;

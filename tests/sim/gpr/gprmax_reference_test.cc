@@ -166,7 +166,7 @@ BScan Model(const nlohmann::json& meta, bool with_plate, const GprCalibration& c
 class GprmaxReference : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(kDir / "meta.json")) GTEST_SKIP() << "no ../shared/data/gprmax here";
+    ASSERT_TRUE(fs::exists(kDir / "meta.json")) << "../shared/data/gprmax is part of every checkout";
     reference_ = LoadReference(&meta_);
   }
   nlohmann::json meta_;

@@ -1,0 +1,27 @@
+#pragma once
+// Content hashes that tie results to their inputs: fusion.json and
+// metrics.json record the hash of the dataset they came from (and the
+// truth's), so a fused/ folder is never scored against another survey's
+// truth. Not cryptographic: a fast 64-bit mix of names and bytes.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+// "h64:<16 hex digits>" over each file's path (relative to `root`, as given)
+// and its bytes, in the order given. A missing file is an error.
+Expected<std::string> HashFiles(const std::filesystem::path& root,
+                                const std::vector<std::string>& files);
+
+// The identity of a dataset folder (DESIGN.md section 3): calib.yaml,
+// frames.csv, every image frames.csv names, the DZT and rig.yaml.
+Expected<std::string> DatasetHash(const std::filesystem::path& dataset);
+
+// The identity of a truth folder: every regular file in it, by name.
+Expected<std::string> FolderHash(const std::filesystem::path& folder);
+
+}  // namespace trisense::core
