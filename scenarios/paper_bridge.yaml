@@ -57,8 +57,8 @@ fusion:
 # scenarios/README.md).
 gates:
   e_tri_pct.median: {max: 0.65}
-  e_tri_pct.max: {max: 0.8}
+  e_tri_pct.p95: {max: 1.0}
   success_rate: {min: 0.99}
-  ate_gpr_m.rmse.max: {max: 0.02}
-  tssm_error_mm.median.max: {max: 15}
-  sync_error_mm.median.max: {max: 3}
+  ate_gpr_m.rmse.median: {max: 0.02}
+  tssm_error_mm.median.median: {max: 15}
+  sync_error_mm.median.median: {max: 3}

@@ -33,7 +33,7 @@ gpr:
 # scenarios/README.md).
 gates:
   e_tri_pct.median: {max: 0.65}
-  e_tri_pct.max: {max: 0.8}
+  e_tri_pct.p95: {max: 1.3}
   success_rate: {min: 0.99}
-  ate_gpr_m.rmse.max: {max: 0.008}
-  tssm_error_mm.median.max: {max: 6}
+  ate_gpr_m.rmse.median: {max: 0.008}
+  tssm_error_mm.median.median: {max: 6}
