@@ -1,11 +1,14 @@
 # The two commands a newcomer runs (README.md):
 #   make demo    installs what is missing, builds Release, runs the paper's
 #                bridge deck end to end and prints the Table-I-style result
-#   make check   the same set-up, then the test suite through ctest
+#   make check   the same set-up, then the test suite through ctest, the unit
+#                tests again under AddressSanitizer + UBSan, and each libFuzzer
+#                target for FUZZ_SECONDS
 # Both are idempotent. `make check-all` also runs the tests labelled slow.
 
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= runs/demo
+FUZZ_SECONDS ?= 60
 
 .PHONY: all setup configure build demo check check-all bench clean
 
@@ -21,10 +24,16 @@ build: configure
 	@cmake --build --preset release -j $(JOBS)
 
 demo: build
-	@build/trisense run --out $(DEMO_DIR)
+	@build/trisense run --force --out $(DEMO_DIR)
 
 check: build
 	@ctest --preset release -j $(JOBS) -LE slow
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS) --target unit_tests
+	@ctest --preset asan -j $(JOBS)
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz -j $(JOBS)
+	@tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
 check-all: build
 	@ctest --preset release -j $(JOBS)
@@ -33,4 +42,4 @@ bench: build
 	@for b in build/bench/bench_*; do $$b; done
 
 clean:
-	@rm -rf build build-debug build-asan
+	@rm -rf build build-debug build-asan build-fuzz

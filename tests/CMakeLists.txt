@@ -3,3 +3,9 @@
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(robustness)
+
+# `unit_tests` builds the unit-labelled executables only: what the sanitizer
+# build of `make check` runs (ctest --preset asan -L unit).
+get_property(unit_tests GLOBAL PROPERTY TRISENSE_UNIT_TESTS)
+add_custom_target(unit_tests DEPENDS ${unit_tests})

@@ -1,5 +1,7 @@
 #include "core/io/camera_dataset.h"
 
+#include <cmath>
+
 #include "core/io/csv.h"
 #include "core/io/yaml_util.h"
 
@@ -23,6 +25,8 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   if (!root->IsMap()) return Status::Error(file + ": expected a map of calibration keys");
+  TS_RETURN_IF_ERROR(CheckYamlKeys(
+      file, *root, {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "fps"}));
   CameraModel c;
   Expected<int> w = YamlInt(file, *root, "width");
   if (!w.ok()) return w.status();
@@ -30,7 +34,8 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
   if (!h.ok()) return h.status();
   c.width = *w;
   c.height = *h;
-  if (c.width <= 0 || c.height <= 0) return Status::Error(file + ": width and height must be > 0");
+  if (c.width <= 0 || c.height <= 0 || c.width > 16384 || c.height > 16384)
+    return Status::Error(file + ": width and height must be in [1, 16384] px");
   double* fields[] = {&c.fx, &c.fy, &c.cx, &c.cy, &c.k1, &c.k2, &c.p1, &c.p2, &c.fps};
   const char* names[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "fps"};
   for (size_t i = 0; i < std::size(fields); ++i) {
@@ -40,6 +45,11 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
   }
   if (c.fx <= 0 || c.fy <= 0) return Status::Error(file + ": fx and fy must be > 0");
   if (c.fps <= 0) return Status::Error(file + ": fps must be > 0");
+  if (c.cx < 0 || c.cx > c.width || c.cy < 0 || c.cy > c.height)
+    return Status::Error(file + ": cx, cy: the principal point must lie in the image");
+  for (double k : {c.k1, c.k2, c.p1, c.p2}) {
+    if (std::abs(k) > 10.0) return Status::Error(file + ": k1, k2, p1, p2 must be in [-10, 10]");
+  }
   return c;
 }
 
@@ -65,7 +75,14 @@ Expected<std::vector<FrameRecord>> ReadFrames(const std::filesystem::path& path)
       return Status::Error(path.string() + ": row " + std::to_string(r + 2) +
                            ": t_s must increase");
     }
-    frames.push_back({static_cast<int>(*index), *t, *table->String(r, "file")});
+    if (*index < 0 || *index > 100000000 || (!frames.empty() && *index <= frames.back().index))
+      return Status::Error(path.string() + ": row " + std::to_string(r + 2) +
+                           ": index must increase from 0");
+    const std::string file = *table->String(r, "file");
+    if (file.empty() || file[0] == '/' || file.find("..") != std::string::npos)
+      return Status::Error(path.string() + ": row " + std::to_string(r + 2) +
+                           ": file must be a path inside camera/");
+    frames.push_back({static_cast<int>(*index), *t, file});
   }
   return frames;
 }

@@ -1,5 +1,7 @@
 #include "core/io/csv.h"
 
+#include <cmath>
+
 #include <charconv>
 #include <cstdio>
 #include <sstream>
@@ -31,9 +33,14 @@ Expected<CsvTable> CsvTable::Read(const std::filesystem::path& path,
                                   const std::vector<std::string>& required) {
   Expected<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
+  return Parse(*text, path.string(), required);
+}
+
+Expected<CsvTable> CsvTable::Parse(const std::string& text, const std::string& name,
+                                   const std::vector<std::string>& required) {
   CsvTable table;
-  table.path_ = path.string();
-  std::istringstream in(*text);
+  table.path_ = name;
+  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -87,6 +94,8 @@ Expected<double> CsvTable::Double(size_t row, const std::string& column) const {
   if (ec != std::errc() || ptr != s.data() + s.size() || s.empty()) {
     return Status::Error(Where(row, column) + ": not a number: '" + s + "'");
   }
+  if (!std::isfinite(value))
+    return Status::Error(Where(row, column) + ": not a finite number: '" + s + "'");
   return value;
 }
 

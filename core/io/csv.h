@@ -15,6 +15,9 @@ class CsvTable {
   // Reads a table and checks that every column in `required` is in its header.
   static Expected<CsvTable> Read(const std::filesystem::path& path,
                                  const std::vector<std::string>& required = {});
+  // The same from text; `name` labels errors.
+  static Expected<CsvTable> Parse(const std::string& text, const std::string& name,
+                                  const std::vector<std::string>& required = {});
 
   size_t rows() const { return cells_.size(); }
   const std::vector<std::string>& header() const { return header_; }

@@ -44,8 +44,11 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   Rig rig;
+  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks"}));
   const YAML::Node extr = (*root)["T_cam_from_gpr"];
   if (!extr || !extr.IsMap()) return Status::Error(file + ": T_cam_from_gpr: missing");
+  TS_RETURN_IF_ERROR(
+      CheckYamlKeys(file, extr, {"translation_m", "rotation_xyzw"}, "T_cam_from_gpr"));
   Expected<std::vector<double>> t = YamlDoubles(file, extr, "translation_m", 3);
   if (!t.ok()) return t.status();
   Expected<std::vector<double>> q = YamlDoubles(file, extr, "rotation_xyzw", 4);
@@ -59,6 +62,8 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
 
   const YAML::Node lm = (*root)["landmarks"];
   if (!lm || !lm.IsMap()) return Status::Error(file + ": landmarks: missing");
+  TS_RETURN_IF_ERROR(CheckYamlKeys(
+      file, lm, {"top_colors_rgb", "checker_cell_m", "dot_diameter_m", "plate_types"}, "landmarks"));
   const YAML::Node colors = lm["top_colors_rgb"];
   if (!colors || !colors.IsSequence() || colors.size() != 2) {
     return Status::Error(YamlWhere(file, lm, "landmarks.top_colors_rgb") +
@@ -70,27 +75,40 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
                            ": expected [r, g, b]");
     }
     try {
-      for (size_t k = 0; k < 3; ++k) rig.landmarks.top_colors_rgb[i][k] = colors[i][k].as<int>();
+      for (size_t k = 0; k < 3; ++k) {
+        const int v = colors[i][k].as<int>();
+        if (v < 0 || v > 255) throw YAML::Exception(colors[i][k].Mark(), "out of range");
+        rig.landmarks.top_colors_rgb[i][k] = v;
+      }
     } catch (const YAML::Exception&) {
       return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") +
-                           ": expected integers");
+                           ": expected integers in [0, 255]");
     }
   }
   Expected<double> cell = YamlDouble(file, lm, "checker_cell_m");
   if (!cell.ok()) return cell.status();
+  if (*cell <= 0.0 || *cell > 10.0)
+    return Status::Error(YamlWhere(file, lm["checker_cell_m"], "landmarks.checker_cell_m") +
+                         ": must be in (0, 10] m");
   rig.landmarks.checker_cell_m = *cell;
   Expected<double> dot = YamlDouble(file, lm, "dot_diameter_m");
   if (!dot.ok()) return dot.status();
+  if (*dot < 0.0 || *dot > *cell)
+    return Status::Error(YamlWhere(file, lm["dot_diameter_m"], "landmarks.dot_diameter_m") +
+                         ": must be in [0, checker_cell_m]");
   rig.landmarks.dot_diameter_m = *dot;
   const YAML::Node types = lm["plate_types"];
+  if (types && !types.IsSequence())
+    return Status::Error(YamlWhere(file, types, "landmarks.plate_types") + ": expected a list");
   if (types && types.IsSequence()) {
     for (const YAML::Node& p : types) {
+      TS_RETURN_IF_ERROR(CheckYamlKeys(file, p, {"length_m", "width_m"}, "landmarks.plate_types"));
       Expected<double> l = YamlDouble(file, p, "length_m");
       if (!l.ok()) return l.status();
       Expected<double> w = YamlDouble(file, p, "width_m");
       if (!w.ok()) return w.status();
-      if (*l <= 0 || *w <= 0)
-        return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be > 0");
+      if (*l <= 0 || *w <= 0 || *l > 100 || *w > 100)
+        return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be in (0, 100] m");
       rig.landmarks.plate_types.push_back({*l, *w});
     }
   }

@@ -1,5 +1,6 @@
 #include "core/io/tum.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "core/io/csv.h"
@@ -27,8 +28,13 @@ Status WriteTum(const std::filesystem::path& path, const std::vector<StampedPose
 Expected<std::vector<StampedPose>> ReadTum(const std::filesystem::path& path) {
   Expected<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
+  return ParseTum(*text, path);
+}
+
+Expected<std::vector<StampedPose>> ParseTum(const std::string& text,
+                                            const std::filesystem::path& path) {
   std::vector<StampedPose> poses;
-  std::istringstream in(*text);
+  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -42,6 +48,14 @@ Expected<std::vector<StampedPose>> ReadTum(const std::filesystem::path& path) {
                              ": expected 8 numbers 't tx ty tz qx qy qz qw'");
       }
     }
+    for (double x : v) {
+      if (!std::isfinite(x))
+        return Status::Error(path.string() + ":" + std::to_string(line_no) +
+                             ": not a finite number");
+    }
+    if (!poses.empty() && v[0] <= poses.back().t_s)
+      return Status::Error(path.string() + ":" + std::to_string(line_no) +
+                           ": timestamps must increase");
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3) {
       return Status::Error(path.string() + ":" + std::to_string(line_no) +

@@ -19,5 +19,8 @@ struct StampedPose {
 std::string FormatTum(const std::vector<StampedPose>& poses);
 Status WriteTum(const std::filesystem::path& path, const std::vector<StampedPose>& poses);
 Expected<std::vector<StampedPose>> ReadTum(const std::filesystem::path& path);
+// The same from text; `path` labels errors.
+Expected<std::vector<StampedPose>> ParseTum(const std::string& text,
+                                            const std::filesystem::path& path);
 
 }  // namespace trisense::core

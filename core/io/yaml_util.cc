@@ -1,5 +1,8 @@
 #include "core/io/yaml_util.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/io/file_util.h"
 
 namespace trisense::core {
@@ -21,15 +24,30 @@ Expected<YAML::Node> LoadYamlFile(const std::string& file) {
   }
 }
 
+Status CheckYamlKeys(const std::string& file, const YAML::Node& map,
+                     const std::vector<std::string>& allowed, const std::string& prefix) {
+  if (!map.IsMap()) return Status::Error(YamlWhere(file, map, prefix) + ": expected a map");
+  for (const auto& item : map) {
+    const std::string key = item.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      return Status::Error(YamlWhere(file, item.first, prefix.empty() ? key : prefix + "." + key) +
+                           ": unknown key");
+  }
+  return Status::Ok();
+}
+
 Expected<double> YamlDouble(const std::string& file, const YAML::Node& map,
                             const std::string& key) {
   const YAML::Node node = map[key];
   if (!node) return Status::Error(YamlWhere(file, map, key) + ": missing");
+  double v = 0.0;
   try {
-    return node.as<double>();
+    v = node.as<double>();
   } catch (const YAML::Exception&) {
     return Status::Error(YamlWhere(file, node, key) + ": not a number");
   }
+  if (!std::isfinite(v)) return Status::Error(YamlWhere(file, node, key) + ": not a finite number");
+  return v;
 }
 
 Expected<int> YamlInt(const std::string& file, const YAML::Node& map, const std::string& key) {
@@ -55,6 +73,10 @@ Expected<std::vector<double>> YamlDoubles(const std::string& file, const YAML::N
     for (const YAML::Node& v : node) out.push_back(v.as<double>());
   } catch (const YAML::Exception&) {
     return Status::Error(YamlWhere(file, node, key) + ": expected numbers");
+  }
+  for (double v : out) {
+    if (!std::isfinite(v))
+      return Status::Error(YamlWhere(file, node, key) + ": not a finite number");
   }
   return out;
 }

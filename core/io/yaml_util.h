@@ -17,6 +17,12 @@ std::string YamlWhere(const std::string& file, const YAML::Node& node, const std
 // Parses a whole YAML file; the error names the file and the line of the syntax error.
 Expected<YAML::Node> LoadYamlFile(const std::string& file);
 
+// Refuses a key of `map` that is not in `allowed` ("file:line: prefix.key:
+// unknown key"), as the scenario loader does.
+Status CheckYamlKeys(const std::string& file, const YAML::Node& map,
+                     const std::vector<std::string>& allowed, const std::string& prefix = "");
+
+// Numbers are finite: NaN and infinity are refused as "not a finite number".
 Expected<double> YamlDouble(const std::string& file, const YAML::Node& map, const std::string& key);
 Expected<int> YamlInt(const std::string& file, const YAML::Node& map, const std::string& key);
 Expected<std::vector<double>> YamlDoubles(const std::string& file, const YAML::Node& map,

@@ -15,6 +15,8 @@ Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraMode
                                         const std::vector<FrameRecord>& frames) {
   Expected<std::vector<StampedPose>> trajectory = ReadTum(folder / "trajectory.tum");
   if (!trajectory.ok()) return trajectory.status();
+  if (trajectory->empty())
+    return Status::Error((folder / "trajectory.tum").string() + ": no poses");
   VoResult result;
   result.camera = camera;
   result.frames.resize(frames.size());

@@ -47,19 +47,30 @@ json Summary(const std::vector<double>& v) {
   return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
 
-// For each true TSSM, the fused one nearest by encoder reading within tolerance.
+// True and fused TSSMs paired one to one by encoder reading: the closest
+// pairs (within tolerance) first, so one fused TSSM never stands for two
+// true crossings.
 std::map<int, Eigen::Vector3d> Pair(const std::vector<TrueTssm>& truth, const json& fused_tssms) {
-  std::map<int, Eigen::Vector3d> out;
-  for (const TrueTssm& t : truth) {
-    double best = kPairingToleranceM;
-    for (const json& f : fused_tssms) {
-      const double d = std::abs(f["l_m"].get<double>() - t.l_m);
-      if (d < best) {
-        best = d;
-        const auto g = f["gpr_m"].get<std::vector<double>>();
-        out[t.p] = Eigen::Vector3d(g[0], g[1], g[2]);
-      }
+  struct Candidate {
+    double dl;
+    size_t t, f;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t t = 0; t < truth.size(); ++t) {
+    for (size_t f = 0; f < fused_tssms.size(); ++f) {
+      const double dl = std::abs(fused_tssms[f]["l_m"].get<double>() - truth[t].l_m);
+      if (dl < kPairingToleranceM) candidates.push_back({dl, t, f});
     }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.dl < b.dl; });
+  std::vector<bool> true_used(truth.size(), false), fused_used(fused_tssms.size(), false);
+  std::map<int, Eigen::Vector3d> out;
+  for (const Candidate& c : candidates) {
+    if (true_used[c.t] || fused_used[c.f]) continue;
+    true_used[c.t] = fused_used[c.f] = true;
+    const auto g = fused_tssms[c.f]["gpr_m"].get<std::vector<double>>();
+    out[truth[c.t].p] = Eigen::Vector3d(g[0], g[1], g[2]);
   }
   return out;
 }

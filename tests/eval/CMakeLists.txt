@@ -11,3 +11,4 @@ add_test(NAME eval/gate/accuracy
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gate/accuracy_gate.sh $<TARGET_FILE:trisense>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/gate)
 set_tests_properties(eval/gate/accuracy PROPERTIES LABELS integration TIMEOUT 1200)
+trisense_test(NAME eval/metrics/metrics SOURCES metrics/metrics_test.cc DEPS trisense_eval_metrics trisense_core_io LABELS unit)
