@@ -1,5 +1,7 @@
 #include "eval/cli/commands.h"
 
+#include "eval/cli/exit_codes.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -24,14 +26,6 @@ namespace trisense::eval {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
-
-int Fail(const std::string& message, int code) {
-  std::fprintf(stderr, "trisense: %s\n", message.c_str());
-  return code;
-}
 
 // The scenario with --set and --seed applied; nullopt after printing the error.
 std::optional<sim::Scenario> ResolveScenario(const SimulateArgs& args) {

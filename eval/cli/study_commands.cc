@@ -1,5 +1,7 @@
 #include "eval/cli/study_commands.h"
 
+#include "eval/cli/exit_codes.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -20,14 +22,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 namespace {
-
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
-
-int Fail(const std::string& message, int code) {
-  std::fprintf(stderr, "trisense: %s\n", message.c_str());
-  return code;
-}
 
 std::string Duration(double s) {
   char buf[32];

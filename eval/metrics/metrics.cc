@@ -77,6 +77,20 @@ std::map<int, Eigen::Vector3d> Pair(const std::vector<TrueTssm>& truth, const js
 
 }  // namespace
 
+void MatchCentres(const std::vector<core::StampedPose>& estimate,
+                  const std::vector<core::StampedPose>& truth, std::vector<Eigen::Vector3d>* a,
+                  std::vector<Eigen::Vector3d>* b) {
+  std::map<long long, Eigen::Vector3d> true_centre;
+  for (const core::StampedPose& p : truth)
+    true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
+  for (const core::StampedPose& p : estimate) {
+    const auto it = true_centre.find(std::llround(p.t_s * 1e6));
+    if (it == true_centre.end()) continue;
+    a->push_back(p.world_from_sensor.translation);
+    b->push_back(it->second);
+  }
+}
+
 Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
 
 Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
@@ -195,16 +209,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   if (!fcam.ok()) return fcam.status();
   Expected<std::vector<core::StampedPose>> tcam = core::ReadTum(truth_dir / "camera_poses.tum");
   if (!tcam.ok()) return tcam.status();
-  std::map<long long, Eigen::Vector3d> true_centre;
-  for (const core::StampedPose& p : *tcam)
-    true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
   std::vector<Eigen::Vector3d> ca, cb;
-  for (const core::StampedPose& p : *fcam) {
-    const auto it = true_centre.find(std::llround(p.t_s * 1e6));
-    if (it == true_centre.end()) continue;
-    ca.push_back(p.world_from_sensor.translation);
-    cb.push_back(it->second);
-  }
+  MatchCentres(*fcam, *tcam, &ca, &cb);
   if (ca.size() >= 3) {
     const core::Sim3d cam_to_deck = core::AlignUmeyama(ca, cb, false);
     std::vector<double> cam_err;

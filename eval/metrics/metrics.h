@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/status.h"
+#include "core/io/tum.h"
 
 namespace trisense::eval {
 
@@ -22,5 +23,11 @@ core::Expected<nlohmann::ordered_json> EvaluateRun(const std::filesystem::path& 
 // The same for a fused folder scored against a truth folder.
 core::Expected<nlohmann::ordered_json> Evaluate(const std::filesystem::path& truth_dir,
                                                 const std::filesystem::path& fused_dir);
+
+// The centres of `estimate` and `truth` at the same timestamps (to 1 us),
+// in estimate order: the pairs an ATE alignment is computed on.
+void MatchCentres(const std::vector<core::StampedPose>& estimate,
+                  const std::vector<core::StampedPose>& truth, std::vector<Eigen::Vector3d>* a,
+                  std::vector<Eigen::Vector3d>* b);
 
 }  // namespace trisense::eval

@@ -12,6 +12,7 @@
 #include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/tum.h"
+#include "eval/metrics/metrics.h"
 #include "eval/report/chart.h"
 #include "eval/stats/quantile.h"
 
@@ -60,16 +61,8 @@ Expected<core::ImageRgb8> TrajectoryFigure(const fs::path& run,
   const Expected<std::vector<core::StampedPose>> vo = core::ReadTum(run / "fused" / "vo_trajectory.tum");
   const Expected<std::vector<core::StampedPose>> cam = core::ReadTum(run / "truth" / "camera_poses.tum");
   if (vo.ok() && cam.ok()) {
-    std::map<long long, Eigen::Vector3d> true_centre;
-    for (const core::StampedPose& p : *cam)
-      true_centre[std::llround(p.t_s * 1e6)] = p.world_from_sensor.translation;
     std::vector<Eigen::Vector3d> a, b;
-    for (const core::StampedPose& p : *vo) {
-      const auto it = true_centre.find(std::llround(p.t_s * 1e6));
-      if (it == true_centre.end()) continue;
-      a.push_back(p.world_from_sensor.translation);
-      b.push_back(it->second);
-    }
+    MatchCentres(*vo, *cam, &a, &b);
     if (a.size() >= 3) {
       const core::Sim3d to_deck = core::AlignUmeyama(a, b, true);
       std::vector<double> x, y;
