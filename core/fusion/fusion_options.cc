@@ -26,13 +26,14 @@ Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
          }
        }},
       {"vo_import",
-       [&](const YAML::Node& n, const std::string&) {
-         o.vo_import = n.as<std::string>();
+       [&](const YAML::Node& n, const std::string& where) {
+         if (!n.IsScalar()) return Status::Error(where + ": expected a folder");
+         o.vo_import = n.Scalar();
          return Status::Ok();
        }},
   };
   for (const auto& item : *root) {
-    const std::string key = item.first.as<std::string>();
+    const std::string key = item.first.IsScalar() ? item.first.Scalar() : "(not a name)";
     const std::string where = YamlWhere(file, item.first, key);
     const auto it = keys.find(key);
     if (it == keys.end()) return Status::Error(where + ": unknown key");

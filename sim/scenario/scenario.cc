@@ -292,7 +292,10 @@ class Parser {
                            ": expected a map of keys");
     }
     for (const auto& item : node) {
-      const std::string name = item.first.as<std::string>();
+      if (!item.first.IsScalar())
+        return Status::Error(Where(item.first, prefix.empty() ? "(top level)" : prefix) +
+                             ": expected a key name");
+      const std::string name = item.first.Scalar();
       const std::string key = prefix.empty() ? name : prefix + "." + name;
       if (key == "landmarks") {
         TS_RETURN_IF_ERROR(CheckLandmarks(item.second));
@@ -318,7 +321,9 @@ class Parser {
       if (!node[i].IsMap())
         return Status::Error(Where(node[i], prefix) + ": expected a map of plate keys");
       for (const auto& item : node[i]) {
-        const std::string name = item.first.as<std::string>();
+        if (!item.first.IsScalar())
+          return Status::Error(Where(item.first, prefix) + ": expected a key name");
+        const std::string name = item.first.Scalar();
         if (FindField(LandmarkFields(), name) == nullptr) {
           return Status::Error(Where(item.first, prefix + "." + name) + ": unknown key" +
                                Suggest("landmarks.N." + name));
@@ -333,11 +338,13 @@ class Parser {
     if (!node.IsMap())
       return Status::Error(Where(node, "gates") + ": expected a map of metric.stat: {min|max: v}");
     for (const auto& item : node) {
-      const std::string key = "gates." + item.first.as<std::string>();
+      if (!item.first.IsScalar())
+        return Status::Error(Where(item.first, "gates") + ": expected a metric.stat name");
+      const std::string key = "gates." + item.first.Scalar();
       if (!item.second.IsMap() || item.second.size() == 0)
         return Status::Error(Where(item.second, key) + ": expected {max: value} or {min: value}");
       for (const auto& bound : item.second) {
-        const std::string which = bound.first.as<std::string>();
+        const std::string which = bound.first.IsScalar() ? bound.first.Scalar() : "";
         if (which != "min" && which != "max")
           return Status::Error(Where(bound.first, key + "." + which) +
                                ": unknown key (a gate takes min and max)");

@@ -39,6 +39,8 @@ TEST(FusionOptions, BadConfigsNameTheFileLineAndKey) {
             std::string::npos);
   EXPECT_NE(error("list", "- 1\n").find("expected a map"), std::string::npos);
   EXPECT_NE(error("syntax", "use_plate_size: [\n").find("YAML syntax"), std::string::npos);
+  EXPECT_NE(error("key", "? [a]\n: 1\n").find("unknown key"), std::string::npos);
+  EXPECT_NE(error("folder", "vo_import: [a, b]\n").find("expected a folder"), std::string::npos);
   EXPECT_FALSE(ReadFusionOptions("/nonexistent/fusion.yaml").ok());
 }
 

@@ -153,6 +153,20 @@ TEST(Scenario, GatesAreBoundsThatReadBack) {
   EXPECT_NE(ErrorOf(kPlates + "gates: [1]\n").find("gates"), std::string::npos);
 }
 
+// Found by tests/fuzz/scenario_fuzz.cc: a key that is not a name (null, a
+// list) threw from yaml-cpp instead of giving an error.
+TEST(Scenario, KeysThatAreNotNamesAreErrors) {
+  EXPECT_NE(ErrorOf(ReadSource("tests/fuzz/corpus/scenario/crash_null_key.yaml"))
+                .find("expected a key name"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("? [1, 2]\n: 3\n" + kPlates).find("expected a key name"), std::string::npos);
+  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 1, ? [a]: 2}\n").find("landmarks.0: expected a key name"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  ? [a]\n  : {max: 1}\n").find("gates"), std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {? [a]: 1}\n").find("unknown key"),
+            std::string::npos);
+}
+
 TEST(Scenario, SeedsAreBelow2To63) {
   EXPECT_EQ(ParseSeed("9223372036854775807", "--seed").value(), 9223372036854775807ULL);
   EXPECT_EQ(ParseSeed("0", "--seed").value(), 0u);
