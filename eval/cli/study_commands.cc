@@ -123,6 +123,14 @@ int StudyOptions(const MonteCarloArgs& a, MonteCarloOptions& o) {
   return 0;
 }
 
+// The study's closing line on stderr, and its exit code: 1 when a trial
+// failed, unless --allow-failures.
+int StudyExit(const char* command, const StudyOutcome& s, const MonteCarloArgs& a) {
+  std::fprintf(stderr, "%s: %d trials (%d run now, %d resumed), %d failed -> %s\n", command,
+               s.total, s.ran, s.resumed, s.failed, a.out.c_str());
+  return s.failed > 0 && !a.allow_failures ? kExitFailed : 0;
+}
+
 }  // namespace
 
 int RunMonteCarloCommand(const MonteCarloArgs& a) {
@@ -134,9 +142,7 @@ int RunMonteCarloCommand(const MonteCarloArgs& a) {
   if (!outcome.ok()) return Fail(outcome.status().message(), kExitBadInput);
   const core::Expected<std::string> md = core::ReadTextFile(fs::path(a.out) / "summary.md");
   if (md.ok()) std::printf("%s", md->c_str());
-  std::fprintf(stderr, "montecarlo: %d trials (%d run now, %d resumed), %d failed -> %s\n",
-               outcome->total, outcome->ran, outcome->resumed, outcome->failed, a.out.c_str());
-  return outcome->failed > 0 && !a.allow_failures ? kExitFailed : 0;
+  return StudyExit("montecarlo", *outcome, a);
 }
 
 int RunAblationCommand(const MonteCarloArgs& a) {
@@ -148,10 +154,7 @@ int RunAblationCommand(const MonteCarloArgs& a) {
   const core::Expected<AblationOutcome> outcome = RunAblation(o);
   if (!outcome.ok()) return Fail(outcome.status().message(), kExitBadInput);
   std::printf("%s", outcome->table.c_str());
-  std::fprintf(stderr, "ablation: %d trials (%d run now, %d resumed), %d failed -> %s\n",
-               outcome->study.total, outcome->study.ran, outcome->study.resumed,
-               outcome->study.failed, a.out.c_str());
-  return outcome->study.failed > 0 && !a.allow_failures ? kExitFailed : 0;
+  return StudyExit("ablation", outcome->study, a);
 }
 
 int RunMergeCommand(const std::vector<std::string>& dirs, const std::string& out,
