@@ -1,5 +1,6 @@
 trisense_library(NAME core_fusion
   SOURCES fusion_options.cc pipeline.cc fused_outputs.cc
-  PUBLIC_DEPS trisense_core_vo trisense_core_io trisense_core_optimize
-  PRIVATE_DEPS trisense_core_gpr_events trisense_core_image_edges trisense_core_virtual_poses trisense_core_correspondence
+  PUBLIC_DEPS trisense_core_vo trisense_core_io trisense_core_optimize trisense_core_gpr
+    trisense_core_gpr_events trisense_core_image_edges
+  PRIVATE_DEPS trisense_core_virtual_poses trisense_core_correspondence
     trisense_core_scale trisense_core_sync trisense_core_georef nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -1,10 +1,60 @@
 #include "core/fusion/fused_outputs.h"
 
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include "core/gpr/radargram_image.h"
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
 
 namespace trisense::core {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "binary PLY files are written as the machine stores numbers");
+
+// A binary little-endian PLY under construction.
+class BinaryPly {
+ public:
+  explicit BinaryPly(const std::string& comment) {
+    header_ = "ply\nformat binary_little_endian 1.0\ncomment " + comment + "\n";
+  }
+  void Element(const std::string& name, size_t count, const std::string& properties) {
+    header_ += "element " + name + " " + std::to_string(count) + "\n" + properties;
+  }
+  template <typename T>
+  void Put(T value) {
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    body_.append(bytes, sizeof(T));
+  }
+  void PutVertex(const Eigen::Vector3d& p, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    Put(static_cast<float>(p.x()));
+    Put(static_cast<float>(p.y()));
+    Put(static_cast<float>(p.z()));
+    Put(r);
+    Put(g);
+    Put(b);
+  }
+  Status Write(const std::filesystem::path& path) const {
+    return WriteTextFile(path, header_ + "end_header\n" + body_);
+  }
+
+ private:
+  std::string header_;
+  std::string body_;
+};
+
+constexpr const char* kColouredVertex =
+    "property float x\nproperty float y\nproperty float z\n"
+    "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+
+}  // namespace
 
 Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrack& track) {
   std::vector<StampedPose> poses;
@@ -74,6 +124,123 @@ Status WriteLandmarksPly(const std::filesystem::path& path,
             (plate ? " 220 30 30\n" : " 160 160 160\n");
   }
   return WriteTextFile(path, text);
+}
+
+Status WriteTrajectoryPly(const std::filesystem::path& path, const CameraTrack& track,
+                          const std::vector<GeorefScan>& scans) {
+  const size_t nc = track.cam_from_world.size();
+  const size_t ng = scans.size();
+  const size_t edges = (nc > 0 ? nc - 1 : 0) + (ng > 0 ? ng - 1 : 0);
+  BinaryPly ply("trisense tracks: metres, frame W (first camera); camera centres blue, GPR "
+                "origins orange");
+  ply.Element("vertex", nc + ng, kColouredVertex);
+  ply.Element("edge", edges, "property int vertex1\nproperty int vertex2\n");
+  for (const Rigid3d& pose : track.cam_from_world) ply.PutVertex(pose.Inverse().translation, 40, 90, 220);
+  for (const GeorefScan& s : scans) ply.PutVertex(s.world_from_gpr.translation, 240, 140, 20);
+  for (size_t i = 1; i < nc; ++i) {
+    ply.Put(static_cast<std::int32_t>(i - 1));
+    ply.Put(static_cast<std::int32_t>(i));
+  }
+  for (size_t i = 1; i < ng; ++i) {
+    ply.Put(static_cast<std::int32_t>(nc + i - 1));
+    ply.Put(static_cast<std::int32_t>(nc + i));
+  }
+  return ply.Write(path);
+}
+
+Status WriteGprCurtainPly(const std::filesystem::path& path, const std::vector<GeorefScan>& scans,
+                          const Bscan& b, double eps_r, const Eigen::Vector3d& up, int max_columns,
+                          int max_rows) {
+  const int first = std::clamp(static_cast<int>(std::ceil(-b.t_first_ns / b.dt_ns)), 0, b.samples);
+  const int scan_count = std::min(b.scans, static_cast<int>(scans.size()));
+  const int columns = std::min(scan_count, max_columns);
+  const int rows = std::min(b.samples - first, max_rows);
+  if (columns < 2 || rows < 2 || !(eps_r > 0.0))
+    return Status::Error(path.string() + ": no radargram to hang under the GPR track");
+  const std::vector<std::uint8_t> grey = RadargramGreyLevels(b, 99.0, scan_count, b.samples);
+  const double v_m_per_ns = 0.299792458 / std::sqrt(eps_r);
+  const Eigen::Vector3d down = -up.normalized();
+  BinaryPly ply("trisense radargram curtain: metres, frame W (first camera); rows are depths "
+                "v t / 2 below the GPR origin, eps_r " + FormatDouble(eps_r));
+  ply.Element("vertex", static_cast<size_t>(columns) * rows, kColouredVertex);
+  ply.Element("face", static_cast<size_t>(columns - 1) * (rows - 1) * 2,
+              "property list uchar int vertex_indices\n");
+  for (int c = 0; c < columns; ++c) {
+    const int j = static_cast<int>(std::lround(static_cast<double>(c) * (scan_count - 1) / (columns - 1)));
+    const Eigen::Vector3d& origin = scans[j].world_from_gpr.translation;
+    for (int r = 0; r < rows; ++r) {
+      const int k = first + static_cast<int>(std::lround(static_cast<double>(r) *
+                                                         (b.samples - 1 - first) / (rows - 1)));
+      const double depth_m = 0.5 * v_m_per_ns * std::max(0.0, b.t_first_ns + k * b.dt_ns);
+      const std::uint8_t g = grey[static_cast<size_t>(k) * scan_count + j];
+      ply.PutVertex(origin + depth_m * down, g, g, g);
+    }
+  }
+  for (int c = 0; c + 1 < columns; ++c) {
+    for (int r = 0; r + 1 < rows; ++r) {
+      const auto v = [&](int cc, int rr) { return static_cast<std::int32_t>(cc * rows + rr); };
+      for (const std::array<std::int32_t, 3>& face :
+           {std::array{v(c, r), v(c + 1, r), v(c + 1, r + 1)},
+            std::array{v(c, r), v(c + 1, r + 1), v(c, r + 1)}}) {
+        ply.Put(static_cast<std::uint8_t>(3));
+        for (std::int32_t i : face) ply.Put(i);
+      }
+    }
+  }
+  return ply.Write(path);
+}
+
+Status WriteFrameOverlays(const std::filesystem::path& path, const CameraModel& camera,
+                          const VoResult& vo,
+                          const std::vector<std::vector<PlateSighting>>& sightings,
+                          const PlateMap& plates) {
+  struct Row {
+    int frame;
+    int kind;  // order within a frame: features, outlines, edge points
+    int group;
+    Eigen::Vector2d px;
+  };
+  std::vector<Row> rows;
+  for (size_t f = 0; f < vo.frames.size(); ++f) {
+    for (const FrameObservation& o : vo.frames[f].observations)
+      rows.push_back({static_cast<int>(f), 0, 0, camera.NormalizedToPixel(o.normalized)});
+  }
+  for (size_t f = 0; f < sightings.size(); ++f) {
+    for (size_t i = 0; i < sightings[f].size(); ++i) {
+      const PlateSighting& s = sightings[f][i];
+      for (size_t c = 0; c < s.corners.size(); ++c) {
+        if (s.corner_valid[c])
+          rows.push_back({static_cast<int>(f), 1, static_cast<int>(i),
+                          camera.NormalizedToPixel(s.corners[c])});
+      }
+    }
+  }
+  for (size_t i = 0; i < plates.points.size(); ++i) {
+    const EdgePoint& p = plates.points[i];
+    for (size_t v = 0; v < p.frames.size(); ++v)
+      rows.push_back({p.frames[v], 2, static_cast<int>(i), camera.NormalizedToPixel(p.normalized[v])});
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return a.frame != b.frame ? a.frame < b.frame : a.kind < b.kind;
+  });
+  constexpr const char* kKinds[] = {"feature", "outline", "edge_point"};
+  CsvWriter csv({"frame", "kind", "group", "u_px", "v_px"});
+  for (const Row& r : rows) {
+    csv.Add(r.frame).Add(std::string(kKinds[r.kind])).Add(r.group);
+    csv.Add(std::round(100.0 * r.px.x()) / 100.0).Add(std::round(100.0 * r.px.y()) / 100.0);
+    csv.EndRow();
+  }
+  return WriteTextFile(path, csv.text());
+}
+
+Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars) {
+  CsvWriter csv({"bar", "start_scan", "end_scan", "start_m", "end_m"});
+  for (size_t i = 0; i < bars.size(); ++i) {
+    const PlateBar& b = bars[i];
+    csv.Add(static_cast<int>(i)).Add(b.start_scan).Add(b.end_scan).Add(b.start_m).Add(b.end_m);
+    csv.EndRow();
+  }
+  return WriteTextFile(path, csv.text());
 }
 
 }  // namespace trisense::core

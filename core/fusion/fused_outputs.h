@@ -1,16 +1,22 @@
 #pragma once
 // The files of DIR/fused (DESIGN.md section 3), written from the fusion's
 // results: the metric camera trajectory, every GPR scan's pose, the matched
-// TSSMs with their virtual poses, and the map as PLY.
+// TSSMs with their virtual poses, the map, the tracks and the radargram as
+// PLY (for MeshLab and CloudCompare), and what the viewer draws over each
+// camera frame.
 
 #include <filesystem>
 #include <vector>
 
 #include "core/correspondence/correspondence.h"
+#include "core/geometry/camera_model.h"
+#include "core/gpr/processing.h"
+#include "core/gpr_events/gpr_events.h"
 #include "core/georef/georef.h"
 #include "core/image_edges/plate_edges.h"
 #include "core/io/status.h"
 #include "core/virtual_poses/virtual_poses.h"
+#include "core/vo/visual_odometry.h"
 
 namespace trisense::core {
 
@@ -23,5 +29,26 @@ Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& ts
 // Map points (grey) and plate pattern points (red), metric, frame W.
 Status WriteLandmarksPly(const std::filesystem::path& path,
                          const std::vector<Eigen::Vector3d>& points, const PlateMap& plates);
+// The camera centres and the GPR origins as two polylines (binary little-endian
+// PLY: vertices with colours, edges between consecutive vertices of a track).
+Status WriteTrajectoryPly(const std::filesystem::path& path, const CameraTrack& track,
+                          const std::vector<GeorefScan>& scans);
+// The processed radargram `b` as a vertex-coloured mesh hanging under the GPR
+// track: column j at scan j's origin, sample k at its depth v t / 2 along
+// -`up` (v = c / sqrt(eps_r)); from time zero down, decimated to at most
+// `max_columns` x `max_rows` (binary little-endian PLY).
+Status WriteGprCurtainPly(const std::filesystem::path& path, const std::vector<GeorefScan>& scans,
+                          const Bscan& b, double eps_r, const Eigen::Vector3d& up,
+                          int max_columns = 1000, int max_rows = 100);
+// frame,kind,group,u_px,v_px: per camera frame, the VO's inlier features
+// (kind feature), the detected plate outlines (kind outline, one group per
+// sighting, corners in order) and the plate points tracked over frames
+// (kind edge_point, the group is the point's index), in distorted pixels (0.01 px).
+Status WriteFrameOverlays(const std::filesystem::path& path, const CameraModel& camera,
+                          const VoResult& vo,
+                          const std::vector<std::vector<PlateSighting>>& sightings,
+                          const PlateMap& plates);
+// bar,start_scan,end_scan,start_m,end_m: the plate bars found in the radargram.
+Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars);
 
 }  // namespace trisense::core

@@ -9,6 +9,7 @@
 #include "core/correspondence/correspondence.h"
 #include "core/fusion/fused_outputs.h"
 #include "core/georef/georef.h"
+#include "core/gpr/display_chain.h"
 #include "core/gpr_events/gpr_events.h"
 #include "core/image_edges/plate_edges.h"
 #include "core/io/camera_dataset.h"
@@ -188,14 +189,19 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                        std::to_string(dzt->partial_scan_bytes) + " bytes); its " +
                        std::to_string(dzt->scans()) + " whole scans are used");
 
-  const auto finish = [&](const std::string& reason) -> Expected<FusionSummary> {
+  // The fusion's end: `stage` is the one that failed, with `reason` (both empty on success).
+  const auto finish = [&](const std::string& stage,
+                          const std::string& reason) -> Expected<FusionSummary> {
     summary.ok = reason.empty();
     summary.reason = reason;
     for (const json& w : warnings) summary.warnings.push_back(w.get<std::string>());
     summary.tssms = static_cast<int>(s.tssms.size());
     summary.wall_s = Since(start);
     report["status"] = summary.ok ? "ok" : "failed";
-    if (!summary.ok) report["reason"] = reason;
+    if (!summary.ok) {
+      report["reason"] = reason;
+      report["failed_stage"] = stage;
+    }
     report["stages"] = stages;
     report["warnings"] = warnings;
     report["wall_s"] = summary.wall_s;
@@ -227,7 +233,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     s.track.t_s.push_back(s.vo.frames[f].t_s);
     s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
   }
-  if (s.track.frame.size() < 2) return finish("visual odometry tracked fewer than two frames");
+  if (s.track.frame.size() < 2) return finish("vo", "visual odometry tracked fewer than two frames");
   s.points = s.vo.points;
   s.anchor.assign(s.points.size(), -1);
   for (size_t k = 0; k < s.track.frame.size(); ++k) {
@@ -254,7 +260,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   stages["gpr_events"] = {{"wall_s", Since(t0)},
                           {"bars", events->bars.size()},
                           {"time_zero_sample", events->time_zero_sample}};
-  if (events->bars.empty()) return finish("no plate bars found in the radargram");
+  TS_RETURN_IF_ERROR(WriteGprBars(fused->path() / "gpr_bars.csv", events->bars));
+  if (events->bars.empty()) return finish("gpr_events", "no plate bars found in the radargram");
 
   // image_edges
   t0 = std::chrono::steady_clock::now();
@@ -285,7 +292,9 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                            {"sightings", sighted},
                            {"plates", s.plates.plates.size()},
                            {"edge_lines", edges}};
-  if (edges == 0) return finish("no plate edges found in the images");
+  TS_RETURN_IF_ERROR(
+      WriteFrameOverlays(fused->path() / "frame_overlays.csv", s.camera, s.vo, sightings, s.plates));
+  if (edges == 0) return finish("image_edges", "no plate edges found in the images");
 
   // virtual_poses and correspondence, at the scale the camera height suggests.
   t0 = std::chrono::steady_clock::now();
@@ -307,7 +316,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                               {"matched_plates", corr.matched},
                               {"tssms", s.tssms.size()}};
   if (corr.matched < 2)
-    return finish("fewer than two plate crossings matched between camera and GPR");
+    return finish("correspondence", "fewer than two plate crossings matched between camera and GPR");
 
   // scale: one global scale first (for the ablation), then the paper's local scales.
   t0 = std::chrono::steady_clock::now();
@@ -325,7 +334,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     // The second pass corrects what the first left over (the GPR offset is now metric).
     const LocalScales scales =
         EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
-    if (scales.per_track.empty()) return finish("the matched crossings give no local scale");
+    if (scales.per_track.empty()) return finish("scale", "the matched crossings give no local scale");
     ApplyScales(scales, s.track, s.points, s.anchor);
     s.metres_per_unit = 1.0;
     Refresh(s);
@@ -407,10 +416,15 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   TS_RETURN_IF_ERROR(WriteGprScans(fused->path() / "gpr_scans.csv", scans));
   TS_RETURN_IF_ERROR(WriteTssms(fused->path() / "tssm.csv", s.tssms, s.track));
   TS_RETURN_IF_ERROR(WriteLandmarksPly(fused->path() / "landmarks.ply", s.points, s.plates));
+  TS_RETURN_IF_ERROR(WriteTrajectoryPly(fused->path() / "trajectory.ply", s.track, scans));
+  Expected<Bscan> radargram = ProcessForDisplay(*dzt, 0, DisplayChain());
+  if (!radargram.ok()) return radargram.status();
+  TS_RETURN_IF_ERROR(WriteGprCurtainPly(fused->path() / "gpr_curtain.ply", scans, *radargram,
+                                        dzt->headers[0].rhf_epsr, s.plates.deck_normal));
   report["encoder_scale"] = problem.kappa;
   report["frame_scans"] = sync.scan;
   report["frame_index"] = s.track.frame;
-  return finish("");
+  return finish("", "");
 }
 
 }  // namespace trisense::core

@@ -29,11 +29,8 @@ std::string Number(double v) {
 
 }  // namespace
 
-ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
-  const int plot_w = std::max(1, std::min(b.scans, style.max_width_px));
-  const int plot_h = style.height_px;
-  cv::Mat canvas(plot_h + kTop + kBottom, plot_w + kLeft + kRight, CV_8UC3,
-                 cv::Scalar(255, 255, 255));
+std::vector<std::uint8_t> RadargramGreyLevels(const Bscan& b, double clip_percentile, int width,
+                                              int height) {
   // Clip level from the amplitude distribution.
   std::vector<float> mags;
   mags.reserve(b.data.size() / 7 + 1);
@@ -41,18 +38,34 @@ ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
   float clip = 1.0f;
   if (!mags.empty()) {
     const size_t idx =
-        std::min(mags.size() - 1, static_cast<size_t>(style.clip_percentile / 100.0 * mags.size()));
+        std::min(mags.size() - 1, static_cast<size_t>(clip_percentile / 100.0 * mags.size()));
     std::nth_element(mags.begin(), mags.begin() + idx, mags.end());
     clip = std::max(1e-12f, mags[idx]);
   }
-  for (int y = 0; y < plot_h; ++y) {
+  std::vector<std::uint8_t> grey(static_cast<size_t>(width) * height);
+  for (int y = 0; y < height; ++y) {
     const int k =
-        std::min(b.samples - 1, static_cast<int>(static_cast<double>(y) * b.samples / plot_h));
-    for (int x = 0; x < plot_w; ++x) {
-      const int s =
-          std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / plot_w));
+        std::min(b.samples - 1, static_cast<int>(static_cast<double>(y) * b.samples / height));
+    for (int x = 0; x < width; ++x) {
+      const int s = std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / width));
       const float v = std::clamp(b.At(s, k) / clip, -1.0f, 1.0f);
-      const auto g = static_cast<std::uint8_t>(std::lround(127.5 + 127.5 * v));
+      grey[static_cast<size_t>(y) * width + x] =
+          static_cast<std::uint8_t>(std::lround(127.5 + 127.5 * v));
+    }
+  }
+  return grey;
+}
+
+ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style) {
+  const int plot_w = std::max(1, std::min(b.scans, style.max_width_px));
+  const int plot_h = style.height_px;
+  cv::Mat canvas(plot_h + kTop + kBottom, plot_w + kLeft + kRight, CV_8UC3,
+                 cv::Scalar(255, 255, 255));
+  const std::vector<std::uint8_t> grey =
+      RadargramGreyLevels(b, style.clip_percentile, plot_w, plot_h);
+  for (int y = 0; y < plot_h; ++y) {
+    for (int x = 0; x < plot_w; ++x) {
+      const std::uint8_t g = grey[static_cast<size_t>(y) * plot_w + x];
       canvas.at<cv::Vec3b>(y + kTop, x + kLeft) = cv::Vec3b(g, g, g);
     }
   }

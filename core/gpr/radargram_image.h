@@ -3,6 +3,7 @@
 // amplitudes, with axes of distance (m, from scans per metre) and two-way
 // time (ns), and depth (m, from eps_r) on the right.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ struct RadargramStyle {
   std::string title;
   std::vector<double> marker_scans;  // (fractional) scans marked by a red line, e.g. TSSMs
 };
+
+// The amplitudes as grey levels (128 at zero, 0 and 255 at the clip level of
+// `clip_percentile`), resampled to width x height, row-major (rows are samples).
+std::vector<std::uint8_t> RadargramGreyLevels(const Bscan& b, double clip_percentile, int width,
+                                              int height);
 
 ImageRgb8 RenderRadargram(const Bscan& b, const RadargramStyle& style);
 

@@ -18,6 +18,7 @@
 #include "core/io/image.h"
 #include "eval/cli/progress.h"
 #include "eval/metrics/metrics.h"
+#include "eval/viewer/viewer.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
 
@@ -165,6 +166,16 @@ int RunEvaluate(const std::string& run_dir) {
                run_dir.c_str(), (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"),
                num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
+}
+
+int RunView(const std::string& run_dir) {
+  core::Expected<ViewerSummary> viewer = WriteViewer(run_dir);
+  if (!viewer.ok()) return Fail(viewer.status().message(), kExitBadInput);
+  std::fprintf(stderr, "viewer of %s: %d frames%s, %d scans%s -> %s\n", run_dir.c_str(),
+               viewer->frames, viewer->images ? "" : " (images not kept)", viewer->scans,
+               viewer->truth ? ", with the truth" : "",
+               (fs::path(run_dir) / "viewer" / "index.html").c_str());
+  return 0;
 }
 
 int RunRadargram(const RadargramArgs& args) {

@@ -36,6 +36,8 @@ struct FuseArgs {
 int RunFuse(const FuseArgs& args);
 // RUN_DIR/metrics.json from RUN_DIR/fused and RUN_DIR/truth.
 int RunEvaluate(const std::string& run_dir);
+// RUN_DIR/viewer/: the synchronised camera, GPR and world views.
+int RunView(const std::string& run_dir);
 
 struct RadargramArgs {
   std::string dzt;

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   montecarlo->add_option("--sweep", mc.sweeps, "key=v1,v2,...: a grid cell per value");
   montecarlo->add_option("--vary", mc.varies,
                          "key=uniform(a,b)|normal(m,s)|choice(v1,...): drawn per trial");
-  montecarlo->add_flag("--keep-images", mc.keep_images, "keep every trial's rendered images");
+  montecarlo->add_flag("--keep-images", mc.keep_images, "keep every trial's images, frame overlays and radargram curtain");
   montecarlo->add_flag("--allow-failures", mc.allow_failures,
                        "exit 0 even when trials failed (they are still counted)");
 
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   ablation->add_option("--set", ab.sets, "override a scenario key");
   ablation->add_option("--threads", ab.threads, "trials at once (0: one per core)");
   ablation->add_option("--shard", ab.shard, "run shard I of N (I/N)");
-  ablation->add_flag("--keep-images", ab.keep_images, "keep every trial's rendered images");
+  ablation->add_flag("--keep-images", ab.keep_images, "keep every trial's images, frame overlays and radargram curtain");
   ablation->add_flag("--allow-failures", ab.allow_failures,
                      "exit 0 even when trials failed (they are still counted)");
 
@@ -120,6 +120,12 @@ int main(int argc, char** argv) {
   CLI::App* report =
       app.add_subcommand("report", "an offline HTML report with PNG figures: DIR/report/");
   report->add_option("dir", report_dir, "study folder or run folder")->required();
+
+  std::string view_dir;
+  CLI::App* view = app.add_subcommand(
+      "view", "an offline viewer of a run, camera, GPR and 3D in step: RUN_DIR/viewer/");
+  view->add_option("run_dir", view_dir, "a run folder (dataset/, fused/; truth/ if any)")
+      ->required();
 
   CLI::App* keys =
       app.add_subcommand("keys", "list every scenario key with its type, default and unit");
@@ -175,6 +181,7 @@ int main(int argc, char** argv) {
   if (merge->parsed()) return RunMergeCommand(merge_dirs, merge_out, CommandLine(argc, argv));
   if (gate->parsed()) return RunGateCommand(gate_args);
   if (report->parsed()) return RunReportCommand(report_dir);
+  if (view->parsed()) return RunView(view_dir);
   if (keys->parsed()) return RunKeys();
   if (radargram->parsed()) return RunRadargram(rg);
   return 2;

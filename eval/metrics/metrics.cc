@@ -91,6 +91,22 @@ void MatchCentres(const std::vector<core::StampedPose>& estimate,
   }
 }
 
+core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
+                        std::vector<Eigen::Vector3d>* a, std::vector<Eigen::Vector3d>* b) {
+  Expected<core::CsvTable> fscans =
+      core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
+  if (!fscans.ok()) return fscans.status();
+  Expected<core::CsvTable> tscans =
+      core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
+  if (!tscans.ok()) return tscans.status();
+  const size_t n = std::min(fscans->rows(), tscans->rows());
+  for (size_t r = 0; r < n; ++r) {
+    a->push_back({*fscans->Double(r, "x_m"), *fscans->Double(r, "y_m"), *fscans->Double(r, "z_m")});
+    b->push_back({*tscans->Double(r, "x_m"), *tscans->Double(r, "y_m"), *tscans->Double(r, "z_m")});
+  }
+  return core::Status::Ok();
+}
+
 Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
 
 Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
@@ -181,19 +197,11 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["e_tri_pct_by_stage"] = ablation;
 
   // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
-  Expected<core::CsvTable> fscans =
-      core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
-  if (!fscans.ok()) return fscans.status();
-  Expected<core::CsvTable> tscans =
-      core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m", "z_m"});
-  if (!tscans.ok()) return tscans.status();
   std::vector<Eigen::Vector3d> a, b;
-  const size_t n = std::min(fscans->rows(), tscans->rows());
-  for (size_t r = 0; r < n; ++r) {
-    a.push_back({*fscans->Double(r, "x_m"), *fscans->Double(r, "y_m"), *fscans->Double(r, "z_m")});
-    b.push_back({*tscans->Double(r, "x_m"), *tscans->Double(r, "y_m"), *tscans->Double(r, "z_m")});
-  }
+  TS_RETURN_IF_ERROR(MatchScans(fused_dir, truth_dir, &a, &b));
   const core::Sim3d to_deck = core::AlignUmeyama(a, b, false);
+  Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m"});
+  if (!tscans.ok()) return tscans.status();
   std::vector<double> gpr_err;
   for (size_t i = 0; i < a.size(); ++i) gpr_err.push_back((to_deck * a[i] - b[i]).norm());
   m["ate_gpr_m"] = Summary(gpr_err);

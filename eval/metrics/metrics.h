@@ -30,4 +30,11 @@ void MatchCentres(const std::vector<core::StampedPose>& estimate,
                   const std::vector<core::StampedPose>& truth, std::vector<Eigen::Vector3d>* a,
                   std::vector<Eigen::Vector3d>* b);
 
+// The fused and true GPR origins of the same scans (fused/gpr_scans.csv and
+// truth/gpr_scans.csv, row by row): the pairs the SE(3) alignment of frame W
+// onto the deck frame is computed on (ate_gpr_m, tssm_error_mm, the viewer).
+core::Status MatchScans(const std::filesystem::path& fused_dir,
+                        const std::filesystem::path& truth_dir, std::vector<Eigen::Vector3d>* a,
+                        std::vector<Eigen::Vector3d>* b);
+
 }  // namespace trisense::eval

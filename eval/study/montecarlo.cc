@@ -245,8 +245,14 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
   };
   report();
   const auto finish = [&](TrialRecord record) -> Status {
-    if (!o.keep_images)
-      fs::remove_all(TrialDir(o.out, record.trial) / "dataset" / "camera" / "images", ec);
+    if (!o.keep_images) {
+      // What only a viewer of this trial would want: the images and the
+      // large files drawn from them (a trial is re-run with `trisense run`).
+      const fs::path trial = TrialDir(o.out, record.trial);
+      fs::remove_all(trial / "dataset" / "camera" / "images", ec);
+      fs::remove(trial / "fused" / "frame_overlays.csv", ec);
+      fs::remove(trial / "fused" / "gpr_curtain.ply", ec);
+    }
     TS_RETURN_IF_ERROR(AppendTrial(log_path, record));
     done.insert(record.trial);
     outcome.failed += record.status != "ok";

@@ -30,7 +30,7 @@ struct MonteCarloOptions {
   std::filesystem::path out;
   int threads = 0;  // trials at once; 0: one per core
   Shard shard;
-  bool keep_images = false;      // keep each trial's rendered images
+  bool keep_images = false;      // keep each trial's images, frame overlays and curtain PLY
   std::string trial_executable;  // the trisense binary; each trial is its `run`
   std::string command_line;      // recorded in study.json
   std::function<void(const StudyProgress&)> progress;

@@ -1,0 +1,447 @@
+#include "eval/viewer/viewer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string_view>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "core/geometry/alignment.h"
+#include "core/gpr/display_chain.h"
+#include "core/gpr/radargram_image.h"
+#include "core/image_edges/plate_edges.h"
+#include "core/io/camera_dataset.h"
+#include "core/io/csv.h"
+#include "core/io/dzt.h"
+#include "core/io/file_util.h"
+#include "core/io/image.h"
+#include "core/io/ply.h"
+#include "core/io/tum.h"
+#include "eval/metrics/metrics.h"
+#include "sim/raster/scene_snapshot.h"
+
+namespace trisense::eval {
+
+// viewer_assets.cc, generated from web/ and npm's three.
+std::string_view ViewerHtml();
+std::string_view ViewerJs();
+std::string_view ViewerCss();
+std::string_view ThreeJs();
+std::string_view OrbitControlsJs();
+
+namespace fs = std::filesystem;
+using core::Expected;
+using core::Status;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr int kOverlayChunk = 100;     // frames per overlay file
+constexpr int kMaxTrackPoints = 6000;  // GPR origins drawn in 3D
+constexpr int kCurtainColumns = 1200;
+constexpr int kCurtainTextureWidth = 2048;
+constexpr int kCurtainTextureHeight = 256;
+constexpr int kRadargramMaxWidth = 4000;
+constexpr int kRadargramMaxHeight = 400;
+
+// Coordinates rounded to 0.1 mm, a third of the size of full precision.
+json Flat(const std::vector<Eigen::Vector3d>& points) {
+  json out = json::array();
+  for (const Eigen::Vector3d& p : points) {
+    for (int i = 0; i < 3; ++i) out.push_back(std::round(p[i] * 1e4) / 1e4);
+  }
+  return out;
+}
+
+Expected<json> ReadJson(const fs::path& path) {
+  Expected<std::string> text = core::ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  json j = json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return Status::Error(path.string() + ": not valid JSON");
+  return j;
+}
+
+// The frame the world view is drawn in: the deck frame when the run has a
+// truth (the fused frame W aligned onto it as the metrics align it, by the
+// GPR origins), else W turned so that the deck plane's normal is up.
+struct DisplayFrame {
+  core::Sim3d from_w;
+  bool deck = false;
+};
+
+DisplayFrame ChooseDisplayFrame(const fs::path& run, const std::vector<Eigen::Vector3d>& map,
+                                const std::vector<Eigen::Vector3d>& cameras) {
+  DisplayFrame d;
+  std::vector<Eigen::Vector3d> a, b;
+  if (fs::exists(run / "truth" / "gpr_scans.csv") &&
+      MatchScans(run / "fused", run / "truth", &a, &b).ok() && a.size() >= 3) {
+    d.from_w = core::AlignUmeyama(a, b, false);
+    d.deck = true;
+    return d;
+  }
+  Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : cameras) viewer += c / std::max<size_t>(1, cameras.size());
+  Eigen::Vector3d up = -Eigen::Vector3d::UnitY();  // W is the first camera: y points down
+  double offset = 0.0;
+  if (map.size() >= 3) core::FitPlane(map, viewer, &up, &offset);
+  d.from_w.rigid.rotation = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ());
+  return d;
+}
+
+// fused/frame_overlays.csv as one JS file per kOverlayChunk frames, each
+// calling TRISENSE_OVERLAYS(chunk, {frame: {f: [u, v, ...], o: [[...]], e: [...]}}).
+Status WriteOverlayChunks(const fs::path& fused, const fs::path& out, int frames, int* chunks) {
+  *chunks = (frames + kOverlayChunk - 1) / kOverlayChunk;
+  std::vector<json> per_chunk(*chunks, json::object());
+  const fs::path csv_path = fused / "frame_overlays.csv";
+  if (fs::exists(csv_path)) {
+    Expected<core::CsvTable> csv =
+        core::CsvTable::Read(csv_path, {"frame", "kind", "group", "u_px", "v_px"});
+    if (!csv.ok()) return csv.status();
+    std::map<std::pair<int, int>, size_t> outline_of;  // (frame, group) -> index in "o"
+    for (size_t r = 0; r < csv->rows(); ++r) {
+      Expected<long long> frame = csv->Integer(r, "frame");
+      Expected<long long> group = csv->Integer(r, "group");
+      Expected<double> u = csv->Double(r, "u_px");
+      Expected<double> v = csv->Double(r, "v_px");
+      Expected<std::string> kind = csv->String(r, "kind");
+      for (const Status& s : {frame.status(), group.status(), u.status(), v.status()}) {
+        if (!s.ok()) return s;
+      }
+      if (*frame < 0 || *frame >= frames)
+        return Status::Error(csv_path.string() + ": frame " + std::to_string(*frame) +
+                             " is not in frames.csv");
+      json& f = per_chunk[*frame / kOverlayChunk][std::to_string(*frame)];
+      const double uu = std::round(*u * 10) / 10, vv = std::round(*v * 10) / 10;
+      if (*kind == "feature" || *kind == "edge_point") {
+        json& list = f[*kind == "feature" ? "f" : "e"];
+        list.push_back(uu);
+        list.push_back(vv);
+      } else if (*kind == "outline") {
+        json& outlines = f["o"];
+        const auto key = std::make_pair(static_cast<int>(*frame), static_cast<int>(*group));
+        if (!outline_of.count(key)) {
+          outline_of[key] = outlines.size();
+          outlines.push_back(json::array());
+        }
+        outlines[outline_of[key]].push_back(uu);
+        outlines[outline_of[key]].push_back(vv);
+      }
+    }
+  }
+  fs::create_directories(out / "overlays");
+  for (int c = 0; c < *chunks; ++c) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%04d.js", c);
+    TS_RETURN_IF_ERROR(core::WriteTextFile(
+        out / "overlays" / name,
+        "TRISENSE_OVERLAYS(" + std::to_string(c) + "," + per_chunk[c].dump() + ");\n"));
+  }
+  return Status::Ok();
+}
+
+// The truth's plates: four corners each, deck frame.
+std::vector<std::vector<Eigen::Vector3d>> TruthPlates(const fs::path& path) {
+  std::vector<std::vector<Eigen::Vector3d>> plates;
+  if (!fs::exists(path)) return plates;
+  try {
+    const YAML::Node root = YAML::LoadFile(path.string());
+    const YAML::Node list = root["plates"] ? root["plates"] : root;
+    for (const YAML::Node& p : list) {
+      std::vector<Eigen::Vector3d> corners;
+      for (const YAML::Node& c : p["corners"])
+        corners.emplace_back(c[0].as<double>(), c[1].as<double>(), c[2].as<double>());
+      if (corners.size() == 4) plates.push_back(corners);
+    }
+  } catch (const YAML::Exception&) {
+    plates.clear();
+  }
+  return plates;
+}
+
+std::string Base64(const std::vector<std::uint8_t>& bytes) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t n = (bytes[i] << 16) | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) |
+                            (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
+  }
+  return out;
+}
+
+sim::SnapshotVertex V(const Eigen::Vector3d& p, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  return {p, {{r, g, b}}};
+}
+
+}  // namespace
+
+Expected<ViewerSummary> WriteViewer(const fs::path& run) {
+  const fs::path dataset = run / "dataset";
+  const fs::path fused = run / "fused";
+  if (!fs::exists(dataset / "camera" / "frames.csv"))
+    return Status::Error(run.string() + ": not a run folder (no dataset/camera/frames.csv)");
+  if (!fs::exists(fused / "fusion.json"))
+    return Status::Error(run.string() + ": no fused/fusion.json (run `trisense fuse` first)");
+  Expected<core::CameraModel> camera = core::ReadCalib(dataset / "camera" / "calib.yaml");
+  if (!camera.ok()) return camera.status();
+  Expected<std::vector<core::FrameRecord>> frames = core::ReadFrames(dataset / "camera" / "frames.csv");
+  if (!frames.ok()) return frames.status();
+  Expected<core::DztFile> dzt = core::ReadDzt(dataset / "gpr" / "line.dzt");
+  if (!dzt.ok()) return dzt.status();
+  Expected<json> fusion = ReadJson(fused / "fusion.json");
+  if (!fusion.ok()) return fusion.status();
+  const bool fused_ok = fusion->value("status", "") == "ok";
+
+  Expected<core::StagedDir> out = core::StagedDir::Create(run / "viewer");
+  if (!out.ok()) return out.status();
+  ViewerSummary summary;
+  summary.frames = static_cast<int>(frames->size());
+  summary.scans = dzt->scans();
+  json data;
+  data["run"] = fs::absolute(run).lexically_normal().filename().string();
+  data["status"] = fusion->value("status", "failed");
+  data["reason"] = fusion->value("reason", "");
+  data["failed_stage"] = fusion->value("failed_stage", "");
+  data["warnings"] = (*fusion)["warnings"].is_array() ? (*fusion)["warnings"] : json::array();
+
+  // Camera frames, referenced where they lie (loaded on demand by the page).
+  json files = json::array(), times = json::array();
+  for (const core::FrameRecord& f : *frames) {
+    files.push_back("../dataset/camera/" + f.file);
+    times.push_back(f.t_s);
+  }
+  summary.images = !frames->empty() && fs::exists(dataset / "camera" / frames->front().file);
+  data["camera"] = {{"width", camera->width},
+                    {"height", camera->height},
+                    {"fps", camera->fps},
+                    {"images", summary.images},
+                    {"files", files},
+                    {"t_s", times}};
+
+  // Synchronisation: each posed frame's scan (fusion.json frame_scans).
+  std::vector<int> pose_of_frame(frames->size(), -1);
+  json frame_scan = json::array();
+  const std::vector<int> frame_index = fusion->value("frame_index", std::vector<int>());
+  const std::vector<double> frame_scans = fusion->value("frame_scans", std::vector<double>());
+  for (size_t k = 0; k < frame_index.size(); ++k) {
+    if (frame_index[k] >= 0 && frame_index[k] < static_cast<int>(frames->size()))
+      pose_of_frame[frame_index[k]] = static_cast<int>(k);
+  }
+  for (size_t f = 0; f < frames->size(); ++f) {
+    const int k = pose_of_frame[f];
+    if (k >= 0 && k < static_cast<int>(frame_scans.size()))
+      frame_scan.push_back(std::round(frame_scans[k] * 100) / 100);
+    else
+      frame_scan.push_back(nullptr);
+  }
+  data["sync"] = {{"pose_of_frame", pose_of_frame},
+                  {"frame_of_pose", frame_index},
+                  {"scan_of_frame", frame_scan}};
+
+  // The radargram, processed as everywhere else, one image column per scan up to a width.
+  Expected<core::Bscan> b = core::ProcessForDisplay(*dzt, 0, core::DisplayChain());
+  if (!b.ok()) return b.status();
+  const int rg_w = std::min(b->scans, kRadargramMaxWidth);
+  const int rg_h = std::min(b->samples, kRadargramMaxHeight);
+  const std::vector<std::uint8_t> grey = core::RadargramGreyLevels(*b, 99.0, rg_w, rg_h);
+  core::ImageRgb8 radargram(rg_w, rg_h);
+  for (size_t i = 0; i < grey.size(); ++i) std::fill_n(&radargram.data[3 * i], 3, grey[i]);
+  TS_RETURN_IF_ERROR(core::WritePng(out->path() / "radargram.png", radargram));
+  const core::DztHeader& h = dzt->headers[0];
+  const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
+  data["radargram"] = {{"png", "radargram.png"},
+                       {"width", rg_w},
+                       {"height", rg_h},
+                       {"scans", b->scans},
+                       {"samples", b->samples},
+                       {"scans_per_m", h.rhf_spm},
+                       {"dt_ns", b->dt_ns},
+                       {"t_first_ns", b->t_first_ns},
+                       {"eps_r", h.rhf_epsr},
+                       {"antenna", h.rh_antname}};
+
+  // Events: the radargram's plate bars and the matched TSSMs.
+  json bars = json::array(), tssms = json::array();
+  if (fs::exists(fused / "gpr_bars.csv")) {
+    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "gpr_bars.csv", {"start_scan", "end_scan"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      bars.push_back({*t->Double(r, "start_scan"), *t->Double(r, "end_scan")});
+  }
+  if (fs::exists(fused / "tssm.csv")) {
+    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "tssm.csv", {"p", "scan", "frame"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      tssms.push_back({{"p", *t->Integer(r, "p")},
+                       {"scan", *t->Double(r, "scan")},
+                       {"frame", *t->Integer(r, "frame")}});
+  }
+  data["bars"] = bars;
+  data["tssms"] = tssms;
+
+  // The world: fused poses, GPR origins, map, in the display frame.
+  std::vector<Eigen::Vector3d> cams, gprs, map, plate_points;
+  if (fs::exists(fused / "camera_trajectory.tum")) {
+    Expected<std::vector<core::StampedPose>> t = core::ReadTum(fused / "camera_trajectory.tum");
+    if (!t.ok()) return t.status();
+    for (const core::StampedPose& p : *t) cams.push_back(p.world_from_sensor.translation);
+  }
+  if (fs::exists(fused / "gpr_scans.csv")) {
+    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "gpr_scans.csv", {"x_m", "y_m", "z_m"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      gprs.emplace_back(*t->Double(r, "x_m"), *t->Double(r, "y_m"), *t->Double(r, "z_m"));
+  }
+  if (fs::exists(fused / "landmarks.ply")) {
+    Expected<core::PlyMesh> ply = core::ReadPly(fused / "landmarks.ply");
+    if (!ply.ok()) return ply.status();
+    for (size_t i = 0; i < ply->vertices.size(); ++i) {
+      const bool plate = !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
+      (plate ? plate_points : map).push_back(ply->vertices[i]);
+    }
+  }
+  const DisplayFrame display = ChooseDisplayFrame(run, map, cams);
+  const auto to_display = [&](std::vector<Eigen::Vector3d> v) {
+    for (Eigen::Vector3d& p : v) p = display.from_w * p;
+    return v;
+  };
+  cams = to_display(cams);
+  gprs = to_display(gprs);
+  map = to_display(map);
+  plate_points = to_display(plate_points);
+  const int gpr_step = std::max<int>(1, static_cast<int>(gprs.size()) / kMaxTrackPoints);
+  std::vector<Eigen::Vector3d> gpr_drawn;
+  for (size_t j = 0; j < gprs.size(); j += gpr_step) gpr_drawn.push_back(gprs[j]);
+  // The curtain: the radargram from time zero down, hung from the GPR track
+  // (its texture inline: WebGL does not take images from file:// pages).
+  const int first = std::clamp(static_cast<int>(std::ceil(-b->t_first_ns / b->dt_ns)), 0, b->samples - 1);
+  const double top_m = 0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + first * b->dt_ns);
+  const double depth_m =
+      0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + (b->samples - 1) * b->dt_ns);
+  const int tex_w = std::min(b->scans, kCurtainTextureWidth);
+  const int tex_h = std::min(b->samples - first, kCurtainTextureHeight);
+  const std::vector<std::uint8_t> full = core::RadargramGreyLevels(*b, 99.0, tex_w, b->samples);
+  core::ImageRgb8 texture(tex_w, tex_h);
+  for (int y = 0; y < tex_h; ++y) {
+    const int k = first + (tex_h > 1 ? y * (b->samples - 1 - first) / (tex_h - 1) : 0);
+    for (int x = 0; x < tex_w; ++x) std::fill_n(texture.Pixel(x, y), 3, full[static_cast<size_t>(k) * tex_w + x]);
+  }
+  std::vector<Eigen::Vector3d> curtain;
+  json curtain_u = json::array();
+  const int columns = std::min<int>(kCurtainColumns, static_cast<int>(gprs.size()));
+  for (int c = 0; c < columns && columns >= 2; ++c) {
+    const size_t j = static_cast<size_t>(std::lround(static_cast<double>(c) * (gprs.size() - 1) / (columns - 1)));
+    curtain.push_back(gprs[j]);
+    curtain_u.push_back(std::round(1e5 * (j + 0.5) / b->scans) / 1e5);
+  }
+  data["world"] = {{"frame", display.deck ? "deck (fused W aligned onto it by the GPR origins)"
+                                          : "W (first camera), deck normal up"},
+                   {"cameras", Flat(cams)},
+                   {"gpr", Flat(gpr_drawn)},
+                   {"gpr_step", gpr_step},
+                   {"map", Flat(map)},
+                   {"plate_points", Flat(plate_points)},
+                   {"curtain",
+                    {{"top", Flat(curtain)},
+                     {"u", curtain_u},
+                     {"top_m", top_m},
+                     {"depth_m", depth_m},
+                     {"texture", "data:image/png;base64," + Base64(core::EncodePng(texture))}}}};
+
+  // The truth, when present: camera centres and plates.
+  std::vector<Eigen::Vector3d> truth_cams;
+  std::vector<std::vector<Eigen::Vector3d>> truth_plates;
+  if (display.deck) {
+    summary.truth = true;
+    Expected<std::vector<core::StampedPose>> t = core::ReadTum(run / "truth" / "camera_poses.tum");
+    if (!t.ok()) return t.status();
+    for (const core::StampedPose& p : *t) truth_cams.push_back(p.world_from_sensor.translation);
+    truth_plates = TruthPlates(run / "truth" / "landmarks.yaml");
+    json plates = json::array();
+    for (const auto& corners : truth_plates) plates.push_back(Flat(corners));
+    data["truth"] = {{"cameras", Flat(truth_cams)}, {"plates", plates}};
+  } else {
+    data["truth"] = nullptr;
+  }
+
+  // Metrics and the fusion's per-stage figures.
+  data["metrics"] = nullptr;
+  if (fs::exists(run / "metrics.json")) {
+    Expected<json> m = ReadJson(run / "metrics.json");
+    if (!m.ok()) return m.status();
+    data["metrics"] = *m;
+  }
+  json stages = json::object();
+  const json& fusion_stages = (*fusion)["stages"];
+  for (const auto& [name, stage] : fusion_stages.items()) {
+    json s = {{"wall_s", stage.value("wall_s", 0.0)}};
+    for (const auto& [k, v] : stage.items()) {
+      if (v.is_number() && k != "wall_s") s[k] = v;
+    }
+    stages[name] = s;
+  }
+  data["stages"] = stages;
+  data["fused_ok"] = fused_ok;
+
+  int chunks = 0;
+  TS_RETURN_IF_ERROR(WriteOverlayChunks(fused, out->path(), summary.frames, &chunks));
+  data["overlays"] = {{"chunk", kOverlayChunk}, {"chunks", chunks}};
+
+  // The world view as a picture.
+  sim::SnapshotScene scene;
+  for (const Eigen::Vector3d& p : map) scene.points.push_back(V(p, 150, 150, 150));
+  for (const Eigen::Vector3d& p : plate_points) scene.points.push_back(V(p, 220, 30, 30));
+  const auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, std::uint8_t r, std::uint8_t g,
+                            std::uint8_t bl) {
+    std::vector<sim::SnapshotVertex> line;
+    for (const Eigen::Vector3d& p : pts) line.push_back(V(p, r, g, bl));
+    if (line.size() >= 2) scene.polylines.push_back(line);
+  };
+  polyline(cams, 40, 90, 220);
+  polyline(gpr_drawn, 240, 140, 20);
+  polyline(truth_cams, 30, 160, 60);
+  for (auto corners : truth_plates) {
+    corners.push_back(corners.front());
+    polyline(corners, 200, 20, 20);
+  }
+  const Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
+  constexpr int kSnapshotRows = 24;
+  for (size_t c = 0; c + 1 < curtain.size(); ++c) {
+    const auto vertex = [&](size_t column, int row) {
+      const int x = std::min(tex_w - 1, static_cast<int>(curtain_u[column].get<double>() * tex_w));
+      const int y = row * (tex_h - 1) / kSnapshotRows;
+      const std::uint8_t g = texture.Pixel(x, y)[0];
+      const double depth = top_m + (depth_m - top_m) * row / kSnapshotRows;
+      return V(curtain[column] + depth * down, g, g, g);
+    };
+    for (int r = 0; r < kSnapshotRows; ++r) {
+      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r), vertex(c + 1, r + 1)});
+      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r + 1), vertex(c, r + 1)});
+    }
+  }
+  TS_RETURN_IF_ERROR(core::WritePng(
+      out->path() / "world.png",
+      sim::RenderSnapshot(scene, sim::FramingView(scene, Eigen::Vector3d::UnitZ(), 1280, 720))));
+
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "data.js",
+                                         "window.TRISENSE = " + data.dump() + ";\n"));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "index.html", std::string(ViewerHtml())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.js", std::string(ViewerJs())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.css", std::string(ViewerCss())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "three.min.js", std::string(ThreeJs())));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(out->path() / "OrbitControls.js", std::string(OrbitControlsJs())));
+  TS_RETURN_IF_ERROR(out->Commit());
+  return summary;
+}
+
+}  // namespace trisense::eval
