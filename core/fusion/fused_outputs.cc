@@ -157,7 +157,8 @@ Status WriteGprCurtainPly(const std::filesystem::path& path, const std::vector<G
   const int rows = std::min(b.samples - first, max_rows);
   if (columns < 2 || rows < 2 || !(eps_r > 0.0))
     return Status::Error(path.string() + ": no radargram to hang under the GPR track");
-  const std::vector<std::uint8_t> grey = RadargramGreyLevels(b, 99.0, scan_count, b.samples);
+  // Grey levels resampled to the columns (column c shows scan c * scans / columns).
+  const std::vector<std::uint8_t> grey = RadargramGreyLevels(b, 99.0, columns, b.samples);
   const double v_m_per_ns = 0.299792458 / std::sqrt(eps_r);
   const Eigen::Vector3d down = -up.normalized();
   BinaryPly ply("trisense radargram curtain: metres, frame W (first camera); rows are depths "
@@ -172,7 +173,7 @@ Status WriteGprCurtainPly(const std::filesystem::path& path, const std::vector<G
       const int k = first + static_cast<int>(std::lround(static_cast<double>(r) *
                                                          (b.samples - 1 - first) / (rows - 1)));
       const double depth_m = 0.5 * v_m_per_ns * std::max(0.0, b.t_first_ns + k * b.dt_ns);
-      const std::uint8_t g = grey[static_cast<size_t>(k) * scan_count + j];
+      const std::uint8_t g = grey[static_cast<size_t>(k) * columns + c];
       ply.PutVertex(origin + depth_m * down, g, g, g);
     }
   }

@@ -42,16 +42,17 @@ namespace {
 constexpr int kOverlayChunk = 100;     // frames per overlay file
 constexpr int kMaxTrackPoints = 6000;  // GPR origins drawn in 3D
 constexpr int kCurtainColumns = 1200;
-constexpr int kCurtainTextureWidth = 2048;
-constexpr int kCurtainTextureHeight = 256;
-constexpr int kRadargramMaxWidth = 4000;
-constexpr int kRadargramMaxHeight = 400;
+constexpr int kCurtainTextureWidth = 1024;
+constexpr int kCurtainTextureHeight = 160;
+constexpr int kRadargramMaxWidth = 2400;
+constexpr int kRadargramMaxHeight = 300;
 
-// Coordinates rounded to 0.1 mm, a third of the size of full precision.
-json Flat(const std::vector<Eigen::Vector3d>& points) {
+// Coordinates as one flat list, rounded to `per_m` steps a metre (0.1 mm by
+// default: a third of the size of full precision).
+json Flat(const std::vector<Eigen::Vector3d>& points, double per_m = 1e4) {
   json out = json::array();
   for (const Eigen::Vector3d& p : points) {
-    for (int i = 0; i < 3; ++i) out.push_back(std::round(p[i] * 1e4) / 1e4);
+    for (int i = 0; i < 3; ++i) out.push_back(std::round(p[i] * per_m) / per_m);
   }
   return out;
 }
@@ -348,7 +349,7 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
                    {"cameras", Flat(cams)},
                    {"gpr", Flat(gpr_drawn)},
                    {"gpr_step", gpr_step},
-                   {"map", Flat(map)},
+                   {"map", Flat(map, 1e3)},
                    {"plate_points", Flat(plate_points)},
                    {"curtain",
                     {{"top", Flat(curtain)},

@@ -1,5 +1,6 @@
 trisense_test(NAME core/io/csv SOURCES io/csv_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/tum SOURCES io/tum_test.cc DEPS trisense_core_io LABELS unit)
+trisense_test(NAME core/io/ply SOURCES io/ply_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/file_util SOURCES io/file_util_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/camera_dataset SOURCES io/camera_dataset_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/rig SOURCES io/rig_test.cc DEPS trisense_core_io LABELS unit)

@@ -54,7 +54,9 @@
     const dot = (list, colour, r) => {
       if (!list) return;
       g.fillStyle = colour;
-      for (let i = 0; i + 1 < list.length; i += 2) g.fillRect(list[i] - r, list[i + 1] - r, 2 * r, 2 * r);
+      g.beginPath();  // one path for all, one fill (a call per point is slow on a long list)
+      for (let i = 0; i + 1 < list.length; i += 2) g.rect(list[i] - r, list[i + 1] - r, 2 * r, 2 * r);
+      g.fill();
     };
     if ($('show-features').checked) dot(o.f, '#00e676', 1.5);
     if ($('show-outlines').checked && o.o) {
@@ -157,6 +159,7 @@
   canvas.addEventListener('click', (ev) => {
     const rect = canvas.getBoundingClientRect();
     const scan = xToScan((ev.clientX - rect.left) * canvas.width / rect.width);
+    canvas.dataset.clickedScan = String(scan);
     const f = frameOfScan(Math.max(0, Math.min(rg.scans - 1, scan)));
     if (f >= 0) select(f);
   });
@@ -172,14 +175,37 @@
   scene.background = new THREE.Color(0xfafafa);
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   camera.up.set(0, 0, 1);
+  // The survey is drawn once per view change into a texture; a step draws
+  // that texture and the cursors over it, so stepping costs the same on a
+  // long deck as on a short one (software WebGL included).
+  const cursorScene = new THREE.Scene();
+  const backdrop = new THREE.WebGLRenderTarget(1, 1);
+  const backdropScene = new THREE.Scene();
+  const backdropCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+  backdropScene.add(new THREE.Mesh(new THREE.PlaneGeometry(2, 2),
+    new THREE.MeshBasicMaterial({ map: backdrop.texture, depthTest: false, depthWrite: false })));
+  let surveyChanged = true;
   let renderQueued = false;
   function render() {
     if (renderQueued) return;
     renderQueued = true;
-    requestAnimationFrame(() => { renderQueued = false; renderer.render(scene, camera); });
+    requestAnimationFrame(() => {
+      renderQueued = false;
+      if (surveyChanged) {
+        renderer.setRenderTarget(backdrop);
+        renderer.render(scene, camera);
+        renderer.setRenderTarget(null);
+        surveyChanged = false;
+      }
+      renderer.render(backdropScene, backdropCamera);
+      renderer.autoClear = false;
+      renderer.render(cursorScene, camera);  // the cursors stay in front
+      renderer.autoClear = true;
+    });
   }
+  function redrawSurvey() { surveyChanged = true; render(); }
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
-  controls.addEventListener('change', render);
+  controls.addEventListener('change', redrawSurvey);
 
   function positions(flat) { return new THREE.Float32BufferAttribute(flat, 3); }
   function line(flat, colour) {
@@ -221,7 +247,7 @@
     g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
     g.setAttribute('uv', new THREE.Float32BufferAttribute(uv, 2));
     g.setIndex(index);
-    const texture = new THREE.TextureLoader().load(c.texture, render);
+    const texture = new THREE.TextureLoader().load(c.texture, redrawSurvey);
     const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ map: texture, side: THREE.DoubleSide }));
     curtain.add(mesh);
     scene.add(curtain);
@@ -229,7 +255,7 @@
   const cursorCamera = new THREE.Mesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshBasicMaterial({ color: 0x2962ff }));
   const cursorGpr = new THREE.Mesh(new THREE.SphereGeometry(1, 12, 8), new THREE.MeshBasicMaterial({ color: 0xe53935 }));
   const cursorLink = line([0, 0, 0, 0, 0, 0], 0xe53935);
-  scene.add(cursorCamera, cursorGpr, cursorLink);
+  cursorScene.add(cursorCamera, cursorGpr, cursorLink);
 
   // Frame the whole survey.
   const bounds = new THREE.Box3().setFromBufferAttribute(positions(W.cameras.length ? W.cameras : [0, 0, 0]));
@@ -248,7 +274,9 @@
     renderer.setSize(w, h);
     camera.aspect = w / Math.max(1, h);
     camera.updateProjectionMatrix();
-    render();
+    const size = renderer.getDrawingBufferSize(new THREE.Vector2());
+    backdrop.setSize(size.x, size.y);
+    redrawSurvey();
     drawRadargram();
   }
   window.addEventListener('resize', resize);
@@ -284,7 +312,7 @@
     if (hits.length) select(D.sync.frame_of_pose[hits[0].index]);
   });
   for (const [id, obj] of [['show-truth', truthGroup], ['show-map', mapPoints], ['show-curtain', curtain]]) {
-    $(id).addEventListener('change', () => { obj.visible = $(id).checked; render(); });
+    $(id).addEventListener('change', () => { obj.visible = $(id).checked; redrawSurvey(); });
   }
   for (const id of ['show-features', 'show-outlines', 'show-edge-points']) $(id).addEventListener('change', drawOverlay);
 

@@ -43,10 +43,13 @@ function consistent(s, fusion) {
   page.on('console', (m) => { if (m.type() === 'error') errors.push('console error: ' + m.text()); });
   page.on('requestfailed', (r) => errors.push('failed request: ' + r.url()));
 
+  // Open: from the navigation to the page being usable (its views drawn and
+  // its controls live; the radargram image may still be decoding).
   const t0 = Date.now();
-  await page.goto(url);
+  await page.goto(url, { waitUntil: 'commit' });
   await page.waitForSelector('#sync-state[data-ready="true"]', { state: 'attached', timeout: 30000 });
   const openMs = Date.now() - t0;
+  await page.waitForLoadState('load');
   const readyMs = await page.$eval('#sync-state', (e) => Number(e.dataset.readyMs));
 
   const start = await syncState(page);
@@ -73,8 +76,11 @@ function consistent(s, fusion) {
     canvasWidth: c.width,
   }));
   const xCanvas = plot.left + 0.7 * plot.width;
-  const clickedScan = (xCanvas - plot.left) / plot.width * plot.scans - 0.5;
   await page.mouse.click(box.x + xCanvas * box.width / plot.canvasWidth, box.y + box.height / 2);
+  // The scan under the pointer, as the page read it (the click lands on a whole CSS pixel).
+  const clickedScan = await page.$eval('#radargram', (c) => Number(c.dataset.clickedScan));
+  check(Math.abs(clickedScan - 0.7 * plot.scans) <= 2 * plot.scans / plot.width + 1,
+        `the click read scan ${clickedScan.toFixed(1)} where 70 % of the plot is scan ${(0.7 * plot.scans).toFixed(1)}`);
   const c = await syncState(page);
   let nearest = null;
   for (let k = 0; k < fusion.frame_index.length; ++k) {
@@ -131,7 +137,7 @@ function consistent(s, fusion) {
       }
       return (performance.now() - t) / n;
     }, steps);
-    console.log(`measure: open ${openMs} ms (goto to ready; the page's own clock: ready ${readyMs} ms after navigation), step ${stepMs.toFixed(1)} ms a frame = ${(1000 / stepMs).toFixed(1)} frames/s over ${steps} frames`);
+    console.log(`measure: open ${openMs} ms (navigation to ready; the page's own clock: ${readyMs} ms), step ${stepMs.toFixed(1)} ms a frame = ${(1000 / stepMs).toFixed(1)} frames/s over ${steps} frames`);
   }
   await browser.close();
   if (failures.length) {
