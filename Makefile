@@ -26,11 +26,10 @@ build: configure
 demo: build
 	@build/trisense run --force --out $(DEMO_DIR)
 
-# The sanitizer pass leaves out the two Jacobian tests that run Ceres's
-# GradientChecker: its Eigen matrices are allocated inside Debian's libceres
-# (built without ASan) and freed in instrumented code, where Eigen's aligned
-# allocator differs (ASan disables EIGEN_MALLOC_ALREADY_ALIGNED); they run in
-# the Release pass above.
+# The sanitizer pass runs every unit test. Its preset keeps Eigen's plain
+# malloc (EIGEN_MALLOC_ALREADY_ALIGNED=1, which Eigen turns off under ASan), so
+# that Eigen matrices allocated inside Debian's uninstrumented libceres (Ceres's
+# GradientChecker) and freed in instrumented code agree on the allocator.
 check: build
 	@ctest --preset release -j $(JOBS) -LE slow
 	@cmake --preset asan >/dev/null
