@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/file_util.h"
+#include "core/io/image.h"
 #include "eval/report/chart.h"
 #include "eval/report/study_figures.h"
 #include "eval/stats/quantile.h"
@@ -121,6 +122,15 @@ Status RunFigures(Page& page, const fs::path& run, const std::string& prefix) {
     TS_RETURN_IF_ERROR(page.Figure(prefix + "radargram.png", *radargram,
                                    "The radargram (time zero, dewow, background removal, t gain) "
                                    "with the fused TSSMs"));
+  // The viewer's world view, rendered headless, when `trisense view` has run.
+  if (fs::exists(run / "viewer" / "world.png")) {
+    const Expected<core::ImageRgb8> world = core::ReadPng(run / "viewer" / "world.png");
+    if (!world.ok()) return world.status();
+    TS_RETURN_IF_ERROR(page.Figure(prefix + "world.png", *world,
+                                   "World view (trisense view, OSMesa): fused camera (blue) and GPR "
+                                   "(orange) tracks, map, plates, the radargram curtain, the truth "
+                                   "(green)"));
+  }
   if (!scan_error.empty()) {
     std::vector<double> l, e;
     for (size_t i = 0; i < scan_error.size(); i += std::max<size_t>(1, scan_error.size() / 2000)) {

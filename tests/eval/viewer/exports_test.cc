@@ -181,5 +181,22 @@ TEST_F(ExportsTest, ViewShowsARunWithoutItsImagesAndRefusesWhatIsNotARun) {
   EXPECT_NE(r.err.find("not a run folder"), std::string::npos) << r.err;
 }
 
+TEST(ViewerOfAFailedRun, NamesTheReasonAndTheStageThatFailed) {
+  const fs::path run = TempDir("exports_failed") / "run";
+  CliResult r = RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
+                       run.string() + " --set camera.width_px=320 --set camera.height_px=240" +
+                       " --set landmarks.0.y_m=1.2 --set landmarks.1.y_m=-1.2");
+  ASSERT_EQ(r.code, 1) << r.err;
+  const nlohmann::ordered_json fusion = ReadJsonFile(run / "fused" / "fusion.json");
+  ASSERT_EQ(fusion["status"], "failed");
+  const std::string stage = fusion["failed_stage"].get<std::string>();
+  EXPECT_TRUE(fusion["stages"].contains(stage)) << stage;
+  r = RunCli("view " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string data = core::ReadTextFile(run / "viewer" / "data.js").value();
+  EXPECT_NE(data.find("\"failed_stage\":\"" + stage + "\""), std::string::npos);
+  EXPECT_NE(data.find("\"reason\":" + fusion["reason"].dump()), std::string::npos);
+}
+
 }  // namespace
 }  // namespace trisense::testing
