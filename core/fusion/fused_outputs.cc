@@ -64,12 +64,13 @@ Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrac
 }
 
 Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans) {
-  CsvWriter csv({"j", "l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"});
+  CsvWriter csv({"j", "l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw", "posed"});
   for (const GeorefScan& s : scans) {
     const Eigen::Vector3d& t = s.world_from_gpr.translation;
     const Eigen::Quaterniond& q = s.world_from_gpr.rotation;
     csv.Add(s.j).Add(s.l_m).Add(t.x()).Add(t.y()).Add(t.z()).Add(q.x()).Add(q.y()).Add(q.z()).Add(
         q.w());
+    csv.Add(s.posed ? 1 : 0);
     csv.EndRow();
   }
   return WriteTextFile(path, csv.text());
@@ -131,11 +132,13 @@ Status WriteTrajectoryPly(const std::filesystem::path& path, const CameraTrack& 
   const size_t nc = track.cam_from_world.size();
   const size_t ng = scans.size();
   const size_t edges = (nc > 0 ? nc - 1 : 0) + (ng > 0 ? ng - 1 : 0);
-  BinaryPly ply("trisense tracks: metres, frame W (first camera); camera centres blue, GPR "
-                "origins orange");
+  BinaryPly ply(
+      "trisense tracks: metres, frame W (first camera); camera centres blue, GPR "
+      "origins orange");
   ply.Element("vertex", nc + ng, kColouredVertex);
   ply.Element("edge", edges, "property int vertex1\nproperty int vertex2\n");
-  for (const Rigid3d& pose : track.cam_from_world) ply.PutVertex(pose.Inverse().translation, 40, 90, 220);
+  for (const Rigid3d& pose : track.cam_from_world)
+    ply.PutVertex(pose.Inverse().translation, 40, 90, 220);
   for (const GeorefScan& s : scans) ply.PutVertex(s.world_from_gpr.translation, 240, 140, 20);
   for (size_t i = 1; i < nc; ++i) {
     ply.Put(static_cast<std::int32_t>(i - 1));
@@ -161,13 +164,16 @@ Status WriteGprCurtainPly(const std::filesystem::path& path, const std::vector<G
   const std::vector<std::uint8_t> grey = RadargramGreyLevels(b, 99.0, columns, b.samples);
   const double v_m_per_ns = 0.299792458 / std::sqrt(eps_r);
   const Eigen::Vector3d down = -up.normalized();
-  BinaryPly ply("trisense radargram curtain: metres, frame W (first camera); rows are depths "
-                "v t / 2 below the GPR origin, eps_r " + FormatDouble(eps_r));
+  BinaryPly ply(
+      "trisense radargram curtain: metres, frame W (first camera); rows are depths "
+      "v t / 2 below the GPR origin, eps_r " +
+      FormatDouble(eps_r));
   ply.Element("vertex", static_cast<size_t>(columns) * rows, kColouredVertex);
   ply.Element("face", static_cast<size_t>(columns - 1) * (rows - 1) * 2,
               "property list uchar int vertex_indices\n");
   for (int c = 0; c < columns; ++c) {
-    const int j = static_cast<int>(std::lround(static_cast<double>(c) * (scan_count - 1) / (columns - 1)));
+    const int j =
+        static_cast<int>(std::lround(static_cast<double>(c) * (scan_count - 1) / (columns - 1)));
     const Eigen::Vector3d& origin = scans[j].world_from_gpr.translation;
     for (int r = 0; r < rows; ++r) {
       const int k = first + static_cast<int>(std::lround(static_cast<double>(r) *
@@ -219,7 +225,8 @@ Status WriteFrameOverlays(const std::filesystem::path& path, const CameraModel& 
   for (size_t i = 0; i < plates.points.size(); ++i) {
     const EdgePoint& p = plates.points[i];
     for (size_t v = 0; v < p.frames.size(); ++v)
-      rows.push_back({p.frames[v], 2, static_cast<int>(i), camera.NormalizedToPixel(p.normalized[v])});
+      rows.push_back(
+          {p.frames[v], 2, static_cast<int>(i), camera.NormalizedToPixel(p.normalized[v])});
   }
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
     return a.frame != b.frame ? a.frame < b.frame : a.kind < b.kind;

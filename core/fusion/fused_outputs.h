@@ -21,7 +21,8 @@
 namespace trisense::core {
 
 Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrack& track);
-// j,l_m,x_m,y_m,z_m,qx,qy,qz,qw: the GPR frame's pose in W for every scan.
+// j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed: the GPR frame's pose in W for every
+// scan; posed 0 for a scan without a pose of its own (GeorefScan::posed).
 Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans);
 // p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin.
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -233,7 +234,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     s.track.t_s.push_back(s.vo.frames[f].t_s);
     s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
   }
-  if (s.track.frame.size() < 2) return finish("vo", "visual odometry tracked fewer than two frames");
+  if (s.track.frame.size() < 2)
+    return finish("vo", "visual odometry tracked fewer than two frames");
   s.points = s.vo.points;
   s.anchor.assign(s.points.size(), -1);
   for (size_t k = 0; k < s.track.frame.size(); ++k) {
@@ -292,8 +294,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                            {"sightings", sighted},
                            {"plates", s.plates.plates.size()},
                            {"edge_lines", edges}};
-  TS_RETURN_IF_ERROR(
-      WriteFrameOverlays(fused->path() / "frame_overlays.csv", s.camera, s.vo, sightings, s.plates));
+  TS_RETURN_IF_ERROR(WriteFrameOverlays(fused->path() / "frame_overlays.csv", s.camera, s.vo,
+                                        sightings, s.plates));
   if (edges == 0) return finish("image_edges", "no plate edges found in the images");
 
   // virtual_poses and correspondence, at the scale the camera height suggests.
@@ -316,7 +318,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                               {"matched_plates", corr.matched},
                               {"tssms", s.tssms.size()}};
   if (corr.matched < 2)
-    return finish("correspondence", "fewer than two plate crossings matched between camera and GPR");
+    return finish("correspondence",
+                  "fewer than two plate crossings matched between camera and GPR");
 
   // scale: one global scale first (for the ablation), then the paper's local scales.
   t0 = std::chrono::steady_clock::now();
@@ -334,7 +337,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     // The second pass corrects what the first left over (the GPR offset is now metric).
     const LocalScales scales =
         EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
-    if (scales.per_track.empty()) return finish("scale", "the matched crossings give no local scale");
+    if (scales.per_track.empty())
+      return finish("scale", "the matched crossings give no local scale");
     ApplyScales(scales, s.track, s.points, s.anchor);
     s.metres_per_unit = 1.0;
     Refresh(s);
@@ -411,7 +415,14 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   t0 = std::chrono::steady_clock::now();
   const std::vector<GeorefScan> scans =
       Georeference(dzt->scans(), spm, s.track, sync, s.rig.cam_from_gpr);
-  stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}};
+  const auto unposed = static_cast<size_t>(
+      std::count_if(scans.begin(), scans.end(), [](const GeorefScan& g) { return !g.posed; }));
+  stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}, {"scans_unposed", unposed}};
+  if (unposed > scans.size() / 100)
+    warnings.push_back(std::to_string(unposed) + " of " + std::to_string(scans.size()) +
+                       " GPR scans have no camera pose of their own (before the first or after "
+                       "the last posed frame, or across frames without a pose); gpr_scans.csv "
+                       "marks them posed 0");
   TS_RETURN_IF_ERROR(WriteCameraTrajectory(fused->path() / "camera_trajectory.tum", s.track));
   TS_RETURN_IF_ERROR(WriteGprScans(fused->path() / "gpr_scans.csv", scans));
   TS_RETURN_IF_ERROR(WriteTssms(fused->path() / "tssm.csv", s.tssms, s.track));

@@ -20,10 +20,10 @@ std::vector<GeorefScan> Georeference(int scans, double spm, const CameraTrack& t
     Rigid3d cam_from_world;
     if (j <= scan.front()) {
       cam_from_world = track.cam_from_world.front();
-      s.clamped = j < scan.front();
+      s.posed = j >= scan.front();
     } else if (j >= scan.back()) {
       cam_from_world = track.cam_from_world.back();
-      s.clamped = j > scan.back();
+      s.posed = j <= scan.back();
     } else {
       const size_t k =
           static_cast<size_t>(std::upper_bound(scan.begin(), scan.end(), static_cast<double>(j)) -
@@ -33,6 +33,7 @@ std::vector<GeorefScan> Georeference(int scans, double spm, const CameraTrack& t
       const double span = scan[k1] - scan[k];
       const double a = span > 0 ? (j - scan[k]) / span : 0.0;
       cam_from_world = Interpolate(track.cam_from_world[k], track.cam_from_world[k1], a);
+      s.posed = a == 0.0 || track.frame[k1] - track.frame[k] <= 1;
     }
     s.world_from_gpr = cam_from_world.Inverse() * cam_from_gpr;
     out.push_back(s);

@@ -17,7 +17,10 @@ struct GeorefScan {
   int j = 0;
   double l_m = 0.0;
   Rigid3d world_from_gpr;
-  bool clamped = false;  // outside the frames' span
+  // False for a scan without a pose of its own: outside the posed frames'
+  // span (it takes the nearest frame's pose), or between two posed frames
+  // with frames between them that have none (VO lost, or an import's gap).
+  bool posed = true;
 };
 
 std::vector<GeorefScan> Georeference(int scans, double scans_per_m, const CameraTrack& track,

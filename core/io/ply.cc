@@ -30,8 +30,7 @@ struct Element {
 int TypeSize(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-      t == "float32")
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
     return 4;
   if (t == "double" || t == "float64") return 8;
   return 0;
@@ -86,9 +85,7 @@ class BodyReader {
 }  // namespace
 
 Expected<PlyMesh> ParsePly(const std::string& bytes, const std::string& name) {
-  const auto error = [&](const std::string& what) {
-    return Status::Error(name + ": " + what);
-  };
+  const auto error = [&](const std::string& what) { return Status::Error(name + ": " + what); };
   if (bytes.rfind("ply\n", 0) != 0) return error("not a PLY file (no 'ply' line)");
   const size_t end = bytes.find("end_header\n");
   if (end == std::string::npos) return error("no end_header line");

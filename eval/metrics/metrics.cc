@@ -92,17 +92,35 @@ void MatchCentres(const std::vector<core::StampedPose>& estimate,
 }
 
 core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
-                        std::vector<Eigen::Vector3d>* a, std::vector<Eigen::Vector3d>* b) {
+                        std::vector<Eigen::Vector3d>* a, std::vector<Eigen::Vector3d>* b,
+                        std::vector<Eigen::Vector3d>* unposed_a,
+                        std::vector<Eigen::Vector3d>* unposed_b) {
   Expected<core::CsvTable> fscans =
       core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
   if (!fscans.ok()) return fscans.status();
   Expected<core::CsvTable> tscans =
       core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
   if (!tscans.ok()) return tscans.status();
+  const bool marked = fscans->Column("posed") >= 0;
   const size_t n = std::min(fscans->rows(), tscans->rows());
   for (size_t r = 0; r < n; ++r) {
-    a->push_back({*fscans->Double(r, "x_m"), *fscans->Double(r, "y_m"), *fscans->Double(r, "z_m")});
-    b->push_back({*tscans->Double(r, "x_m"), *tscans->Double(r, "y_m"), *tscans->Double(r, "z_m")});
+    bool posed = true;
+    if (marked) {
+      Expected<long long> p = fscans->Integer(r, "posed");
+      if (!p.ok()) return p.status();
+      posed = *p != 0;
+    }
+    const Eigen::Vector3d fa(*fscans->Double(r, "x_m"), *fscans->Double(r, "y_m"),
+                             *fscans->Double(r, "z_m"));
+    const Eigen::Vector3d tb(*tscans->Double(r, "x_m"), *tscans->Double(r, "y_m"),
+                             *tscans->Double(r, "z_m"));
+    if (posed) {
+      a->push_back(fa);
+      b->push_back(tb);
+    } else if (unposed_a && unposed_b) {
+      unposed_a->push_back(fa);
+      unposed_b->push_back(tb);
+    }
   }
   return core::Status::Ok();
 }
@@ -136,9 +154,9 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
       (*fusion).value("provenance", json::object()).value("dataset_hash", std::string());
   const std::string described = (*truth).value("dataset_hash", std::string());
   if (made_from.empty() || described.empty())
-    return Status::Error((made_from.empty() ? fused_dir / "fusion.json" : truth_dir / "truth.json")
-                             .string() +
-                         ": no dataset_hash (written by an older trisense?); run it again");
+    return Status::Error(
+        (made_from.empty() ? fused_dir / "fusion.json" : truth_dir / "truth.json").string() +
+        ": no dataset_hash (written by an older trisense?); run it again");
   if (made_from != described)
     return Status::Error(fused_dir.string() + " was made from another dataset (" + made_from +
                          ") than " + truth_dir.string() + " describes (" + described +
@@ -197,14 +215,23 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["e_tri_pct_by_stage"] = ablation;
 
   // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
-  std::vector<Eigen::Vector3d> a, b;
-  TS_RETURN_IF_ERROR(MatchScans(fused_dir, truth_dir, &a, &b));
+  std::vector<Eigen::Vector3d> a, b, unposed_a, unposed_b;
+  TS_RETURN_IF_ERROR(MatchScans(fused_dir, truth_dir, &a, &b, &unposed_a, &unposed_b));
+  if (a.size() < 3)
+    return Status::Error((fused_dir / "gpr_scans.csv").string() +
+                         ": fewer than three posed scans to align on");
   const core::Sim3d to_deck = core::AlignUmeyama(a, b, false);
   Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m"});
   if (!tscans.ok()) return tscans.status();
   std::vector<double> gpr_err;
   for (size_t i = 0; i < a.size(); ++i) gpr_err.push_back((to_deck * a[i] - b[i]).norm());
   m["ate_gpr_m"] = Summary(gpr_err);
+  // Scans without a pose of their own (gpr_scans.csv posed 0), apart.
+  std::vector<double> unposed_err;
+  for (size_t i = 0; i < unposed_a.size(); ++i)
+    unposed_err.push_back((to_deck * unposed_a[i] - unposed_b[i]).norm());
+  m["scans_unposed"] = unposed_a.size();
+  if (!unposed_err.empty()) m["ate_gpr_unposed_m"] = Summary(unposed_err);
   // TSSM localisation in the same alignment.
   std::vector<double> tssm_err;
   for (const TrueTssm& t : true_tssms) {

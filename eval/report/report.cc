@@ -18,7 +18,7 @@
 
 namespace trisense::eval {
 
-std::string_view UplotJs();   // report_assets.cc, generated from npm's uplot
+std::string_view UplotJs();  // report_assets.cc, generated from npm's uplot
 std::string_view UplotCss();
 
 namespace fs = std::filesystem;
@@ -33,11 +33,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -82,11 +87,12 @@ class Page {
     const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
     for (size_t i = 0; i < names.size(); ++i)
       series.push_back({{"label", names[i]}, {"stroke", colors[i % 4]}, {"width", points ? 0 : 2}});
-    body_ += "<h3>" + Escape(title) + "</h3><div id=\"" + id + "\"></div>\n<script>(function(){" +
-             "const s=" + series.dump() + ";" +
-             (points ? "s.slice(1).forEach(x=>{x.points={show:true,size:6,fill:x.stroke};});" : "") +
-             "new uPlot({width:900,height:320,series:s,scales:{x:{time:false}}}," + data.dump() +
-             ",document.getElementById('" + id + "'));})();</script>\n";
+    body_ +=
+        "<h3>" + Escape(title) + "</h3><div id=\"" + id + "\"></div>\n<script>(function(){" +
+        "const s=" + series.dump() + ";" +
+        (points ? "s.slice(1).forEach(x=>{x.points={show:true,size:6,fill:x.stroke};});" : "") +
+        "new uPlot({width:900,height:320,series:s,scales:{x:{time:false}}}," + data.dump() +
+        ",document.getElementById('" + id + "'));})();</script>\n";
   }
   Status Write(const std::string& title) {
     TS_RETURN_IF_ERROR(core::WriteTextFile(dir_ / "uplot.min.css", std::string(UplotCss())));
@@ -99,7 +105,8 @@ class Page {
         "max-width:1040px;margin:1em auto;color:#222}table{border-collapse:collapse;margin:.5em 0}"
         "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f3f3f3}"
         "td:first-child,th:first-child{text-align:left}figure{margin:1em 0}img{max-width:100%}"
-        "figcaption{color:#555;font-size:90%}code{background:#f3f3f3}</style>\n</head><body>\n<h1>" +
+        "figcaption{color:#555;font-size:90%}code{background:#f3f3f3}</style>\n</"
+        "head><body>\n<h1>" +
         Escape(title) + "</h1>\n" + body_ + "</body></html>\n";
     return core::WriteTextFile(dir_ / "index.html", html);
   }
@@ -115,8 +122,9 @@ Status RunFigures(Page& page, const fs::path& run, const std::string& prefix) {
   std::vector<std::pair<double, double>> scan_error;
   const Expected<core::ImageRgb8> top = TrajectoryFigure(run, &scan_error);
   if (top.ok())
-    TS_RETURN_IF_ERROR(page.Figure(prefix + "trajectory.png", *top,
-                                   "Top view: truth, VO (Sim(3) aligned), fused GPR (SE(3) aligned)"));
+    TS_RETURN_IF_ERROR(
+        page.Figure(prefix + "trajectory.png", *top,
+                    "Top view: truth, VO (Sim(3) aligned), fused GPR (SE(3) aligned)"));
   const Expected<core::ImageRgb8> radargram = RadargramFigure(run);
   if (radargram.ok())
     TS_RETURN_IF_ERROR(page.Figure(prefix + "radargram.png", *radargram,
@@ -126,10 +134,11 @@ Status RunFigures(Page& page, const fs::path& run, const std::string& prefix) {
   if (fs::exists(run / "viewer" / "world.png")) {
     const Expected<core::ImageRgb8> world = core::ReadPng(run / "viewer" / "world.png");
     if (!world.ok()) return world.status();
-    TS_RETURN_IF_ERROR(page.Figure(prefix + "world.png", *world,
-                                   "World view (trisense view, OSMesa): fused camera (blue) and GPR "
-                                   "(orange) tracks, map, plates, the radargram curtain, the truth "
-                                   "(green)"));
+    TS_RETURN_IF_ERROR(
+        page.Figure(prefix + "world.png", *world,
+                    "World view (trisense view, OSMesa): fused camera (blue) and GPR "
+                    "(orange) tracks, map, plates, the radargram curtain, the truth "
+                    "(green)"));
   }
   if (!scan_error.empty()) {
     std::vector<double> l, e;
@@ -180,7 +189,8 @@ Expected<fs::path> RunReport(const fs::path& run) {
   if (m.contains("e_tri_pct_by_stage") && m["e_tri_pct_by_stage"].is_object()) {
     page.Heading("e_tri by fusion stage");
     std::string h = "<table><tr><th>stage</th><th>e_tri_pct</th></tr>";
-    h += "<tr><td>wheel alone (e_wheel_pct)</td><td>" + Num(Field(m, "e_wheel_pct"), 3) + "</td></tr>";
+    h += "<tr><td>wheel alone (e_wheel_pct)</td><td>" + Num(Field(m, "e_wheel_pct"), 3) +
+         "</td></tr>";
     for (const auto& [stage, v] : m["e_tri_pct_by_stage"].items())
       h += "<tr><td>" + Escape(stage) + "</td><td>" +
            Num(v.is_number() ? v.get<double>() : std::nan(""), 3) + "</td></tr>";

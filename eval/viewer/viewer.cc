@@ -5,9 +5,9 @@
 #include <map>
 #include <string_view>
 
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "core/geometry/alignment.h"
 #include "core/gpr/display_chain.h"
@@ -194,7 +194,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     return Status::Error(run.string() + ": no fused/fusion.json (run `trisense fuse` first)");
   Expected<core::CameraModel> camera = core::ReadCalib(dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
-  Expected<std::vector<core::FrameRecord>> frames = core::ReadFrames(dataset / "camera" / "frames.csv");
+  Expected<std::vector<core::FrameRecord>> frames =
+      core::ReadFrames(dataset / "camera" / "frames.csv");
   if (!frames.ok()) return frames.status();
   Expected<core::DztFile> dzt = core::ReadDzt(dataset / "gpr" / "line.dzt");
   if (!dzt.ok()) return dzt.status();
@@ -221,12 +222,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     times.push_back(f.t_s);
   }
   summary.images = !frames->empty() && fs::exists(dataset / "camera" / frames->front().file);
-  data["camera"] = {{"width", camera->width},
-                    {"height", camera->height},
-                    {"fps", camera->fps},
-                    {"images", summary.images},
-                    {"files", files},
-                    {"t_s", times}};
+  data["camera"] = {{"width", camera->width},   {"height", camera->height}, {"fps", camera->fps},
+                    {"images", summary.images}, {"files", files},           {"t_s", times}};
 
   // Synchronisation: each posed frame's scan (fusion.json frame_scans).
   std::vector<int> pose_of_frame(frames->size(), -1);
@@ -259,21 +256,17 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   TS_RETURN_IF_ERROR(core::WritePng(out->path() / "radargram.png", radargram));
   const core::DztHeader& h = dzt->headers[0];
   const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
-  data["radargram"] = {{"png", "radargram.png"},
-                       {"width", rg_w},
-                       {"height", rg_h},
-                       {"scans", b->scans},
-                       {"samples", b->samples},
-                       {"scans_per_m", h.rhf_spm},
-                       {"dt_ns", b->dt_ns},
-                       {"t_first_ns", b->t_first_ns},
-                       {"eps_r", h.rhf_epsr},
-                       {"antenna", h.rh_antname}};
+  data["radargram"] = {{"png", "radargram.png"}, {"width", rg_w},
+                       {"height", rg_h},         {"scans", b->scans},
+                       {"samples", b->samples},  {"scans_per_m", h.rhf_spm},
+                       {"dt_ns", b->dt_ns},      {"t_first_ns", b->t_first_ns},
+                       {"eps_r", h.rhf_epsr},    {"antenna", h.rh_antname}};
 
   // Events: the radargram's plate bars and the matched TSSMs.
   json bars = json::array(), tssms = json::array();
   if (fs::exists(fused / "gpr_bars.csv")) {
-    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "gpr_bars.csv", {"start_scan", "end_scan"});
+    Expected<core::CsvTable> t =
+        core::CsvTable::Read(fused / "gpr_bars.csv", {"start_scan", "end_scan"});
     if (!t.ok()) return t.status();
     for (size_t r = 0; r < t->rows(); ++r)
       bars.push_back({*t->Double(r, "start_scan"), *t->Double(r, "end_scan")});
@@ -297,7 +290,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     for (const core::StampedPose& p : *t) cams.push_back(p.world_from_sensor.translation);
   }
   if (fs::exists(fused / "gpr_scans.csv")) {
-    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "gpr_scans.csv", {"x_m", "y_m", "z_m"});
+    Expected<core::CsvTable> t =
+        core::CsvTable::Read(fused / "gpr_scans.csv", {"x_m", "y_m", "z_m"});
     if (!t.ok()) return t.status();
     for (size_t r = 0; r < t->rows(); ++r)
       gprs.emplace_back(*t->Double(r, "x_m"), *t->Double(r, "y_m"), *t->Double(r, "z_m"));
@@ -306,7 +300,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     Expected<core::PlyMesh> ply = core::ReadPly(fused / "landmarks.ply");
     if (!ply.ok()) return ply.status();
     for (size_t i = 0; i < ply->vertices.size(); ++i) {
-      const bool plate = !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
+      const bool plate =
+          !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
       (plate ? plate_points : map).push_back(ply->vertices[i]);
     }
   }
@@ -324,7 +319,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   for (size_t j = 0; j < gprs.size(); j += gpr_step) gpr_drawn.push_back(gprs[j]);
   // The curtain: the radargram from time zero down, hung from the GPR track
   // (its texture inline: WebGL does not take images from file:// pages).
-  const int first = std::clamp(static_cast<int>(std::ceil(-b->t_first_ns / b->dt_ns)), 0, b->samples - 1);
+  const int first =
+      std::clamp(static_cast<int>(std::ceil(-b->t_first_ns / b->dt_ns)), 0, b->samples - 1);
   const double top_m = 0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + first * b->dt_ns);
   const double depth_m =
       0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + (b->samples - 1) * b->dt_ns);
@@ -334,13 +330,15 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   core::ImageRgb8 texture(tex_w, tex_h);
   for (int y = 0; y < tex_h; ++y) {
     const int k = first + (tex_h > 1 ? y * (b->samples - 1 - first) / (tex_h - 1) : 0);
-    for (int x = 0; x < tex_w; ++x) std::fill_n(texture.Pixel(x, y), 3, full[static_cast<size_t>(k) * tex_w + x]);
+    for (int x = 0; x < tex_w; ++x)
+      std::fill_n(texture.Pixel(x, y), 3, full[static_cast<size_t>(k) * tex_w + x]);
   }
   std::vector<Eigen::Vector3d> curtain;
   json curtain_u = json::array();
   const int columns = std::min<int>(kCurtainColumns, static_cast<int>(gprs.size()));
   for (int c = 0; c < columns && columns >= 2; ++c) {
-    const size_t j = static_cast<size_t>(std::lround(static_cast<double>(c) * (gprs.size() - 1) / (columns - 1)));
+    const size_t j = static_cast<size_t>(
+        std::lround(static_cast<double>(c) * (gprs.size() - 1) / (columns - 1)));
     curtain.push_back(gprs[j]);
     curtain_u.push_back(std::round(1e5 * (j + 0.5) / b->scans) / 1e5);
   }
@@ -433,8 +431,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
       out->path() / "world.png",
       sim::RenderSnapshot(scene, sim::FramingView(scene, Eigen::Vector3d::UnitZ(), 1280, 720))));
 
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "data.js",
-                                         "window.TRISENSE = " + data.dump() + ";\n"));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(out->path() / "data.js", "window.TRISENSE = " + data.dump() + ";\n"));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "index.html", std::string(ViewerHtml())));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.js", std::string(ViewerJs())));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.css", std::string(ViewerCss())));

@@ -54,7 +54,8 @@ SnapshotView FramingView(const SnapshotScene& scene, const Eigen::Vector3d& up, 
   const double elevation = 30.0 * std::numbers::pi / 180.0;
   const double half_fov = 0.5 * view.vfov_deg * std::numbers::pi / 180.0;
   const double aspect = static_cast<double>(width) / height;
-  const double distance = radius / std::sin(std::min(half_fov, std::atan(aspect * std::tan(half_fov))));
+  const double distance =
+      radius / std::sin(std::min(half_fov, std::atan(aspect * std::tan(half_fov))));
   view.eye = view.target + distance * (std::cos(elevation) * -side + std::sin(elevation) * view.up);
   return view;
 }

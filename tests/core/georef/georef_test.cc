@@ -1,6 +1,7 @@
 // Every GPR scan gets the pose of the frames whose synchronised scans
 // bracket it, interpolated, carried to the antenna by T_cam_from_gpr;
-// scans outside the frames' span take the nearest frame's and are flagged.
+// scans outside the frames' span take the nearest frame's, and they and the
+// scans across frames without a pose are flagged as not posed.
 #include "core/georef/georef.h"
 
 #include <gtest/gtest.h>
@@ -36,15 +37,31 @@ TEST(Georeference, InterpolatesBetweenBracketingFrames) {
   // Scan 15: half-way between frames 0 and 1; scan 30: half-way between 1 and 2.
   EXPECT_TRUE(scans[15].world_from_gpr.translation.isApprox(Vector3d(0.08, 0, 0), 1e-12));
   EXPECT_TRUE(scans[30].world_from_gpr.translation.isApprox(Vector3d(0.23, 0.01, 0), 1e-12));
-  EXPECT_FALSE(scans[15].clamped);
+  EXPECT_TRUE(scans[15].posed);
   // The antenna frame is the deck's: cam_from_gpr undoes the camera's turn.
   EXPECT_TRUE(scans[30].world_from_gpr.rotation.isApprox(Eigen::Quaterniond::Identity(), 1e-12));
   // Before the first frame's scan and after the last: clamped and flagged.
-  EXPECT_TRUE(scans[5].clamped);
+  EXPECT_FALSE(scans[5].posed);
   EXPECT_TRUE(scans[5].world_from_gpr.translation.isApprox(Vector3d(0.03, 0, 0), 1e-12));
-  EXPECT_TRUE(scans[45].clamped);
+  EXPECT_FALSE(scans[45].posed);
   EXPECT_TRUE(scans[45].world_from_gpr.translation.isApprox(Vector3d(0.33, 0.02, 0), 1e-12));
-  EXPECT_FALSE(scans[40].clamped);
+  EXPECT_TRUE(scans[40].posed);
+}
+
+TEST(Georeference, ScansAcrossFramesWithoutAPoseAreNotPosed) {
+  // Dataset frames 0, 1 and 4 have poses; 2 and 3 had none (VO lost).
+  CameraTrack track = Track({{0, 0, 1.2}, {0.1, 0, 1.2}, {0.4, 0, 1.2}});
+  track.frame = {0, 1, 4};
+  FrameSync sync;
+  sync.scan = {10.0, 20.0, 50.0};
+  sync.l_m = {0.1, 0.2, 0.5};
+  const std::vector<GeorefScan> scans = Georeference(55, 100.0, track, sync, Rigid3d());
+  EXPECT_TRUE(scans[15].posed);
+  EXPECT_TRUE(scans[20].posed);
+  EXPECT_FALSE(scans[21].posed);
+  EXPECT_FALSE(scans[49].posed);
+  EXPECT_TRUE(scans[50].posed);
+  EXPECT_FALSE(scans[51].posed);
 }
 
 TEST(Georeference, StandingCartDoesNotStepBack) {

@@ -38,7 +38,8 @@ std::string BinaryTriangle(int vertices_declared, int index) {
 }
 
 TEST(PlyTest, ReadsAsciiVerticesColoursAndEdges) {
-  Expected<PlyMesh> m = ParsePly(kAsciiHeader + "1 2 3 10 20 30\n-1.5 0 0.25 200 0 0\n0 1\n", "a.ply");
+  Expected<PlyMesh> m =
+      ParsePly(kAsciiHeader + "1 2 3 10 20 30\n-1.5 0 0.25 200 0 0\n0 1\n", "a.ply");
   ASSERT_TRUE(m.ok()) << m.status().message();
   ASSERT_EQ(m->vertices.size(), 2u);
   EXPECT_EQ(m->vertices[1], Eigen::Vector3d(-1.5, 0, 0.25));

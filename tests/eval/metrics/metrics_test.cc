@@ -97,6 +97,23 @@ struct Survey {
   }
 };
 
+TEST(Metrics, ScansWithoutAPoseOfTheirOwnAreScoredApart) {
+  Survey survey("unposed");
+  // The last 11 scans took the last frame's pose (posed 0): 5 cm off along the track.
+  std::string fscans = "j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed\n";
+  for (int j = 0; j <= 300; ++j) {
+    const bool posed = j < 290;
+    const double s = 0.01 * j + (posed ? 0.0 : 0.05);
+    fscans += std::to_string(j) + "," + std::to_string(0.0101 * j) + "," + std::to_string(s) +
+              ",0,0,0,0,0,1," + (posed ? "1" : "0") + "\n";
+  }
+  Survey::Write(survey.fused / "gpr_scans.csv", fscans);
+  const json m = survey.Evaluate();
+  EXPECT_EQ(m["scans_unposed"], 11);
+  EXPECT_LT(m["ate_gpr_m"]["max"].get<double>(), 1e-6);
+  EXPECT_NEAR(m["ate_gpr_unposed_m"]["median"].get<double>(), 0.05, 1e-6);
+}
+
 TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
   Survey s("span");
   s.tssms[3]["gpr_m"][0] = 2.3 + 0.004;  // the last virtual GPR pose 4 mm long

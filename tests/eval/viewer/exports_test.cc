@@ -23,9 +23,9 @@ class ExportsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     run_ = new fs::path(TempDir("exports") / "run");
-    const CliResult r = RunCli("run " + std::string(TRISENSE_SOURCE_DIR) +
-                               "/scenarios/straight_line.yaml --out " + run_->string() +
-                               " --seed 57 --set camera.width_px=320 --set camera.height_px=240");
+    const CliResult r =
+        RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
+               run_->string() + " --seed 57 --set camera.width_px=320 --set camera.height_px=240");
     ASSERT_EQ(r.code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete run_; }
@@ -33,10 +33,12 @@ class ExportsTest : public ::testing::Test {
 
   // The fused GPR origins, frame W.
   static std::vector<Eigen::Vector3d> GprOrigins() {
-    const core::CsvTable t = core::CsvTable::Read(Fused("gpr_scans.csv"), {"x_m", "y_m", "z_m"}).value();
+    const core::CsvTable t =
+        core::CsvTable::Read(Fused("gpr_scans.csv"), {"x_m", "y_m", "z_m"}).value();
     std::vector<Eigen::Vector3d> out;
     for (size_t r = 0; r < t.rows(); ++r)
-      out.emplace_back(t.Double(r, "x_m").value(), t.Double(r, "y_m").value(), t.Double(r, "z_m").value());
+      out.emplace_back(t.Double(r, "x_m").value(), t.Double(r, "y_m").value(),
+                       t.Double(r, "z_m").value());
     return out;
   }
 
@@ -183,9 +185,10 @@ TEST_F(ExportsTest, ViewShowsARunWithoutItsImagesAndRefusesWhatIsNotARun) {
 
 TEST(ViewerOfAFailedRun, NamesTheReasonAndTheStageThatFailed) {
   const fs::path run = TempDir("exports_failed") / "run";
-  CliResult r = RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
-                       run.string() + " --set camera.width_px=320 --set camera.height_px=240" +
-                       " --set landmarks.0.y_m=1.2 --set landmarks.1.y_m=-1.2");
+  CliResult r =
+      RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
+             run.string() + " --set camera.width_px=320 --set camera.height_px=240" +
+             " --set landmarks.0.y_m=1.2 --set landmarks.1.y_m=-1.2");
   ASSERT_EQ(r.code, 1) << r.err;
   const nlohmann::ordered_json fusion = ReadJsonFile(run / "fused" / "fusion.json");
   ASSERT_EQ(fusion["status"], "failed");
