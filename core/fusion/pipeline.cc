@@ -21,6 +21,7 @@
 #include "core/optimize/fusion_optimizer.h"
 #include "core/scale/local_scale.h"
 #include "core/sync/sync.h"
+#include "core/vo/pose_triangulation.h"
 #include "core/vo/vo_dataset.h"
 #include "core/vo/vo_import.h"
 #include "trisense_version.h"
@@ -31,6 +32,10 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 namespace {
+
+// Fewer map points than this and the deck plane is fitted to points
+// triangulated from the images with the poses instead.
+constexpr size_t kMinDeckPoints = 50;
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -284,6 +289,19 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   for (const Eigen::Vector3d& p : s.points) {
     if (p.allFinite()) deck.push_back(p);
   }
+  // An import without a map: the deck from features triangulated with its poses.
+  size_t triangulated = 0;
+  if (deck.size() < kMinDeckPoints) {
+    Expected<std::vector<Eigen::Vector3d>> points =
+        TriangulateWithPoses(dataset / "camera", *frames, s.vo, options.vo.extractor);
+    if (!points.ok()) return points.status();
+    warnings.push_back("the visual odometry brought " + std::to_string(deck.size()) +
+                       " map points: the deck plane is fitted to " +
+                       std::to_string(points->size()) +
+                       " points triangulated from the images with its poses");
+    deck = std::move(*points);
+    triangulated = deck.size();
+  }
   s.plates = AssociatePlates(sightings, poses, has, deck);
   TriangulatePlates(s.plates, poses);
   int edges = 0;
@@ -293,7 +311,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   stages["image_edges"] = {{"wall_s", Since(t0)},
                            {"sightings", sighted},
                            {"plates", s.plates.plates.size()},
-                           {"edge_lines", edges}};
+                           {"edge_lines", edges},
+                           {"deck_points_triangulated", triangulated}};
   TS_RETURN_IF_ERROR(WriteFrameOverlays(fused->path() / "frame_overlays.csv", s.camera, s.vo,
                                         sightings, s.plates));
   if (edges == 0) return finish("image_edges", "no plate edges found in the images");
@@ -383,6 +402,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
       solves.push_back({{"alpha", st.alpha},
                         {"beta", st.beta},
                         {"iterations", st.iterations},
+                        {"relative_terms", st.relative_terms},
                         {"initial_cost", st.initial_cost},
                         {"final_cost", st.final_cost},
                         {"max_g", st.max_g},

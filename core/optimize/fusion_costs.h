@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <vector>
 
 namespace trisense::core {
@@ -111,6 +112,57 @@ class EdgeDistanceCost {
   int frames_;
   double alpha_a_, alpha_b_;
   double dl_;
+};
+
+// The between-frame term for frames the reprojections do not hold (an
+// import's frames without observations: keyframe SLAM exports observations
+// for keyframes only): the relative pose T_b_from_a = T_b T_a^-1 of two
+// consecutive frames is kept near the one the track had before eq. (10),
+//   r_R = 2 vec(q_meas^-1 q_ba) / sigma_rad          (3: the rotation)
+//   r_d = (t_ba - |t_ba| u_meas) / (|t_meas| sigma_direction)  (3: the direction of travel)
+//   r_l = (|t_ba| - |t_meas|) / (|t_meas| sigma_length)        (1: the step length, loose, so
+//                                                              F and G still set the scale)
+// with u_meas = t_meas / |t_meas|.
+class RelativePoseCost {
+ public:
+  RelativePoseCost(const Eigen::Quaterniond& q_ba, const Eigen::Vector3d& t_ba, double sigma_rad,
+                   double sigma_direction, double sigma_length)
+      : q_(q_ba),
+        t_(t_ba),
+        length_(std::max(t_ba.norm(), 1e-9)),
+        sigma_rad_(sigma_rad),
+        sigma_direction_(sigma_direction),
+        sigma_length_(sigma_length) {}
+
+  template <typename T>
+  bool operator()(const T* qa, const T* ta, const T* qb, const T* tb, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> a(qa), b(qb);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> pa(ta), pb(tb);
+    const Eigen::Quaternion<T> q_ba = b * a.conjugate();
+    const Eigen::Matrix<T, 3, 1> t_ba = pb - q_ba * pa;
+    const Eigen::Quaternion<T> dq = q_.cast<T>().conjugate() * q_ba;
+    const T sign = dq.w() < T(0) ? T(-1) : T(1);  // the short way round
+    for (int i = 0; i < 3; ++i) r[i] = T(2) * sign * dq.vec()[i] / T(sigma_rad_);
+    const T length = SafeNorm(t_ba);
+    const Eigen::Matrix<T, 3, 1> d =
+        (t_ba - length * (t_ / length_).cast<T>()) / T(length_ * sigma_direction_);
+    for (int i = 0; i < 3; ++i) r[3 + i] = d[i];
+    r[6] = (length - T(length_)) / T(length_ * sigma_length_);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Quaterniond& q_ba, const Eigen::Vector3d& t_ba,
+                                     double sigma_rad, double sigma_direction,
+                                     double sigma_length) {
+    return new ceres::AutoDiffCostFunction<RelativePoseCost, 7, 4, 3, 4, 3>(
+        new RelativePoseCost(q_ba, t_ba, sigma_rad, sigma_direction, sigma_length));
+  }
+
+ private:
+  Eigen::Quaterniond q_;
+  Eigen::Vector3d t_;
+  double length_;
+  double sigma_rad_, sigma_direction_, sigma_length_;
 };
 
 // The plate size seen by the camera: two points of a plate's pattern (its

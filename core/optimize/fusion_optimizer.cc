@@ -26,7 +26,7 @@ class PoseBlocks {
         v_(7 * frames_ + 1 + (pattern ? 3 * pattern->size() : 0)) {
     for (int k = 0; k < frames_; ++k) {
       const Rigid3d& p = track.cam_from_world[k];
-      const double qt[7] = {p.rotation.x(),    p.rotation.y(),    p.rotation.z(), p.rotation.w(),
+      const double qt[7] = {p.rotation.x(),    p.rotation.y(),    p.rotation.z(),   p.rotation.w(),
                             p.translation.x(), p.translation.y(), p.translation.z()};
       std::copy(qt, qt + 7, q(k));
     }
@@ -108,6 +108,22 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
                              &huber, blocks.q(ob.track), blocks.t(ob.track),
                              (*pr.points)[ob.point].data());
   }
+  // Between-frame terms where a frame has too few reprojections to hold its pose.
+  std::vector<int> reprojections(n, 0);
+  for (const TrackObservation& ob : *pr.observations) {
+    if (seen[ob.point] >= 2 && (*pr.points)[ob.point].allFinite()) ++reprojections[ob.track];
+  }
+  int relative_terms = 0;
+  for (int k = 1; k < n; ++k) {
+    if (reprojections[k - 1] >= o.min_observations && reprojections[k] >= o.min_observations)
+      continue;
+    const Rigid3d b_from_a = track.cam_from_world[k] * track.cam_from_world[k - 1].Inverse();
+    problem.AddResidualBlock(
+        RelativePoseCost::Create(b_from_a.rotation, b_from_a.translation, o.relative_sigma_rad,
+                                 o.relative_sigma_direction, o.relative_sigma_length),
+        nullptr, blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k));
+    ++relative_terms;
+  }
   // F: consecutive frames.
   ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP),
                                     ceres::TAKE_OWNERSHIP);
@@ -115,8 +131,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
     if (dl < 1e-4) continue;  // a standing cart has no increment to match
     problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss,
-                             blocks.q(k - 1), blocks.t(k - 1), blocks.q(k),
-                             blocks.t(k), &kappa);
+                             blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k), &kappa);
   }
   // G: consecutive TSSMs.
   ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
@@ -181,7 +196,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
   }
   keep(&kappa);
   if (pr.use_plate_size && pr.pattern_points) {
-    for (size_t i = 0; i < pr.pattern_points->size(); ++i) keep(blocks.pattern(static_cast<int>(i)));
+    for (size_t i = 0; i < pr.pattern_points->size(); ++i)
+      keep(blocks.pattern(static_cast<int>(i)));
   }
   so.linear_solver_ordering = ordering;
   so.linear_solver_type = ceres::SPARSE_SCHUR;
@@ -201,6 +217,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     step.alpha = alpha;
     step.beta = beta;
     step.iterations = static_cast<int>(summary.iterations.size());
+    step.relative_terms = relative_terms;
     step.initial_cost = summary.initial_cost;
     step.final_cost = summary.final_cost;
     step.kappa = kappa;
@@ -216,8 +233,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
       if (dl < 1e-4) continue;
       const EncoderIncrementCost cost(pr.gpr_origin_in_cam, dl);
       double r = 0.0;
-      cost(blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k),
-           &kappa, &r);
+      cost(blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k), &kappa, &r);
       f2 += r * r;
       ++nf;
     }

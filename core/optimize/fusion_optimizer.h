@@ -8,6 +8,13 @@
 // constraint, beta > alpha, and beta grows faster). The first frame's pose is held fixed: it is the
 // world frame W (the remaining gauge once F and G fix the scale).
 //
+// A frame with fewer than `min_observations` reprojections in C (an import
+// from keyframe SLAM has observations for its keyframes only) is held to its
+// neighbours by the between-frame term of fusion_costs.h (RelativePoseCost):
+// the relative pose the track had before eq. (10), rotation and direction of
+// travel tight, step length loose. Without it such a frame's pose is fixed
+// by F alone (one distance), the system is singular and no step is taken.
+//
 // With the plate size, two more things enter: the encoder's scale factor
 // kappa (dividing every encoder distance) and the plates' pattern points,
 // whose reprojections join C and whose known spacing ties the map to metres;
@@ -62,9 +69,15 @@ struct Eq10Options {
       1e-3;            // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
   int iterations = 6;  // Levenberg-Marquardt iterations per step
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
+  // The between-frame term, for frames with fewer reprojections than this.
+  int min_observations = 20;
+  double relative_sigma_rad = 0.002;      // rotation, 1 sigma (0.11 degrees)
+  double relative_sigma_direction = 0.02;  // direction of travel, 1 sigma (radians, about)
+  double relative_sigma_length = 0.2;      // step length, 1 sigma, relative
 };
 
 struct Eq10Step {
+  int relative_terms = 0;  // between-frame terms in the problem
   double alpha = 0.0, beta = 0.0;
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;

@@ -29,3 +29,4 @@ add_test(NAME eval/viewer/browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_browser.sh $<TARGET_FILE:trisense>
                  ${PROJECT_SOURCE_DIR} ${viewer_test_npm}/node_modules ${PROJECT_BINARY_DIR}/viewer_test)
 set_tests_properties(eval/viewer/browser PROPERTIES LABELS integration TIMEOUT 600)
+trisense_test(NAME eval/vo_import/fusion SOURCES vo_import/import_fusion_test.cc DEPS trisense_core_vo trisense_core_io trisense_core_fusion nlohmann_json::nlohmann_json LABELS integration)
