@@ -41,17 +41,35 @@ double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// What an external SLAM import brought: the fusion's inputs from it.
+json ImportJson(const VoResult& vo) {
+  int posed = 0, observed = 0, first = -1;
+  size_t observations = 0;
+  for (size_t f = 0; f < vo.frames.size(); ++f) {
+    posed += vo.frames[f].has_pose();
+    if (first < 0 && vo.frames[f].has_pose()) first = static_cast<int>(f);
+    observed += !vo.frames[f].observations.empty();
+    observations += vo.frames[f].observations.size();
+  }
+  return {{"frames_posed", posed},
+          {"frames_with_observations", observed},
+          {"observations", observations},
+          {"map_points", vo.points.size()},
+          {"first_posed_frame", first}};
+}
+
 json VoJson(const VoStats& s, bool imported) {
   json lost = json::array();
   for (const auto& [a, b] : s.lost_spans) lost.push_back({a, b});
   return {{"source", imported ? "import" : "trisense"},
           {"frames", s.frames},
           {"frames_tracked", s.tracked},
-          {"keyframes", s.keyframes},
+          // What an import does not say is unknown, not zero.
+          {"keyframes", imported ? json(nullptr) : json(s.keyframes)},
           {"points", s.points},
-          {"initializations", s.initializations},
-          {"relocalizations", s.relocalizations},
-          {"place_recognitions", s.place_recognitions},
+          {"initializations", imported ? json(nullptr) : json(s.initializations)},
+          {"relocalizations", imported ? json(nullptr) : json(s.relocalizations)},
+          {"place_recognitions", imported ? json(nullptr) : json(s.place_recognitions)},
           {"lost_spans", lost},
           {"extract_s", s.extract_s},
           {"track_s", s.track_s},
@@ -228,6 +246,20 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   s.vo = std::move(*vo);
   summary.vo = s.vo.stats;
   report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
+  if (!options.vo_import.empty()) {
+    report["vo"]["import"] = ImportJson(s.vo);
+    const json& in = report["vo"]["import"];
+    if (in["map_points"] == 0)
+      warnings.push_back(
+          "the import has no map (trajectory only): eq. (10) has no reprojections "
+          "and holds the frames by their imported relative poses");
+    else if (in["frames_with_observations"].get<int>() < in["frames_posed"].get<int>())
+      warnings.push_back("the import has observations in " +
+                         std::to_string(in["frames_with_observations"].get<int>()) + " of " +
+                         std::to_string(in["frames_posed"].get<int>()) +
+                         " posed frames (keyframes only?): the others are held by their "
+                         "imported relative poses");
+  }
   stages["vo"] = {{"wall_s", Since(t0)}};
   TS_RETURN_IF_ERROR(WriteVoTrajectory(fused->path() / "vo_trajectory.tum", s.vo));
   TS_RETURN_IF_ERROR(WriteVoFrames(fused->path() / "vo_frames.csv", s.vo));
@@ -336,6 +368,16 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                               {"traversals", corr.traversals},
                               {"matched_plates", corr.matched},
                               {"tssms", s.tssms.size()}};
+  // A TSSM whose virtual pose is interpolated across frames without a pose.
+  for (const Tssm& t : s.tssms) {
+    const int k = t.crossing.k;
+    if (k + 1 < static_cast<int>(s.track.frame.size()) &&
+        s.track.frame[k + 1] - s.track.frame[k] > 1)
+      warnings.push_back("TSSM " + std::to_string(t.p) + " lies in a gap of the camera track: " +
+                         "no pose from frame " + std::to_string(s.track.frame[k] + 1) +
+                         " to frame " + std::to_string(s.track.frame[k + 1] - 1) +
+                         "; its virtual pose is interpolated across the gap");
+  }
   if (corr.matched < 2)
     return finish("correspondence",
                   "fewer than two plate crossings matched between camera and GPR");
@@ -425,7 +467,18 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     eq10.beta0 = steps.back().beta;
     if (change < options.resync_tolerance_scans) break;
   }
+  // A solve that took no step is said, not passed over.
+  bool stepped = false;
+  for (const json& round : rounds) {
+    for (const json& solve : round["solves"])
+      stepped = stepped || solve["final_cost"].get<double>() < solve["initial_cost"].get<double>();
+  }
+  if (!stepped)
+    warnings.push_back(
+        "eq. (10) took no step: every solve ended at its initial cost, so the "
+        "optimised track is the scale stage's");
   stages["optimize"] = {{"wall_s", Since(t0)},
+                        {"stepped", stepped},
                         {"rounds", rounds},
                         {"kappa", problem.kappa},
                         {"pattern_distances", pattern_distances.size()}};

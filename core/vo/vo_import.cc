@@ -71,6 +71,25 @@ Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraMode
       }
     }
   }
+  // Frames before the first pose: not initialised (a late start); frames
+  // without a pose after it: lost, in spans, as trisense's own VO reports them.
+  bool started = false;
+  for (size_t i = 0; i < result.frames.size(); ++i) {
+    FrameResult& f = result.frames[i];
+    started = started || f.has_pose();
+    if (f.has_pose()) continue;
+    if (!started) {
+      f.status = FrameStatus::kNotInitialized;
+      continue;
+    }
+    const int k = static_cast<int>(i);
+    auto& spans = result.stats.lost_spans;
+    if (!spans.empty() && spans.back().second == k - 1)
+      spans.back().second = k;
+    else
+      spans.push_back({k, k});
+  }
+  // A span running to the end is lost too (the system stopped).
   for (const FrameResult& f : result.frames) result.stats.tracked += f.has_pose();
   result.stats.frames = static_cast<int>(frames.size());
   result.stats.points = static_cast<int>(result.points.size());

@@ -29,7 +29,39 @@ struct TrueTssm {
   int p;
   double l_m;
   Eigen::Vector3d xyz;
+  double t_s;
 };
+
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f s", t);
+  return buf;
+}
+
+// Why the fusion has no TSSM at a true crossing at time t_s, when the cause
+// is a missing camera pose there (a late start or a gap in the trajectory);
+// empty otherwise. `frame_index` and `t` are the posed frames' dataset
+// indices and timestamps.
+std::string NoPoseAt(const std::string& edge, double t_s, const std::vector<int>& frame_index,
+                     const std::vector<double>& t) {
+  const std::string head =
+      "no camera pose at the first pass's " + edge + " (t = " + Seconds(t_s) + "): ";
+  if (frame_index.empty() || frame_index.size() != t.size()) return "";
+  if (t_s < t.front())
+    return head + "the trajectory starts at frame " + std::to_string(frame_index.front()) +
+           " (t = " + Seconds(t.front()) + ")";
+  if (t_s > t.back())
+    return head + "the trajectory ends at frame " + std::to_string(frame_index.back()) +
+           " (t = " + Seconds(t.back()) + ")";
+  for (size_t k = 1; k < t.size(); ++k) {
+    if (t_s >= t[k - 1] && t_s <= t[k] && frame_index[k] - frame_index[k - 1] > 1)
+      return head + "the trajectory has no pose from frame " +
+             std::to_string(frame_index[k - 1] + 1) + " to frame " +
+             std::to_string(frame_index[k] - 1) + " (t = " + Seconds(t[k - 1]) + " to " +
+             Seconds(t[k]) + ")";
+  }
+  return "";
+}
 
 Expected<json> ReadJson(const fs::path& path) {
   Expected<std::string> text = core::ReadTextFile(path);
@@ -131,13 +163,14 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   Expected<json> truth = ReadJson(truth_dir / "truth.json");
   if (!truth.ok()) return truth.status();
   Expected<core::CsvTable> ttssm =
-      core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "l_m", "x_m", "y_m", "z_m"});
+      core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "t_s", "l_m", "x_m", "y_m", "z_m"});
   if (!ttssm.ok()) return ttssm.status();
   std::vector<TrueTssm> true_tssms;
   for (size_t r = 0; r < ttssm->rows(); ++r) {
     true_tssms.push_back({static_cast<int>(*ttssm->Integer(r, "p")), *ttssm->Double(r, "l_m"),
                           Eigen::Vector3d(*ttssm->Double(r, "x_m"), *ttssm->Double(r, "y_m"),
-                                          *ttssm->Double(r, "z_m"))});
+                                          *ttssm->Double(r, "z_m")),
+                          *ttssm->Double(r, "t_s")});
   }
   json m;
   const bool has_span = (*truth)["span"].is_object();
@@ -175,12 +208,43 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     m["reason"] = reason;
     return m;
   };
-  if ((*fusion)["status"] != "ok")
-    return fail((*fusion).value("reason", std::string("fusion failed")));
-  if (!has_span)
+  if (!has_span && (*fusion)["status"] == "ok")
     return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
-  const int p_first = (*truth)["span"]["p_first"].get<int>(),
-            p_last = (*truth)["span"]["p_last"].get<int>();
+  const int p_first = has_span ? (*truth)["span"]["p_first"].get<int>() : -1,
+            p_last = has_span ? (*truth)["span"]["p_last"].get<int>() : -1;
+  // A missing camera pose at either end of the span, named as the cause.
+  const auto no_pose_at_span = [&](const std::map<int, Eigen::Vector3d>& paired,
+                                   const std::vector<int>& frame_index,
+                                   const std::vector<double>& posed_t) -> std::string {
+    for (const TrueTssm& t : true_tssms) {
+      if ((t.p == p_first || t.p == p_last) && !paired.count(t.p)) {
+        const std::string why = NoPoseAt(t.p == p_first ? "first plate edge" : "last plate edge",
+                                         t.t_s, frame_index, posed_t);
+        if (!why.empty()) return why;
+      }
+    }
+    return "";
+  };
+  if ((*fusion)["status"] != "ok") {
+    const std::string reason = (*fusion).value("reason", std::string("fusion failed"));
+    // The VO's frames (vo_frames.csv, written before any later stage) tell
+    // whether a span edge had no camera pose.
+    std::vector<int> frame_index;
+    std::vector<double> posed_t;
+    if (has_span && fs::exists(fused_dir / "vo_frames.csv")) {
+      Expected<core::CsvTable> vo =
+          core::CsvTable::Read(fused_dir / "vo_frames.csv", {"index", "t_s", "status"});
+      if (!vo.ok()) return vo.status();
+      for (size_t r = 0; r < vo->rows(); ++r) {
+        const std::string status = *vo->String(r, "status");
+        if (status != "tracked" && status != "relocalized") continue;
+        frame_index.push_back(static_cast<int>(*vo->Integer(r, "index")));
+        posed_t.push_back(*vo->Double(r, "t_s"));
+      }
+    }
+    const std::string why = no_pose_at_span({}, frame_index, posed_t);
+    return fail(why.empty() ? reason : why + "; the fusion: " + reason);
+  }
   const json& stages = (*fusion)["stages"];
   const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
   const auto e_tri_of = [&](const json& tssms, int a, int b, double reference) -> json {
@@ -189,8 +253,20 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     return std::abs((paired.at(b) - paired.at(a)).norm() - reference);
   };
   const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
-  if (!paired.count(p_first) || !paired.count(p_last))
-    return fail("the first pass's first or last TSSM was not found by the fusion");
+  if (!paired.count(p_first) || !paired.count(p_last)) {
+    // Name a missing camera pose when that is why.
+    std::vector<double> posed_t;
+    if (fs::exists(fused_dir / "camera_trajectory.tum")) {
+      Expected<std::vector<core::StampedPose>> cams =
+          core::ReadTum(fused_dir / "camera_trajectory.tum");
+      if (!cams.ok()) return cams.status();
+      for (const core::StampedPose& c : *cams) posed_t.push_back(c.t_s);
+    }
+    const std::string why =
+        no_pose_at_span(paired, (*fusion).value("frame_index", std::vector<int>()), posed_t);
+    return fail(why.empty() ? "the first pass's first or last TSSM was not found by the fusion"
+                            : why);
+  }
   const double e_tri = std::abs((paired.at(p_last) - paired.at(p_first)).norm() - d_gt);
   m["e_tri_m"] = e_tri;
   m["e_tri_pct"] = 100.0 * e_tri / d_gt;
@@ -299,6 +375,9 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["fusion_wall_s"] = (*fusion)["wall_s"];
   m["frames"] = (*fusion)["vo"]["frames"];
   m["frames_tracked"] = (*fusion)["vo"]["frames_tracked"];
+  m["vo_source"] = (*fusion)["vo"].value("source", std::string("trisense"));
+  m["vo_lost_spans"] = (*fusion)["vo"].value("lost_spans", json::array());
+  if ((*fusion)["vo"].contains("import")) m["vo_import"] = (*fusion)["vo"]["import"];
   m["encoder_scale"] = (*fusion)["encoder_scale"];
   return m;
 }

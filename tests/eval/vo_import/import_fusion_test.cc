@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/fusion/fusion_options.h"
+#include "core/io/csv.h"
 #include "core/vo/vo_dataset.h"
 #include "tests/cli_runner.h"
 #include "tests/eval/vo_import/import_builder.h"
@@ -107,6 +108,84 @@ TEST(ImportFusion, OptimisationStepsAndDoesNoHarmForEveryShape) {
     }
     EXPECT_LE(b, a + 1e-9) << name << ": mean e_tri_pct after re-sync " << b << ", after scale "
                            << a;
+  }
+}
+
+// The first frame after the true crossing of the first pass's edge `which`
+// ("p_first" or "p_last" of truth.json's span).
+int FrameAfterSpanEdge(const Survey& survey, const char* which) {
+  const json truth = ReadJsonFile(survey.run / "truth" / "truth.json");
+  const int p = truth["span"][which].get<int>();
+  const core::CsvTable tssm =
+      core::CsvTable::Read(survey.run / "truth" / "tssm.csv", {"p", "t_s"}).value();
+  double t = 0;
+  for (size_t r = 0; r < tssm.rows(); ++r) {
+    if (tssm.Integer(r, "p").value() == p) t = tssm.Double(r, "t_s").value();
+  }
+  for (size_t f = 0; f < survey.vo.frames.size(); ++f) {
+    if (survey.vo.frames[f].t_s > t) return static_cast<int>(f);
+  }
+  return -1;
+}
+
+bool HasWarning(const json& fusion, const std::string& text) {
+  for (const json& w : fusion["warnings"]) {
+    if (w.get<std::string>().find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(ImportFusion, TheReportsSayWhatTheImportLacked) {
+  const Survey survey(kSeeds[0]);
+  const Outcome keyframes = survey.Fuse("keyframes", {true, 5, 0, -1, -1});
+  const json& in = keyframes.fusion["vo"]["import"];
+  EXPECT_LT(in["frames_with_observations"].get<int>(), in["frames_posed"].get<int>());
+  EXPECT_TRUE(keyframes.fusion["vo"]["keyframes"].is_null()) << "an import does not say";
+  EXPECT_TRUE(HasWarning(keyframes.fusion, "held by their imported relative poses"));
+  EXPECT_EQ(keyframes.metrics["vo_import"], in);
+  EXPECT_TRUE(keyframes.fusion["stages"]["optimize"]["stepped"].get<bool>());
+
+  const Outcome trajectory = survey.Fuse("trajectory", {false, 1, 0, -1, -1});
+  EXPECT_EQ(trajectory.fusion["vo"]["import"]["map_points"], 0);
+  EXPECT_TRUE(HasWarning(trajectory.fusion, "no map (trajectory only)"));
+  EXPECT_GT(trajectory.fusion["stages"]["image_edges"]["deck_points_triangulated"].get<int>(), 50);
+  EXPECT_EQ(trajectory.metrics["status"], "ok") << trajectory.metrics.dump();
+}
+
+TEST(ImportFusion, ALateStartIsNamedAsTheReason) {
+  const Survey survey(kSeeds[1]);
+  const int start = FrameAfterSpanEdge(survey, "p_first");
+  ASSERT_GT(start, 0);
+  const Outcome o = survey.Fuse("late", {true, 1, start, -1, -1});
+  EXPECT_EQ(o.metrics["status"], "failed");
+  const std::string reason = o.metrics["reason"].get<std::string>();
+  EXPECT_NE(reason.find("no camera pose at the first pass's first plate edge"), std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find("the trajectory starts at frame " + std::to_string(start)),
+            std::string::npos)
+      << reason;
+  EXPECT_EQ(o.fusion["vo"]["import"]["first_posed_frame"], start);
+}
+
+TEST(ImportFusion, AGapOverAPlateEdgeIsNamed) {
+  const Survey survey(kSeeds[2]);
+  const int after = FrameAfterSpanEdge(survey, "p_last");
+  ASSERT_GT(after, 3);
+  const Outcome o = survey.Fuse("gap", {true, 1, 0, after - 3, after + 3});
+  // The lost frames are a lost span, and the edge in the gap is named: as
+  // the reason of a failed trial, or as a warning on a TSSM interpolated across it.
+  bool spanned = false;
+  for (const json& span : o.fusion["vo"]["lost_spans"])
+    spanned = spanned || (span[0] == after - 3 && span[1] == after + 2);
+  EXPECT_TRUE(spanned) << o.fusion["vo"]["lost_spans"].dump();
+  EXPECT_EQ(o.metrics["vo_lost_spans"], o.fusion["vo"]["lost_spans"]);
+  const std::string gap =
+      "no pose from frame " + std::to_string(after - 3) + " to frame " + std::to_string(after + 2);
+  if (o.metrics["status"] == "ok") {
+    EXPECT_TRUE(HasWarning(o.fusion, gap)) << o.fusion["warnings"].dump();
+  } else {
+    EXPECT_NE(o.metrics["reason"].get<std::string>().find(gap), std::string::npos)
+        << o.metrics["reason"];
   }
 }
 
