@@ -51,7 +51,8 @@ json ImportJson(const VoResult& vo) {
     observed += !vo.frames[f].observations.empty();
     observations += vo.frames[f].observations.size();
   }
-  return {{"frames_posed", posed},
+  return {{"system", vo.system},
+          {"frames_posed", posed},
           {"frames_with_observations", observed},
           {"observations", observations},
           {"map_points", vo.points.size()},

@@ -78,6 +78,7 @@ struct VoStats {
 };
 
 struct VoResult {
+  std::string system = "trisense";  // or the external SLAM system an import came from
   CameraModel camera;
   std::vector<FrameResult> frames;
   std::vector<Eigen::Vector3d> points;  // by point id; unused ids hold NaN

@@ -1,24 +1,111 @@
 #include "core/vo/vo_import.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "core/io/csv.h"
+#include "core/io/stella_map.h"
 #include "core/io/tum.h"
 
 namespace trisense::core {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The trajectory file of the formats recognised, in order of preference.
+struct Format {
+  const char* trajectory;
+  const char* system;
+};
+constexpr Format kFormats[] = {
+    {"trajectory.tum", "trisense"},
+    {"CameraTrajectory.txt", "ORB-SLAM3"},
+    {"KeyFrameTrajectory.txt", "ORB-SLAM3 (keyframes)"},
+    {"frame_trajectory.txt", "stella_vslam"},
+    {"keyframe_trajectory.txt", "stella_vslam (keyframes)"},
+};
+
+// A stella_vslam map database in the folder: map.db, or the only *.db.
+std::optional<fs::path> StellaDatabase(const fs::path& folder) {
+  if (fs::exists(folder / "map.db")) return folder / "map.db";
+  std::optional<fs::path> found;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
+    if (e.path().extension() != ".db") continue;
+    if (found) return std::nullopt;
+    found = e.path();
+  }
+  return found;
+}
+
+// The frame of frames.csv stamped `t_s` (within 1 ms), or -1.
+int FrameAt(const std::vector<FrameRecord>& frames, double t_s) {
+  const auto it = std::lower_bound(frames.begin(), frames.end(), t_s - 1e-3,
+                                   [](const FrameRecord& f, double t) { return f.t_s < t; });
+  return it != frames.end() && std::abs(it->t_s - t_s) <= 1e-3
+             ? static_cast<int>(it - frames.begin())
+             : -1;
+}
+
+// stella_vslam's map: its landmarks as points, each keyframe's keypoints
+// that see one as observations (undistorted pixels, normalised with calib.yaml).
+Status AddStellaMap(const fs::path& db, const CameraModel& camera,
+                    const std::vector<FrameRecord>& frames, VoResult* result) {
+  Expected<StellaMap> map = ReadStellaMap(db);
+  if (!map.ok()) return map.status();
+  std::map<long long, int> slot;
+  for (const StellaLandmark& l : map->landmarks) {
+    slot[l.id] = static_cast<int>(result->points.size());
+    result->points.push_back(l.xyz);
+  }
+  for (const StellaKeyframe& k : map->keyframes) {
+    const int f = FrameAt(frames, k.t_s);
+    if (f < 0)
+      return Status::Error(db.string() + ": keyframe " + std::to_string(k.id) + " (ts " +
+                           FormatDouble(k.t_s) + " s) matches no frame of frames.csv");
+    FrameResult& frame = result->frames[f];
+    if (!frame.has_pose()) {  // a keyframe the trajectory file left out
+      frame.status = FrameStatus::kTracked;
+      frame.cam_from_world = k.cam_from_world;
+    }
+    frame.keyframe = true;
+    for (size_t i = 0; i < k.keypoints_px.size(); ++i) {
+      const auto p = slot.find(k.landmark[i]);
+      if (k.landmark[i] < 0 || p == slot.end()) continue;
+      const Eigen::Vector2d& px = k.keypoints_px[i];
+      frame.observations.push_back(
+          {p->second,
+           Eigen::Vector2d((px.x() - camera.cx) / camera.fx, (px.y() - camera.cy) / camera.fy),
+           1.0});
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraModel& camera,
                                         const std::vector<FrameRecord>& frames) {
-  Expected<std::vector<StampedPose>> trajectory = ReadTum(folder / "trajectory.tum");
+  if (!fs::is_directory(folder)) return Status::Error(folder.string() + ": no such folder");
+  const Format* format = nullptr;
+  for (const Format& f : kFormats) {
+    if (!format && fs::exists(folder / f.trajectory)) format = &f;
+  }
+  if (!format)
+    return Status::Error(folder.string() +
+                         ": no trajectory (trajectory.tum, ORB-SLAM3's CameraTrajectory.txt or "
+                         "KeyFrameTrajectory.txt, stella_vslam's frame_trajectory.txt or "
+                         "keyframe_trajectory.txt)");
+  Expected<std::vector<StampedPose>> trajectory = ReadTum(folder / format->trajectory);
   if (!trajectory.ok()) return trajectory.status();
   if (trajectory->empty())
-    return Status::Error((folder / "trajectory.tum").string() + ": no poses");
+    return Status::Error((folder / format->trajectory).string() + ": no poses");
   VoResult result;
   result.camera = camera;
+  result.system = format->system;
   result.frames.resize(frames.size());
   size_t next = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -31,6 +118,10 @@ Expected<VoResult> ImportVisualOdometry(const fs::path& folder, const CameraMode
       f.status = FrameStatus::kTracked;
       f.cam_from_world = (*trajectory)[next].world_from_sensor.Inverse();
     }
+  }
+  if (std::string(format->system).rfind("stella", 0) == 0) {
+    if (const std::optional<fs::path> db = StellaDatabase(folder))
+      TS_RETURN_IF_ERROR(AddStellaMap(*db, camera, frames, &result));
   }
   if (fs::exists(folder / "points.csv")) {
     Expected<CsvTable> points = CsvTable::Read(folder / "points.csv", {"id", "x", "y", "z"});
