@@ -3,7 +3,8 @@
 // observations only (every 5th frame), a trajectory alone, a late start and
 // a gap. Over several seeds the eq. (10) optimisation must take steps where
 // it has observations and leave e_tri no worse on average than the scale
-// stage did; the reports must name what the import lacked.
+// stage did; the reports must name what the import lacked. The true camera
+// poses, imported as a trajectory alone, go through the same test.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -47,9 +48,15 @@ struct Survey {
     if (v.ok()) vo = std::move(*v);
   }
   // Fuses the import of `shape` beside the truth and scores it.
-  Outcome Fuse(const std::string& name, const ImportShape& shape) const {
+  // `shape.from_truth`: the true camera poses (metric, deck frame) as the trajectory.
+  Outcome Fuse(const std::string& name, const ImportShape& shape, bool from_truth = false) const {
     const fs::path dir = run.parent_path() / name;
-    WriteImport(vo, shape, dir / "import");
+    if (from_truth) {
+      fs::create_directories(dir / "import");
+      fs::copy_file(run / "truth" / "camera_poses.tum", dir / "import" / "trajectory.tum");
+    } else {
+      WriteImport(vo, shape, dir / "import");
+    }
     fs::create_directory_symlink(run / "truth", dir / "truth");
     Outcome o;
     CliResult r = RunCli("fuse " + (run / "dataset").string() + " --out " + dir.string() +
@@ -79,12 +86,13 @@ TEST(ImportFusion, OptimisationStepsAndDoesNoHarmForEveryShape) {
       {"full", {true, 1, 0, -1, -1}},
       {"keyframes", {true, 5, 0, -1, -1}},
       {"trajectory", {false, 1, 0, -1, -1}},
+      {"truth", {false, 1, 0, -1, -1}},  // the true poses, a trajectory alone
   };
   std::map<std::string, std::vector<double>> scale, resynced;
   for (int seed : kSeeds) {
     const Survey survey(seed);
     for (const auto& [name, shape] : shapes) {
-      const Outcome o = survey.Fuse(name, shape);
+      const Outcome o = survey.Fuse(name, shape, name == "truth");
       ASSERT_EQ(o.code, 0) << name << " seed " << seed;
       EXPECT_TRUE(OptimisationStepped(o.fusion)) << name << " seed " << seed;
       const json& by_stage = o.metrics["e_tri_pct_by_stage"];
