@@ -309,8 +309,19 @@
     raycaster.params.Points.threshold = radius / 100;
     raycaster.setFromCamera(ndc, camera);
     const hits = raycaster.intersectObject(cameraPoses);
-    if (hits.length) select(D.sync.frame_of_pose[hits[0].index]);
+    if (!hits.length) return;
+    // The pose nearest the pointer's ray, not the nearest to the eye.
+    const hit = hits.reduce((a, b) => (b.distanceToRay < a.distanceToRay ? b : a));
+    select(D.sync.frame_of_pose[hit.index]);
   });
+  // For scripts and tests: where camera pose k is drawn, in client pixels.
+  window.trisenseViewer = {
+    poseOnScreen(k) {
+      const p = new THREE.Vector3().fromArray(W.cameras, 3 * k).project(camera);
+      const rect = renderer.domElement.getBoundingClientRect();
+      return [rect.left + (p.x + 1) / 2 * rect.width, rect.top + (1 - p.y) / 2 * rect.height];
+    },
+  };
   for (const [id, obj] of [['show-truth', truthGroup], ['show-map', mapPoints], ['show-curtain', curtain]]) {
     $(id).addEventListener('change', () => { obj.visible = $(id).checked; redrawSurvey(); });
   }

@@ -68,6 +68,12 @@ function consistent(s, fusion) {
   await page.keyboard.press('ArrowRight');
   check((await syncState(page)).frame === s.frame, 'the right arrow key steps forward');
 
+  // The slider chooses a frame too.
+  const target = Math.floor(fusion.frame_index[Math.floor(fusion.frame_index.length / 2)]);
+  await page.locator('#slider').fill(String(target));
+  const sl = await syncState(page);
+  check(sl.frame === target && consistent(sl, fusion), `slider to ${target}: frame ${sl.frame}, scan ${sl.scan}, pose ${sl.pose}`);
+
   // A click on the radargram at 70 % of its plot: the frame whose scan is
   // nearest the clicked scan, and every view with it.
   const box = await page.locator('#radargram').boundingBox();
@@ -88,6 +94,13 @@ function consistent(s, fusion) {
   }
   check(c.frame === fusion.frame_index[nearest] && consistent(c, fusion),
         `radargram click at scan ${clickedScan.toFixed(1)} chose frame ${c.frame} (scan ${c.scan}; nearest is frame ${fusion.frame_index[nearest]})`);
+
+  // A click on a camera pose in the world view chooses its frame.
+  const pose = Math.floor(fusion.frame_index.length / 4);
+  const [px, py] = await page.evaluate((k) => window.trisenseViewer.poseOnScreen(k), pose);
+  await page.mouse.click(px, py);
+  const w = await syncState(page);
+  check(w.pose === pose && consistent(w, fusion), `click on pose ${pose} in 3D: frame ${w.frame}, scan ${w.scan}, pose ${w.pose}`);
 
   // The camera frame and the 3D view are drawn: count colours in a screenshot.
   await page.waitForFunction(() => document.getElementById('camera-image').complete);
