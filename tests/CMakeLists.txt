@@ -4,6 +4,7 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(robustness)
+trisense_test(NAME architecture/module_rules SOURCES architecture/module_rules_test.cc LABELS unit)
 
 # `unit_tests` builds the unit-labelled executables only: what the sanitizer
 # build of `make check` runs (ctest --preset asan -L unit).
