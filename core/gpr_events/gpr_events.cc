@@ -15,7 +15,8 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Where `e` crosses `level` near scan `around`, searching outward by up to `reach` scans.
+// The first place, walking from scan `from` towards scan `to`, where `e`
+// crosses `level` (interpolated between scans); `to` when it never does.
 double Crossing(const std::vector<double>& e, double level, int from, int to) {
   const int step = to >= from ? 1 : -1;
   for (int j = from; j != to; j += step) {

@@ -187,7 +187,6 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
       sides.push_back(side);
     }
     PlateSighting s;
-    s.area_px = area;
     const size_t m = sides.size();
     s.corners.resize(m);
     s.corner_valid.resize(m);

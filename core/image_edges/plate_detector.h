@@ -26,7 +26,6 @@ struct PlateSighting {
   // changes, as fractions along the side in (0, 1), and their normalised points.
   std::vector<std::vector<double>> junction_fraction;
   std::vector<std::vector<Eigen::Vector2d>> junctions;
-  double area_px = 0.0;
 };
 
 struct PlateDetectorOptions {

@@ -53,8 +53,8 @@ struct PlateMap {
 
 // Groups the sightings of all frames (sightings[k], camera poses poses[k];
 // frames without a pose have empty sightings) into plates and points.
-// `deck_points` are map points (for the deck plane); `cell_scale` is the
-// size below which two ground points count as one (map units).
+// `deck_points` are points on the deck (map points, or points triangulated
+// with the poses), to which the deck plane is fitted.
 PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
                          const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
                          const std::vector<Eigen::Vector3d>& deck_points);

@@ -57,8 +57,6 @@ struct DztFile {
   size_t partial_scan_bytes = 0;    // a last scan cut short (a copy that stopped), not read
 
   int scans() const { return channels.empty() ? 0 : channels[0].scans; }
-  // Sample interval of channel c, ns.
-  double SampleIntervalNs(int c = 0) const { return headers[c].rhf_range / headers[c].rh_nsamp; }
 };
 
 // The word stored in sample 1 of a user-marked scan (as on SIR-3000 files).

@@ -91,8 +91,6 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
         x.t_s = track.t_s[k] + c->s * (track.t_s[k + 1] - track.t_s[k]);
         x.gpr = c->point;
         x.cam_from_world = Interpolate(track.cam_from_world[k], track.cam_from_world[k + 1], c->s);
-        const Eigen::Vector3d on_edge = edge.point + t * edge.direction;
-        x.line_distance = (c->point - on_edge).norm();
         out.push_back(x);
       }
     }

@@ -51,7 +51,6 @@ struct Crossing {
   double t_s = 0.0;                               // camera clock
   Eigen::Vector3d gpr = Eigen::Vector3d::Zero();  // virtual GPR origin
   Rigid3d cam_from_world;                         // virtual camera pose
-  double line_distance = 0.0;  // between the edge and the track at the crossing (map units)
 };
 
 // Length of the track from fraction alpha_a after point k_a to fraction

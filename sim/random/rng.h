@@ -37,9 +37,6 @@ constexpr std::uint64_t HashKey(std::uint64_t a, std::uint64_t b, std::uint64_t 
   return Mix64(Mix64(Mix64(Mix64(a) ^ b) ^ c) ^ d);
 }
 
-// Uniform in [0, 1) from a key: for stateless per-pixel or per-cell noise.
-constexpr double KeyToUnit(std::uint64_t key) { return (Mix64(key) >> 11) * 0x1.0p-53; }
-
 // xoshiro256** seeded through SplitMix64.
 class Rng {
  public:

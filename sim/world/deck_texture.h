@@ -29,10 +29,6 @@ class DeckTexture {
   void GreyLevels(const float* x, const float* y, int n, int group, float* grey) const;
   // One point; the same values as GreyLevels.
   float GreyLevel(float x, float y) const;
-  Rgb Albedo(float x, float y) const {
-    const float g = GreyLevel(x, y);
-    return {g * kConcreteTint.r, g * kConcreteTint.g, g * kConcreteTint.b};
-  }
 
  private:
   struct Crack {

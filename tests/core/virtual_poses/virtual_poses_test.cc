@@ -116,7 +116,6 @@ TEST(FindCrossings, StraightTrackOverOnePlate) {
   EXPECT_NEAR(x[0].alpha, 2.0 / 3.0, 1e-9);
   EXPECT_NEAR(x[0].t_s, 1.2 + 0.2 * 2.0 / 3.0, 1e-9);
   EXPECT_TRUE(x[0].gpr.isApprox(Vector3d(2.0, 0.05, 0.0), 1e-9));
-  EXPECT_NEAR(x[0].line_distance, 0.0, 1e-9);
   // The virtual camera pose is interpolated at the same fraction.
   EXPECT_TRUE(x[0].cam_from_world.Inverse().translation.isApprox(Vector3d(1.97, 0.05, 1.2), 1e-9));
   // Out at x = 2.6: between frames 8 (2.4) and 9 (2.7).
