@@ -1,6 +1,6 @@
 #include "core/geometry/alignment.h"
 
-#include <Eigen/SVD>
+#include <Eigen/Geometry>
 
 #include "core/io/check.h"
 
@@ -9,29 +9,16 @@ namespace trisense::core {
 Sim3d AlignUmeyama(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                    bool with_scale) {
   TS_CHECK(a.size() == b.size() && a.size() >= 3) << "alignment needs three or more point pairs";
-  const double n = static_cast<double>(a.size());
-  Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd src(3, a.size()), dst(3, b.size());
   for (size_t i = 0; i < a.size(); ++i) {
-    ma += a[i];
-    mb += b[i];
+    src.col(static_cast<Eigen::Index>(i)) = a[i];
+    dst.col(static_cast<Eigen::Index>(i)) = b[i];
   }
-  ma /= n;
-  mb /= n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  double var_a = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    cov += (b[i] - mb) * (a[i] - ma).transpose();
-    var_a += (a[i] - ma).squaredNorm();
-  }
-  cov /= n;
-  var_a /= n;
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s(2, 2) = -1.0;
-  const Eigen::Matrix3d r = svd.matrixU() * s * svd.matrixV().transpose();
+  const Eigen::Matrix4d t = Eigen::umeyama(src, dst, with_scale);
   Sim3d out;
-  out.scale = with_scale ? (svd.singularValues().asDiagonal() * s).trace() / var_a : 1.0;
-  out.rigid = Rigid3d(r, mb - out.scale * r * ma);
+  out.scale = with_scale ? t.block<3, 1>(0, 0).norm() : 1.0;
+  const Eigen::Matrix3d r = t.block<3, 3>(0, 0) / out.scale;
+  out.rigid = Rigid3d(r, t.block<3, 1>(0, 3));
   return out;
 }
 

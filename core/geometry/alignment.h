@@ -1,6 +1,7 @@
 #pragma once
 // Least-squares alignment of corresponding 3D points (Umeyama 1991): the
-// similarity or rigid transform b_from_a minimising sum |b_i - T a_i|^2.
+// similarity or rigid transform b_from_a minimising sum |b_i - T a_i|^2
+// (Eigen::umeyama, as a Sim3d).
 
 #include <vector>
 

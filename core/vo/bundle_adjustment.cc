@@ -87,12 +87,7 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
       const Keyframe& k = map.keyframes()[r.kf];
       const Eigen::Vector3d c = k.cam_from_world * p.xyz;
       const Eigen::Vector2d& n = k.features.normalized[r.kp];
-      const double sigma = k.features.SigmaPx(r.kp);
-      const double chi2 = c.z() <= 0 ? 1e9
-                                     : (std::pow(camera.fx * (n.x() - c.x() / c.z()), 2) +
-                                        std::pow(camera.fy * (n.y() - c.y() / c.z()), 2)) /
-                                           (sigma * sigma);
-      if (chi2 > kChi2Of2Dof95) {
+      if (ReprojectionChi2(c, n, camera.fx, camera.fy, k.features.SigmaPx(r.kp)) > kChi2Of2Dof95) {
         map.RemoveObservation(r.point, r.kf, r.kp);
         ++summary.outliers_removed;
       }

@@ -77,10 +77,8 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
       for (size_t v = 0; v < views.size(); ++v) {
         const Eigen::Vector3d c = views[v].cam_from_world * *x;
         const double sigma = v == 0 ? a.features.SigmaPx(i) : b.features.SigmaPx(best_j);
-        const double chi2 = (std::pow(camera.fx * (views[v].normalized.x() - c.x() / c.z()), 2) +
-                             std::pow(camera.fy * (views[v].normalized.y() - c.y() / c.z()), 2)) /
-                            (sigma * sigma);
-        consistent = consistent && chi2 < kChi2Of2Dof95;
+        consistent = consistent && ReprojectionChi2(c, views[v].normalized, camera.fx, camera.fy,
+                                                    sigma) < kChi2Of2Dof95;
       }
       if (!consistent) continue;
       map.AddPoint(*x, {{nb, best_j}, {kf, static_cast<int>(i)}});
@@ -114,11 +112,9 @@ int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const Camera
     const Keyframe& k = map.keyframes()[kf];
     const Eigen::Vector3d c = k.cam_from_world * p.xyz;
     const Eigen::Vector2d& n = k.features.normalized[m.keypoint];
-    const double sigma = k.features.SigmaPx(m.keypoint);
-    const double chi2 = (std::pow(camera.fx * (n.x() - c.x() / c.z()), 2) +
-                         std::pow(camera.fy * (n.y() - c.y() / c.z()), 2)) /
-                        (sigma * sigma);
-    if (chi2 > kChi2Of2Dof95) continue;
+    if (ReprojectionChi2(c, n, camera.fx, camera.fy, k.features.SigmaPx(m.keypoint)) >
+        kChi2Of2Dof95)
+      continue;
     const int existing = k.point_of[m.keypoint];
     if (existing < 0) {
       map.AddObservation(m.point, kf, m.keypoint);

@@ -66,11 +66,7 @@ int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const PoseOpt
     const Eigen::Matrix3d r = pose.RotationMatrix();
     for (PoseObservation& ob : obs) {
       const Eigen::Vector3d p = r * ob.point_in_world + pose.translation;
-      const double sx = o.fx / ob.sigma_px, sy = o.fy / ob.sigma_px;
-      const double chi2 = p.z() <= 1e-6 ? 1e9
-                                        : std::pow(sx * (ob.normalized.x() - p.x() / p.z()), 2) +
-                                              std::pow(sy * (ob.normalized.y() - p.y() / p.z()), 2);
-      ob.inlier = chi2 < kChi2Of2Dof95;
+      ob.inlier = ReprojectionChi2(p, ob.normalized, o.fx, o.fy, ob.sigma_px, 1e-6) < kChi2Of2Dof95;
       inliers += ob.inlier;
     }
     if (inliers < 6) break;

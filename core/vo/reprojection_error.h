@@ -40,4 +40,16 @@ class ReprojectionError : public ceres::SizedCostFunction<2, 4, 3, 3> {
 // reprojection (in units of the keypoint's sigma).
 inline constexpr double kChi2Of2Dof95 = 5.991;
 
+// The squared reprojection error of a point in the camera frame against its
+// observation (undistorted normalised coordinates), in units of sigma_px:
+// what the chi-square test compares with kChi2Of2Dof95. A point at or behind
+// `min_depth` fails any test (1e9).
+inline double ReprojectionChi2(const Eigen::Vector3d& x_in_cam, const Eigen::Vector2d& normalized,
+                               double fx, double fy, double sigma_px, double min_depth = 0.0) {
+  if (x_in_cam.z() <= min_depth) return 1e9;
+  const double ex = fx * (normalized.x() - x_in_cam.x() / x_in_cam.z());
+  const double ey = fy * (normalized.y() - x_in_cam.y() / x_in_cam.z());
+  return (ex * ex + ey * ey) / (sigma_px * sigma_px);
+}
+
 }  // namespace trisense::core
