@@ -1,11 +1,12 @@
 #include "core/image_edges/plate_edges.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <random>
+
+#include "core/geometry/principal_axes.h"
 
 namespace trisense::core {
 
@@ -44,13 +45,9 @@ void OntoPlateTop(PlateMap& map, const PlateEdges& plate, const std::vector<Rigi
     if (c >= 0 && map.points[c].valid) corners.push_back(map.points[c].xyz);
   }
   if (corners.size() < 3) return;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& x : corners) mean += x / static_cast<double>(corners.size());
-  Eigen::MatrixXd m(corners.size(), 3);
-  for (size_t i = 0; i < corners.size(); ++i) m.row(i) = (corners[i] - mean).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(m, Eigen::ComputeFullV);
-  const Eigen::Vector3d normal = svd.matrixV().col(2);
-  const double offset = normal.dot(mean);
+  const PrincipalAxes top = FitPrincipalAxes(corners);
+  const Eigen::Vector3d normal = top.PlaneNormal();
+  const double offset = normal.dot(top.mean);
   for (EdgePoint& p : map.points) {
     if (p.plate != plate.id || p.side < 0 || !p.valid) continue;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -105,16 +102,11 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
     if (std::abs(best_n.dot(p) - best_o) < 3 * band) inliers.push_back(p);
   }
   if (inliers.size() < 3) return false;
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& p : inliers) m += p;
-  m /= static_cast<double>(inliers.size());
-  Eigen::MatrixXd a(inliers.size(), 3);
-  for (size_t i = 0; i < inliers.size(); ++i) a.row(i) = (inliers[i] - m).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinV);
-  Eigen::Vector3d n = svd.matrixV().col(2);
-  if (n.dot(viewer - m) < 0) n = -n;
+  const PrincipalAxes fit = FitPrincipalAxes(inliers);
+  Eigen::Vector3d n = fit.PlaneNormal();
+  if (n.dot(viewer - fit.mean) < 0) n = -n;
   *normal = n;
-  *offset = n.dot(m);
+  *offset = n.dot(fit.mean);
   return true;
 }
 
@@ -309,12 +301,9 @@ void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses) {
         if (p.plate == plate.id && p.side == side && p.valid) pts.push_back(p.xyz);
       }
       if (!a.valid || !b.valid || pts.size() < 2) continue;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const auto& x : pts) mean += x / static_cast<double>(pts.size());
-      Eigen::MatrixXd m(pts.size(), 3);
-      for (size_t i = 0; i < pts.size(); ++i) m.row(i) = (pts[i] - mean).transpose();
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(m, Eigen::ComputeThinV);
-      Eigen::Vector3d d = svd.matrixV().col(0);
+      const PrincipalAxes fit = FitPrincipalAxes(pts);
+      const Eigen::Vector3d& mean = fit.mean;
+      Eigen::Vector3d d = fit.LineDirection();
       if (d.dot(b.xyz - a.xyz) < 0) d = -d;
       line.point = mean;
       line.direction = d;

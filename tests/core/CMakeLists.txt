@@ -6,6 +6,7 @@ trisense_test(NAME core/io/camera_dataset SOURCES io/camera_dataset_test.cc DEPS
 trisense_test(NAME core/io/rig SOURCES io/rig_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/geometry/camera_model SOURCES geometry/camera_model_test.cc DEPS trisense_core_geometry LABELS unit)
 trisense_test(NAME core/geometry/rigid3 SOURCES geometry/rigid3_test.cc DEPS trisense_core_geometry LABELS unit)
+trisense_test(NAME core/geometry/principal_axes SOURCES geometry/principal_axes_test.cc DEPS trisense_core_geometry LABELS unit)
 trisense_test(NAME core/io/dzt SOURCES io/dzt_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/gpr/processing SOURCES gpr/processing_test.cc DEPS trisense_core_gpr LABELS unit)
 trisense_test(NAME core/geometry/triangulation_alignment SOURCES geometry/triangulation_alignment_test.cc
