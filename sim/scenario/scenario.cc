@@ -340,7 +340,12 @@ class Parser {
     for (const auto& item : node) {
       if (!item.first.IsScalar())
         return Status::Error(Where(item.first, "gates") + ": expected a metric.stat name");
-      const std::string key = "gates." + item.first.Scalar();
+      const std::string name = item.first.Scalar();
+      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                 "0123456789_.") != std::string::npos)
+        return Status::Error(Where(item.first, "gates") +
+                             ": a gate is named metric.stat (letters, digits, _ and .)");
+      const std::string key = "gates." + name;
       if (!item.second.IsMap() || item.second.size() == 0)
         return Status::Error(Where(item.second, key) + ": expected {max: value} or {min: value}");
       for (const auto& bound : item.second) {

@@ -167,6 +167,18 @@ TEST(Scenario, KeysThatAreNotNamesAreErrors) {
             std::string::npos);
 }
 
+// Found by tests/fuzz/scenario_fuzz.cc: a gate named with a control
+// character loaded, and was written back as a line the loader then refused.
+TEST(Scenario, GateNamesAreMetricStatNames) {
+  EXPECT_NE(ErrorOf(ReadSource("tests/fuzz/corpus/scenario/crash_gate_key_newline.yaml"))
+                .find("a gate is named metric.stat"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  \"e_tri_pct.p95\\n\": {max: 1}\n").find("gates"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  \"a b\": {max: 1}\n").find("a gate is named"),
+            std::string::npos);
+}
+
 TEST(Scenario, SeedsAreBelow2To63) {
   EXPECT_EQ(ParseSeed("9223372036854775807", "--seed").value(), 9223372036854775807ULL);
   EXPECT_EQ(ParseSeed("0", "--seed").value(), 0u);
