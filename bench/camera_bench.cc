@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/camera/renderer.h"
+#include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
 #include "sim/trajectory/cart_motion.h"
 
@@ -27,18 +28,11 @@ struct Fixture {
                      .value();
     return s;
   }
-  static trisense::core::CameraModel Camera(const Scenario& s) {
-    trisense::core::CameraModel c = trisense::core::CameraModel::FromHfov(
-        s.camera.width_px, s.camera.height_px, s.camera.hfov_deg);
-    c.k1 = s.camera.k1;
-    c.k2 = s.camera.k2;
-    return c;
-  }
   Fixture(int w, int h)
       : scenario(Load(w, h)),
         world(scenario),
         motion(scenario),
-        renderer(world, Camera(scenario), scenario.camera.supersampling),
+        renderer(world, trisense::sim::ScenarioCamera(scenario), scenario.camera.supersampling),
         // A frame over the first plate: deck, plate top and sides in view.
         pose(motion.DeckFromCamera(motion.TimeAtPathLength(1.2))) {}
 };

@@ -13,7 +13,6 @@
 
 #include "core/correspondence/correspondence.h"
 #include "core/virtual_poses/virtual_poses.h"
-#include "core/vo/visual_odometry.h"
 
 namespace trisense::core {
 

@@ -122,6 +122,28 @@ int RunKeys() {
   return 0;
 }
 
+namespace {
+
+// The fusion with a progress line, single-threaded OpenCV (a study runs many
+// at once), and its warnings printed.
+core::Expected<core::FusionSummary> FuseWithProgress(const fs::path& dataset, const fs::path& out,
+                                                     const core::FusionOptions& options) {
+  Progress progress;
+  cv::setNumThreads(1);
+  core::Expected<core::FusionSummary> summary =
+      core::Fuse(dataset, out, options, [&](const std::string& stage, size_t done, size_t total) {
+        progress.Update(stage, done, total);
+      });
+  progress.Finish();
+  if (summary.ok()) {
+    for (const std::string& w : summary->warnings)
+      std::fprintf(stderr, "trisense: warning: %s\n", w.c_str());
+  }
+  return summary;
+}
+
+}  // namespace
+
 int RunFuse(const FuseArgs& args) {
   core::FusionOptions options;
   if (!args.config.empty()) {
@@ -136,16 +158,9 @@ int RunFuse(const FuseArgs& args) {
   std::error_code ec;
   fs::create_directories(args.out, ec);
   if (ec) return Fail(args.out + ": cannot create folder: " + ec.message(), kExitBadInput);
-  Progress progress;
-  cv::setNumThreads(1);
-  core::Expected<core::FusionSummary> summary = core::Fuse(
-      args.dataset, args.out, options, [&](const std::string& stage, size_t done, size_t total) {
-        progress.Update(stage, done, total);
-      });
-  progress.Finish();
+  const core::Expected<core::FusionSummary> summary =
+      FuseWithProgress(args.dataset, args.out, options);
   if (!summary.ok()) return Fail(summary.status().message(), kExitBadInput);
-  for (const std::string& w : summary->warnings)
-    std::fprintf(stderr, "trisense: warning: %s\n", w.c_str());
   std::fprintf(stderr, "fused %s: %d of %d frames tracked, %d keyframes, %d points -> %s/fused\n",
                args.dataset.c_str(), summary->vo.tracked, summary->vo.frames, summary->vo.keyframes,
                summary->vo.points, args.out.c_str());
@@ -246,14 +261,8 @@ int RunRun(const SimulateArgs& args) {
   if (code != 0) return code;
   core::FusionOptions options;
   options.use_plate_size = scenario->fusion.use_plate_size;
-  Progress progress;
-  cv::setNumThreads(1);
-  core::Expected<core::FusionSummary> fused =
-      core::Fuse(fs::path(args.out) / "dataset", args.out, options,
-                 [&](const std::string& stage, size_t done, size_t total) {
-                   progress.Update(stage, done, total);
-                 });
-  progress.Finish();
+  const core::Expected<core::FusionSummary> fused =
+      FuseWithProgress(fs::path(args.out) / "dataset", args.out, options);
   if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);
