@@ -6,8 +6,7 @@
 
 #include <set>
 
-#include <Eigen/SVD>
-
+#include "core/geometry/principal_axes.h"
 #include "core/io/csv.h"
 #include "core/io/image.h"
 #include "core/io/ply.h"
@@ -51,13 +50,10 @@ class ExportsTest : public ::testing::Test {
       if (map.colours[i][0] == map.colours[i][1]) deck.push_back(map.vertices[i]);  // grey
     }
     ASSERT_GT(deck.size(), 100u);
-    *centroid = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : deck) *centroid += p / deck.size();
-    Eigen::MatrixXd a(deck.size(), 3);
-    for (size_t i = 0; i < deck.size(); ++i) a.row(i) = (deck[i] - *centroid).transpose();
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinV);
-    *normal = svd.matrixV().col(2);
-    *rms = svd.singularValues()(2) / std::sqrt(static_cast<double>(deck.size()));
+    const core::PrincipalAxes plane = core::FitPrincipalAxes(deck);
+    *centroid = plane.mean;
+    *normal = plane.PlaneNormal();
+    *rms = plane.spread[2] / std::sqrt(static_cast<double>(deck.size()));
   }
 
   static fs::path* run_;
@@ -69,6 +65,7 @@ TEST_F(ExportsTest, MapPointsLieOnTheDeckPlaneInMetres) {
   Eigen::Vector3d normal, centroid;
   double rms = 0;
   DeckPlane(&normal, &centroid, &rms);
+  std::printf("map points: rms %.4f m from their plane\n", rms);
   EXPECT_LE(rms, 0.01);
   // Metric: the GPR origins (on the deck) lie on the same plane, and the
   // first camera (the origin of W) about the rig's height (1.2 m) above it.
