@@ -24,7 +24,7 @@ class ExportsTest : public ::testing::Test {
     run_ = new fs::path(TempDir("exports") / "run");
     const CliResult r =
         RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
-               run_->string() + " --seed 57 --set camera.width_px=320 --set camera.height_px=240");
+               run_->string() + " --seed 57");
     ASSERT_EQ(r.code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete run_; }
