@@ -299,15 +299,18 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   const core::Sim3d to_deck = core::AlignUmeyama(a, b, false);
   Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m"});
   if (!tscans.ok()) return tscans.status();
+  // Every scan (DESIGN.md section 5), aligned on the posed ones.
   std::vector<double> gpr_err;
   for (size_t i = 0; i < a.size(); ++i) gpr_err.push_back((to_deck * a[i] - b[i]).norm());
-  m["ate_gpr_m"] = Summary(gpr_err);
+  m["ate_gpr_posed_m"] = Summary(gpr_err);
   // Scans without a pose of their own (gpr_scans.csv posed 0), apart.
   std::vector<double> unposed_err;
   for (size_t i = 0; i < unposed_a.size(); ++i)
     unposed_err.push_back((to_deck * unposed_a[i] - unposed_b[i]).norm());
   m["scans_unposed"] = unposed_a.size();
   if (!unposed_err.empty()) m["ate_gpr_unposed_m"] = Summary(unposed_err);
+  gpr_err.insert(gpr_err.end(), unposed_err.begin(), unposed_err.end());
+  m["ate_gpr_m"] = Summary(gpr_err);
   // TSSM localisation in the same alignment.
   std::vector<double> tssm_err;
   for (const TrueTssm& t : true_tssms) {

@@ -110,8 +110,12 @@ TEST(Metrics, ScansWithoutAPoseOfTheirOwnAreScoredApart) {
   Survey::Write(survey.fused / "gpr_scans.csv", fscans);
   const json m = survey.Evaluate();
   EXPECT_EQ(m["scans_unposed"], 11);
-  EXPECT_LT(m["ate_gpr_m"]["max"].get<double>(), 1e-6);
+  // Aligned on the posed scans: those fit exactly, the others are 5 cm off.
+  EXPECT_LT(m["ate_gpr_posed_m"]["max"].get<double>(), 1e-6);
   EXPECT_NEAR(m["ate_gpr_unposed_m"]["median"].get<double>(), 0.05, 1e-6);
+  // ate_gpr_m is over every scan.
+  EXPECT_NEAR(m["ate_gpr_m"]["max"].get<double>(), 0.05, 1e-6);
+  EXPECT_NEAR(m["ate_gpr_m"]["median"].get<double>(), 0.0, 1e-6);
 }
 
 TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
