@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -23,9 +22,20 @@ struct Include {
   std::string target;
 };
 
+// The quoted target of an #include line ("#  include  \"a/b.h\""), or empty.
+std::string QuotedInclude(const std::string& line) {
+  size_t i = line.find_first_not_of(" \t");
+  if (i == std::string::npos || line[i] != '#') return "";
+  i = line.find_first_not_of(" \t", i + 1);
+  if (i == std::string::npos || line.compare(i, 7, "include") != 0) return "";
+  const size_t open = line.find('"', i + 7);
+  if (open == std::string::npos || line.find_first_not_of(" \t", i + 7) != open) return "";
+  const size_t close = line.find('"', open + 1);
+  return close == std::string::npos ? "" : line.substr(open + 1, close - open - 1);
+}
+
 std::vector<Include> IncludesUnder(const fs::path& dir) {
   std::vector<Include> out;
-  const std::regex include(R"(^\s*#\s*include\s*"([^"]+)\")");
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
     if (!e.is_regular_file() || (ext != ".h" && ext != ".cc" && ext != ".in")) continue;
@@ -34,9 +44,9 @@ std::vector<Include> IncludesUnder(const fs::path& dir) {
     int n = 0;
     while (std::getline(in, text)) {
       ++n;
-      std::smatch m;
-      if (std::regex_search(text, m, include))
-        out.push_back({fs::relative(e.path(), dir.parent_path()).string(), n, m[1]});
+      const std::string target = QuotedInclude(text);
+      if (!target.empty())
+        out.push_back({fs::relative(e.path(), dir.parent_path()).string(), n, target});
     }
   }
   return out;
