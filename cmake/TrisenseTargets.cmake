@@ -50,3 +50,20 @@ function(trisense_bench)
   trisense_warnings(${ARG_NAME})
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
+
+# Installs the npm packages that SOURCE_DIR/package-lock.json pins into
+# BINARY_DIR/node_modules at build time (`npm ci`), for the OUTPUTS other
+# rules depend on (files under BINARY_DIR/node_modules).
+# trisense_npm_ci(SOURCE_DIR web BINARY_DIR ${dir} OUTPUTS a.js b.css COMMENT "...")
+find_program(NPM_EXECUTABLE npm REQUIRED)
+function(trisense_npm_ci)
+  cmake_parse_arguments(ARG "" "SOURCE_DIR;BINARY_DIR;COMMENT" "OUTPUTS" ${ARGN})
+  add_custom_command(
+    OUTPUT ${ARG_OUTPUTS}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${ARG_BINARY_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy ${ARG_SOURCE_DIR}/package.json ${ARG_SOURCE_DIR}/package-lock.json
+            ${ARG_BINARY_DIR}
+    COMMAND ${NPM_EXECUTABLE} ci --prefix ${ARG_BINARY_DIR} --no-audit --no-fund --loglevel=error
+    DEPENDS ${ARG_SOURCE_DIR}/package.json ${ARG_SOURCE_DIR}/package-lock.json
+    COMMENT "npm: ${ARG_COMMENT}")
+endfunction()

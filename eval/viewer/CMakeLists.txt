@@ -1,17 +1,11 @@
 # The viewer's page (web/) and three.js from npm (web/package-lock.json pins
 # it) are compiled into the library, so `trisense view` needs no network and
 # no install path.
-find_program(NPM_EXECUTABLE npm REQUIRED)
 set(web ${CMAKE_CURRENT_BINARY_DIR}/web)
 set(three ${web}/node_modules/three)
-add_custom_command(
-  OUTPUT ${three}/build/three.min.js ${three}/examples/js/controls/OrbitControls.js
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${web}
-  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/web/package.json
-          ${CMAKE_CURRENT_SOURCE_DIR}/web/package-lock.json ${web}
-  COMMAND ${NPM_EXECUTABLE} ci --prefix ${web} --no-audit --no-fund --loglevel=error
-  DEPENDS web/package.json web/package-lock.json
-  COMMENT "npm: vendoring three.js for the viewer")
+trisense_npm_ci(SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web BINARY_DIR ${web}
+  OUTPUTS ${three}/build/three.min.js ${three}/examples/js/controls/OrbitControls.js
+  COMMENT "vendoring three.js for the viewer")
 set(assets
   ViewerHtml=${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
   ViewerJs=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.js

@@ -16,14 +16,9 @@ trisense_test(NAME eval/viewer/exports SOURCES viewer/exports_test.cc DEPS trise
 # The viewer in headless Chromium (Debian's), driven by playwright-core from
 # npm (viewer/package-lock.json pins it; installed into the build tree).
 set(viewer_test_npm ${CMAKE_CURRENT_BINARY_DIR}/viewer_npm)
-add_custom_command(
-  OUTPUT ${viewer_test_npm}/node_modules/playwright-core/package.json
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${viewer_test_npm}
-  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/viewer/package.json
-          ${CMAKE_CURRENT_SOURCE_DIR}/viewer/package-lock.json ${viewer_test_npm}
-  COMMAND ${NPM_EXECUTABLE} ci --prefix ${viewer_test_npm} --no-audit --no-fund --loglevel=error
-  DEPENDS viewer/package.json viewer/package-lock.json
-  COMMENT "npm: playwright-core for the viewer's browser test")
+trisense_npm_ci(SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/viewer BINARY_DIR ${viewer_test_npm}
+  OUTPUTS ${viewer_test_npm}/node_modules/playwright-core/package.json
+  COMMENT "playwright-core for the viewer's browser test")
 add_custom_target(viewer_test_npm ALL DEPENDS ${viewer_test_npm}/node_modules/playwright-core/package.json)
 add_test(NAME eval/viewer/browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_browser.sh $<TARGET_FILE:trisense>
