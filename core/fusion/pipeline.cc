@@ -455,7 +455,9 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                         {"termination", st.termination}});
     }
     // Re-sync: the association of frames to scans from the optimised track.
-    const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), spm);
+    // The track is in true metres once kappa is estimated, the encoder's in kappa's.
+    const FrameSync next =
+        SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), spm, problem.kappa);
     double change = 0.0;
     for (size_t k = 0; k < next.scan.size(); ++k)
       change = std::max(change, std::abs(next.scan[k] - sync.scan[k]));

@@ -3,7 +3,7 @@
 namespace trisense::core {
 
 FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& g,
-                     double scans_per_m) {
+                     double scans_per_m, double kappa) {
   FrameSync out;
   if (tssms.empty() || g.empty()) return out;
   const Tssm& first = tssms.front();
@@ -11,8 +11,8 @@ FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Ve
   out.scan.resize(g.size());
   for (size_t k = 0; k < g.size(); ++k) {
     // Signed: frames before the first virtual pose get readings below l_0.
-    out.l_m[k] = first.l_m +
-                 TrackLength(g, first.crossing.k, first.crossing.alpha, static_cast<int>(k), 0.0);
+    out.l_m[k] = first.l_m + kappa * TrackLength(g, first.crossing.k, first.crossing.alpha,
+                                                 static_cast<int>(k), 0.0);
     out.scan[k] = out.l_m[k] * scans_per_m;
   }
   return out;

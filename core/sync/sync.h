@@ -4,7 +4,10 @@
 // length from the first virtual pose,
 //   d_0(k) = |g_(k0+1) - g*_1| + sum_(k0+1)^(k-1) |g_(k+1) - g_k|,
 // plus the encoder reading there, is the frame's encoder reading:
-//   l_(j_k) = l_0 + d_0(k),   j_k = l_(j_k) * scans_per_m (a fractional scan).
+//   l_(j_k) = l_0 + kappa d_0(k),   j_k = l_(j_k) * scans_per_m (a fractional scan).
+// kappa is the encoder's scale, encoder metres per metre of the track: 1 while
+// the track is in the encoder's metres (the local-scale stage puts it there),
+// the estimate once eq. (10) has made the track metric by the plate size.
 
 #include <vector>
 
@@ -18,6 +21,6 @@ struct FrameSync {
 };
 
 FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track,
-                     double scans_per_m);
+                     double scans_per_m, double kappa = 1.0);
 
 }  // namespace trisense::core

@@ -47,6 +47,24 @@ TEST(SyncFrames, KnownSpeedProfile) {
   EXPECT_NEAR(fast / slow, (0.5 + 0.3 * std::sin(1.55)) / (0.5 + 0.3 * std::sin(4.75)), 0.05);
 }
 
+// A track made metric while the encoder reads kappa metres for each true one
+// (eq. (10) with the plate size): the readings advance kappa times the track.
+TEST(SyncFrames, EncoderScaleStretchesTheReadings) {
+  std::vector<Vector3d> g;
+  for (int k = 0; k < 20; ++k) g.push_back(Vector3d(0.05 * k, 0.0, 0.0));
+  Tssm first;
+  first.crossing.k = 4;
+  first.crossing.alpha = 0.5;
+  first.l_m = 2.0;
+  const double kappa = 1.03, spm = 390.0;
+  const FrameSync sync = SyncFrames({first}, g, spm, kappa);
+  for (size_t k = 0; k < g.size(); ++k) {
+    const double expected = 2.0 + kappa * (0.05 * k - 0.225);
+    EXPECT_NEAR(sync.l_m[k], expected, 1e-12) << "frame " << k;
+    EXPECT_NEAR(sync.scan[k], expected * spm, 1e-9) << "frame " << k;
+  }
+}
+
 TEST(SyncFrames, NothingToSyncWithoutATssm) {
   const std::vector<Vector3d> g = {{0, 0, 0}, {1, 0, 0}};
   EXPECT_TRUE(SyncFrames({}, g, 390.0).l_m.empty());

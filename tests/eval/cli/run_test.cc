@@ -200,6 +200,21 @@ TEST(Run, TheSameSeedGivesTheSameFilesForAnyThreadCount) {
   }
 }
 
+// With the plate size the fusion estimates the encoder's scale kappa; every
+// output must use it. A 3 % scale error left in the sync would put the
+// georeferenced scans up to 3 % of the travel off the truth (2.8 cm rms here).
+TEST(Run, TheEstimatedEncoderScaleReachesTheGeoreferencedScans) {
+  const fs::path dir = testing::TempDir("run_kappa") / "run";
+  const Result r = RunCli("run " + kStraight + " --seed 77 --out " + dir.string() +
+                          " --set fusion.use_plate_size=true --set encoder.scale_error=0.03");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json fusion = ReadJson(dir / "fused/fusion.json");
+  EXPECT_NEAR(fusion["encoder_scale"].get<double>(), 1.03, 0.01);
+  const json m = ReadJson(dir / "metrics.json");
+  EXPECT_LT(m["ate_gpr_m"]["rmse"].get<double>(), 0.01);
+  EXPECT_LT(m["e_tri_pct"].get<double>(), 1.0);
+}
+
 TEST(Run, PlatesNeverCrossedFailWithAReason) {
   const fs::path dir = testing::TempDir("run_no_plates") / "run";
   const Result r = RunCli("run " + kStraight + " --out " + dir.string() +
