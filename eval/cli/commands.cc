@@ -174,12 +174,14 @@ int RunEvaluate(const std::string& run_dir) {
   const core::Status written =
       core::WriteTextFile(fs::path(run_dir) / "metrics.json", metrics->dump(2) + "\n");
   if (!written.ok()) return Fail(written.message(), kExitFailed);
-  const auto num = [&](const char* key) {
-    return (*metrics)[key].is_number() ? (*metrics)[key].get<double>() : NAN;
-  };
-  std::fprintf(stderr, "%s: status %s, e_tri %.4f m (%.2f %%), e_wheel %.4f m (%.2f %%)\n",
-               run_dir.c_str(), (*metrics)["status"].get<std::string>().c_str(), num("e_tri_m"),
-               num("e_tri_pct"), num("e_wheel_m"), num("e_wheel_pct"));
+  const nlohmann::ordered_json& m = *metrics;
+  if (m["status"] == "ok")
+    std::fprintf(stderr, "%s: status ok, e_tri %.4f m (%.2f %%), e_wheel %.4f m (%.2f %%)\n",
+                 run_dir.c_str(), m["e_tri_m"].get<double>(), m["e_tri_pct"].get<double>(),
+                 m["e_wheel_m"].get<double>(), m["e_wheel_pct"].get<double>());
+  else
+    std::fprintf(stderr, "%s: status %s: %s\n", run_dir.c_str(),
+                 m["status"].get<std::string>().c_str(), m["reason"].get<std::string>().c_str());
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 
@@ -236,17 +238,23 @@ int RunRadargram(const RadargramArgs& args) {
 
 namespace {
 
-// The paper's Table I with this run's figures beside it.
+// The paper's Table I with this run's figures beside it; a figure the run
+// has not (a failed trial's e_tri) is a dash, and the reason follows.
 void PrintTableI(const nlohmann::ordered_json& m) {
-  const auto num = [&](const char* key) { return m[key].is_number() ? m[key].get<double>() : NAN; };
-  std::printf("\nTABLE I  ACCURACY TEST (first pass, d_gt = %.4f m)\n", num("d_gt_m"));
+  const auto cell = [&](const char* key, int decimals) {
+    char text[32] = "-";
+    if (m.contains(key) && m[key].is_number())
+      std::snprintf(text, sizeof text, "%.*f", decimals, m[key].get<double>());
+    return std::string(text);
+  };
+  std::printf("\nTABLE I  ACCURACY TEST (first pass, d_gt = %s m)\n", cell("d_gt_m", 4).c_str());
   std::printf("                 e_tri      e_wheel    e_max\n");
   std::printf("paper  Error(m)  0.0310     0.0745     0.0816\n");
   std::printf("paper  Acc.(%%)   0.76       1.83       2.00\n");
-  std::printf("ours   Error(m)  %-10.4f %-10.4f %-10.4f\n", num("e_tri_m"), num("e_wheel_m"),
-              num("e_max_m"));
-  std::printf("ours   Acc.(%%)   %-10.2f %-10.2f %-10.2f\n", num("e_tri_pct"), num("e_wheel_pct"),
-              num("e_max_pct"));
+  std::printf("ours   Error(m)  %-10s %-10s %-10s\n", cell("e_tri_m", 4).c_str(),
+              cell("e_wheel_m", 4).c_str(), cell("e_max_m", 4).c_str());
+  std::printf("ours   Acc.(%%)   %-10s %-10s %-10s\n", cell("e_tri_pct", 2).c_str(),
+              cell("e_wheel_pct", 2).c_str(), cell("e_max_pct", 2).c_str());
   if (m["status"] != "ok")
     std::printf("status: %s (%s)\n", m["status"].get<std::string>().c_str(),
                 m["reason"].get<std::string>().c_str());

@@ -144,7 +144,7 @@ std::string FormatGprScans(const GprSurvey& g, const Scenario& s) {
 }
 
 std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
-  core::CsvWriter csv({"p", "edge", "t_s", "x_m", "y_m", "z_m", "s_m", "l_m"});
+  core::CsvWriter csv({"p", "edge", "t_s", "x_m", "y_m", "z_m", "s_m", "l_m", "traversal_m"});
   for (const TrueCrossing& c : crossings) {
     csv.Add(c.p)
         .Add(EdgeId(c))
@@ -153,7 +153,8 @@ std::string FormatTssm(const std::vector<TrueCrossing>& crossings) {
         .Add(c.xyz_m.y())
         .Add(c.xyz_m.z())
         .Add(c.s_m)
-        .Add(c.l_m);
+        .Add(c.l_m)
+        .Add(c.traversal_m);
     csv.EndRow();
   }
   return csv.text();

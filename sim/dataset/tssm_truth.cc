@@ -46,13 +46,23 @@ std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& mo
   std::sort(out.begin(), out.end(),
             [](const TrueCrossing& x, const TrueCrossing& y) { return x.s_m < y.s_m; });
   for (size_t i = 0; i < out.size(); ++i) out[i].p = static_cast<int>(i) + 1;
+  // Each entering crossing and the next crossing of the same plate, which
+  // leaves it, make one traversal.
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (!out[i].entering) continue;
+    for (size_t j = i + 1; j < out.size(); ++j) {
+      if (out[j].plate != out[i].plate) continue;
+      if (!out[j].entering) out[i].traversal_m = out[j].traversal_m = out[j].s_m - out[i].s_m;
+      break;
+    }
+  }
   return out;
 }
 
 std::optional<CrossingSpan> FirstPassSpan(const std::vector<TrueCrossing>& crossings) {
   CrossingSpan span;
   for (const TrueCrossing& c : crossings) {
-    if (c.pass != 0) continue;
+    if (c.pass != 0 || c.traversal_m < kMinSpanTraversalM) continue;
     if (!span.first) span.first = &c;
     span.last = &c;
   }

@@ -25,13 +25,23 @@ struct TrueCrossing {
   double s_m = 0.0;       // true path length
   double l_m = 0.0;       // encoder reading
   bool entering = false;  // true when the track enters the plate here
+  // Path length of the traversal this crossing opens or closes (from entering
+  // the plate to leaving it); 0 for a crossing without a partner (the survey
+  // starts or ends on the plate).
+  double traversal_m = 0.0;
 };
 
 std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& motion,
                                         const EncoderModel& encoder);
 
 // The span of the paper's Table I: the first and the last crossing of the
-// first pass; nullopt when that pass crosses fewer than two edges.
+// first pass that belong to a traversal of at least kMinSpanTraversalM;
+// nullopt when that pass has fewer than two. A shorter traversal is the track
+// clipping a plate's corner or side: its GPR bar is shorter than the core's
+// bar detector accepts (gpr_events' min_bar_m, 0.10 m), so no fusion can
+// make a TSSM of it; it stays in tssm.csv (a missed TSSM when unmatched) but
+// never ends the span.
+inline constexpr double kMinSpanTraversalM = 0.15;
 struct CrossingSpan {
   const TrueCrossing* first = nullptr;
   const TrueCrossing* last = nullptr;

@@ -38,8 +38,11 @@ json RunFault(const std::string& name, const std::string& sets) {
   if (f["status"] != "ok") {
     EXPECT_EQ(m["status"], "failed") << name;
   }
-  // The printed table agrees: nan only where the trial failed.
-  EXPECT_EQ(r.out.find("nan") != std::string::npos, m["status"] != "ok") << name << "\n" << r.out;
+  // The printed table agrees: a dash for a figure the trial has not, and the
+  // reason exactly where it failed; never a nan.
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << name << "\n" << r.out;
+  EXPECT_EQ(r.out.find("status: failed (") != std::string::npos, m["status"] != "ok")
+      << name << "\n" << r.out;
   return m;
 }
 
@@ -75,6 +78,23 @@ TEST(Faults, TheCartStandingStill) {
 TEST(Faults, APassAlongThePlateEdges) {
   // The track runs along the long edges of both plates instead of across them.
   RunFault("along_edges", "--set landmarks.0.y_m=0.15 --set landmarks.1.y_m=-0.15");
+}
+
+TEST(Faults, ACornerClipBeforeTheFirstPlate) {
+  // A first plate turned by 45 degrees whose corner the track clips for
+  // 5.6 cm: too short a bar for the GPR, so neither side makes TSSMs of it;
+  // the truth keeps its two crossings (missed) and the span starts at the
+  // next plate's first edge, 1.7 m from the last.
+  const json m = RunFault(
+      "corner_clip",
+      "--set trajectory.lateral_wander_m=0 --set 'landmarks=["
+      "{x_m: 0.8, y_m: -0.29, yaw_deg: 45, length_m: 0.6, width_m: 0.3},"
+      "{x_m: 1.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3},"
+      "{x_m: 3.0, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3}]'");
+  EXPECT_EQ(m["status"], "ok") << m["reason"];
+  EXPECT_NEAR(m["d_gt_m"].get<double>(), 1.7, 0.01);
+  EXPECT_EQ(m["tssm_true"], 6);
+  EXPECT_EQ(m["tssm_missed"], 2);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@ trisense_test(NAME sim/dataset/camera_dataset SOURCES dataset/camera_dataset_tes
   opencv_features2d LABELS integration)
 trisense_test(NAME sim/gpr/gprmax_reference SOURCES gpr/gprmax_reference_test.cc
   DEPS trisense_sim_gpr nlohmann_json::nlohmann_json LABELS unit)
+trisense_test(NAME sim/dataset/tssm_truth SOURCES dataset/tssm_truth_test.cc
+  DEPS trisense_sim_dataset trisense_sim_encoder trisense_sim_trajectory trisense_sim_world LABELS unit)
 trisense_test(NAME sim/dataset/wheel_calibration SOURCES dataset/wheel_calibration_test.cc
   DEPS trisense_sim_dataset trisense_sim_encoder trisense_sim_trajectory trisense_sim_world LABELS integration)
 trisense_test(NAME sim/encoder/encoder_model SOURCES encoder/encoder_model_test.cc DEPS trisense_sim_encoder LABELS unit)
