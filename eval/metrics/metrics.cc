@@ -4,8 +4,10 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "core/geometry/alignment.h"
+#include "core/geometry/rigid3.h"
 #include "core/io/content_hash.h"
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
@@ -105,6 +107,31 @@ std::map<int, Eigen::Vector3d> Pair(const std::vector<TrueTssm>& truth, const js
     out[truth[c.t].p] = Eigen::Vector3d(g[0], g[1], g[2]);
   }
   return out;
+}
+
+// A trajectory's pose at time t (slerp between the poses around it);
+// nullopt outside them.
+std::optional<core::Rigid3d> PoseAt(const std::vector<core::StampedPose>& poses, double t) {
+  const auto after =
+      std::lower_bound(poses.begin(), poses.end(), t,
+                       [](const core::StampedPose& p, double time) { return p.t_s < time; });
+  if (after == poses.end()) return std::nullopt;
+  if (after->t_s == t) return after->world_from_sensor;
+  if (after == poses.begin()) return std::nullopt;
+  const auto before = after - 1;
+  const double alpha = (t - before->t_s) / (after->t_s - before->t_s);
+  return core::Interpolate(before->world_from_sensor, after->world_from_sensor, alpha);
+}
+
+// D_from_W anchored on one moment alone, the first fused TSSM's time: the
+// fused camera pose then onto the true one. Nothing is fitted, so a rigid
+// error (a calibration offset of T_cam_from_gpr) stays in what it maps.
+std::optional<core::Rigid3d> AnchorAt(const std::vector<core::StampedPose>& fused,
+                                      const std::vector<core::StampedPose>& truth, double t_s) {
+  const std::optional<core::Rigid3d> w_from_cam = PoseAt(fused, t_s);
+  const std::optional<core::Rigid3d> d_from_cam = PoseAt(truth, t_s);
+  if (!w_from_cam || !d_from_cam) return std::nullopt;
+  return *d_from_cam * w_from_cam->Inverse();
 }
 
 }  // namespace
@@ -330,6 +357,29 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     std::vector<double> cam_err;
     for (size_t i = 0; i < ca.size(); ++i) cam_err.push_back((cam_to_deck * ca[i] - cb[i]).norm());
     m["ate_camera_m"] = Summary(cam_err);
+  }
+  // Absolute positions, anchored on the first TSSM only (no fit): what a
+  // crew gets when it ties the survey to one surveyed plate edge.
+  std::optional<double> first_t;
+  for (const json& t : final_tssms) {
+    if (t.contains("t_s") && (!first_t || t["t_s"].get<double>() < *first_t))
+      first_t = t["t_s"].get<double>();
+  }
+  const std::optional<core::Rigid3d> anchor =
+      first_t ? AnchorAt(*fcam, *tcam, *first_t) : std::nullopt;
+  if (anchor) {
+    const core::Rigid3d& deck_from_w = *anchor;
+    std::vector<double> abs_tssm, abs_scan;
+    for (const TrueTssm& t : true_tssms) {
+      if (paired.count(t.p))
+        abs_tssm.push_back(1000.0 * (deck_from_w * paired.at(t.p) - t.xyz).norm());
+    }
+    for (size_t i = 0; i < a.size(); ++i) abs_scan.push_back((deck_from_w * a[i] - b[i]).norm());
+    m["tssm_abs_error_mm"] = Summary(abs_tssm);
+    m["gpr_abs_error_m"] = Summary(abs_scan);
+  } else {
+    m["tssm_abs_error_mm"] = nullptr;
+    m["gpr_abs_error_m"] = nullptr;
   }
   // Sync: each frame's fused scan against the scan the GPR origin truly was at.
   const auto& tt = (*truth)["T_cam_from_gpr_true"];

@@ -18,7 +18,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* const kHeadline[] = {"e_tri_pct",         "e_wheel_pct",          "e_max_pct",
                                  "e_tri_m",           "e_wheel_m",            "e_tri_all_m",
                                  "ate_gpr_m.rmse",    "ate_camera_m.rmse",    "tssm_error_mm.median",
-                                 "sync_error_mm.median", "tssm_missed",       "wall_s",
+                                 "sync_error_mm.median", "tssm_abs_error_mm.median",
+                                 "gpr_abs_error_m.median", "tssm_missed",   "wall_s",
                                  "rss_mb"};
 
 std::string Fmt(const json& v) {

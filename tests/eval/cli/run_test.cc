@@ -13,6 +13,7 @@
 #include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
+#include "core/io/rig.h"
 
 #include <Eigen/Core>
 #include "tests/test_util.h"
@@ -213,6 +214,36 @@ TEST(Run, TheEstimatedEncoderScaleReachesTheGeoreferencedScans) {
   const json m = ReadJson(dir / "metrics.json");
   EXPECT_LT(m["ate_gpr_m"]["rmse"].get<double>(), 0.01);
   EXPECT_LT(m["e_tri_pct"].get<double>(), 1.0);
+}
+
+// A calibration error of T_cam_from_gpr (sd 2 cm, 2 degrees per axis) is a
+// rigid offset of the GPR origin: a distance and an SE(3)-aligned ATE are
+// blind to it, the absolute positions anchored on the first TSSM are not.
+TEST(Run, ACalibrationErrorShowsInTheAbsolutePositions) {
+  const fs::path root = testing::TempDir("run_calib");
+  for (const char* sd : {"0", "0.02"}) {
+    const Result r = RunCli("run " + kStraight + " --seed 21 --out " + (root / sd).string() +
+                            " --set rig.calib_error_m=" + sd + " --set rig.calib_error_deg=" +
+                            (std::string(sd) == "0" ? "0" : "2"));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  // The offset this seed drew: the rig.yaml the core got against the truth.
+  const auto t = ReadJson(root / "0.02/truth/truth.json")["T_cam_from_gpr_true"]["translation_m"]
+                     .get<std::vector<double>>();
+  const double offset_mm =
+      1000.0 * (core::ReadRig(root / "0.02/dataset/rig.yaml")->cam_from_gpr.translation -
+                Eigen::Vector3d(t[0], t[1], t[2]))
+                   .norm();
+  ASSERT_GT(offset_mm, 15.0) << "seed 21 must draw an offset the test can see";
+  const json exact = ReadJson(root / "0/metrics.json");
+  const json off = ReadJson(root / "0.02/metrics.json");
+  const auto median = [](const json& m, const char* key) { return m[key]["median"].get<double>(); };
+  EXPECT_LT(median(exact, "tssm_abs_error_mm"), 15.0);
+  EXPECT_LT(median(exact, "gpr_abs_error_m"), 0.015);
+  EXPECT_GT(median(off, "tssm_abs_error_mm"), median(exact, "tssm_abs_error_mm") + 0.5 * offset_mm);
+  EXPECT_GT(median(off, "gpr_abs_error_m"), median(exact, "gpr_abs_error_m") + 0.5e-3 * offset_mm);
+  EXPECT_NEAR(median(off, "tssm_error_mm"), median(exact, "tssm_error_mm"), 2.0);
+  EXPECT_NEAR(off["e_tri_pct"].get<double>(), exact["e_tri_pct"].get<double>(), 0.1);
 }
 
 TEST(Run, PlatesNeverCrossedFailWithAReason) {

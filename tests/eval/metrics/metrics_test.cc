@@ -83,7 +83,8 @@ struct Survey {
               {"wall_s", 1.0}};
   }
   void AddFused(double l_m, double x_m) {
-    tssms.push_back({{"l_m", l_m}, {"gpr_m", {x_m, 0.0, 0.0}}});
+    // The camera moves at 0.5 m/s: at x it is t = 2 x.
+    tssms.push_back({{"l_m", l_m}, {"t_s", 2.0 * x_m}, {"gpr_m", {x_m, 0.0, 0.0}}});
   }
   json Evaluate() {
     fusion["stages"] = {{"optimize", {{"rounds", json::array({{{"tssms", tssms}}})}}}};
@@ -118,6 +119,26 @@ TEST(Metrics, ScansWithoutAPoseOfTheirOwnAreScoredApart) {
   EXPECT_NEAR(m["ate_gpr_m"]["median"].get<double>(), 0.0, 1e-6);
 }
 
+// The GPR origins 2 cm to the side of where the camera puts them, as an
+// error of the calibrated T_cam_from_gpr would: a rigid offset that the
+// SE(3)-aligned ATE removes and the first-TSSM anchor keeps.
+TEST(Metrics, AbsolutePositionsAnchoredOnTheFirstTssmKeepARigidOffset) {
+  Survey s("anchor");
+  std::string fscans = "j,l_m,x_m,y_m,z_m,qx,qy,qz,qw\n";
+  for (int j = 0; j <= 300; ++j)
+    fscans += std::to_string(j) + "," + std::to_string(0.0101 * j) + "," +
+              std::to_string(0.01 * j) + ",0.02,0,0,0,0,1\n";
+  Survey::Write(s.fused / "gpr_scans.csv", fscans);
+  for (json& t : s.tssms) t["gpr_m"][1] = 0.02;
+  const json m = s.Evaluate();
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_NEAR(m["ate_gpr_m"]["max"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(m["tssm_error_mm"]["max"].get<double>(), 0.0, 1e-3);
+  EXPECT_NEAR(m["gpr_abs_error_m"]["median"].get<double>(), 0.02, 1e-6);
+  EXPECT_NEAR(m["gpr_abs_error_m"]["max"].get<double>(), 0.02, 1e-6);
+  EXPECT_NEAR(m["tssm_abs_error_mm"]["median"].get<double>(), 20.0, 1e-3);
+}
+
 TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
   Survey s("span");
   s.tssms[3]["gpr_m"][0] = 2.3 + 0.004;  // the last virtual GPR pose 4 mm long
@@ -129,6 +150,7 @@ TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
   EXPECT_EQ(m["tssm_missed"], 0);
   EXPECT_NEAR(m["tssm_error_mm"]["max"].get<double>(), 4.0, 0.5);
   EXPECT_NEAR(m["ate_gpr_m"]["rmse"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(m["gpr_abs_error_m"]["max"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(m["sync_error_mm"]["max"].get<double>(), 0.0, 1e-6);
   EXPECT_EQ(m["provenance"]["seed"], 7);
   EXPECT_EQ(m["provenance"]["dataset_hash"], "h64:0000000000000001");
