@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/gpr_events/gpr_events.h"
+#include "core/io/option_keys.h"
 #include "core/virtual_poses/virtual_poses.h"
 
 namespace trisense::core {
@@ -27,6 +28,17 @@ struct CorrespondenceOptions {
   double skip_cost = 0.5;         // for leaving a bar or a traversal unmatched
   double max_length_error = 0.3;  // a pair whose lengths differ more (relative) is not a match
   double max_step_error = 0.3;    // nor one whose distance from the previous pair differs more
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"skip_cost", "", "cost of leaving a bar or a traversal unmatched", 0.0, 100}, o.skip_cost);
+    v({"max_length_error", "", "largest relative length mismatch of a pair", 0.01, 10},
+      o.max_length_error);
+    v({"max_step_error", "", "largest relative mismatch of the step from the previous pair", 0.01,
+       10},
+      o.max_step_error);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct CorrespondenceResult {

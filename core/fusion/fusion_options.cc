@@ -1,11 +1,183 @@
 #include "core/fusion/fusion_options.h"
 
-#include <functional>
-#include <map>
+#include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <sstream>
+#include <type_traits>
+
+#include "core/io/csv.h"
 #include "core/io/yaml_util.h"
 
 namespace trisense::core {
+
+namespace {
+
+template <class T>
+const char* TypeName() {
+  if constexpr (std::is_same_v<T, bool>) return "bool";
+  if constexpr (std::is_same_v<T, int>) return "int";
+  if constexpr (std::is_same_v<T, double>) return "number";
+  return "text";
+}
+
+template <class T>
+std::string FormatValue(const T& value) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (std::is_same_v<T, int>) {
+    return std::to_string(value);
+  } else if constexpr (std::is_same_v<T, double>) {
+    return FormatDouble(value);
+  } else {
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << value;
+    return e.c_str();
+  }
+}
+
+// Sets the key named `key` from `node`; `where` prefixes the messages.
+class KeySetter {
+ public:
+  KeySetter(const std::string& key, const YAML::Node& node, const std::string& where,
+            std::string prefix = "")
+      : key_(key), node_(node), where_(where), prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void operator()(const KeySpec& k, T& field) {
+    if (found_ || prefix_ + k.name != key_) return;
+    found_ = true;
+    status_ = Parse(k, field);
+  }
+  template <class S>
+  void Group(const char* name, S& sub) {
+    if (found_) return;
+    KeySetter inner(key_, node_, where_, prefix_ + name + ".");
+    S::Keys(sub, inner);
+    found_ = inner.found_;
+    status_ = inner.status_;
+  }
+  bool found() const { return found_; }
+  const Status& status() const { return status_; }
+
+ private:
+  template <class T>
+  Status Parse(const KeySpec& k, T& field) const {
+    const std::string text = node_.IsScalar() ? node_.Scalar() : "";
+    if (!node_.IsScalar()) return Status::Error(where_ + ": expected a single value");
+    try {
+      if constexpr (std::is_same_v<T, std::string>) {
+        field = text;
+        return Status::Ok();
+      } else {
+        const T v = node_.as<T>();
+        if constexpr (!std::is_same_v<T, bool>) {
+          if (!std::isfinite(static_cast<double>(v)) || v < k.lo || v > k.hi)
+            return Status::Error(where_ + ": must be " + DescribeRange(k) + " (got " + text + ")");
+        }
+        field = v;
+        return Status::Ok();
+      }
+    } catch (const YAML::Exception&) {
+    }
+    const char* expected = std::is_same_v<T, bool>  ? "true or false"
+                           : std::is_same_v<T, int> ? "an integer"
+                                                    : "a number";
+    return Status::Error(where_ + ": expected " + expected + " (got '" + text + "')");
+  }
+
+  const std::string& key_;
+  const YAML::Node& node_;
+  const std::string& where_;
+  std::string prefix_;
+  bool found_ = false;
+  Status status_ = Status::Ok();
+};
+
+// Every key with its type, value, unit and documentation.
+class KeyLister {
+ public:
+  explicit KeyLister(std::vector<FusionKeyDoc>* out, std::string prefix = "")
+      : out_(out), prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void operator()(const KeySpec& k, const T& field) {
+    std::string doc = k.doc;
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) doc += "; " + DescribeRange(k);
+    out_->push_back({prefix_ + k.name, TypeName<T>(), FormatValue(field), k.unit, doc});
+  }
+  template <class S>
+  void Group(const char* name, const S& sub) {
+    KeyLister inner(out_, prefix_ + name + ".");
+    S::Keys(sub, inner);
+  }
+
+ private:
+  std::vector<FusionKeyDoc>* out_;
+  std::string prefix_;
+};
+
+std::vector<FusionKeyDoc> ListKeys(const FusionOptions& o) {
+  std::vector<FusionKeyDoc> docs;
+  KeyLister lister(&docs);
+  FusionOptions::Keys(o, lister);
+  return docs;
+}
+
+std::vector<std::string> SplitDots(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string part;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+// " (did you mean 'optimize.beta_max'?)" for a key whose last part names one.
+std::string Suggest(const std::string& key) {
+  const std::string leaf = SplitDots(key).empty() ? key : SplitDots(key).back();
+  for (const FusionKeyDoc& d : ListKeys(FusionOptions())) {
+    if (SplitDots(d.key).back() == leaf) return " (did you mean '" + d.key + "'?)";
+  }
+  return "";
+}
+
+Status SetKey(FusionOptions* o, const std::string& key, const YAML::Node& node,
+              const std::string& where) {
+  KeySetter setter(key, node, where);
+  FusionOptions::Keys(*o, setter);
+  if (!setter.found()) return Status::Error(where + ": unknown key" + Suggest(key));
+  return setter.status();
+}
+
+// Walks a config's maps down to its values: (dotted key, value node, where).
+Status Flatten(const std::string& file, const YAML::Node& map, const std::string& prefix,
+               FusionOptions* o) {
+  for (const auto& item : map) {
+    const std::string name = item.first.IsScalar() ? item.first.Scalar() : "(not a name)";
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const std::string where = YamlWhere(file, item.first, key);
+    if (!item.first.IsScalar()) return Status::Error(where + ": unknown key");
+    if (item.second.IsMap()) {
+      TS_RETURN_IF_ERROR(Flatten(file, item.second, key, o));
+    } else {
+      TS_RETURN_IF_ERROR(SetKey(o, key, item.second, where));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status SetFusionKey(FusionOptions* options, const std::string& key, const std::string& value) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    return Status::Error(key + ": value is not YAML: " + e.msg);
+  }
+  if (node.IsNull()) node = YAML::Node(value);
+  return SetKey(options, key, node, key);
+}
 
 Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -14,32 +186,33 @@ Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
   FusionOptions o;
   if (root->IsNull()) return o;
   if (!root->IsMap()) return Status::Error(file + ": expected a map of fusion keys");
-  // Each key and the field it sets.
-  const std::map<std::string, std::function<Status(const YAML::Node&, const std::string&)>> keys = {
-      {"use_plate_size",
-       [&](const YAML::Node& n, const std::string& where) {
-         try {
-           o.use_plate_size = n.as<bool>();
-           return Status::Ok();
-         } catch (const YAML::Exception&) {
-           return Status::Error(where + ": expected true or false");
-         }
-       }},
-      {"vo_import",
-       [&](const YAML::Node& n, const std::string& where) {
-         if (!n.IsScalar()) return Status::Error(where + ": expected a folder");
-         o.vo_import = n.Scalar();
-         return Status::Ok();
-       }},
-  };
-  for (const auto& item : *root) {
-    const std::string key = item.first.IsScalar() ? item.first.Scalar() : "(not a name)";
-    const std::string where = YamlWhere(file, item.first, key);
-    const auto it = keys.find(key);
-    if (it == keys.end()) return Status::Error(where + ": unknown key");
-    TS_RETURN_IF_ERROR(it->second(item.second, where));
-  }
+  TS_RETURN_IF_ERROR(Flatten(file, *root, "", &o));
+  const Status checked = o.Check();
+  if (!checked.ok()) return Status::Error(file + ": " + checked.message());
   return o;
 }
+
+std::string FormatFusionOptions(const FusionOptions& options) {
+  std::string out =
+      "# the resolved fusion configuration: every key, defaults included "
+      "(`trisense fuse --config` reads it back)\n";
+  std::vector<std::string> open;
+  for (const FusionKeyDoc& d : ListKeys(options)) {
+    std::vector<std::string> parts = SplitDots(d.key);
+    const std::string leaf = parts.back();
+    parts.pop_back();
+    size_t common = 0;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (size_t i = common; i < parts.size(); ++i) {
+      out += std::string(2 * i, ' ') + parts[i] + ":\n";
+      open.push_back(parts[i]);
+    }
+    out += std::string(2 * parts.size(), ' ') + leaf + ": " + d.default_value + "\n";
+  }
+  return out;
+}
+
+std::vector<FusionKeyDoc> FusionKeyDocs() { return ListKeys(FusionOptions()); }
 
 }  // namespace trisense::core

@@ -1,11 +1,18 @@
 #pragma once
-// Options of `trisense fuse`: the visual odometry, the stages of the paper's
-// fusion, and the switches a study varies. Read from a YAML file
-// (`--config`) where every key is optional and unknown keys are errors.
+// The fusion's configuration: every parameter of every stage, one key each
+// (`vo.extractor.features`, `optimize.beta_max`, ...), with its unit, default
+// and range. The same keys are `fusion.KEY` in a scenario (`--set`, study
+// sweeps), a `fuse --config` file (nested maps or dotted keys) and
+// fused/fusion_config.yaml, which `fuse --config` reads back to reproduce a run.
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "core/correspondence/correspondence.h"
+#include "core/gpr_events/gpr_events.h"
+#include "core/image_edges/plate_detector.h"
+#include "core/io/option_keys.h"
 #include "core/io/status.h"
 #include "core/optimize/fusion_optimizer.h"
 #include "core/vo/visual_odometry.h"
@@ -16,14 +23,51 @@ struct FusionOptions {
   VoOptions vo;
   std::string vo_import;        // folder with an external SLAM result; empty: run trisense's VO
   bool use_plate_size = false;  // the catalogue's nominal plate size as a metric constraint
-  Eq10Options eq10;             // the penalised optimisation and its continuation
-  int max_resync_rounds = 3;    // re-sync and re-optimise at most this many times
+  GprEventOptions gpr_events;
+  PlateDetectorOptions image_edges;
+  CorrespondenceOptions correspondence;
+  Eq10Options optimize;  // the penalised optimisation and its continuation
   int observations_per_frame =
-      40;  // reprojections a non-keyframe brings to C (keyframes bring all)
+      40;                     // reprojections a non-keyframe brings to C (keyframes bring all)
+  int max_resync_rounds = 3;  // re-sync and re-optimise at most this many times
   double resync_tolerance_scans = 0.1;  // stop when no frame's scan moves more than this
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v.Group("vo", o.vo);
+    v({"vo_import", "", "folder of an external SLAM result (empty: trisense's VO)"}, o.vo_import);
+    v({"use_plate_size", "", "nominal plate size as a metric constraint"}, o.use_plate_size);
+    v.Group("gpr_events", o.gpr_events);
+    v.Group("image_edges", o.image_edges);
+    v.Group("correspondence", o.correspondence);
+    v.Group("optimize", o.optimize);
+    v({"optimize.observations_per_frame", "", "reprojections a non-keyframe brings to eq. (10)", 1,
+       100000},
+      o.observations_per_frame);
+    v({"optimize.max_resync_rounds", "", "re-sync and re-optimise at most this many times", 0, 100},
+      o.max_resync_rounds);
+    v({"optimize.resync_tolerance_scans", "scans", "re-sync stops when no frame moves more", 0.0,
+       1e6},
+      o.resync_tolerance_scans);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
-// Reads a fusion config; the error names the file, line and key.
+// Sets one key from YAML text (`value` as in `--set`); the error names the key.
+Status SetFusionKey(FusionOptions* options, const std::string& key, const std::string& value);
+
+// Reads a fusion config (every key optional, nested or dotted); the error
+// names the file, line and key. The result has passed Check().
 Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path);
+
+// Every key with its value, as nested YAML that ReadFusionOptions reads back
+// to the same options.
+std::string FormatFusionOptions(const FusionOptions& options);
+
+struct FusionKeyDoc {
+  std::string key, type, default_value, unit, description;
+};
+// Every key, its type, default, unit and meaning (with its range).
+std::vector<FusionKeyDoc> FusionKeyDocs();
 
 }  // namespace trisense::core

@@ -15,6 +15,7 @@
 #include "core/image_edges/plate_edges.h"
 #include "core/io/camera_dataset.h"
 #include "core/io/content_hash.h"
+#include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
 #include "core/io/rig.h"
@@ -185,8 +186,12 @@ void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
 Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                              const FusionOptions& options, const StageProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
+  TS_RETURN_IF_ERROR(options.Check());
   Expected<StagedDir> fused = StagedDir::Create(out_dir / "fused");
   if (!fused.ok()) return fused.status();
+  // The configuration this run used, every key resolved.
+  TS_RETURN_IF_ERROR(
+      WriteTextFile(fused->path() / "fusion_config.yaml", FormatFusionOptions(options)));
   FusionSummary summary;
   json report;
   json stages;
@@ -293,7 +298,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
 
   // gpr_events
   t0 = std::chrono::steady_clock::now();
-  Expected<GprEvents> events = DetectPlateBars(*dzt, GprEventOptions());
+  Expected<GprEvents> events = DetectPlateBars(*dzt, options.gpr_events);
   if (!events.ok())
     return Status::Error((dataset / "gpr" / "line.dzt").string() + ": " +
                          events.status().message());
@@ -312,7 +317,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     const fs::path image = dataset / "camera" / (*frames)[f].file;
     const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
     if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
-    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks);
+    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges);
     sighted += static_cast<int>(sightings[f].size());
     if (progress) progress("edges", f + 1, frames->size());
   }
@@ -362,7 +367,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   t0 = std::chrono::steady_clock::now();
   const CorrespondenceResult corr =
       MatchEvents(events->bars, crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
-                  s.metres_per_unit);
+                  s.metres_per_unit, options.correspondence);
   s.tssms = corr.tssms;
   stages["correspondence"] = {{"wall_s", Since(t0)},
                               {"bars", corr.bars},
@@ -434,14 +439,27 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   problem.pattern_points = &pattern_xyz;
   problem.pattern_observations = &pattern_obs;
   problem.pattern_distances = &pattern_distances;
-  Eq10Options eq10 = options.eq10;
+  Eq10Options eq10 = options.optimize;
   json rounds = json::array();
+  // A solve that ends where it started while G still asks for more has
+  // stalled: counted, said, and never taken for convergence of the re-sync.
+  int stalled = 0, solves_run = 0;
+  double stalled_g = 0.0;
+  bool resync_converged = false, last_round_stalled = false;
   t0 = std::chrono::steady_clock::now();
   for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
     const std::vector<Eq10Step> steps = SolveEq10(problem, eq10);
     Refresh(s);
     json solves = json::array();
+    last_round_stalled = false;
     for (const Eq10Step& st : steps) {
+      const bool stall = st.final_cost >= st.initial_cost && st.max_g > eq10.g_tolerance;
+      ++solves_run;
+      if (stall) {
+        ++stalled;
+        stalled_g = std::max(stalled_g, st.max_g);
+        last_round_stalled = true;
+      }
       solves.push_back({{"alpha", st.alpha},
                         {"beta", st.beta},
                         {"iterations", st.iterations},
@@ -452,7 +470,8 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                         {"rms_f", st.rms_f},
                         {"kappa", st.kappa},
                         {"seconds", st.seconds},
-                        {"termination", st.termination}});
+                        {"termination", st.termination},
+                        {"stalled", stall}});
     }
     // Re-sync: the association of frames to scans from the optimised track.
     // The track is in true metres once kappa is estimated, the encoder's in kappa's.
@@ -468,7 +487,10 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     // Later rounds start where the last one ended.
     eq10.alpha0 = steps.back().alpha;
     eq10.beta0 = steps.back().beta;
-    if (change < options.resync_tolerance_scans) break;
+    if (change < options.resync_tolerance_scans) {
+      resync_converged = !last_round_stalled;
+      break;
+    }
   }
   // A solve that took no step is said, not passed over.
   bool stepped = false;
@@ -480,8 +502,17 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     warnings.push_back(
         "eq. (10) took no step: every solve ended at its initial cost, so the "
         "optimised track is the scale stage's");
+  if (stepped && stalled > 0)
+    warnings.push_back("eq. (10): " + std::to_string(stalled) + " of " +
+                       std::to_string(solves_run) +
+                       " solves stalled (no step while the largest |r_G|, " +
+                       FormatDouble(stalled_g) + ", was above optimize.g_tolerance)");
+  if (last_round_stalled)
+    warnings.push_back("the re-sync stopped on a stalled solve, not on a settled association");
   stages["optimize"] = {{"wall_s", Since(t0)},
                         {"stepped", stepped},
+                        {"stalled_solves", stalled},
+                        {"resync_converged", resync_converged},
                         {"rounds", rounds},
                         {"kappa", problem.kappa},
                         {"pattern_distances", pattern_distances.size()}};

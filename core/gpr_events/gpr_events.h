@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/io/dzt.h"
+#include "core/io/option_keys.h"
 #include "core/io/status.h"
 
 namespace trisense::core {
@@ -27,6 +28,20 @@ struct GprEventOptions {
   // The FDTD reference puts the half-energy point 1.3 mm outside each true
   // edge at 1.6 GHz (../shared/data/gprmax); bar ends move in by this much.
   double edge_offset_m = 0.0013;
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"window_before_ns", "ns", "early-time window before the direct wave", 0.0, 10},
+      o.window_before_ns);
+    v({"window_after_ns", "ns", "and after it", 0.05, 20}, o.window_after_ns);
+    v({"background_window_m", "m", "running-median background length", 0.1, 100},
+      o.background_window_m);
+    v({"min_bar_m", "m", "shorter bars are not plates", 0.0, 5}, o.min_bar_m);
+    v({"max_gap_m", "m", "dips shorter than this inside a bar are bridged", 0.0, 1},
+      o.max_gap_m);
+    v({"edge_offset_m", "m", "bar ends move in by this much", -0.1, 0.1}, o.edge_offset_m);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct PlateBar {

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/geometry/camera_model.h"
+#include "core/io/option_keys.h"
 #include "core/io/rig.h"
 
 namespace trisense::core {
@@ -32,6 +33,16 @@ struct PlateDetectorOptions {
   double colour_distance = 70.0;  // RGB distance to a catalogue colour that counts as plate
   double min_area_px = 1500.0;
   double min_colour_share = 0.2;  // each colour covers at least this share of a region
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"colour_distance", "", "RGB distance to a catalogue colour that counts as plate", 1, 255},
+      o.colour_distance);
+    v({"min_area_px", "px", "smallest plate region", 10, 1e7}, o.min_area_px);
+    v({"min_colour_share", "", "share of a region each top colour covers at least", 0.0, 0.5},
+      o.min_colour_share);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/correspondence/correspondence.h"
+#include "core/io/option_keys.h"
 #include "core/sync/sync.h"
 #include "core/virtual_poses/virtual_poses.h"
 
@@ -74,6 +75,29 @@ struct Eq10Options {
   double relative_sigma_rad = 0.002;      // rotation, 1 sigma (0.11 degrees)
   double relative_sigma_direction = 0.02;  // direction of travel, 1 sigma (radians, about)
   double relative_sigma_length = 0.2;      // step length, 1 sigma, relative
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"alpha0", "", "first weight of F, the encoder increments", 1e-6, 1e12}, o.alpha0);
+    v({"alpha_max", "", "last weight of F", 1e-6, 1e12}, o.alpha_max);
+    v({"beta0", "", "first weight of G, the edge-to-edge encoder distances", 1e-6, 1e14}, o.beta0);
+    v({"beta_max", "", "last weight of G", 1e-6, 1e14}, o.beta_max);
+    v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
+      o.growth);
+    v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
+    v({"iterations", "", "Levenberg-Marquardt iterations per continuation step", 1, 1000},
+      o.iterations);
+    v({"pattern_weight", "", "weight of the plate-size distances", 0.0, 1e14}, o.pattern_weight);
+    v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
+       10000},
+      o.min_observations);
+    v({"relative_sigma_rad", "rad", "between-frame rotation, 1 sigma", 1e-6, 1}, o.relative_sigma_rad);
+    v({"relative_sigma_direction", "rad", "between-frame direction of travel, 1 sigma", 1e-6, 1},
+      o.relative_sigma_direction);
+    v({"relative_sigma_length", "", "between-frame step length, 1 sigma, relative", 1e-6, 10},
+      o.relative_sigma_length);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct Eq10Step {

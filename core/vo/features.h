@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/geometry/camera_model.h"
+#include "core/io/option_keys.h"
 
 namespace trisense::core {
 
@@ -20,6 +21,17 @@ struct ExtractorOptions {
   int levels = 8;             // pyramid levels
   double scale_factor = 1.2;  // pyramid scale step
   int fast_threshold = 20;    // FAST threshold (ORB's default)
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"features", "", "keypoints kept per image", 50, 20000}, o.features);
+    v({"grid_cols", "", "columns of the grid features are balanced over", 1, 64}, o.grid_cols);
+    v({"grid_rows", "", "rows of that grid", 1, 64}, o.grid_rows);
+    v({"levels", "", "pyramid levels", 1, 16}, o.levels);
+    v({"scale_factor", "", "pyramid scale step", 1.05, 2.0}, o.scale_factor);
+    v({"fast_threshold", "", "FAST corner threshold (grey levels)", 1, 100}, o.fast_threshold);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct Features {

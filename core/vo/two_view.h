@@ -14,6 +14,7 @@
 
 #include "core/geometry/camera_model.h"
 #include "core/geometry/rigid3.h"
+#include "core/io/option_keys.h"
 #include "core/vo/features.h"
 
 namespace trisense::core {
@@ -26,6 +27,21 @@ struct TwoViewOptions {
   int min_points = 60;             // triangulated points the winner must have
   double min_parallax_deg = 1.0;   // median parallax of the triangulated points
   double homography_ratio = 0.45;  // R_H above this: homography
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"search_radius_px", "px", "how far a feature may move between the two views", 5, 2000},
+      o.search_radius_px);
+    v({"max_descriptor_distance", "", "Hamming distance of a match", 1, 256},
+      o.max_descriptor_distance);
+    v({"ratio", "", "best / second-best descriptor distance", 0.1, 1.0}, o.ratio);
+    v({"min_matches", "", "matches the two views need", 8, 5000}, o.min_matches);
+    v({"min_points", "", "triangulated points the winning model needs", 8, 5000}, o.min_points);
+    v({"min_parallax_deg", "deg", "median parallax of those points", 0.01, 30}, o.min_parallax_deg);
+    v({"homography_ratio", "", "R_H above this: the homography wins", 0.0, 1.0},
+      o.homography_ratio);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct TwoViewResult {

@@ -17,6 +17,7 @@
 
 #include "core/geometry/camera_model.h"
 #include "core/geometry/rigid3.h"
+#include "core/io/option_keys.h"
 #include "core/vo/features.h"
 #include "core/vo/map.h"
 #include "core/vo/two_view.h"
@@ -40,6 +41,38 @@ struct VoOptions {
   int local_ba_iterations = 6;
   int global_ba_iterations = 15;
   int place_recognition_min_inliers = 50;
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v.Group("extractor", o.extractor);
+    v.Group("two_view", o.two_view);
+    v({"init_max_gap", "frames", "frames tried against one initialisation reference", 1, 100},
+      o.init_max_gap);
+    v({"min_tracked", "", "inliers below this and the track is lost", 6, 1000}, o.min_tracked);
+    v({"keyframe_baseline", "", "new keyframe after this translation / scene depth", 0.01, 2.0},
+      o.keyframe_baseline);
+    v({"keyframe_rotation_deg", "deg", "or after this rotation", 0.1, 90},
+      o.keyframe_rotation_deg);
+    v({"keyframe_track_ratio", "", "or below this share of the last keyframe's points tracked",
+       0.05, 1.0},
+      o.keyframe_track_ratio);
+    v({"local_window", "keyframes", "keyframes refined by local bundle adjustment", 2, 100},
+      o.local_window);
+    v({"triangulation_neighbours", "keyframes", "earlier keyframes new points are triangulated with",
+       1, 20},
+      o.triangulation_neighbours);
+    v({"near_radius", "", "keyframes within this x depth join the local map", 0.0, 10.0},
+      o.near_radius);
+    v({"recent_keyframes", "keyframes", "the local map always holds their points", 1, 100},
+      o.recent_keyframes);
+    v({"local_ba_iterations", "", "Levenberg-Marquardt iterations of local BA", 0, 100},
+      o.local_ba_iterations);
+    v({"global_ba_iterations", "", "iterations of the final global BA", 0, 200},
+      o.global_ba_iterations);
+    v({"place_recognition_min_inliers", "", "inliers a relocalisation needs", 6, 1000},
+      o.place_recognition_min_inliers);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 enum class FrameStatus { kTracked, kRelocalized, kLost, kNotInitialized };

@@ -1,22 +1,21 @@
 #include "eval/cli/commands.h"
 
-#include "eval/cli/exit_codes.h"
-
-#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include <cstdio>
 #include <filesystem>
-
-#include <opencv2/core.hpp>
+#include <nlohmann/json.hpp>
 
 #include "core/fusion/pipeline.h"
 #include "core/gpr/display_chain.h"
-#include "core/io/csv.h"
 #include "core/gpr/radargram_image.h"
+#include "core/io/csv.h"
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
 #include "core/io/image.h"
+#include "eval/cli/exit_codes.h"
 #include "eval/cli/progress.h"
+#include "eval/fusion_keys/fusion_keys.h"
 #include "eval/metrics/metrics.h"
 #include "eval/viewer/viewer.h"
 #include "sim/dataset/simulate.h"
@@ -47,7 +46,7 @@ std::optional<sim::Scenario> ResolveScenario(const SimulateArgs& args) {
     }
     overrides.push_back({"seed", std::to_string(*seed)});
   }
-  core::Expected<sim::Scenario> scenario = sim::LoadScenario(args.scenario, overrides);
+  core::Expected<sim::Scenario> scenario = LoadFusionScenario(args.scenario, overrides);
   if (!scenario.ok()) {
     Fail(scenario.status().message(), kExitBadInput);
     return std::nullopt;
@@ -117,6 +116,11 @@ int RunKeys() {
   std::printf("| key | type | default | unit | meaning |\n|---|---|---|---|---|\n");
   for (const sim::KeyDoc& k : sim::ScenarioKeyDocs()) {
     std::printf("| `%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
+                k.default_value.c_str(), k.unit.c_str(), k.description.c_str());
+  }
+  // The fusion's keys, as a scenario's fusion: block (and `fuse --config`) sets them.
+  for (const core::FusionKeyDoc& k : core::FusionKeyDocs()) {
+    std::printf("| `fusion.%s` | %s | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
                 k.default_value.c_str(), k.unit.c_str(), k.description.c_str());
   }
   return 0;
@@ -267,10 +271,10 @@ int RunRun(const SimulateArgs& args) {
   if (!scenario) return kExitBadInput;
   const int code = SimulateInto(*scenario, args.out, args.threads, args.force, "run");
   if (code != 0) return code;
-  core::FusionOptions options;
-  options.use_plate_size = scenario->fusion.use_plate_size;
+  const core::Expected<core::FusionOptions> options = FusionOptionsOf(*scenario);
+  if (!options.ok()) return Fail(options.status().message(), kExitBadInput);
   const core::Expected<core::FusionSummary> fused =
-      FuseWithProgress(fs::path(args.out) / "dataset", args.out, options);
+      FuseWithProgress(fs::path(args.out) / "dataset", args.out, *options);
   if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);

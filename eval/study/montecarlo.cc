@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "core/io/file_util.h"
+#include "eval/fusion_keys/fusion_keys.h"
 #include "eval/study/process_pool.h"
 #include "eval/study/summary.h"
 #include "eval/study/trial_log.h"
@@ -120,7 +121,7 @@ Status WriteStudyJson(const MonteCarloOptions& o, const json& identity) {
   json cells = json::array();
   for (int c = 0; c < o.spec.Cells(); ++c) cells.push_back(o.spec.CellLabel(c));
   json gates = json::array();
-  const Expected<sim::Scenario> scenario = sim::LoadScenario(o.spec.scenario, o.spec.sets);
+  const Expected<sim::Scenario> scenario = LoadFusionScenario(o.spec.scenario, o.spec.sets);
   for (const sim::GateSpec& g : scenario.ok() ? scenario->gates : std::vector<sim::GateSpec>{}) {
     json bound = {{"metric", g.metric}};
     if (g.min) bound["min"] = *g.min;
@@ -268,7 +269,7 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
       const TrialPlan plan = PlanTrial(o.spec, todo[next++]);
       std::vector<sim::Override> overrides = plan.overrides;
       overrides.push_back({"seed", std::to_string(plan.seed)});
-      const Expected<sim::Scenario> scenario = sim::LoadScenario(o.spec.scenario, overrides);
+      const Expected<sim::Scenario> scenario = LoadFusionScenario(o.spec.scenario, overrides);
       if (!scenario.ok()) {
         TS_RETURN_IF_ERROR(finish(BadScenario(plan, scenario.status().message())));
         continue;

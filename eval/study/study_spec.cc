@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/io/csv.h"
+#include "eval/fusion_keys/fusion_keys.h"
 #include "sim/random/rng.h"
 
 namespace trisense::eval {
@@ -86,7 +87,7 @@ std::vector<sim::Override> CellOverrides(const StudySpec& spec, int cell) {
 
 Status CheckScenario(const StudySpec& spec, std::vector<sim::Override> overrides,
                      const std::string& argument) {
-  const Expected<sim::Scenario> s = sim::LoadScenario(spec.scenario, overrides);
+  const Expected<sim::Scenario> s = LoadFusionScenario(spec.scenario, overrides);
   if (s.ok()) return Status::Ok();
   return Status::Error(argument.empty() ? s.status().message()
                                         : argument + ": " + s.status().message());
@@ -226,7 +227,7 @@ Status CheckSpec(const StudySpec& spec) {
 json StudyIdentity(const StudySpec& spec) {
   std::vector<sim::Override> none;
   // The gates judge results; they do not make them, so they are not part of the identity.
-  Expected<sim::Scenario> scenario = sim::LoadScenario(spec.scenario, none);
+  Expected<sim::Scenario> scenario = LoadFusionScenario(spec.scenario, none);
   if (scenario.ok()) scenario->gates.clear();
   json sets = json::array(), sweeps = json::array(), varies = json::array();
   for (const sim::Override& o : spec.sets) sets.push_back(o.key + "=" + o.value);

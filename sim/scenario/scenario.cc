@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -185,8 +186,6 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "GPR origin ahead of the camera's nadir"),
       TS_FIELD(Scenario, "rig.gpr_offset_y_m", kDouble, rig.gpr_offset_y_m, Between(-1.0, 1.0), "m",
                "GPR origin left of the camera's nadir"),
-      TS_FIELD(Scenario, "fusion.use_plate_size", kBool, fusion.use_plate_size, Any(), "",
-               "nominal plate size as a metric constraint"),
   };
   return fields;
 }
@@ -301,6 +300,8 @@ class Parser {
         TS_RETURN_IF_ERROR(CheckLandmarks(item.second));
       } else if (key == "gates") {
         TS_RETURN_IF_ERROR(CheckGates(item.second));
+      } else if (key == "fusion") {
+        TS_RETURN_IF_ERROR(CheckFusion(item.second, key));
       } else if (FindField(ScenarioFields(), key) != nullptr) {
         if (!item.second.IsScalar())
           return Status::Error(Where(item.second, key) + ": expected a single value");
@@ -331,6 +332,35 @@ class Parser {
       }
     }
     return Status::Ok();
+  }
+
+  // fusion: maps of keys down to single values (the core checks the keys).
+  Status CheckFusion(const YAML::Node& node, const std::string& prefix) const {
+    if (node.IsNull()) return Status::Ok();
+    if (!node.IsMap()) return Status::Error(Where(node, prefix) + ": expected a map of fusion keys");
+    for (const auto& item : node) {
+      if (!item.first.IsScalar())
+        return Status::Error(Where(item.first, prefix) + ": expected a key name");
+      const std::string key = prefix + "." + item.first.Scalar();
+      if (item.second.IsMap()) {
+        TS_RETURN_IF_ERROR(CheckFusion(item.second, key));
+      } else if (!item.second.IsScalar()) {
+        return Status::Error(Where(item.second, key) + ": expected a single value");
+      }
+    }
+    return Status::Ok();
+  }
+
+  void ReadFusion(const YAML::Node& node, const std::string& prefix,
+                  std::vector<FusionSetting>* out) const {
+    if (!node.IsMap()) return;
+    for (const auto& item : node) {
+      const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+      if (item.second.IsMap())
+        ReadFusion(item.second, key, out);
+      else
+        out->push_back({key, item.second.Scalar(), Where(item.second, "fusion." + key)});
+    }
   }
 
   // gates: {metric.stat: {max: v}, success_rate: {min: v}}
@@ -441,6 +471,11 @@ class Parser {
       }
       s.landmarks.push_back(lm);
     }
+    if (const YAML::Node fusion = root["fusion"]) ReadFusion(fusion, "", &s.fusion.settings);
+    // What --set gave comes last, so that it wins over the file's own.
+    std::stable_partition(
+        s.fusion.settings.begin(), s.fusion.settings.end(),
+        [](const FusionSetting& f) { return f.where.rfind("--set ", 0) != 0; });
     for (const auto& item : root["gates"]) {
       GateSpec g{item.first.as<std::string>(), std::nullopt, std::nullopt};
       if (item.second["min"]) g.min = item.second["min"].as<double>();
@@ -555,7 +590,8 @@ Status ApplyOverride(YAML::Node root, const Override& o) {
     plate[parts[2]] = value;
     return Status::Ok();
   }
-  if (o.key != "landmarks" && FindField(ScenarioFields(), o.key) == nullptr) {
+  const bool fusion_key = parts.size() >= 2 && parts[0] == "fusion";
+  if (o.key != "landmarks" && !fusion_key && FindField(ScenarioFields(), o.key) == nullptr) {
     return Status::Error("--set " + arg + ": unknown key" + Suggest(o.key));
   }
   // Walk down, creating sections as needed.
@@ -684,6 +720,12 @@ std::string FormatScenario(const Scenario& scenario) {
     }
     out += std::string(2 * parts.size(), ' ') + leaf + ": " +
            FormatValue(field.type, field.member(s)) + "\n";
+  }
+  if (!s.fusion.settings.empty()) out += "fusion:\n";
+  for (const FusionSetting& f : s.fusion.settings) {
+    YAML::Emitter value;
+    value << f.value;
+    out += "  " + f.key + ": " + value.c_str() + "\n";
   }
   if (!s.gates.empty()) out += "gates:\n";
   for (const GateSpec& g : s.gates) {

@@ -104,8 +104,16 @@ struct RigConfig {
   double gpr_offset_y_m = 0.0;   // GPR origin left of the camera's nadir
 };
 
+// The `fusion:` block: the fusion keys a scenario sets, carried as given.
+// sim runs no fusion code; eval applies them to the core's fusion options,
+// which check them (`trisense keys` lists them as fusion.KEY).
+struct FusionSetting {
+  std::string key;    // below `fusion.`: "optimize.beta_max"
+  std::string value;  // YAML text
+  std::string where;  // "file:line: fusion.KEY" or "--set fusion.KEY=v: fusion.KEY"
+};
 struct FusionConfig {
-  bool use_plate_size = false;  // use the catalogue's nominal plate size as a metric constraint
+  std::vector<FusionSetting> settings;  // in order; a --set comes after the file's keys
 };
 
 // A bound of the `gates:` block: `e_tri_pct.p95: {max: 0.9}` bounds a study

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -180,6 +181,61 @@ TEST(Run, FusesTheSameWithNoTruthInReach) {
     EXPECT_EQ(core::ReadTextFile(away / "fused" / file).value(),
               core::ReadTextFile(StraightRun() / "fused" / file).value())
         << file;
+  }
+}
+
+// fused/fusion_config.yaml is the configuration the run used, every key
+// resolved: `fuse --config` with it reproduces the run's fused files byte for
+// byte (fusion.json up to its wall times), fusion keys set in the scenario
+// included; and a --config value changes the run.
+json WithoutWallTimes(json j) {
+  if (j.is_object()) {
+    for (const char* time : {"wall_s", "seconds", "extract_s", "track_s", "mapping_s", "global_ba_s"})
+      j.erase(time);
+    for (auto& [key, value] : j.items()) value = WithoutWallTimes(value);
+  } else if (j.is_array()) {
+    for (json& value : j) value = WithoutWallTimes(value);
+  }
+  return j;
+}
+
+TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
+  const fs::path root = testing::TempDir("run_config");
+  Result r = RunCli("run " + kStraight + " --seed 3 --out " + (root / "run").string() +
+                    " --set camera.width_px=320 --set camera.height_px=240"
+                    " --set fusion.optimize.beta_max=1e7 --set fusion.vo.extractor.features=900");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path config = root / "run/fused/fusion_config.yaml";
+  const std::string text = core::ReadTextFile(config).value();
+  EXPECT_NE(text.find("  beta_max: 1e+07\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("    features: 900\n"), std::string::npos) << text;
+  r = RunCli("fuse " + (root / "run/dataset").string() + " --config " + config.string() +
+             " --out " + (root / "again").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const fs::directory_entry& e : fs::directory_iterator(root / "run/fused")) {
+    const std::string name = e.path().filename().string();
+    const fs::path again = root / "again/fused" / name;
+    ASSERT_TRUE(fs::exists(again)) << name;
+    if (name == "fusion.json") {
+      EXPECT_EQ(WithoutWallTimes(ReadJson(again)), WithoutWallTimes(ReadJson(e.path())));
+    } else {
+      EXPECT_EQ(core::ReadTextFile(again).value(), core::ReadTextFile(e.path()).value()) << name;
+    }
+  }
+  // The same dataset with the defaults: another VO, other files.
+  r = RunCli("fuse " + (root / "run/dataset").string() + " --out " + (root / "defaults").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(core::ReadTextFile(root / "defaults/fused/vo_trajectory.tum").value(),
+            core::ReadTextFile(root / "run/fused/vo_trajectory.tum").value());
+  // A key the fusion does not have, or a value out of its range: one line, exit 2.
+  for (const char* bad : {"fusion.optimize.beta_mx=1", "fusion.optimize.growth=0.5"}) {
+    r = RunCli("run " + kStraight + " --out " + (root / "bad").string() + " --set " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(root / "bad"));
   }
 }
 

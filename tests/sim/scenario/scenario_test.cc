@@ -55,7 +55,37 @@ TEST(Scenario, WrongTypeIsNamed) {
       << msg;
   EXPECT_NE(ErrorOf(kPlates + "trajectory:\n  passes: 2.5\n").find("expected an integer"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  use_plate_size: maybe\n").find("expected true or false"),
+}
+
+// sim carries the fusion: block as given (the core checks its keys: see
+// tests/core/fusion/fusion_options_test.cc); --set fusion.KEY comes after the
+// file's keys, and the block reads back.
+TEST(Scenario, FusionKeysAreCarriedWithWhereTheyWereSet) {
+  const Scenario s = LoadScenarioText(kPlates +
+                                          "fusion:\n  use_plate_size: true\n"
+                                          "  optimize:\n    beta_max: 1e7\n",
+                                      "test.yaml", {{"fusion.optimize.alpha0", "50"}})
+                         .value();
+  ASSERT_EQ(s.fusion.settings.size(), 3u);
+  EXPECT_EQ(s.fusion.settings[0].key, "use_plate_size");
+  EXPECT_EQ(s.fusion.settings[0].value, "true");
+  EXPECT_EQ(s.fusion.settings[0].where, "test.yaml:4: fusion.use_plate_size");
+  EXPECT_EQ(s.fusion.settings[1].key, "optimize.beta_max");
+  EXPECT_EQ(s.fusion.settings[1].value, "1e7");
+  EXPECT_EQ(s.fusion.settings[2].key, "optimize.alpha0");
+  EXPECT_EQ(s.fusion.settings[2].where,
+            "--set fusion.optimize.alpha0=50: fusion.optimize.alpha0");
+  const std::string text = FormatScenario(s);
+  const Scenario back = LoadScenarioText(text, "back.yaml", {}).value();
+  ASSERT_EQ(back.fusion.settings.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.fusion.settings[i].key, s.fusion.settings[i].key);
+    EXPECT_EQ(back.fusion.settings[i].value, s.fusion.settings[i].value);
+  }
+  EXPECT_EQ(FormatScenario(back), text);
+  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  optimize: [1, 2]\n").find("expected a single value"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "fusion: 3\n").find("expected a map of fusion keys"),
             std::string::npos);
 }
 

@@ -1,0 +1,70 @@
+#pragma once
+// The keys of an option struct, listed once: each struct names its fields in
+//
+//   template <class Self, class V> static void Keys(Self& o, V& v) {
+//     v({"radius_px", "px", "search radius at pyramid level 0", 1, 500}, o.radius_px);
+//     v.Group("extractor", o.extractor);  // a nested option struct
+//   }
+//
+// with unit, meaning and allowed range, and every use walks that list with a
+// visitor: CheckOptions (the struct's Check()), the fusion configuration's
+// reader, writer and `trisense keys`. Ranges are closed, [lo, hi]; bools and
+// strings have none.
+
+#include <cmath>
+#include <string>
+
+#include "core/io/csv.h"
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+struct KeySpec {
+  const char* name;
+  const char* unit;
+  const char* doc;
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+// "in [lo, hi]" for messages and docs.
+inline std::string DescribeRange(const KeySpec& k) {
+  return "in [" + FormatDouble(k.lo) + ", " + FormatDouble(k.hi) + "]";
+}
+
+// Checks every numeric key against its range; the first failure names the
+// key, its prefix included ("optimize.beta_max: must be in [...] (got 0)").
+class KeyChecker {
+ public:
+  explicit KeyChecker(std::string prefix = "") : prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void operator()(const KeySpec& k, const T& value) {
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      const double v = static_cast<double>(value);
+      if (status_.ok() && !(std::isfinite(v) && v >= k.lo && v <= k.hi))
+        status_ = Status::Error(prefix_ + k.name + ": must be " + DescribeRange(k) + " (got " +
+                                FormatDouble(v) + ")");
+    }
+  }
+  template <class S>
+  void Group(const char* name, const S& sub) {
+    KeyChecker inner(prefix_ + name + ".");
+    S::Keys(sub, inner);
+    if (status_.ok()) status_ = inner.status();
+  }
+  const Status& status() const { return status_; }
+
+ private:
+  std::string prefix_;
+  Status status_ = Status::Ok();
+};
+
+template <class S>
+Status CheckOptions(const S& options) {
+  KeyChecker checker;
+  S::Keys(options, checker);
+  return checker.status();
+}
+
+}  // namespace trisense::core
