@@ -71,12 +71,12 @@ core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario,
 const char* const kRunOutputs[] = {"dataset", "truth",    "fused",  "metrics.json",
                                    "run.json", "scenario.resolved.yaml", "report", "viewer"};
 
-int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, bool force,
-                 const std::string& command) {
+// Empties `out` of an old run's outputs (only when forced) and creates it.
+int PrepareRunFolder(const fs::path& out, bool force) {
   std::error_code ec;
   std::string held;
   for (const char* name : kRunOutputs) {
-    if (fs::exists(out / name)) held += (held.empty() ? "" : ", ") + std::string(name);
+    if (fs::exists(fs::symlink_status(out / name))) held += (held.empty() ? "" : ", ") + std::string(name);
   }
   if (!held.empty() && !force)
     return Fail(out.string() + " already holds a run (" + held +
@@ -85,6 +85,50 @@ int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads
   for (const char* name : kRunOutputs) fs::remove_all(out / name, ec);
   fs::create_directories(out, ec);
   if (ec) return Fail(out.string() + ": cannot create folder: " + ec.message(), kExitBadInput);
+  return 0;
+}
+
+// `run --simulated DIR`: DIR's dataset/ and truth/ linked into `out`, after
+// checking that DIR simulated this very scenario (its fusion keys aside,
+// which the simulation never reads).
+int LinkSimulated(const sim::Scenario& scenario, const fs::path& simulated, const fs::path& out,
+                  bool force) {
+  for (const char* name : {"dataset", "truth", "scenario.resolved.yaml"}) {
+    if (!fs::exists(simulated / name))
+      return Fail("--simulated " + simulated.string() + ": not a simulated run (no " + name + ")",
+                  kExitBadInput);
+  }
+  core::Expected<sim::Scenario> there =
+      sim::LoadScenario((simulated / "scenario.resolved.yaml").string(), {});
+  if (!there.ok()) return Fail(there.status().message(), kExitBadInput);
+  const auto survey = [](sim::Scenario s) {
+    s.name.clear();
+    s.fusion.settings.clear();
+    return sim::FormatScenario(s);
+  };
+  if (survey(*there) != survey(scenario))
+    return Fail("--simulated " + simulated.string() +
+                    ": simulated another survey (its scenario differs in more than fusion keys)",
+                kExitBadInput);
+  if (const int code = PrepareRunFolder(out, force); code != 0) return code;
+  const core::Status info = WriteRunInfo(out, scenario, "run");
+  if (!info.ok()) return Fail(info.message(), kExitBadInput);
+  std::error_code ec;
+  for (const char* name : {"dataset", "truth"}) {
+    // Relative, so that the two folders can move together (a study folder).
+    const fs::path target =
+        fs::relative(fs::absolute(simulated / name), fs::absolute(out), ec);
+    if (!ec) fs::create_directory_symlink(target, out / name, ec);
+    if (ec)
+      return Fail((out / name).string() + ": cannot link to the simulated survey: " + ec.message(),
+                  kExitBadInput);
+  }
+  return 0;
+}
+
+int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, bool force,
+                 const std::string& command) {
+  if (const int code = PrepareRunFolder(out, force); code != 0) return code;
   const core::Status info = WriteRunInfo(out, scenario, command);
   if (!info.ok()) return Fail(info.message(), kExitBadInput);
   Progress progress;
@@ -269,7 +313,10 @@ void PrintTableI(const nlohmann::ordered_json& m) {
 int RunRun(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
-  const int code = SimulateInto(*scenario, args.out, args.threads, args.force, "run");
+  const int code =
+      args.simulated.empty()
+          ? SimulateInto(*scenario, args.out, args.threads, args.force, "run")
+          : LinkSimulated(*scenario, args.simulated, args.out, args.force);
   if (code != 0) return code;
   const core::Expected<core::FusionOptions> options = FusionOptionsOf(*scenario);
   if (!options.ok()) return Fail(options.status().message(), kExitBadInput);

@@ -20,6 +20,9 @@ struct SimulateArgs {
   std::vector<std::string> sets;  // key=value
   int threads = 0;
   bool force = false;  // replace a run already in `out`
+  // run only: a folder `simulate` wrote for this scenario (fusion keys aside),
+  // whose dataset/ and truth/ are linked into `out` instead of simulated again.
+  std::string simulated;
 };
 
 int RunSimulate(const SimulateArgs& args);

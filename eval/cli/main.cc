@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
                   "override a scenario key: --set encoder.scale_error=0.015");
   run->add_option("--threads", run_args.threads, "worker threads (0: all cores)");
   run->add_flag("--force", run_args.force, "replace a run already in the folder");
+  run->add_option("--simulated", run_args.simulated,
+                  "fuse and score the survey simulated in this folder (same scenario up to its "
+                  "fusion keys) instead of simulating it again");
 
   FuseArgs fuse_args;
   CLI::App* fuse = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");

@@ -8,7 +8,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <fstream>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -169,6 +171,16 @@ Status CheckResumable(const MonteCarloOptions& o, const json& identity) {
   return Status::Ok();
 }
 
+// Every sweep key is a fusion key: the cells differ only in how the same
+// surveys are fused (draws of --vary depend on the replicate alone).
+bool SweepsFusionKeysOnly(const StudySpec& spec) {
+  if (spec.sweeps.empty()) return false;
+  for (const Sweep& sweep : spec.sweeps) {
+    if (sweep.key.rfind("fusion.", 0) != 0) return false;
+  }
+  return true;
+}
+
 double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
@@ -245,14 +257,45 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
                   NowS() - start});
   };
   report();
+
+  // A sweep over fusion keys alone fuses one survey per replicate in every
+  // cell: it is simulated once (OUT/simulated/NNNNNN, the replicate's
+  // number), and each of its trials is `run --simulated` on it.
+  const bool share = SweepsFusionKeysOnly(o.spec);
+  if (share) {
+    std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
+      return a % o.spec.trials < b % o.spec.trials;
+    });
+  }
+  enum class Survey { kNone, kRunning, kReady, kFailed };
+  std::map<int, Survey> survey;
+  std::map<int, std::string> survey_failure;
+  std::map<int, int> trials_left;  // per replicate, not finished yet
+  for (const int t : todo) ++trials_left[t % o.spec.trials];
+  const auto survey_dir = [&](int replicate) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d", replicate);
+    return o.out / "simulated" / name;
+  };
+  const auto survey_done = [&](int replicate) { return survey_dir(replicate) / "simulated.ok"; };
+  if (share) {
+    for (const auto& [replicate, left] : trials_left) {
+      if (fs::exists(survey_done(replicate))) survey[replicate] = Survey::kReady;
+    }
+  }
+
   const auto finish = [&](TrialRecord record) -> Status {
+    const int replicate = record.trial % o.spec.trials;
     if (!o.keep_images) {
       // What only a viewer of this trial would want: the images and the
       // large files drawn from them (a trial is re-run with `trisense run`).
       const fs::path trial = TrialDir(o.out, record.trial);
-      fs::remove_all(trial / "dataset" / "camera" / "images", ec);
+      if (!share) fs::remove_all(trial / "dataset" / "camera" / "images", ec);
       fs::remove(trial / "fused" / "frame_overlays.csv", ec);
       fs::remove(trial / "fused" / "gpr_curtain.ply", ec);
+      // A shared survey's images go with its last trial.
+      if (share && --trials_left[replicate] == 0)
+        fs::remove_all(survey_dir(replicate) / "dataset" / "camera" / "images", ec);
     }
     TS_RETURN_IF_ERROR(AppendTrial(log_path, record));
     done.insert(record.trial);
@@ -262,32 +305,104 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
     report();
     return Status::Ok();
   };
-  size_t next = 0;
+  // The trial's scenario, written into `dir` under its own name (which the
+  // run records); `bad` says the error is the scenario's (the trial is then
+  // recorded as failed), not the disk's.
+  const auto write_scenario = [&](const TrialPlan& plan, const fs::path& dir,
+                                  bool* bad) -> Expected<fs::path> {
+    std::vector<sim::Override> overrides = plan.overrides;
+    overrides.push_back({"seed", std::to_string(plan.seed)});
+    const Expected<sim::Scenario> scenario = LoadFusionScenario(o.spec.scenario, overrides);
+    if (!scenario.ok()) {
+      *bad = true;
+      return scenario.status();
+    }
+    fs::create_directories(dir, ec);
+    if (ec) return Status::Error(dir.string() + ": cannot create folder: " + ec.message());
+    const fs::path yaml = dir / (scenario->name + ".yaml");
+    TS_RETURN_IF_ERROR(core::WriteTextFile(yaml, sim::FormatScenario(*scenario)));
+    return yaml;
+  };
+  // Starts the next job that can run: a trial whose survey is ready, or the
+  // simulation a waiting trial needs. False when none can start now.
+  std::deque<int> pending(todo.begin(), todo.end());
   std::map<int, TrialPlan> plans;
-  while (next < todo.size() || !pool.Empty()) {
-    while (next < todo.size() && !pool.Full()) {
-      const TrialPlan plan = PlanTrial(o.spec, todo[next++]);
-      std::vector<sim::Override> overrides = plan.overrides;
-      overrides.push_back({"seed", std::to_string(plan.seed)});
-      const Expected<sim::Scenario> scenario = LoadFusionScenario(o.spec.scenario, overrides);
-      if (!scenario.ok()) {
-        TS_RETURN_IF_ERROR(finish(BadScenario(plan, scenario.status().message())));
-        continue;
+  const auto start_next = [&]() -> Expected<bool> {
+    for (auto it = pending.begin(); it != pending.end(); ++it) {
+      const TrialPlan plan = PlanTrial(o.spec, *it);
+      const Survey state = share ? survey[plan.replicate] : Survey::kReady;
+      if (state == Survey::kRunning) continue;
+      if (state == Survey::kFailed) {
+        TrialRecord r = BadScenario(plan, "");
+        r.reason = survey_failure[plan.replicate];
+        pending.erase(it);
+        TS_RETURN_IF_ERROR(finish(std::move(r)));
+        return true;
       }
-      const fs::path dir = TrialDir(o.out, plan.trial);
+      bool bad = false;
+      if (state == Survey::kNone) {
+        const fs::path dir = survey_dir(plan.replicate);
+        const Expected<fs::path> yaml = write_scenario(plan, dir, &bad);
+        if (bad) {
+          survey[plan.replicate] = Survey::kFailed;
+          survey_failure[plan.replicate] = "scenario: " + yaml.status().message();
+          return true;
+        }
+        if (!yaml.ok()) return yaml.status();
+        TS_RETURN_IF_ERROR(pool.Start(-1 - plan.replicate,
+                                      {o.trial_executable, "simulate", yaml->string(), "--out",
+                                       dir.string(), "--threads", "1", "--force"},
+                                      dir / "simulate.log", {"OMP_NUM_THREADS=1"}));
+        survey[plan.replicate] = Survey::kRunning;
+        return true;
+      }
+      const int trial = *it;
+      pending.erase(it);
+      const fs::path dir = TrialDir(o.out, trial);
       fs::remove_all(dir, ec);
-      fs::create_directories(dir, ec);
-      if (ec) return Status::Error(dir.string() + ": cannot create folder: " + ec.message());
-      const fs::path yaml = dir / (scenario->name + ".yaml");
-      TS_RETURN_IF_ERROR(core::WriteTextFile(yaml, sim::FormatScenario(*scenario)));
-      TS_RETURN_IF_ERROR(pool.Start(plan.trial,
-                                    {o.trial_executable, "run", yaml.string(), "--out",
-                                     dir.string(), "--threads", "1"},
-                                    dir / "trial.log", {"OMP_NUM_THREADS=1"}));
-      plans[plan.trial] = plan;
+      const Expected<fs::path> yaml = write_scenario(plan, dir, &bad);
+      if (bad) {
+        TS_RETURN_IF_ERROR(finish(BadScenario(plan, yaml.status().message())));
+        return true;
+      }
+      if (!yaml.ok()) return yaml.status();
+      std::vector<std::string> argv = {o.trial_executable, "run", yaml->string(), "--out",
+                                       dir.string(), "--threads", "1"};
+      if (share) {
+        argv.push_back("--simulated");
+        argv.push_back(survey_dir(plan.replicate).string());
+      }
+      TS_RETURN_IF_ERROR(pool.Start(trial, argv, dir / "trial.log", {"OMP_NUM_THREADS=1"}));
+      plans[trial] = plan;
+      return true;
+    }
+    return false;
+  };
+  while (!pending.empty() || !pool.Empty()) {
+    while (!pool.Full()) {
+      Expected<bool> started = start_next();
+      if (!started.ok()) return started.status();
+      if (!*started) break;
     }
     if (pool.Empty()) continue;
     const FinishedProcess f = pool.WaitOne();
+    if (f.id < 0) {
+      // A shared survey's simulation ended.
+      const int replicate = -1 - f.id;
+      if (f.signal == 0 && f.exit_code == 0) {
+        TS_RETURN_IF_ERROR(core::WriteTextFile(survey_done(replicate), ""));
+        survey[replicate] = Survey::kReady;
+      } else {
+        survey[replicate] = Survey::kFailed;
+        const std::string last = LastLine(survey_dir(replicate) / "simulate.log");
+        survey_failure[replicate] =
+            "simulation failed: " +
+            (f.signal != 0 ? "signal " + std::to_string(f.signal)
+                           : "exit code " + std::to_string(f.exit_code)) +
+            (last.empty() ? "" : ": " + last);
+      }
+      continue;
+    }
     const TrialPlan plan = plans.at(f.id);
     plans.erase(f.id);
     TS_RETURN_IF_ERROR(finish(Record(plan, f, TrialDir(o.out, f.id))));

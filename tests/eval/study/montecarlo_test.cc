@@ -207,6 +207,54 @@ TEST(MonteCarlo, AFailedTrialIsAResultThatCounts) {
       << g.out;
 }
 
+// A sweep over fusion keys alone fuses the same surveys in every cell: each
+// replicate is simulated once (DIR/simulated/NNNNNN) and its trials link to
+// it, with the same results as a study that simulates every cell (here
+// forced by a one-value sweep of a simulation key).
+TEST(MonteCarlo, AFusionOnlySweepSimulatesEachSurveyOnce) {
+  const fs::path root = testing::TempDir("mc_fusion_sweep");
+  const std::string study = "montecarlo " + StraightWithoutGates() +
+                            " --trials 2 --seed 11 --threads 2 --set camera.width_px=320 --set "
+                            "camera.height_px=240 --sweep fusion.optimize.max_resync_rounds=0,3";
+  testing::CliResult r = RunCli(study + " --out " + (root / "shared").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = RunCli(study + " --sweep deck.eps_r=7 --out " + (root / "per_cell").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(root / "per_cell/simulated"));
+  int surveys = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(root / "shared/simulated")) {
+    ++surveys;
+    EXPECT_TRUE(fs::exists(e.path() / "simulated.ok")) << e.path();
+    EXPECT_FALSE(fs::exists(e.path() / "dataset/camera/images")) << "images kept: " << e.path();
+  }
+  EXPECT_EQ(surveys, 2);
+  const std::map<int, json> shared = StudyResults(root / "shared");
+  const std::map<int, json> per_cell = StudyResults(root / "per_cell");
+  ASSERT_EQ(shared.size(), 4u);
+  ASSERT_EQ(per_cell.size(), 4u);
+  for (const auto& [trial, j] : shared) {
+    EXPECT_EQ(j["status"], "ok") << j["reason"];
+    EXPECT_EQ(j["seed"], per_cell.at(trial)["seed"]);
+    EXPECT_EQ(j["metrics"], per_cell.at(trial)["metrics"]) << "trial " << trial;
+  }
+  // Trials 0 and 2 (replicate 0 of each cell) fused one survey.
+  const fs::path t0 = root / "shared/trials/000000", t2 = root / "shared/trials/000002";
+  EXPECT_TRUE(fs::is_symlink(t0 / "dataset"));
+  EXPECT_EQ(fs::canonical(t0 / "dataset"), fs::canonical(t2 / "dataset"));
+  EXPECT_EQ(shared.at(0)["metrics"]["provenance"]["dataset_hash"],
+            shared.at(2)["metrics"]["provenance"]["dataset_hash"]);
+  EXPECT_NE(shared.at(0)["metrics"]["e_tri_m"], shared.at(2)["metrics"]["e_tri_m"]);
+  // Resumed: nothing to run, no survey simulated again.
+  r = RunCli(study + " --out " + (root / "shared").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("(0 run now, 4 resumed)"), std::string::npos) << r.err;
+  // `run --simulated` refuses a survey of another scenario.
+  r = RunCli("run " + StraightWithoutGates() + " --seed 1 --simulated " +
+             (root / "shared/simulated/000000").string() + " --out " + (root / "other").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("simulated another survey"), std::string::npos) << r.err;
+}
+
 TEST(Gate, VerdictsAsExitCodesJunitAndMarkdown) {
   const std::string dir = Reference().string();
   testing::CliResult r = RunCli("gate " + dir + " --max e_tri_pct.p95=0.001 --min success_rate=1");
