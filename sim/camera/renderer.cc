@@ -56,8 +56,23 @@ struct RowBuffers {
 }  // namespace
 
 CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& camera,
-                               int supersampling)
+                               int supersampling, double vignetting)
     : world_(world), camera_(camera), n_(supersampling), scene_(device_, world) {
+  if (vignetting > 0.0) {
+    const double corner_sq = std::max(
+        {camera.cx * camera.cx + camera.cy * camera.cy,
+         std::pow(camera.width - camera.cx, 2) + camera.cy * camera.cy,
+         camera.cx * camera.cx + std::pow(camera.height - camera.cy, 2),
+         std::pow(camera.width - camera.cx, 2) + std::pow(camera.height - camera.cy, 2)});
+    falloff_.resize(static_cast<size_t>(camera.width) * camera.height);
+    for (int v = 0; v < camera.height; ++v) {
+      for (int u = 0; u < camera.width; ++u) {
+        const double r_sq = std::pow(u + 0.5 - camera.cx, 2) + std::pow(v + 0.5 - camera.cy, 2);
+        falloff_[static_cast<size_t>(v) * camera.width + u] =
+            static_cast<float>(1.0 - vignetting * r_sq / corner_sq);
+      }
+    }
+  }
   const size_t per_row = static_cast<size_t>(camera.width) * n_ * n_;
   directions_.resize(per_row * camera.height * 3);
   for (int v = 0; v < camera.height; ++v) {
@@ -121,11 +136,11 @@ void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
 }
 
 core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
-                                       std::uint64_t noise_key, int threads) const {
+                                       std::uint64_t noise_key, int threads, double gain) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
   noise_key = Mix64(noise_key);
   const int samples = n_ * n_;
-  const float inv_samples = 1.0f / static_cast<float>(samples);
+  const float inv_samples = static_cast<float>(gain) / static_cast<float>(samples);
   const auto& plates = world_.plates();
   const Rgb side = world_.PlateSideAlbedo();
   const SrgbTable& srgb = Srgb();
@@ -178,11 +193,14 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
       acc[1] += deck_grey * kConcreteTint.g;
       acc[2] += deck_grey * kConcreteTint.b;
       std::uint8_t* out = image.Pixel(u, v);
+      const float exposure =
+          falloff_.empty() ? inv_samples
+                           : inv_samples * falloff_[static_cast<size_t>(v) * camera_.width + u];
       // One keyed hash per pixel gives the noise of all three channels.
       const std::uint64_t bits =
           Mix64(noise_key ^ (static_cast<std::uint64_t>(v) * camera_.width + u));
       for (int ch = 0; ch < 3; ++ch) {
-        float value = srgb(acc[ch] * inv_samples);
+        float value = srgb(acc[ch] * exposure);
         if (sigma > 0.0f) value += sigma * normal[bits >> (12 * ch)];
         value = std::clamp(value, 0.0f, 255.0f);
         out[ch] = static_cast<std::uint8_t>(value + 0.5f);

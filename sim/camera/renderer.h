@@ -19,11 +19,16 @@ namespace trisense::sim {
 
 class CameraRenderer {
  public:
-  CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling);
+  // `vignetting`: the lens's fall-off of brightness, 1 - vignetting (r / r_corner)^2
+  // with r the distance from the principal point (0: none).
+  CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling,
+                 double vignetting = 0.0);
 
-  // One frame seen from `deck_from_cam`; noise is keyed by `noise_key`.
+  // One frame seen from `deck_from_cam`; noise is keyed by `noise_key`;
+  // `gain` scales the scene's radiance before the sensor's response (the
+  // frame-to-frame exposure change of an auto-exposure camera).
   core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
-                         std::uint64_t noise_key, int threads) const;
+                         std::uint64_t noise_key, int threads, double gain = 1.0) const;
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
@@ -42,6 +47,7 @@ class CameraRenderer {
   EmbreeDevice device_;
   EmbreeScene scene_;
   std::vector<float> directions_;  // unit ray directions in the camera frame, per sample
+  std::vector<float> falloff_;     // vignetting per pixel; empty without
 };
 
 }  // namespace trisense::sim

@@ -224,6 +224,23 @@ core::CameraModel ScenarioCamera(const Scenario& s) {
   return c;
 }
 
+core::CameraModel CalibratedCamera(const Scenario& s) {
+  core::CameraModel c = ScenarioCamera(s);
+  Rng rng(s.seed, 1, Stream::kCalibration);
+  c.fx += rng.Normal(0.0, s.camera.calib_error_px);
+  c.fy += rng.Normal(0.0, s.camera.calib_error_px);
+  c.cx += rng.Normal(0.0, s.camera.calib_error_px);
+  c.cy += rng.Normal(0.0, s.camera.calib_error_px);
+  c.k1 += rng.Normal(0.0, s.camera.calib_error_k1);
+  return c;
+}
+
+double FrameGain(const Scenario& s, size_t k) {
+  if (s.camera.gain_jitter <= 0.0) return 1.0;
+  Rng rng(s.seed, k, Stream::kCameraGain);
+  return std::max(0.1, 1.0 + rng.Normal(0.0, s.camera.gain_jitter));
+}
+
 Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir,
                                    const SimulateOptions& options) {
   const World world(scenario);
@@ -239,7 +256,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
 
   // Camera: frames rendered in parallel, one thread per frame.
   const std::vector<FrameTiming> times = CameraTimes(scenario, motion.duration_s());
-  const CameraRenderer renderer(world, camera, scenario.camera.supersampling);
+  const CameraRenderer renderer(world, camera, scenario.camera.supersampling,
+                                scenario.camera.vignetting);
   std::vector<core::FrameRecord> frames(times.size());
   std::vector<core::StampedPose> poses(times.size());
   std::vector<std::string> errors(times.size());
@@ -251,7 +269,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
     const std::uint64_t noise_key =
         HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
     const core::ImageRgb8 image =
-        renderer.Render(deck_from_cam, scenario.camera.noise_sigma, noise_key, 1);
+        renderer.Render(deck_from_cam, scenario.camera.noise_sigma, noise_key, 1,
+                        FrameGain(scenario, k));
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06zu.png", k);
     const Status written = core::WritePng(cam_dir / name, image);
@@ -267,7 +286,7 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   for (const std::string& e : errors) {
     if (!e.empty()) return Status::Error(e);
   }
-  TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "calib.yaml", core::FormatCalib(camera)));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "calib.yaml", core::FormatCalib(CalibratedCamera(scenario))));
   TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "frames.csv", core::FormatFrames(frames)));
   TS_RETURN_IF_ERROR(core::WriteTum(truth->path() / "camera_poses.tum", poses));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "landmarks.yaml", FormatLandmarks(world)));

@@ -37,5 +37,11 @@ core::Expected<SimulateSummary> Simulate(const Scenario& scenario,
 
 // The camera model the simulator renders with (also written to calib.yaml).
 core::CameraModel ScenarioCamera(const Scenario& scenario);
+// The camera as calibration gives it (calib.yaml): the rendering camera with
+// fx, fy, cx, cy each off by N(0, camera.calib_error_px) and k1 by
+// N(0, camera.calib_error_k1), drawn once per seed.
+core::CameraModel CalibratedCamera(const Scenario& scenario);
+// Frame k's gain: 1 + N(0, camera.gain_jitter), at least 0.1.
+double FrameGain(const Scenario& scenario, size_t k);
 
 }  // namespace trisense::sim

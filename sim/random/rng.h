@@ -21,6 +21,7 @@ enum class Stream : std::uint64_t {
   kCalibration = 7,
   kFrameTiming = 8,
   kStudyVary = 9,  // eval/study: the per-trial draws of --vary
+  kCameraGain = 10,
 };
 
 // SplitMix64 finaliser: a good 64-bit mixing function.

@@ -76,6 +76,10 @@ struct CameraConfig {
   int supersampling = 2;            // samples per pixel along each axis
   double dropped_frame_rate = 0.0;  // probability that a frame is lost
   double timestamp_jitter_s = 0.0;  // standard deviation of the frame timestamps
+  double calib_error_px = 0.0;  // sd of fx, fy, cx, cy in calib.yaml against the true camera
+  double calib_error_k1 = 0.0;  // sd of k1 there
+  double gain_jitter = 0.0;     // sd of the frame-to-frame gain (relative)
+  double vignetting = 0.0;      // brightness lost at the image corners (relative)
 };
 
 struct EncoderConfig {
