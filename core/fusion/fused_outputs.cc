@@ -77,11 +77,12 @@ Status WriteGprScans(const std::filesystem::path& path, const std::vector<Georef
 }
 
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,
-                  const CameraTrack& track) {
+                  const CameraTrack& track, const std::vector<double>& sigma_m) {
   CsvWriter csv({"p", "scan", "l_m", "frame", "alpha", "plate", "edge", "entering", "t_s",
                  "cam_x_m", "cam_y_m", "cam_z_m", "cam_qx", "cam_qy", "cam_qz", "cam_qw", "gpr_x_m",
-                 "gpr_y_m", "gpr_z_m"});
-  for (const Tssm& t : tssms) {
+                 "gpr_y_m", "gpr_z_m", "sigma_m"});
+  for (size_t i = 0; i < tssms.size(); ++i) {
+    const Tssm& t = tssms[i];
     const Crossing& c = t.crossing;
     const Rigid3d world_from_cam = c.cam_from_world.Inverse();
     csv.Add(t.p)
@@ -99,7 +100,7 @@ Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& ts
         .Add(world_from_cam.rotation.y())
         .Add(world_from_cam.rotation.z())
         .Add(world_from_cam.rotation.w());
-    csv.Add(c.gpr.x()).Add(c.gpr.y()).Add(c.gpr.z());
+    csv.Add(c.gpr.x()).Add(c.gpr.y()).Add(c.gpr.z()).Add(sigma_m[i]);
     csv.EndRow();
   }
   return WriteTextFile(path, csv.text());

@@ -24,9 +24,10 @@ Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrac
 // j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed: the GPR frame's pose in W for every
 // scan; posed 0 for a scan without a pose of its own (GeorefScan::posed).
 Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans);
-// p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin.
+// p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin,
+// and sigma_m, the 1 sigma of that origin relative to the first TSSM's.
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,
-                  const CameraTrack& track);
+                  const CameraTrack& track, const std::vector<double>& sigma_m);
 // Map points (grey) and plate pattern points (red), metric, frame W.
 Status WriteLandmarksPly(const std::filesystem::path& path,
                          const std::vector<Eigen::Vector3d>& points, const PlateMap& plates);

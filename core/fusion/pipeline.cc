@@ -37,6 +37,10 @@ namespace {
 // Fewer map points than this and the deck plane is fitted to points
 // triangulated from the images with the poses instead.
 constexpr size_t kMinDeckPoints = 50;
+// The camera's plate-edge localisation, 1 sigma (the uncertainty's model).
+constexpr double kEdgeSigmaPx = 0.5;
+// The plate size fixes the scale no better than this (relative).
+constexpr double kMinScaleSigma = 1e-4;
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -518,6 +522,36 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                         {"pattern_distances", pattern_distances.size()}};
   summary.encoder_scale = problem.kappa;
 
+  // Uncertainty, a documented approximation (README "Uncertainty"): each
+  // TSSM's along-track localisation (the GPR's scan spacing, uniform, and
+  // half a pixel of the camera's edge at the GPR origin's depth) and the
+  // encoder's scale, whose error scales every distance: the crew's wheel
+  // calibration, or with the plate size the scatter of the fitted plate
+  // distances over their number.
+  const double depth_m = s.rig.cam_from_gpr.translation.norm();
+  const double edge_sigma_m =
+      std::hypot(1.0 / (spm * std::sqrt(12.0)), kEdgeSigmaPx * depth_m / s.camera.fx);
+  double scale_sigma = s.rig.encoder_scale_sigma;
+  std::string scale_source = "rig.yaml encoder.scale_sigma";
+  if (options.use_plate_size && !pattern_distances.empty()) {
+    double sum_sq = 0.0;
+    for (const PatternDistance& d : pattern_distances)
+      sum_sq += std::pow((pattern_xyz[d.a] - pattern_xyz[d.b]).norm() / d.distance_m - 1.0, 2);
+    scale_sigma = std::max(kMinScaleSigma, std::sqrt(sum_sq / pattern_distances.size()) /
+                                               std::sqrt(double(pattern_distances.size())));
+    scale_source = "plate size";
+  }
+  std::vector<double> tssm_sigma;
+  for (const Tssm& t : s.tssms) {
+    const double d = (t.crossing.gpr - s.tssms.front().crossing.gpr).norm();
+    tssm_sigma.push_back(t.p == s.tssms.front().p
+                             ? edge_sigma_m
+                             : std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * d));
+  }
+  report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
+                           {"encoder_scale_sigma", scale_sigma},
+                           {"encoder_scale_sigma_from", scale_source}};
+
   // georef
   t0 = std::chrono::steady_clock::now();
   const std::vector<GeorefScan> scans =
@@ -532,7 +566,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                        "marks them posed 0");
   TS_RETURN_IF_ERROR(WriteCameraTrajectory(fused->path() / "camera_trajectory.tum", s.track));
   TS_RETURN_IF_ERROR(WriteGprScans(fused->path() / "gpr_scans.csv", scans));
-  TS_RETURN_IF_ERROR(WriteTssms(fused->path() / "tssm.csv", s.tssms, s.track));
+  TS_RETURN_IF_ERROR(WriteTssms(fused->path() / "tssm.csv", s.tssms, s.track, tssm_sigma));
   TS_RETURN_IF_ERROR(WriteLandmarksPly(fused->path() / "landmarks.ply", s.points, s.plates));
   TS_RETURN_IF_ERROR(WriteTrajectoryPly(fused->path() / "trajectory.ply", s.track, scans));
   Expected<Bscan> radargram = ProcessForDisplay(*dzt, 0, DisplayChain());

@@ -36,6 +36,8 @@ std::string FormatRig(const Rig& rig) {
     out += "    - {length_m: " + FormatDouble(p.length_m) +
            ", width_m: " + FormatDouble(p.width_m) + "}\n";
   }
+  out += "# the wheel's calibration: 1 sigma of its scale, relative\n";
+  out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) + "\n";
   return out;
 }
 
@@ -44,7 +46,19 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   Rig rig;
-  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks"}));
+  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder"}));
+  if (const YAML::Node enc = (*root)["encoder"]) {
+    if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
+    TS_RETURN_IF_ERROR(CheckYamlKeys(file, enc, {"scale_sigma"}, "encoder"));
+    if (enc["scale_sigma"]) {
+      Expected<double> sigma = YamlDouble(file, enc, "scale_sigma");
+      if (!sigma.ok()) return sigma.status();
+      if (*sigma < 0.0 || *sigma > 0.5)
+        return Status::Error(YamlWhere(file, enc["scale_sigma"], "encoder.scale_sigma") +
+                             ": must be in [0, 0.5]");
+      rig.encoder_scale_sigma = *sigma;
+    }
+  }
   const YAML::Node extr = (*root)["T_cam_from_gpr"];
   if (!extr || !extr.IsMap()) return Status::Error(file + ": T_cam_from_gpr: missing");
   TS_RETURN_IF_ERROR(

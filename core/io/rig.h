@@ -35,6 +35,9 @@ struct LandmarkCatalogue {
 struct Rig {
   Rigid3d cam_from_gpr;  // T_cam_from_gpr: GPR-frame points into the camera frame
   LandmarkCatalogue landmarks;
+  // 1 sigma of the wheel's calibrated scale, relative, as the crew knows it
+  // from calibrating it (`encoder: {scale_sigma: ...}`, optional; 0: unknown).
+  double encoder_scale_sigma = 0.0;
 };
 
 std::string FormatRig(const Rig& rig);

@@ -294,11 +294,26 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     return fail(why.empty() ? "the first pass's first or last TSSM was not found by the fusion"
                             : why);
   }
-  const double e_tri = std::abs((paired.at(p_last) - paired.at(p_first)).norm() - d_gt);
+  const double d_est = (paired.at(p_last) - paired.at(p_first)).norm();
+  const double e_tri = std::abs(d_est - d_gt);
   m["e_tri_m"] = e_tri;
   m["e_tri_pct"] = 100.0 * e_tri / d_gt;
   m["status"] = "ok";
   m["reason"] = "";
+  // The headline distance as the fusion says it, with the fusion's own 1 sigma
+  // (fusion.json uncertainty: the two ends' localisation and the scale's).
+  m["d_est_m"] = d_est;
+  if ((*fusion).contains("uncertainty")) {
+    const json& u = (*fusion)["uncertainty"];
+    const double sigma =
+        std::hypot(std::sqrt(2.0) * u["tssm_sigma_m"].get<double>(),
+                   u["encoder_scale_sigma"].get<double>() * d_est);
+    m["d_est_sigma_m"] = sigma;
+    m["d_est_z"] = (d_est - d_gt) / sigma;
+    m["d_est_in_95"] = std::abs(d_est - d_gt) <= 1.959964 * sigma ? 1 : 0;
+  } else {
+    m["d_est_sigma_m"] = nullptr;
+  }
   // The whole survey: first to last true TSSM.
   const TrueTssm& first_all = true_tssms.front();
   const TrueTssm& last_all = true_tssms.back();

@@ -130,6 +130,7 @@ core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World
   core::Rig rig;
   rig.cam_from_gpr = core::Rigid3d(error * truth.rotation, truth.translation + dt);
   rig.landmarks = world.catalogue();
+  rig.encoder_scale_sigma = s.encoder.scale_sigma;
   return rig;
 }
 

@@ -165,6 +165,8 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "1/m", "encoder resolution"),
       TS_FIELD(Scenario, "encoder.scale_error", kDouble, encoder.scale_error, Between(-0.2, 0.2),
                "", "relative error of the wheel calibration"),
+      TS_FIELD(Scenario, "encoder.scale_sigma", kDouble, encoder.scale_sigma, Between(0.0, 0.2),
+               "", "1 sigma of the wheel's calibration as the crew knows it (rig.yaml)"),
       TS_FIELD(Scenario, "encoder.slip_rate_per_m", kDouble, encoder.slip_rate_per_m,
                Between(0.0, 10.0), "1/m", "slip and skid events per metre on straights"),
       TS_FIELD(Scenario, "encoder.slip_max_m", kDouble, encoder.slip_max_m, Between(0.0, 0.2), "m",

@@ -85,6 +85,7 @@ struct CameraConfig {
 struct EncoderConfig {
   double pulses_per_m = 1785.0;   // encoder resolution
   double scale_error = 0.0;       // relative error of the wheel's calibration
+  double scale_sigma = 0.005;     // its 1 sigma as the crew knows it (rig.yaml)
   double slip_rate_per_m = 0.0;   // slip/skid events per metre on straights
   double slip_max_m = 0.01;       // largest slip (under- or over-count)
   double turn_slip_factor = 4.0;  // slip rate multiplier in turns

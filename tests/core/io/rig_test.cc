@@ -18,6 +18,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
               Eigen::Vector3d(0.01, -0.03, 1.2));
   rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
   rig.landmarks.checker_cell_m = 0.04;
+  rig.encoder_scale_sigma = 0.003;
   const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
   ASSERT_TRUE(WriteTextFile(path, FormatRig(rig)).ok());
   Expected<Rig> back = ReadRig(path);
@@ -28,6 +29,23 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   EXPECT_EQ(back->landmarks.plate_types[1].length_m, 0.5);
   EXPECT_EQ(back->landmarks.checker_cell_m, 0.04);
   EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
+  EXPECT_EQ(back->encoder_scale_sigma, 0.003);
+}
+
+// The wheel's calibration is optional (a field rig.yaml may not say it).
+TEST(Rig, EncoderScaleSigmaIsOptionalAndChecked) {
+  const std::string base =
+      "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n"
+      "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
+      "0.05\n  dot_diameter_m: 0.01\n";
+  const fs::path path = fs::temp_directory_path() / "trisense_rig_encoder.yaml";
+  ASSERT_TRUE(WriteTextFile(path, base).ok());
+  EXPECT_EQ(ReadRig(path).value().encoder_scale_sigma, 0.0);
+  ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigma: -1\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find("encoder.scale_sigma: must be in [0, 0.5]"),
+            std::string::npos);
+  ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigmas: 0.1\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find("unknown key"), std::string::npos);
 }
 
 TEST(Rig, NonUnitQuaternionIsRejected) {

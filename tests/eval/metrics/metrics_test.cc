@@ -154,6 +154,25 @@ TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
   EXPECT_NEAR(m["sync_error_mm"]["max"].get<double>(), 0.0, 1e-6);
   EXPECT_EQ(m["provenance"]["seed"], 7);
   EXPECT_EQ(m["provenance"]["dataset_hash"], "h64:0000000000000001");
+  EXPECT_TRUE(m["d_est_sigma_m"].is_null());  // a fusion.json without its uncertainty
+}
+
+// d_est_m with the fusion's 1 sigma: the two span ends' localisation and the
+// encoder scale's share of the distance.
+TEST(Metrics, TheHeadlineDistanceWithItsSigma) {
+  Survey s("sigma");
+  s.tssms[3]["gpr_m"][0] = 2.3 + 0.004;
+  s.fusion["uncertainty"] = {{"tssm_sigma_m", 0.002}, {"encoder_scale_sigma", 0.001}};
+  const json m = s.Evaluate();
+  EXPECT_NEAR(m["d_est_m"].get<double>(), 1.304, 1e-12);
+  const double sigma = std::hypot(std::sqrt(2.0) * 0.002, 0.001 * 1.304);
+  EXPECT_NEAR(m["d_est_sigma_m"].get<double>(), sigma, 1e-12);
+  EXPECT_NEAR(m["d_est_z"].get<double>(), 0.004 / sigma, 1e-9);
+  EXPECT_EQ(m["d_est_in_95"], 1);  // 4 mm off, 1.28 sigma
+  Survey far("sigma_far");
+  far.tssms[3]["gpr_m"][0] = 2.3 + 0.008;  // 2.6 sigma
+  far.fusion["uncertainty"] = s.fusion["uncertainty"];
+  EXPECT_EQ(far.Evaluate()["d_est_in_95"], 0);
 }
 
 TEST(Metrics, PairsByEncoderReadingNotByOrder) {
