@@ -26,6 +26,11 @@ struct CameraModel {
 
   bool HasDistortion() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0; }
 
+  // The plate detector's pixel sizes (smallest region, sampling strip,
+  // morphology) are for a 640-px-wide image; this is what they scale by for
+  // this one (areas by its square), so that a wider sensor sees the same angles.
+  double PixelScale() const { return width / 640.0; }
+
   // Normalised undistorted coordinates -> distorted normalised coordinates.
   Eigen::Vector2d Distort(const Eigen::Vector2d& xy) const;
   // Inverse of Distort by fixed-point iteration (converges for the mild

@@ -48,8 +48,8 @@ std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera,
 }
 
 // Where the checker's colour changes along the side from ideal pixel a to b,
-// as fractions of the side: a strip 3 to 6 px inside the edge (clear of the
-// cells' dots) is sampled every half pixel, and each change is where the
+// as fractions of the side: a strip 3 to 6 px inside the edge (at 640 px
+// wide, CameraModel::PixelScale; clear of the cells' dots) is sampled every half pixel, and each change is where the
 // strip's redness crosses half-way between its black and red levels,
 // interpolated between samples; a change counts once the signal has gone
 // most of the way to the other level, so noise does not make changes.
@@ -67,7 +67,8 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
     double sum = 0.0;
     int n = 0;
     for (double depth : {3.0, 4.0, 5.0, 6.0}) {
-      if (const std::optional<double> r = Redness(bgr, camera, a + fk * along + depth * inward)) {
+      if (const std::optional<double> r = Redness(
+              bgr, camera, a + fk * along + depth * camera.PixelScale() * inward)) {
         sum += *r;
         ++n;
       }
@@ -121,7 +122,8 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
   }
   cv::Mat mask = black | red;
   // Cracks and joints are a few pixels wide: opening removes them.
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
+  const int side = 2 * static_cast<int>(std::lround(2.0 * camera.PixelScale())) + 1;  // 5 at 640
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side));
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
   std::vector<std::vector<cv::Point>> contours;
@@ -132,7 +134,7 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
   };
   for (const auto& contour : contours) {
     const double area = cv::contourArea(contour);
-    if (area < o.min_area_px) continue;
+    if (area < o.min_area_px * camera.PixelScale() * camera.PixelScale()) continue;
     cv::Mat region = cv::Mat::zeros(bgr.size(), CV_8U);
     cv::drawContours(region, std::vector<std::vector<cv::Point>>{contour}, 0, 255, cv::FILLED);
     const double n_black = cv::countNonZero(region & black), n_red = cv::countNonZero(region & red);

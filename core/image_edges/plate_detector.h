@@ -38,7 +38,9 @@ struct PlateDetectorOptions {
   static void Keys(Self& o, V& v) {
     v({"colour_distance", "", "RGB distance to a catalogue colour that counts as plate", 1, 255},
       o.colour_distance);
-    v({"min_area_px", "px", "smallest plate region", 10, 1e7}, o.min_area_px);
+    v({"min_area_px", "px^2", "smallest plate region (at 640 px wide; scales with its square)", 10,
+       1e7},
+      o.min_area_px);
     v({"min_colour_share", "", "share of a region each top colour covers at least", 0.0, 0.5},
       o.min_colour_share);
   }
