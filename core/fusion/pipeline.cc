@@ -457,7 +457,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
     json solves = json::array();
     last_round_stalled = false;
     for (const Eq10Step& st : steps) {
-      const bool stall = st.final_cost >= st.initial_cost && st.max_g > eq10.g_tolerance;
+      const bool stall = st.Stalled(eq10.g_tolerance);
       ++solves_run;
       if (stall) {
         ++stalled;

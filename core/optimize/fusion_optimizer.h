@@ -110,6 +110,11 @@ struct Eq10Step {
   double kappa = 1.0;
   double seconds = 0.0;
   std::string termination;
+
+  // Ended where it started while G still asks for more: the schedule stalled.
+  bool Stalled(double g_tolerance) const {
+    return final_cost >= initial_cost && max_g > g_tolerance;
+  }
 };
 
 // Solves in place; returns one report per continuation step.

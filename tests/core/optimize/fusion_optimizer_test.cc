@@ -165,7 +165,22 @@ TEST(SolveEq10, ContinuationRecoversTheMetricTrajectory) {
     EXPECT_GT(steps[i].alpha, steps[i - 1].alpha);
     EXPECT_LT(steps[i].max_g, steps[i - 1].max_g);
   }
+  for (const Eq10Step& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
   EXPECT_DOUBLE_EQ(problem.kappa, 1.0);  // held without the plate size
+}
+
+// A solve that ends at its initial cost with G above its tolerance stalled
+// (fusion.json says so and warns); one that met the tolerance did not.
+TEST(SolveEq10, AStepWithoutProgressWhileGIsOffIsAStall) {
+  Eq10Step step;
+  step.initial_cost = step.final_cost = 5.0;
+  step.max_g = 0.12;
+  EXPECT_TRUE(step.Stalled(1e-3));
+  step.max_g = 5e-4;
+  EXPECT_FALSE(step.Stalled(1e-3));
+  step.max_g = 0.12;
+  step.final_cost = 4.0;
+  EXPECT_FALSE(step.Stalled(1e-3));
 }
 
 TEST(SolveEq10, PlateSizeMakesTheEncoderScaleObservable) {
