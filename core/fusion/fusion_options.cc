@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <sstream>
 #include <type_traits>
 
 #include "core/io/csv.h"
@@ -124,19 +123,11 @@ std::vector<FusionKeyDoc> ListKeys(const FusionOptions& o) {
   return docs;
 }
 
-std::vector<std::string> SplitDots(const std::string& key) {
-  std::vector<std::string> parts;
-  std::stringstream ss(key);
-  std::string part;
-  while (std::getline(ss, part, '.')) parts.push_back(part);
-  return parts;
-}
-
 // " (did you mean 'optimize.beta_max'?)" for a key whose last part names one.
 std::string Suggest(const std::string& key) {
-  const std::string leaf = SplitDots(key).empty() ? key : SplitDots(key).back();
+  const std::string leaf = SplitDottedKey(key).empty() ? key : SplitDottedKey(key).back();
   for (const FusionKeyDoc& d : ListKeys(FusionOptions())) {
-    if (SplitDots(d.key).back() == leaf) return " (did you mean '" + d.key + "'?)";
+    if (SplitDottedKey(d.key).back() == leaf) return " (did you mean '" + d.key + "'?)";
   }
   return "";
 }
@@ -193,24 +184,11 @@ Expected<FusionOptions> ReadFusionOptions(const std::filesystem::path& path) {
 }
 
 std::string FormatFusionOptions(const FusionOptions& options) {
-  std::string out =
+  NestedYamlWriter yaml(
       "# the resolved fusion configuration: every key, defaults included "
-      "(`trisense fuse --config` reads it back)\n";
-  std::vector<std::string> open;
-  for (const FusionKeyDoc& d : ListKeys(options)) {
-    std::vector<std::string> parts = SplitDots(d.key);
-    const std::string leaf = parts.back();
-    parts.pop_back();
-    size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
-    for (size_t i = common; i < parts.size(); ++i) {
-      out += std::string(2 * i, ' ') + parts[i] + ":\n";
-      open.push_back(parts[i]);
-    }
-    out += std::string(2 * parts.size(), ' ') + leaf + ": " + d.default_value + "\n";
-  }
-  return out;
+      "(`trisense fuse --config` reads it back)\n");
+  for (const FusionKeyDoc& d : ListKeys(options)) yaml.Add(d.key, d.default_value);
+  return yaml.text();
 }
 
 std::vector<FusionKeyDoc> FusionKeyDocs() { return ListKeys(FusionOptions()); }

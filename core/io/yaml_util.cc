@@ -1,5 +1,7 @@
 #include "core/io/yaml_util.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -79,6 +81,33 @@ Expected<std::vector<double>> YamlDoubles(const std::string& file, const YAML::N
       return Status::Error(YamlWhere(file, node, key) + ": not a finite number");
   }
   return out;
+}
+
+std::vector<std::string> SplitDottedKey(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string part;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+void NestedYamlWriter::Add(const std::string& dotted_key, const std::string& value) {
+  std::vector<std::string> parts = SplitDottedKey(dotted_key);
+  const std::string leaf = parts.back();
+  parts.pop_back();
+  size_t common = 0;
+  while (common < open_.size() && common < parts.size() && open_[common] == parts[common]) ++common;
+  open_.resize(common);
+  for (size_t i = common; i < parts.size(); ++i) {
+    out_ += std::string(2 * i, ' ') + parts[i] + ":\n";
+    open_.push_back(parts[i]);
+  }
+  out_ += std::string(2 * parts.size(), ' ') + leaf + ": " + value + "\n";
+}
+
+void NestedYamlWriter::AddTopLevel(const std::string& text) {
+  open_.clear();
+  out_ += text;
 }
 
 }  // namespace trisense::core

@@ -28,4 +28,23 @@ Expected<int> YamlInt(const std::string& file, const YAML::Node& map, const std:
 Expected<std::vector<double>> YamlDoubles(const std::string& file, const YAML::Node& map,
                                           const std::string& key, size_t count);
 
+// "a.b.c" -> {"a", "b", "c"}.
+std::vector<std::string> SplitDottedKey(const std::string& key);
+
+// Dotted keys written as nested YAML maps, in the order given (keys of one
+// section must come together): Add("a.b", "1"), Add("a.c", "2"), Add("d", "3")
+// make "a:\n  b: 1\n  c: 2\nd: 3\n".
+class NestedYamlWriter {
+ public:
+  explicit NestedYamlWriter(std::string header = "") : out_(std::move(header)) {}
+  void Add(const std::string& dotted_key, const std::string& value);
+  // Text at the top level, after closing the open sections.
+  void AddTopLevel(const std::string& text);
+  const std::string& text() const { return out_; }
+
+ private:
+  std::string out_;
+  std::vector<std::string> open_;  // the sections the last key was in
+};
+
 }  // namespace trisense::core

@@ -8,10 +8,10 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
+#include "core/io/yaml_util.h"
 
 namespace trisense::sim {
 
@@ -252,14 +252,6 @@ std::string Suggest(const std::string& key) {
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
-std::vector<std::string> SplitDots(const std::string& key) {
-  std::vector<std::string> parts;
-  std::stringstream ss(key);
-  std::string part;
-  while (std::getline(ss, part, '.')) parts.push_back(part);
-  return parts;
-}
-
 bool IsSectionOf(const std::string& prefix) {
   for (const auto& f : ScenarioFields()) {
     if (f.key.size() > prefix.size() && f.key.compare(0, prefix.size(), prefix) == 0 &&
@@ -455,7 +447,7 @@ class Parser {
     for (const auto& field : ScenarioFields()) {
       YAML::Node node = root;
       bool present = true;
-      for (const std::string& part : SplitDots(field.key)) {
+      for (const std::string& part : core::SplitDottedKey(field.key)) {
         if (!node.IsMap() || !node[part]) {
           present = false;
           break;
@@ -500,7 +492,7 @@ class Parser {
   Status Validate(const YAML::Node& root, const Scenario& s) const {
     const auto node_of = [&](const std::string& key) {
       YAML::Node node = root;
-      for (const std::string& part : SplitDots(key)) {
+      for (const std::string& part : core::SplitDottedKey(key)) {
         if (!node.IsMap() || !node[part]) return root;
         node.reset(node[part]);
       }
@@ -581,7 +573,7 @@ Status ApplyOverride(YAML::Node root, const Override& o) {
   } catch (const YAML::Exception& e) {
     return Status::Error("--set " + arg + ": value is not YAML: " + e.msg);
   }
-  const std::vector<std::string> parts = SplitDots(o.key);
+  const std::vector<std::string> parts = core::SplitDottedKey(o.key);
   if (parts.size() >= 2 && parts[0] == "landmarks") {
     const YAML::Node list = root["landmarks"];
     size_t index = 0;
@@ -698,40 +690,28 @@ Expected<Scenario> LoadScenario(const std::string& path, const std::vector<Overr
 
 std::string FormatScenario(const Scenario& scenario) {
   Scenario s = scenario;
-  std::string out = "# resolved scenario '" + s.name + "': every key, defaults included\n";
-  std::vector<std::string> open;  // current section path
+  core::NestedYamlWriter yaml("# resolved scenario '" + s.name +
+                              "': every key, defaults included\n");
   bool landmarks_done = false;
-  const auto emit_landmarks = [&]() {
-    out += "landmarks:\n";
-    for (LandmarkConfig& lm : s.landmarks) {
-      out += "  - {";
-      bool first = true;
-      for (const auto& f : LandmarkFields()) {
-        out += (first ? "" : ", ") + f.key + ": " + FormatValue(f.type, f.member(lm));
-        first = false;
-      }
-      out += "}\n";
-    }
-    landmarks_done = true;
-  };
   for (const auto& field : ScenarioFields()) {
-    std::vector<std::string> parts = SplitDots(field.key);
-    const std::string leaf = parts.back();
-    parts.pop_back();
-    if (!landmarks_done && !parts.empty() && parts[0] == "trajectory") {
-      open.clear();
-      emit_landmarks();
+    // The plates come before the trajectory, as in the shipped files.
+    if (!landmarks_done && field.key.rfind("trajectory.", 0) == 0) {
+      std::string plates = "landmarks:\n";
+      for (LandmarkConfig& lm : s.landmarks) {
+        plates += "  - {";
+        bool first = true;
+        for (const auto& f : LandmarkFields()) {
+          plates += (first ? "" : ", ") + f.key + ": " + FormatValue(f.type, f.member(lm));
+          first = false;
+        }
+        plates += "}\n";
+      }
+      yaml.AddTopLevel(plates);
+      landmarks_done = true;
     }
-    size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
-    for (size_t i = common; i < parts.size(); ++i) {
-      out += std::string(2 * i, ' ') + parts[i] + ":\n";
-      open.push_back(parts[i]);
-    }
-    out += std::string(2 * parts.size(), ' ') + leaf + ": " +
-           FormatValue(field.type, field.member(s)) + "\n";
+    yaml.Add(field.key, FormatValue(field.type, field.member(s)));
   }
+  std::string out = yaml.text();
   if (!s.fusion.settings.empty()) out += "fusion:\n";
   for (const FusionSetting& f : s.fusion.settings) {
     YAML::Emitter value;
