@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "sim/camera/cart_shadow.h"
 #include "sim/random/normal_table.h"
 #include "sim/random/rng.h"
 
@@ -42,16 +43,29 @@ const SrgbTable& Srgb() {
 // Per-thread buffers for one image row of samples.
 struct RowBuffers {
   std::vector<float> x, y, grey;
+  std::vector<float> light;        // share of the light that reaches the sample
+  std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
   void Resize(size_t n) {
     x.resize(n);
     y.resize(n);
     grey.resize(n);
+    light.resize(n);
+    glare.resize(n);
     kind.resize(n);
     plate.resize(n);
   }
 };
+
+// The glossy paint's lobe: (reflected view ray . sun)^n.
+constexpr int kGlareExponent = 8;
+
+// Sample s of pixel (u, v) is taken at exposure pose (s + u + v) mod P: each
+// pixel's samples spread over the exposure, in a different order in each.
+inline size_t PoseOfSample(size_t s, int u, int v, size_t poses) {
+  return (s + static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
+}
 
 }  // namespace
 
@@ -94,13 +108,18 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
 }
 
 // Traces all samples of each image row as one Embree stream and hands the
-// hits to per_row(v, hits).
+// hits to per_row(v, hits); each sample from its exposure pose.
 template <typename PerRow>
-void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
+void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int threads,
                                 PerRow&& per_row) const {
-  const Eigen::Matrix3f r = deck_from_cam.RotationMatrix().cast<float>();
-  const Eigen::Vector3f o = deck_from_cam.translation.cast<float>();
-  const size_t per_row_samples = static_cast<size_t>(camera_.width) * n_ * n_;
+  std::vector<Eigen::Matrix3f> rotations;
+  std::vector<Eigen::Vector3f> origins;
+  for (const core::Rigid3d& pose : exposure) {
+    rotations.push_back(pose.RotationMatrix().cast<float>());
+    origins.push_back(pose.translation.cast<float>());
+  }
+  const size_t samples = static_cast<size_t>(n_) * n_;
+  const size_t per_row_samples = static_cast<size_t>(camera_.width) * samples;
 #pragma omp parallel num_threads(ResolveThreads(threads))
   {
     std::vector<RTCRayHit> hits(per_row_samples);
@@ -111,7 +130,11 @@ void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
     for (int v = 0; v < camera_.height; ++v) {
       const float* dir = &directions_[static_cast<size_t>(v) * per_row_samples * 3];
       for (size_t k = 0; k < per_row_samples; ++k) {
-        const Eigen::Vector3f d = r * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
+        const size_t pose =
+            PoseOfSample(k % samples, static_cast<int>(k / samples), v, exposure.size());
+        const Eigen::Vector3f& o = origins[pose];
+        const Eigen::Vector3f d =
+            rotations[pose] * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
         RTCRayHit& h = hits[k];
         h.ray.org_x = o.x();
         h.ray.org_y = o.y();
@@ -137,7 +160,26 @@ void CameraRenderer::ForEachRow(const core::Rigid3d& deck_from_cam, int threads,
 
 core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
                                        std::uint64_t noise_key, int threads, double gain) const {
+  return Render(std::vector<core::Rigid3d>{deck_from_cam}, noise_sigma, noise_key, threads, gain);
+}
+
+core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposure,
+                                       double noise_sigma, std::uint64_t noise_key, int threads,
+                                       double gain) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
+  const LightingConfig& lighting = world_.lighting();
+  const auto shadow_light = static_cast<float>(1.0 - lighting.cart_shadow);
+  std::vector<CartShadow> shadows;
+  if (lighting.cart_shadow > 0.0) {
+    for (const core::Rigid3d& pose : exposure) shadows.emplace_back(lighting, pose);
+  }
+  const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
+  const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0;
+  const Eigen::Vector3f sun(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
+                            static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+                            static_cast<float>(std::sin(elevation)));
+  const auto glare = static_cast<float>(world_.plate_finish().glare);
+  const bool lit = !shadows.empty() || glare > 0.0f;
   noise_key = Mix64(noise_key);
   const int samples = n_ * n_;
   const float inv_samples = static_cast<float>(gain) / static_cast<float>(samples);
@@ -146,7 +188,7 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
   const SrgbTable& srgb = Srgb();
   const NormalTable& normal = NormalTable::Get();
   const float sigma = static_cast<float>(noise_sigma);
-  ForEachRow(deck_from_cam, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow(exposure, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
     thread_local RowBuffers row;
     const size_t n = hits.size();
     row.Resize(n);
@@ -162,6 +204,23 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
     }
     world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples,
                                 row.grey.data());
+    // The cart's shadow takes its share of the light; the sun glints off
+    // the plates' paint where it is not shadowed.
+    for (size_t k = 0; lit && k < n; ++k) {
+      const auto kind = static_cast<Surface>(row.kind[k]);
+      const size_t pose = PoseOfSample(k % samples, static_cast<int>(k / samples), v,
+                                       exposure.size());
+      const bool shaded =
+          kind != Surface::kNone && !shadows.empty() && shadows[pose].Contains(row.x[k], row.y[k]);
+      row.light[k] = shaded ? shadow_light : 1.0f;
+      row.grey[k] *= row.light[k];
+      row.glare[k] = 0.0f;
+      if (kind == Surface::kPlateTop && glare > 0.0f && !shaded) {
+        const RTCRayHit& h = hits[k];
+        const float cosine = h.ray.dir_x * sun.x() + h.ray.dir_y * sun.y() - h.ray.dir_z * sun.z();
+        if (cosine > 0.0f) row.glare[k] = glare * std::pow(cosine, kGlareExponent);
+      }
+    }
     for (int u = 0; u < camera_.width; ++u) {
       // Deck samples add up as grey and take the concrete tint once.
       const size_t first = static_cast<size_t>(u) * samples;
@@ -176,17 +235,19 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
         const size_t k = first + s;
         const auto kind = static_cast<Surface>(row.kind[k]);
         if (kind != Surface::kDeck) deck_grey -= row.grey[k];
+        const float light = lit ? row.light[k] : 1.0f;
         if (kind == Surface::kPlateTop) {
           const Plate& p = plates[row.plate[k]];
           const Eigen::Vector2d uv = p.ToPlate({row.x[k], row.y[k]});
           const Rgb c = world_.PlateTopAlbedo(p, uv.x(), uv.y());
-          acc[0] += c.r;
-          acc[1] += c.g;
-          acc[2] += c.b;
+          const float spec = lit ? row.glare[k] : 0.0f;
+          acc[0] += light * c.r + spec;
+          acc[1] += light * c.g + spec;
+          acc[2] += light * c.b + spec;
         } else if (kind == Surface::kPlateSide) {
-          acc[0] += side.r;
-          acc[1] += side.g;
-          acc[2] += side.b;
+          acc[0] += light * side.r;
+          acc[1] += light * side.g;
+          acc[2] += light * side.b;
         }
       }
       acc[0] += deck_grey * kConcreteTint.r;
@@ -212,7 +273,7 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
 
 size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const {
   std::vector<size_t> hit_rows(camera_.height, 0);
-  ForEachRow(deck_from_cam, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow({deck_from_cam}, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
     size_t n = 0;
     for (const RTCRayHit& h : hits) n += h.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     hit_rows[v] = n;
@@ -225,7 +286,7 @@ size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads
 std::vector<float> CameraRenderer::PlateTopCoverage(const core::Rigid3d& deck_from_cam) const {
   std::vector<float> coverage(static_cast<size_t>(camera_.width) * camera_.height, 0.0f);
   const int samples = n_ * n_;
-  ForEachRow(deck_from_cam, 0, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow({deck_from_cam}, 0, [&](int v, const std::vector<RTCRayHit>& hits) {
     for (int u = 0; u < camera_.width; ++u) {
       int top = 0;
       for (int s = 0; s < samples; ++s) {

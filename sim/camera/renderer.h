@@ -29,6 +29,13 @@ class CameraRenderer {
   // frame-to-frame exposure change of an auto-exposure camera).
   core::ImageRgb8 Render(const core::Rigid3d& deck_from_cam, double noise_sigma,
                          std::uint64_t noise_key, int threads, double gain = 1.0) const;
+  // One frame exposed while the camera moves through `exposure` (poses at
+  // evenly spaced moments of the exposure): each pixel's samples are spread
+  // over them, so the motion blurs the image (with one sample per pixel the
+  // blur is dithered). The world's lighting (the cart's shadow, the plates'
+  // glare) is applied at each sample's pose.
+  core::ImageRgb8 Render(const std::vector<core::Rigid3d>& exposure, double noise_sigma,
+                         std::uint64_t noise_key, int threads, double gain = 1.0) const;
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
@@ -39,7 +46,7 @@ class CameraRenderer {
 
  private:
   template <typename PerRow>
-  void ForEachRow(const core::Rigid3d& deck_from_cam, int threads, PerRow&& per_row) const;
+  void ForEachRow(const std::vector<core::Rigid3d>& exposure, int threads, PerRow&& per_row) const;
 
   const World& world_;
   core::CameraModel camera_;

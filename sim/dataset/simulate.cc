@@ -236,6 +236,15 @@ core::CameraModel CalibratedCamera(const Scenario& s) {
   return c;
 }
 
+std::vector<core::Rigid3d> ExposurePoses(const Scenario& s, const CartMotion& motion, double t_s) {
+  if (s.camera.exposure_s <= 0.0) return {motion.DeckFromCamera(t_s)};
+  const int n = s.camera.supersampling * s.camera.supersampling;
+  std::vector<core::Rigid3d> poses;
+  for (int i = 0; i < n; ++i)
+    poses.push_back(motion.DeckFromCamera(t_s + s.camera.exposure_s * ((i + 0.5) / n - 0.5)));
+  return poses;
+}
+
 double FrameGain(const Scenario& s, size_t k) {
   if (s.camera.gain_jitter <= 0.0) return 1.0;
   Rng rng(s.seed, k, Stream::kCameraGain);
@@ -270,8 +279,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
     const std::uint64_t noise_key =
         HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
     const core::ImageRgb8 image =
-        renderer.Render(deck_from_cam, scenario.camera.noise_sigma, noise_key, 1,
-                        FrameGain(scenario, k));
+        renderer.Render(ExposurePoses(scenario, motion, times[k].exposure_s),
+                        scenario.camera.noise_sigma, noise_key, 1, FrameGain(scenario, k));
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06zu.png", k);
     const Status written = core::WritePng(cam_dir / name, image);

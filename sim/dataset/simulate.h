@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/geometry/camera_model.h"
+#include "core/geometry/rigid3.h"
 #include "core/io/status.h"
 #include "sim/scenario/scenario.h"
+#include "sim/trajectory/cart_motion.h"
 
 namespace trisense::sim {
 
@@ -41,6 +44,11 @@ core::CameraModel ScenarioCamera(const Scenario& scenario);
 // fx, fy, cx, cy each off by N(0, camera.calib_error_px) and k1 by
 // N(0, camera.calib_error_k1), drawn once per seed.
 core::CameraModel CalibratedCamera(const Scenario& scenario);
+// The camera's poses over an exposure centred on t_s: one per sample of a
+// pixel (camera.supersampling squared), evenly spaced over camera.exposure_s;
+// the one pose at t_s without exposure time.
+std::vector<core::Rigid3d> ExposurePoses(const Scenario& s, const CartMotion& motion, double t_s);
+
 // Frame k's gain: 1 + N(0, camera.gain_jitter), at least 0.1.
 double FrameGain(const Scenario& scenario, size_t k);
 

@@ -16,6 +16,16 @@ namespace {
 constexpr double kVacuumImpedanceOhm = 376.730313668;
 constexpr int kRickerOversampling = 16;
 constexpr double kBeamHalfWidthM = 0.6;  // bars further away than this are not traced
+constexpr double kClutterReachM = 0.3;   // scatterers further away than this are not traced
+constexpr double kClutterRadiusM = 0.008;  // a scatterer echoes like a bar of this radius
+// Ringing: a sine at the centre frequency, from half a period after the direct
+// wave, rising over half a period and decaying with this many periods.
+constexpr double kRingingDecayPeriods = 3.0;
+
+// Low-loss attenuation: alpha = sigma * eta0 / (2 n), nepers per metre.
+double Attenuation(double conductivity, double n) {
+  return conductivity * kVacuumImpedanceOhm / (2.0 * n);
+}
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
@@ -24,9 +34,6 @@ double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 GprModel::GprModel(const GprConfig& gpr, const World& world, const GprCalibration& calibration)
     : gpr_(gpr), world_(world), cal_(calibration) {
   dt_ns_ = gpr.range_ns / gpr.samples;
-  n_ = std::sqrt(world.deck().eps_r);
-  // Low-loss attenuation: alpha = sigma * eta0 / (2 n), nepers per metre.
-  alpha_np_m_ = world.deck().conductivity_s_per_m * kVacuumImpedanceOhm / (2.0 * n_);
   const double wavelength_m = kSpeedOfLightMPerNs / gpr.center_freq_ghz;
   sigma_m_ = cal_.footprint_sigma_per_wavelength * wavelength_m;
   grow_m_ = cal_.edge_growth_per_wavelength * wavelength_m;
@@ -39,6 +46,19 @@ GprModel::GprModel(const GprConfig& gpr, const World& world, const GprCalibratio
     const double tau = (i - half) * ricker_step_ns_;
     const double a = M_PI * gpr.center_freq_ghz * tau;
     ricker_[i] = static_cast<float>((1.0 - 2.0 * a * a) * std::exp(-a * a));
+  }
+  if (gpr.ringing > 0.0) {
+    const double f = gpr.center_freq_ghz;
+    const double start = gpr.time_zero_ns + 0.5 / f;
+    ringing_.assign(gpr.samples, 0.0f);
+    for (int k = 0; k < gpr.samples; ++k) {
+      const double t = k * dt_ns_ - start;
+      if (t <= 0.0) continue;
+      const double rise = std::min(1.0, t * 2.0 * f);
+      ringing_[k] = static_cast<float>(
+          gpr.ringing * cal_.direct_amplitude * rise * rise * (3.0 - 2.0 * rise) *
+          std::exp(-t * f / kRingingDecayPeriods) * std::sin(2.0 * M_PI * f * t));
+    }
   }
 }
 
@@ -75,7 +95,10 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
   const double t0 = gpr_.time_zero_ns;
   const double h = gpr_.antenna_height_m;
   const double c = kSpeedOfLightMPerNs;
-  const double v = c / n_;
+  // The concrete under the antenna (its permittivity varies along the deck).
+  const double n = std::sqrt(world_.EpsR(pose.xy_m.x()));
+  const double alpha_np_m = Attenuation(world_.deck().conductivity_s_per_m, n);
+  const double v = c / n;
   const double gain = cal_.reflection_gain;
   // Spreading: amplitude falls as r0 / (r0 + range), r0 a tenth of a wavelength.
   const double r0 = 0.1 * c / gpr_.center_freq_ghz;
@@ -83,7 +106,7 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
 
   AddWavelet(t0, cal_.direct_amplitude, out);
   const double share = PlateShare(pose.xy_m);
-  const double r_surface = (1.0 - n_) / (1.0 + n_);
+  const double r_surface = (1.0 - n) / (1.0 + n);
   AddWavelet(t0 + 2.0 * h / c, (1.0 - share) * gain * r_surface * spread(h), out);
   if (share > 0.0) {
     // Plates in reach all have their own thickness; use the thickest nearby.
@@ -112,14 +135,31 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
     // A thin cylinder returns about sqrt(radius / range) of a plane's echo.
     const double strength = std::sqrt(0.5 * bar.diameter_m / (0.5 * bar.diameter_m + range));
     const double amplitude = -gain * strength * coupling * cos_theta * cos_theta *
-                             spread(h + range) * std::exp(-2.0 * alpha_np_m_ * range) * shadow;
+                             spread(h + range) * std::exp(-2.0 * alpha_np_m * range) * shadow;
     AddWavelet(surface_s + 2.0 * range / v, amplitude, out);
   }
+  // Clutter: point scatterers, each echoing like a short piece of bar.
+  const std::vector<Scatterer>& scatterers = world_.scatterers();
+  auto it = std::lower_bound(
+      scatterers.begin(), scatterers.end(), pose.xy_m.x() - kClutterReachM,
+      [](const Scatterer& sc, double x) { return sc.xy_m.x() < x; });
+  for (; it != scatterers.end() && it->xy_m.x() <= pose.xy_m.x() + kClutterReachM; ++it) {
+    const Eigen::Vector2d offset = it->xy_m - pose.xy_m;
+    if (offset.squaredNorm() > kClutterReachM * kClutterReachM) continue;
+    const double range = std::sqrt(it->depth_m * it->depth_m + offset.squaredNorm());
+    const double cos_theta = it->depth_m / range;
+    const double strength = std::sqrt(kClutterRadiusM / (kClutterRadiusM + range));
+    AddWavelet(surface_s + 2.0 * range / v,
+               -gain * it->strength * strength * cos_theta * cos_theta * spread(h + range) *
+                   std::exp(-2.0 * alpha_np_m * range) * shadow,
+               out);
+  }
   const double depth = world_.deck().slab_thickness_m;
-  const double r_bottom = (n_ - 1.0) / (n_ + 1.0);
+  const double r_bottom = (n - 1.0) / (n + 1.0);
   AddWavelet(surface_s + 2.0 * depth / v,
-             gain * r_bottom * spread(h + depth) * std::exp(-2.0 * alpha_np_m_ * depth) * shadow,
+             gain * r_bottom * spread(h + depth) * std::exp(-2.0 * alpha_np_m * depth) * shadow,
              out);
+  for (size_t k = 0; k < ringing_.size(); ++k) out[k] += ringing_[k];
 }
 
 std::vector<std::int32_t> GprModel::BScan(const std::vector<AntennaPose>& poses, std::uint64_t seed,

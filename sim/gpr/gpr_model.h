@@ -13,7 +13,10 @@
 // of the reflection (and 1 - A for the surface); what lies below a plate is
 // shadowed to a leak fraction. Amplitudes fall with spreading and with the
 // concrete's conductivity; bars parallel to the antenna's field reflect
-// most. sigma, delta and the leak are calibrated against the gprMax
+// most. Field-like additions: the permittivity under the antenna varies along
+// the deck (deck.eps_r_sigma), point scatterers in the slab add clutter
+// (gpr.clutter), and the antenna rings after the direct wave (gpr.ringing,
+// the same in every scan). sigma, delta and the leak are calibrated against the gprMax
 // reference of ../shared/data/gprmax (see GprCalibration).
 
 #include <cstdint>
@@ -69,14 +72,13 @@ class GprModel {
   const World& world_;
   GprCalibration cal_;
   double dt_ns_;
-  double n_;           // refractive index of the concrete
-  double alpha_np_m_;  // amplitude attenuation in the concrete
   double sigma_m_;     // footprint width
   double grow_m_;      // plate outline growth
   // Ricker wavelet tabulated at 1/16 of a sample over its support.
   std::vector<float> ricker_;
   double ricker_step_ns_;
   double ricker_half_ns_;
+  std::vector<float> ringing_;  // gpr.ringing's part of every scan; empty without
 };
 
 }  // namespace trisense::sim

@@ -22,6 +22,8 @@ enum class Stream : std::uint64_t {
   kFrameTiming = 8,
   kStudyVary = 9,  // eval/study: the per-trial draws of --vary
   kCameraGain = 10,
+  kPermittivity = 11,  // deck.eps_r_sigma: eps_r along the deck
+  kClutter = 12,       // gpr.clutter: the slab's point scatterers
 };
 
 // SplitMix64 finaliser: a good 64-bit mixing function.

@@ -53,7 +53,16 @@ Range LeftOpen(double lo, double hi) { return {lo, hi, true, false}; }
 // [lo, hi)
 Range RightOpen(double lo, double hi) { return {lo, hi, false, true}; }
 
-enum class Type { kDouble, kInt, kBool, kUint64 };
+enum class Type { kDouble, kInt, kBool, kUint64, kChoice };
+
+// The values a kChoice key takes (its range stands for none).
+const std::vector<std::string>& ChoicesOf(const std::string& key) {
+  static const std::map<std::string, std::vector<std::string>> choices = {
+      {"deck.finish", {"broom", "tined", "smooth"}}};
+  static const std::vector<std::string> none;
+  const auto it = choices.find(key);
+  return it == choices.end() ? none : it->second;
+}
 
 // One scenario key: where it lives in the struct, its type, range and meaning.
 template <typename Owner>
@@ -84,6 +93,13 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "depth of the slab bottom"),
       TS_FIELD(Scenario, "deck.conductivity_s_per_m", kDouble, deck.conductivity_s_per_m,
                Between(0.0, 1.0), "S/m", "concrete conductivity (GPR attenuation)"),
+      TS_FIELD(Scenario, "deck.eps_r_sigma", kDouble, deck.eps_r_sigma, Between(0.0, 0.3), "",
+               "relative sd of eps_r along the deck, correlated over about 1 m"),
+      TS_FIELD(Scenario, "deck.finish", kChoice, deck.finish, Any(), "",
+               "surface finish: broom (aggregate and grit), tined (transverse grooves 9.5-28.5 "
+               "mm apart), smooth (trowelled: faint texture)"),
+      TS_FIELD(Scenario, "deck.texture_contrast", kDouble, deck.texture_contrast,
+               Between(0.0, 3.0), "", "contrast of the aggregate and grit (1: the shipped texture)"),
       TS_FIELD(Scenario, "deck.rebar.top_cover_m", kDouble, deck.rebar.top_cover_m, Positive(), "m",
                "depth of the top of the top mat's bars"),
       TS_FIELD(Scenario, "deck.rebar.bottom_cover_m", kDouble, deck.rebar.bottom_cover_m,
@@ -100,6 +116,20 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                NonNegative(), "m", "transverse joints every this many metres (0: none)"),
       TS_FIELD(Scenario, "deck.texture.stain_contrast", kDouble, deck.texture.stain_contrast,
                Between(0.0, 0.5), "", "relative brightness swing of large stains"),
+      TS_FIELD(Scenario, "deck.texture.wet_fraction", kDouble, deck.texture.wet_fraction,
+               Between(0.0, 0.8), "", "share of the deck darkened by wet spots"),
+      TS_FIELD(Scenario, "deck.texture.patch_count", kInt, deck.texture.patch_count,
+               Between(0, 100), "", "repair patches: smooth, lighter rectangles"),
+      TS_FIELD(Scenario, "landmarks.wear", kDouble, plate_finish.wear, Between(0.0, 1.0), "",
+               "wear of every plate's paint: 0 new; 1 faded red, greyed black, dirt spots"),
+      TS_FIELD(Scenario, "landmarks.glare", kDouble, plate_finish.glare, Between(0.0, 2.0), "",
+               "specular glare of the sun off the plate tops (peak, relative to white)"),
+      TS_FIELD(Scenario, "lighting.sun_elevation_deg", kDouble, lighting.sun_elevation_deg,
+               Between(5.0, 90.0), "deg", "sun elevation above the horizon"),
+      TS_FIELD(Scenario, "lighting.sun_azimuth_deg", kDouble, lighting.sun_azimuth_deg,
+               Between(-180.0, 180.0), "deg", "direction towards the sun, deck frame, +x to +y"),
+      TS_FIELD(Scenario, "lighting.cart_shadow", kDouble, lighting.cart_shadow, Between(0.0, 0.95),
+               "", "share of the light the shadow of the cart, its mast and camera takes away"),
       TS_FIELD(Scenario, "trajectory.passes", kInt, trajectory.passes, Between(1, 50), "",
                "straight passes joined by U-turns"),
       TS_FIELD(Scenario, "trajectory.speed_mps", kDouble, trajectory.speed_mps, Between(0.01, 3.0),
@@ -161,6 +191,8 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "sd of the frame-to-frame gain (auto exposure), relative"),
       TS_FIELD(Scenario, "camera.vignetting", kDouble, camera.vignetting, Between(0.0, 0.9), "",
                "brightness lost at the image corners, relative (1 - v (r / r_corner)^2)"),
+      TS_FIELD(Scenario, "camera.exposure_s", kDouble, camera.exposure_s, Between(0.0, 0.2), "s",
+               "exposure time: motion blur from the cart's motion during it"),
       TS_FIELD(Scenario, "encoder.pulses_per_m", kDouble, encoder.pulses_per_m, Between(10.0, 1e6),
                "1/m", "encoder resolution"),
       TS_FIELD(Scenario, "encoder.scale_error", kDouble, encoder.scale_error, Between(-0.2, 0.2),
@@ -189,6 +221,10 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "time of the direct wave in the window"),
       TS_FIELD(Scenario, "gpr.bits", kInt, gpr.bits, Between(8, 32), "",
                "DZT sample depth: 8, 16 or 32"),
+      TS_FIELD(Scenario, "gpr.ringing", kDouble, gpr.ringing, Between(0.0, 1.0), "",
+               "antenna ringing after the direct wave, relative to it"),
+      TS_FIELD(Scenario, "gpr.clutter", kDouble, gpr.clutter, Between(0.0, 2.0), "",
+               "scattering from aggregate and voids in the slab, relative to a bar's echo"),
       TS_FIELD(Scenario, "rig.calib_error_m", kDouble, rig.calib_error_m, Between(0.0, 0.5), "m",
                "sd of the calibrated T_cam_from_gpr translation, per axis"),
       TS_FIELD(Scenario, "rig.calib_error_deg", kDouble, rig.calib_error_deg, Between(0.0, 20.0),
@@ -217,6 +253,12 @@ const std::vector<Field<LandmarkConfig>>& LandmarkFields() {
   return fields;
 }
 #undef TS_FIELD
+
+std::string ChoiceList(const std::string& key) {
+  std::string out;
+  for (const std::string& c : ChoicesOf(key)) out += (out.empty() ? "" : ", ") + c;
+  return out;
+}
 
 size_t EditDistance(const std::string& a, const std::string& b) {
   std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -427,13 +469,20 @@ class Parser {
           *static_cast<double*>(field.member(owner)) = v;
           return Status::Ok();
         }
+        case Type::kChoice: {
+          const std::vector<std::string>& choices = ChoicesOf(field.key);
+          if (std::find(choices.begin(), choices.end(), text) == choices.end()) break;
+          *static_cast<std::string*>(field.member(owner)) = text;
+          return Status::Ok();
+        }
       }
     } catch (const YAML::Exception&) {
     }
-    const char* expected = field.type == Type::kBool     ? "true or false"
-                           : field.type == Type::kDouble ? "a number"
-                           : field.type == Type::kInt    ? "an integer"
-                                                         : "an integer in [0, 2^63)";
+    const std::string expected = field.type == Type::kBool     ? "true or false"
+                                 : field.type == Type::kDouble ? "a number"
+                                 : field.type == Type::kInt    ? "an integer"
+                                 : field.type == Type::kChoice ? "one of " + ChoiceList(field.key)
+                                                               : "an integer in [0, 2^63)";
     return Status::Error(Where(node, key) + ": expected " + expected + " (got '" + text + "')");
   }
 
@@ -453,6 +502,13 @@ class Parser {
           break;
         }
         node.reset(node[part]);
+      }
+      // A key may be written whole at the top level (`landmarks.wear: 0.3`:
+      // landmarks is the list of plates), but not both ways.
+      if (const YAML::Node whole = root[field.key]; whole && field.key.find('.') != std::string::npos) {
+        if (present) return Status::Error(Where(whole, field.key) + ": set twice (dotted and nested)");
+        node.reset(whole);
+        present = true;
       }
       if (present) TS_RETURN_IF_ERROR(Read(node, field, field.key, s));
     }
@@ -574,6 +630,11 @@ Status ApplyOverride(YAML::Node root, const Override& o) {
     return Status::Error("--set " + arg + ": value is not YAML: " + e.msg);
   }
   const std::vector<std::string> parts = core::SplitDottedKey(o.key);
+  // The keys every plate shares sit beside the list of plates, written whole.
+  if (parts.size() == 2 && parts[0] == "landmarks" && FindField(ScenarioFields(), o.key)) {
+    root[o.key] = value;
+    return Status::Ok();
+  }
   if (parts.size() >= 2 && parts[0] == "landmarks") {
     const YAML::Node list = root["landmarks"];
     size_t index = 0;
@@ -621,6 +682,8 @@ std::string FormatValue(Type type, const void* member) {
       return std::to_string(*static_cast<const std::uint64_t*>(member));
     case Type::kDouble:
       return core::FormatDouble(*static_cast<const double*>(member));
+    case Type::kChoice:
+      return *static_cast<const std::string*>(member);
   }
   return "";
 }
@@ -706,9 +769,14 @@ std::string FormatScenario(const Scenario& scenario) {
         }
         plates += "}\n";
       }
+      for (const auto& shared : ScenarioFields()) {
+        if (shared.key.rfind("landmarks.", 0) == 0)
+          plates += shared.key + ": " + FormatValue(shared.type, shared.member(s)) + "\n";
+      }
       yaml.AddTopLevel(plates);
       landmarks_done = true;
     }
+    if (field.key.rfind("landmarks.", 0) == 0) continue;
     yaml.Add(field.key, FormatValue(field.type, field.member(s)));
   }
   std::string out = yaml.text();
@@ -736,12 +804,15 @@ std::vector<KeyDoc> ScenarioKeyDocs() {
     return t == Type::kBool     ? "bool"
            : t == Type::kInt    ? "int"
            : t == Type::kUint64 ? "uint"
+           : t == Type::kChoice ? "choice"
                                 : "number";
   };
   for (const auto& f : ScenarioFields()) {
     docs.push_back(
         {f.key, type_name(f.type), FormatValue(f.type, f.member(s)), f.unit,
-         f.doc + (f.range.lo == -kInf && f.range.hi == kInf ? "" : "; " + f.range.Describe())});
+         f.doc + (f.type == Type::kChoice                          ? "; one of " + ChoiceList(f.key)
+                  : f.range.lo == -kInf && f.range.hi == kInf ? ""
+                                                               : "; " + f.range.Describe())});
   }
   LandmarkConfig lm;
   for (const auto& f : LandmarkFields()) {

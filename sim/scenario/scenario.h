@@ -25,6 +25,8 @@ struct TextureConfig {
   int crack_count = 6;           // hairline cracks drawn on the deck
   double joint_spacing_m = 0.0;  // transverse joints every this many metres (0: none)
   double stain_contrast = 0.15;  // relative brightness swing of large stains
+  double wet_fraction = 0.0;     // share of the deck darkened by wet spots
+  int patch_count = 0;           // repair patches (smooth, lighter rectangles)
 };
 
 struct DeckConfig {
@@ -33,6 +35,9 @@ struct DeckConfig {
   double eps_r = 7.0;                  // relative permittivity of the concrete
   double slab_thickness_m = 0.2;       // slab bottom depth
   double conductivity_s_per_m = 0.01;  // concrete conductivity (GPR attenuation)
+  double eps_r_sigma = 0.0;  // relative sd of eps_r along the deck (correlated over ~1 m)
+  std::string finish = "broom";  // surface finish: broom, tined or smooth
+  double texture_contrast = 1.0;  // contrast of the aggregate and grit (1: the shipped texture)
   RebarConfig rebar;
   TextureConfig texture;
 };
@@ -44,6 +49,19 @@ struct LandmarkConfig {
   double length_m = 0.6;
   double width_m = 0.3;
   double thickness_m = 0.006;
+};
+
+// What every plate's top shares: its paint's wear and its gloss.
+struct PlateFinishConfig {
+  double wear = 0.0;   // 0: new paint; 1: faded red, greyed black, dirt spots
+  double glare = 0.0;  // specular reflection of the sun off the painted top
+};
+
+// The sun and the cart's shadow on the deck.
+struct LightingConfig {
+  double sun_elevation_deg = 60.0;
+  double sun_azimuth_deg = 150.0;  // direction towards the sun, deck frame, from +x to +y
+  double cart_shadow = 0.0;        // share of the light the cart's shadow takes away
 };
 
 struct TrajectoryConfig {
@@ -80,6 +98,7 @@ struct CameraConfig {
   double calib_error_k1 = 0.0;  // sd of k1 there
   double gain_jitter = 0.0;     // sd of the frame-to-frame gain (relative)
   double vignetting = 0.0;      // brightness lost at the image corners (relative)
+  double exposure_s = 0.0;      // exposure time: motion blur from the cart's motion
 };
 
 struct EncoderConfig {
@@ -100,6 +119,8 @@ struct GprConfig {
   double antenna_height_m = 0.02;  // air gap between antenna and deck
   double time_zero_ns = 0.8;       // time of the direct wave within the window
   int bits = 16;                   // sample depth of the DZT (8, 16 or 32)
+  double ringing = 0.0;            // antenna ringing, relative to the direct wave
+  double clutter = 0.0;            // scattering from aggregate and voids, relative to a rebar
 };
 
 struct RigConfig {
@@ -133,6 +154,8 @@ struct Scenario {
   std::string name;  // file stem, or "paper_bridge" for the built-in default
   DeckConfig deck;
   std::vector<LandmarkConfig> landmarks;
+  PlateFinishConfig plate_finish;  // keys landmarks.wear, landmarks.glare
+  LightingConfig lighting;
   TrajectoryConfig trajectory;
   CameraConfig camera;
   EncoderConfig encoder;

@@ -5,50 +5,11 @@
 
 #include "core/io/check.h"
 #include "sim/random/rng.h"
+#include "sim/world/value_noise.h"
 
 namespace trisense::sim {
 
 namespace {
-
-constexpr std::uint32_t kHashX = 0x8da6b343u;
-constexpr std::uint32_t kHashY = 0xd8163841u;
-
-// Value in [0, 1) of a lattice cell from its pre-multiplied coordinates
-// (ix * kHashX, iy * kHashY): one multiply per cell, so the four corners of a
-// cell cost four multiplies and the loop vectorises with 32-bit lanes.
-inline float Lattice(std::uint32_t hx, std::uint32_t hy, std::uint32_t key) {
-  std::uint32_t h = hx ^ hy ^ key;
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  return static_cast<float>(static_cast<std::int32_t>(h >> 8)) * (1.0f / 16777216.0f);
-}
-
-// Value noise in [0, 1] with smoothstep interpolation; `inv_cell` is 1/cell size.
-inline float ValueNoise(float x, float y, float inv_cell, std::uint32_t key) {
-  const float sx = x * inv_cell;
-  const float sy = y * inv_cell;
-  // Floor by truncation and correction (floorf does not vectorise without -ffast-math).
-  std::int32_t ix = static_cast<std::int32_t>(sx);
-  std::int32_t iy = static_cast<std::int32_t>(sy);
-  ix -= sx < static_cast<float>(ix);
-  iy -= sy < static_cast<float>(iy);
-  float tx = sx - static_cast<float>(ix);
-  float ty = sy - static_cast<float>(iy);
-  tx = tx * tx * (3.0f - 2.0f * tx);
-  ty = ty * ty * (3.0f - 2.0f * ty);
-  const std::uint32_t hx0 = static_cast<std::uint32_t>(ix) * kHashX;
-  const std::uint32_t hy0 = static_cast<std::uint32_t>(iy) * kHashY;
-  const std::uint32_t hx1 = hx0 + kHashX;
-  const std::uint32_t hy1 = hy0 + kHashY;
-  const float v00 = Lattice(hx0, hy0, key);
-  const float v10 = Lattice(hx1, hy0, key);
-  const float v01 = Lattice(hx0, hy1, key);
-  const float v11 = Lattice(hx1, hy1, key);
-  const float a = v00 + (v10 - v00) * tx;
-  const float b = v01 + (v11 - v01) * tx;
-  return a + (b - a) * ty;
-}
 
 // Octaves: aggregate (12 mm cells), fine aggregate (8 mm), mortar (30 mm) and
 // stains (0.45 m). The two fine lattices are rotated against the deck axes
@@ -67,7 +28,8 @@ struct Octaves {
 // pixel), since they do not vary within a pixel and need no supersampling.
 __attribute__((target_clones("avx2", "default"))) void NoiseRow(
     const float* __restrict x, const float* __restrict y, int n, int group,
-    const std::uint32_t* keys, float stain_gain, float* __restrict smooth, float* __restrict grey) {
+    const std::uint32_t* keys, float stain_gain, float fine_gain, float* __restrict smooth,
+    float* __restrict grey) {
   const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3];
   const int groups = n / group;
   for (int g = 0; g < groups; ++g) {
@@ -89,7 +51,7 @@ __attribute__((target_clones("avx2", "default"))) void NoiseRow(
     const float ramp = 4.0f * (ValueNoise(ax, ay, Octaves::kAggregate, k0) - 0.5f);
     const float stone = 0.5f * (std::fabs(ramp + 1.0f) - std::fabs(ramp - 1.0f));
     const float grit = ValueNoise(bx, by, Octaves::kGrit, k1) - 0.5f;
-    grey[i] = 0.17f * stone + 0.10f * grit;
+    grey[i] = fine_gain * (0.17f * stone + 0.10f * grit);
   }
   for (int g = 0; g < groups; ++g) {
     for (int k = g * group; k < (g + 1) * group; ++k) grey[k] += smooth[g];
@@ -103,11 +65,41 @@ __attribute__((target_clones("avx2", "default"))) void NoiseRow(
   }
 }
 
+// Tined grooves: one 3 mm groove in each 19 mm cell along x, placed at
+// random in its middle half, so the spacing runs from 9.5 to 28.5 mm (mean 19 mm).
+constexpr float kTineCellM = 0.019f;
+constexpr float kTineHalfWidthM = 0.0015f;
+constexpr float kTineDarkening = 0.45f;
+// Wet spots: a two-octave noise of 0.7 m cells above a threshold.
+constexpr float kWetInvCell = 1.0f / 0.7f;
+constexpr float kWetDarkening = 0.45f;
+constexpr float kWetEdge = 0.03f;  // soft border, in noise units
+// Linear grey of a patch's fresh mortar.
+constexpr float kPatchGrey = 0.40f;
+
+float WetNoise(float x, float y, std::uint32_t key) {
+  return 0.7f * ValueNoise(x, y, kWetInvCell, key) +
+         0.3f * ValueNoise(x, y, 3.0f * kWetInvCell, key ^ 0x5bd1e995u);
+}
+
+float SmoothStep(float a, float b, float x) {
+  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+float FineGain(const DeckConfig& deck) {
+  // A trowelled surface shows its aggregate faintly.
+  return static_cast<float>(deck.texture_contrast * (deck.finish == "smooth" ? 0.3 : 1.0));
+}
+
 }  // namespace
 
-DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed) : deck_(deck) {
+DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
+    : deck_(deck), fine_gain_(FineGain(deck)), tined_(deck.finish == "tined") {
+  TS_CHECK(deck.finish == "broom" || deck.finish == "tined" || deck.finish == "smooth")
+      << "unknown deck finish " << deck.finish;
   const std::uint64_t key = HashKey(seed, static_cast<std::uint64_t>(Stream::kTexture));
-  for (int i = 0; i < 4; ++i) keys_[i] = static_cast<std::uint32_t>(Mix64(key + i) >> 32);
+  for (int i = 0; i < 6; ++i) keys_[i] = static_cast<std::uint32_t>(Mix64(key + i) >> 32);
   Rng rng(seed, 0, Stream::kTexture);
   // Hairline cracks: random walks of a few segments.
   for (int c = 0; c < deck.texture.crack_count; ++c) {
@@ -131,6 +123,32 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed) : deck_(dec
       y = ny;
     }
   }
+  // Repair patches, from their own stream so the cracks stay as they were.
+  Rng patch_rng(seed, 1, Stream::kTexture);
+  for (int p = 0; p < deck.texture.patch_count; ++p) {
+    const double half_x = 0.5 * patch_rng.Uniform(0.3, 1.2);
+    const double half_y = 0.5 * patch_rng.Uniform(0.3, 1.2);
+    const double cx = patch_rng.Uniform(0.0, deck.length_m);
+    const double cy = patch_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m);
+    patches_.push_back({static_cast<float>(cx - half_x), static_cast<float>(cy - half_y),
+                        static_cast<float>(cx + half_x), static_cast<float>(cy + half_y)});
+  }
+  // The wet spots' threshold: the noise's quantile over the deck that leaves
+  // wet_fraction of it above.
+  if (deck.texture.wet_fraction > 0.0) {
+    std::vector<float> samples;
+    Rng wet_rng(seed, 2, Stream::kTexture);
+    for (int i = 0; i < 20000; ++i) {
+      samples.push_back(WetNoise(static_cast<float>(wet_rng.Uniform(0.0, deck.length_m)),
+                                 static_cast<float>(wet_rng.Uniform(-0.5 * deck.width_m,
+                                                                    0.5 * deck.width_m)),
+                                 keys_[4]));
+    }
+    const auto at = samples.begin() + static_cast<long>((1.0 - deck.texture.wet_fraction) *
+                                                        (samples.size() - 1));
+    std::nth_element(samples.begin(), at, samples.end());
+    wet_threshold_ = *at - 0.5f * kWetEdge;
+  }
 }
 
 void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, float* grey) const {
@@ -138,8 +156,34 @@ void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, f
   thread_local std::vector<float> smooth;
   smooth.resize(static_cast<size_t>(n / group));
   const float stain_gain = static_cast<float>(deck_.texture.stain_contrast);
-  NoiseRow(x, y, n, group, keys_, stain_gain, smooth.data(), grey);
+  NoiseRow(x, y, n, group, keys_, stain_gain, fine_gain_, smooth.data(), grey);
+  Finish(x, y, n, grey);
   Details(x, y, n, grey);
+}
+
+// Grooves of a tined finish and wet spots: everywhere, point by point.
+void DeckTexture::Finish(const float* x, const float* y, int n, float* grey) const {
+  const bool wet = deck_.texture.wet_fraction > 0.0;
+  if (!tined_ && !wet) return;
+  for (int i = 0; i < n; ++i) {
+    if (tined_) {
+      const float cell = std::floor(x[i] / kTineCellM);
+      const float jitter =
+          Lattice(static_cast<std::uint32_t>(static_cast<std::int32_t>(cell)) * kHashX, 0u, keys_[5]);
+      const float centre = (cell + 0.25f + 0.5f * jitter) * kTineCellM;
+      const float d = std::abs(x[i] - centre) / kTineHalfWidthM;
+      if (d < 1.0f) grey[i] *= 1.0f - kTineDarkening * (1.0f - d * d);
+    }
+    if (wet) {
+      const float m = SmoothStep(wet_threshold_, wet_threshold_ + kWetEdge, WetNoise(x[i], y[i], keys_[4]));
+      grey[i] *= 1.0f - kWetDarkening * m;
+    }
+  }
+}
+
+float DeckTexture::WetShare(float x, float y) const {
+  if (deck_.texture.wet_fraction <= 0.0) return 0.0f;
+  return SmoothStep(wet_threshold_, wet_threshold_ + kWetEdge, WetNoise(x, y, keys_[4]));
 }
 
 float DeckTexture::GreyLevel(float x, float y) const {
@@ -184,7 +228,15 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
       near[n_near++] = &c;
     }
   }
-  if (!may_joint && n_near == 0) return;
+  const Patch* patches[kMaxNear];
+  int n_patches = 0;
+  constexpr float kSeamM = 0.004f;
+  for (const Patch& p : patches_) {
+    if (n_patches < kMaxNear && p.max_x + kSeamM >= min_x && p.min_x - kSeamM <= max_x &&
+        p.max_y + kSeamM >= min_y && p.min_y - kSeamM <= max_y)
+      patches[n_patches++] = &p;
+  }
+  if (!may_joint && n_near == 0 && n_patches == 0) return;
   for (int i = 0; i < n; ++i) {
     float g = grey[i];
     const bool on_deck = x[i] >= 0.0f && x[i] <= length && std::abs(y[i]) <= half_w;
@@ -195,6 +247,17 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
         in_joint = in_joint || r < joint_half || spacing - r < joint_half;
       }
       if (in_joint) g *= 0.6f;
+    }
+    for (int k = 0; k < n_patches; ++k) {
+      // A patch: fresh mortar, lighter and flatter, behind a saw-cut seam.
+      const Patch* p = patches[k];
+      const float inside = std::min({x[i] - p->min_x, p->max_x - x[i], y[i] - p->min_y,
+                                     p->max_y - y[i]});
+      if (inside > kSeamM) {
+        g = 0.5f * g + 0.5f * kPatchGrey;
+      } else if (inside > -kSeamM) {
+        g *= 0.55f;
+      }
     }
     for (int k = 0; k < n_near; ++k) {
       const Crack* c = near[k];

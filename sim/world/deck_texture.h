@@ -1,8 +1,9 @@
 #pragma once
 // Procedural concrete: evaluated at the hit point in deck coordinates, so it
 // has no resolution limit. Aggregate speckle at millimetre to centimetre
-// scale, larger stains, hairline cracks and joints; deterministic from the
-// seed. Evaluated in batches (a row of ray hits at a time) so the compiler
+// scale, larger stains, hairline cracks and joints; a finish (broom: the
+// aggregate and grit; tined: transverse grooves; smooth: trowelled, faint),
+// wet spots and repair patches; deterministic from the seed. Evaluated in batches (a row of ray hits at a time) so the compiler
 // can vectorise the noise.
 
 #include <cstdint>
@@ -29,6 +30,8 @@ class DeckTexture {
   void GreyLevels(const float* x, const float* y, int n, int group, float* grey) const;
   // One point; the same values as GreyLevels.
   float GreyLevel(float x, float y) const;
+  // How wet the deck is at (x, y): 0 dry, 1 inside a wet spot.
+  float WetShare(float x, float y) const;
 
  private:
   struct Crack {
@@ -36,11 +39,19 @@ class DeckTexture {
     float half_width_m;
     float min_x, min_y, max_x, max_y;  // bounding box grown by the width
   };
+  struct Patch {
+    float min_x, min_y, max_x, max_y;
+  };
+  void Finish(const float* x, const float* y, int n, float* grey) const;
   void Details(const float* x, const float* y, int n, float* grey) const;
 
   DeckConfig deck_;
-  std::uint32_t keys_[4];
+  float fine_gain_ = 1.0f;  // contrast of the aggregate and grit
+  bool tined_ = false;
+  float wet_threshold_ = 1.0f;
+  std::uint32_t keys_[6];
   std::vector<Crack> cracks_;
+  std::vector<Patch> patches_;
 };
 
 }  // namespace trisense::sim

@@ -1,8 +1,10 @@
 #include "sim/world/world.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/random/rng.h"
+#include "sim/world/value_noise.h"
 
 namespace trisense::sim {
 
@@ -36,8 +38,33 @@ float LinearToSrgb(float linear) {
   return 255.0f * (c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f);
 }
 
+namespace {
+
+// Worn paint: the red fades towards a dusty pink, the black towards grey
+// (linear light), by up to this share at landmarks.wear = 1.
+constexpr Rgb kFadedRed = {0.40f, 0.20f, 0.18f};
+constexpr Rgb kGreyedBlack = {0.10f, 0.10f, 0.09f};
+constexpr float kMaxFade = 0.6f;
+// Dirt: concrete dust in spots of 2 cm noise cells, covering up to a third
+// of the top at wear 1.
+constexpr Rgb kDirt = {0.17f, 0.16f, 0.14f};
+constexpr float kDirtInvCell = 1.0f / 0.02f;
+// eps_r along the deck: cosines of wavelengths 1-5 m (correlated over about a metre).
+constexpr int kEpsWaves = 8;
+// Clutter: scatterers per square metre of deck, in the slab.
+constexpr double kScatterersPerM2 = 40.0;
+
+Rgb Mix(const Rgb& a, const Rgb& b, float t) {
+  return {a.r + t * (b.r - a.r), a.g + t * (b.g - a.g), a.b + t * (b.b - a.b)};
+}
+
+}  // namespace
+
 World::World(const Scenario& scenario)
-    : deck_(scenario.deck), texture_(scenario.deck, scenario.seed) {
+    : deck_(scenario.deck),
+      texture_(scenario.deck, scenario.seed),
+      lighting_(scenario.lighting),
+      plate_finish_(scenario.plate_finish) {
   for (size_t i = 0; i < scenario.landmarks.size(); ++i) {
     const LandmarkConfig& lm = scenario.landmarks[i];
     Plate p;
@@ -63,6 +90,11 @@ World::World(const Scenario& scenario)
     const auto& c = catalogue_.top_colors_rgb[k];
     top_linear_[k] = {SrgbToLinear(c[0]), SrgbToLinear(c[1]), SrgbToLinear(c[2])};
   }
+  const auto fade = static_cast<float>(kMaxFade * plate_finish_.wear);
+  top_linear_[0] = Mix(top_linear_[0], kGreyedBlack, fade);
+  top_linear_[1] = Mix(top_linear_[1], kFadedRed, fade);
+  dirt_key_ = static_cast<std::uint32_t>(
+      Mix64(HashKey(scenario.seed, 3, static_cast<std::uint64_t>(Stream::kTexture))) >> 32);
 
   // Two rebar mats; in each, transverse bars (along y) lie on the longitudinal ones.
   Rng rng(scenario.seed, 0, Stream::kRebar);
@@ -83,6 +115,36 @@ World::World(const Scenario& scenario)
       rebar_.push_back({true, y + rng.Normal(0.0, r.jitter_m), depth, r.diameter_m});
     }
   }
+
+  if (deck_.eps_r_sigma > 0.0) {
+    Rng eps_rng(scenario.seed, 0, Stream::kPermittivity);
+    for (int i = 0; i < kEpsWaves; ++i)
+      eps_waves_.push_back({eps_rng.Uniform(1.0, 5.0), eps_rng.Uniform(0.0, 2.0 * M_PI)});
+  }
+  if (scenario.gpr.clutter > 0.0) {
+    Rng clutter_rng(scenario.seed, 0, Stream::kClutter);
+    const auto count =
+        static_cast<int>(std::lround(kScatterersPerM2 * deck_.length_m * deck_.width_m));
+    for (int i = 0; i < count; ++i) {
+      Scatterer sc;
+      sc.xy_m = {clutter_rng.Uniform(0.0, deck_.length_m),
+                 clutter_rng.Uniform(-0.5 * deck_.width_m, 0.5 * deck_.width_m)};
+      sc.depth_m = clutter_rng.Uniform(0.01, deck_.slab_thickness_m - 0.01);
+      sc.strength = scenario.gpr.clutter * clutter_rng.Normal(0.0, 1.0);
+      scatterers_.push_back(sc);
+    }
+    std::sort(scatterers_.begin(), scatterers_.end(),
+              [](const Scatterer& a, const Scatterer& b) { return a.xy_m.x() < b.xy_m.x(); });
+  }
+}
+
+double World::EpsR(double x) const {
+  if (eps_waves_.empty()) return deck_.eps_r;
+  double g = 0.0;
+  for (const auto& [wavelength, phase] : eps_waves_)
+    g += std::cos(2.0 * M_PI * x / wavelength + phase);
+  g *= std::sqrt(2.0 / kEpsWaves);
+  return std::max(1.0, deck_.eps_r * (1.0 + deck_.eps_r_sigma * g));
 }
 
 World::World(const Scenario& scenario, std::vector<RebarBar> rebar) : World(scenario) {
@@ -97,7 +159,14 @@ Rgb World::PlateTopAlbedo(const Plate& plate, double u, double v) const {
   const double dv = v + 0.5 * plate.width_m - (static_cast<double>(j) + 0.5) * cell;
   const double r = 0.5 * catalogue_.dot_diameter_m;
   const bool dot = std::abs(du) < r && std::abs(dv) < r;
-  return top_linear_[((i + j) & 1) ^ (dot ? 1 : 0)];
+  const Rgb& paint = top_linear_[((i + j) & 1) ^ (dot ? 1 : 0)];
+  if (plate_finish_.wear <= 0.0) return paint;
+  // Each plate its own dirt: the noise is offset by the plate's id.
+  const float noise = ValueNoise(static_cast<float>(u + 7.3 * plate.id),
+                                 static_cast<float>(v), kDirtInvCell, dirt_key_);
+  const float threshold = 1.0f - 0.35f * static_cast<float>(plate_finish_.wear);
+  const float dirt = std::clamp((noise - threshold) / 0.05f, 0.0f, 1.0f);
+  return Mix(paint, kDirt, 0.8f * dirt);
 }
 
 }  // namespace trisense::sim

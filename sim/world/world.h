@@ -48,6 +48,13 @@ struct RebarBar {
   double diameter_m = 0.016;
 };
 
+// A point scatterer in the slab (a large aggregate, a void): GPR clutter.
+struct Scatterer {
+  Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
+  double depth_m = 0.0;
+  double strength = 0.0;  // signed echo relative to a rebar's at the same range
+};
+
 class World {
  public:
   explicit World(const Scenario& scenario);
@@ -57,10 +64,18 @@ class World {
   const DeckConfig& deck() const { return deck_; }
   const std::vector<Plate>& plates() const { return plates_; }
   const std::vector<RebarBar>& rebar() const { return rebar_; }
+  // gpr.clutter's scatterers, sorted by x; none without clutter.
+  const std::vector<Scatterer>& scatterers() const { return scatterers_; }
+  // The concrete's relative permittivity at x along the deck (deck.eps_r,
+  // varied by deck.eps_r_sigma).
+  double EpsR(double x) const;
   const core::LandmarkCatalogue& catalogue() const { return catalogue_; }
   const DeckTexture& texture() const { return texture_; }
+  const LightingConfig& lighting() const { return lighting_; }
+  const PlateFinishConfig& plate_finish() const { return plate_finish_; }
 
-  // Linear-light albedo of a plate's top at plate coordinates (u, v).
+  // Linear-light albedo of a plate's top at plate coordinates (u, v), worn
+  // by landmarks.wear: the red fades, the black greys, dirt spots gather.
   Rgb PlateTopAlbedo(const Plate& plate, double u, double v) const;
   // Linear-light albedo of the plates' bare metal sides.
   Rgb PlateSideAlbedo() const { return {0.30f, 0.31f, 0.33f}; }
@@ -70,8 +85,14 @@ class World {
   DeckTexture texture_;
   std::vector<Plate> plates_;
   std::vector<RebarBar> rebar_;
+  std::vector<Scatterer> scatterers_;
+  // eps_r's variation: a sum of cosines (wavelength, phase) of unit variance.
+  std::vector<std::pair<double, double>> eps_waves_;
   core::LandmarkCatalogue catalogue_;
-  std::array<Rgb, 2> top_linear_;
+  LightingConfig lighting_;
+  PlateFinishConfig plate_finish_;
+  std::array<Rgb, 2> top_linear_;  // the catalogue's colours as painted, worn
+  std::uint32_t dirt_key_ = 0;
 };
 
 // sRGB 8-bit value -> linear light in [0, 1].

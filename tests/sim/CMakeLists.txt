@@ -19,3 +19,4 @@ trisense_test(NAME sim/encoder/encoder_model SOURCES encoder/encoder_model_test.
 trisense_test(NAME sim/gpr/gpr_model SOURCES gpr/gpr_model_test.cc DEPS trisense_sim_gpr LABELS unit)
 trisense_test(NAME sim/dataset/gpr_dataset SOURCES dataset/gpr_dataset_test.cc
   DEPS trisense_sim_dataset trisense_core_io trisense_core_gpr nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME sim/world/deck_texture SOURCES world/deck_texture_test.cc DEPS trisense_sim_world LABELS unit)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/io/image.h"
@@ -133,6 +134,187 @@ TEST(CameraRenderer, CalibrationErrorAndGainJitterHaveTheirSpread) {
   EXPECT_NEAR(std::sqrt(cy / n), 0.3, 0.03);
   EXPECT_NEAR(std::sqrt(k1 / n), 0.01, 0.001);
   EXPECT_NEAR(std::sqrt(gain / n), 0.05, 0.005);
+}
+
+// A camera 1 m above the deck point (x, y), looking straight down with the
+// image's up towards +x: image rows run along x.
+core::Rigid3d LookingDownAt(double x, double y, double height = 1.0) {
+  Eigen::Matrix3d down;
+  down << 0, -1, 0, -1, 0, 0, 0, 0, -1;
+  return core::Rigid3d(down, Eigen::Vector3d(x, y, height));
+}
+
+// Width in pixels of the 10-90 % rise of the mean green radiance over
+// columns [u0, u1) along rows [v0, v1).
+double RiseWidthPx(const core::ImageRgb8& img, int u0, int u1, int v0, int v1) {
+  std::vector<double> profile;
+  for (int v = v0; v < v1; ++v) {
+    double sum = 0.0;
+    for (int u = u0; u < u1; ++u) sum += Linear(img.Pixel(u, v)[1]);
+    profile.push_back(sum / (u1 - u0));
+  }
+  const double a = (profile[0] + profile[1] + profile[2]) / 3.0;
+  const size_t n = profile.size();
+  const double b = (profile[n - 1] + profile[n - 2] + profile[n - 3]) / 3.0;
+  const auto crossing = [&](double level) {
+    const double target = a + level * (b - a);
+    for (size_t i = 1; i < n; ++i) {
+      const double p = (profile[i - 1] - target) * (profile[i] - target);
+      if (p <= 0.0 && profile[i] != profile[i - 1])
+        return (i - 1) + (target - profile[i - 1]) / (profile[i] - profile[i - 1]);
+    }
+    return static_cast<double>(n);
+  };
+  return std::abs(crossing(0.9) - crossing(0.1));
+}
+
+// camera.exposure_s: a plate edge across the direction of motion widens by
+// the motion during the exposure (its 10-90 % rise by about 3/4 of the
+// motion with the four time samples of 2x2 supersampling).
+TEST(CameraRenderer, MotionBlurWidensAPlateEdgeByTheMotion) {
+  Scenario s = Straight();
+  s.deck.texture_contrast = 0.0;  // a plain deck: the edge is the only structure
+  s.deck.texture.stain_contrast = 0.0;
+  const World world(s);
+  const core::CameraModel camera = ScenarioCamera(s);
+  const CameraRenderer renderer(world, camera, 2);
+  const Plate& plate = world.plates()[0];
+  const double edge_x = plate.center_m.x() - 0.5 * plate.length_m;
+  // Between the corner cell's dot and its border across the deck.
+  const double y = plate.center_m.y() - 0.5 * plate.width_m + 0.08;
+  const core::Rigid3d centre = LookingDownAt(edge_x, y);
+  const double fx = camera.fx;
+  const int u = camera.width / 2, v = camera.height / 2;
+  const int half = static_cast<int>(0.012 * fx);  // 2.4 cm either side of the centre column
+  const double sharp = RiseWidthPx(renderer.Render(centre, 0.0, 1, 1), u - half, u + half, v - 14,
+                                   v + 14);
+  EXPECT_LT(sharp, 2.0);
+  for (double motion_m : {0.01, 0.02}) {
+    std::vector<core::Rigid3d> exposure;
+    for (int i = 0; i < 4; ++i) {
+      core::Rigid3d pose = centre;
+      pose.translation.x() += motion_m * ((i + 0.5) / 4.0 - 0.5);
+      exposure.push_back(pose);
+    }
+    const double blurred =
+        RiseWidthPx(renderer.Render(exposure, 0.0, 1, 1), u - half, u + half, v - 14, v + 14);
+    const double motion_px = motion_m * fx;  // 1 m away
+    EXPECT_NEAR(blurred - sharp, 0.75 * motion_px, 0.25 * motion_px + 0.5)
+        << motion_m << " m: " << blurred << " px against " << sharp << " px sharp";
+  }
+  // The simulator spreads the exposure over the cart's path.
+  s.camera.exposure_s = 0.02;
+  const CartMotion motion(s);
+  const double t = motion.TimeAtPathLength(1.0);
+  const std::vector<core::Rigid3d> poses = ExposurePoses(s, motion, t);
+  ASSERT_EQ(poses.size(), 4u);
+  const double speed = (motion.DeckFromCamera(t + 0.01).translation -
+                        motion.DeckFromCamera(t - 0.01).translation).norm() / 0.02;
+  EXPECT_NEAR((poses.back().translation - poses.front().translation).norm(),
+              0.75 * speed * s.camera.exposure_s, 0.05 * speed * s.camera.exposure_s);
+}
+
+// lighting.cart_shadow: the shadow of the cart's mast and camera is fixed to
+// the cart, so in the image it stays where it is while the deck moves
+// under it; inside it the light falls by the asked share.
+TEST(CameraRenderer, TheCartShadowMovesWithTheCart) {
+  Scenario s = Straight();
+  s.lighting.sun_elevation_deg = 70.0;
+  s.lighting.sun_azimuth_deg = 90.0;  // the sun on the left: the shadow falls to the right
+  const World plain_world(s);
+  s.lighting.cart_shadow = 0.5;
+  const World shaded_world(s);
+  const core::CameraModel camera = ScenarioCamera(s);
+  const CameraRenderer plain(plain_world, camera, 2);
+  const CameraRenderer shaded(shaded_world, camera, 2);
+  std::vector<std::vector<char>> masks;
+  std::vector<double> ratios;
+  for (double x : {0.6, 0.9}) {
+    const core::Rigid3d pose = LookingDownAt(x, 0.0, 1.2);
+    const core::ImageRgb8 a = plain.Render(pose, 0.0, 1, 1);
+    const core::ImageRgb8 b = shaded.Render(pose, 0.0, 1, 1);
+    std::vector<char> mask;
+    for (int v = 0; v < camera.height; ++v) {
+      for (int u = 0; u < camera.width; ++u) {
+        const double ratio = Linear(b.Pixel(u, v)[1]) / std::max(1e-6, Linear(a.Pixel(u, v)[1]));
+        mask.push_back(ratio < 0.75);
+        if (ratio < 0.75) ratios.push_back(ratio);
+      }
+    }
+    masks.push_back(mask);
+  }
+  size_t shadowed = 0, same = 0;
+  for (size_t i = 0; i < masks[0].size(); ++i) {
+    shadowed += masks[0][i];
+    same += masks[0][i] == masks[1][i];
+  }
+  EXPECT_GT(shadowed, masks[0].size() / 50) << "the shadow is in view";
+  EXPECT_GT(same, masks[0].size() * 99 / 100) << "the shadow stays in the image";
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_NEAR(ratios[ratios.size() / 2], 0.5, 0.02);
+}
+
+// landmarks.glare: the sun's lobe off the paint brightens a plate's top seen
+// near the mirror direction, and leaves the concrete as it was.
+TEST(CameraRenderer, GlareBrightensThePlateTopOnly) {
+  Scenario s = Straight();
+  s.lighting.sun_elevation_deg = 90.0;
+  const World plain_world(s);
+  s.plate_finish.glare = 0.5;
+  const World glossy_world(s);
+  const core::CameraModel camera = ScenarioCamera(s);
+  const Plate& plate = glossy_world.plates()[0];
+  // The corner cell's black, 2 cm from the corner, at the image centre.
+  const core::Rigid3d pose = LookingDownAt(plate.center_m.x() - 0.5 * plate.length_m + 0.02,
+                                           plate.center_m.y() - 0.5 * plate.width_m + 0.02);
+  const core::ImageRgb8 a = CameraRenderer(plain_world, camera, 2).Render(pose, 0.0, 1, 1);
+  const core::ImageRgb8 b = CameraRenderer(glossy_world, camera, 2).Render(pose, 0.0, 1, 1);
+  // Looking straight down with the sun at the zenith: the whole lobe, 0.5.
+  EXPECT_NEAR(BlockRadiance(b, camera.width / 2 - 1, camera.height / 2 - 1, 3) -
+                  BlockRadiance(a, camera.width / 2 - 1, camera.height / 2 - 1, 3),
+              0.5, 0.03);
+  // Off the plate (the deck beyond its corner): unchanged.
+  EXPECT_NEAR(BlockRadiance(b, camera.width / 2 - 25, camera.height / 2 + 20, 4),
+              BlockRadiance(a, camera.width / 2 - 25, camera.height / 2 + 20, 4), 1e-9);
+}
+
+// landmarks.wear: the red fades, the black greys, and dirt covers part of
+// the top; without wear the paint is the catalogue's.
+TEST(CameraRenderer, WornPlatesFadeAndGatherDirt) {
+  Scenario s = Straight();
+  const World fresh(s);
+  s.plate_finish.wear = 1.0;
+  const World worn(s);
+  const Plate& plate = worn.plates()[0];
+  const double cell = worn.catalogue().checker_cell_m;
+  // Cell (0, 0) black, (1, 0) red, sampled away from the dots.
+  const double u_black = -0.5 * plate.length_m + 0.015, v0 = -0.5 * plate.width_m + 0.015;
+  const Rgb black0 = fresh.PlateTopAlbedo(plate, u_black, v0);
+  const Rgb red0 = fresh.PlateTopAlbedo(plate, u_black + cell, v0);
+  // The paint, where no dirt lies: the least dirty of a few points in the cell.
+  Rgb black1 = worn.PlateTopAlbedo(plate, u_black, v0), red1 = worn.PlateTopAlbedo(plate, u_black + cell, v0);
+  for (double d : {0.0, 0.005, 0.01, 0.015}) {
+    const Rgb b = worn.PlateTopAlbedo(plate, u_black + d, v0 + 0.01);
+    if (b.g < black1.g) black1 = b;
+    const Rgb r = worn.PlateTopAlbedo(plate, u_black + cell + d, v0 + 0.01);
+    if (r.r - r.g > red1.r - red1.g) red1 = r;
+  }
+  EXPECT_GT(black1.g, black0.g + 0.03) << "the black greys";
+  EXPECT_LT((red1.r - red1.g) / red1.r, 0.8 * (red0.r - red0.g) / red0.r) << "the red fades";
+  // Dirt: points whose albedo is not one of the two worn paints.
+  int dirty = 0, n = 0;
+  for (double u = -0.5 * plate.length_m; u < 0.5 * plate.length_m; u += 0.004) {
+    for (double v = -0.5 * plate.width_m; v < 0.5 * plate.width_m; v += 0.004, ++n) {
+      const Rgb c = worn.PlateTopAlbedo(plate, u, v);
+      const Rgb p = fresh.PlateTopAlbedo(plate, u, v);
+      const bool was_black = p.r < 0.1;
+      const Rgb& paint = was_black ? black1 : red1;
+      dirty += std::abs(c.r - paint.r) + std::abs(c.g - paint.g) > 0.02;
+    }
+  }
+  // Up to a third of the top at wear 1.
+  EXPECT_GT(dirty, n / 5) << dirty << " of " << n;
+  EXPECT_LT(dirty, n * 2 / 5) << dirty << " of " << n;
 }
 
 TEST(CameraRenderer, TraceOnlyHitsEveryRayLookingAtTheDeck) {

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 namespace trisense::sim {
 namespace {
 
@@ -102,6 +105,121 @@ TEST(GprModel, PlateEchoesAtItsHeightAndBScanIsQuantisedAndDeterministic) {
   EXPECT_EQ(m.BScan(poses, 3, 2), one);
   EXPECT_NE(m.BScan(poses, 4, 1), one);
   for (std::int32_t v : one) EXPECT_LE(std::abs(v), 32767);
+}
+
+// gpr.ringing: the antenna's decaying oscillation after the direct wave,
+// the same in every scan, nothing before it.
+TEST(GprModel, RingingDecaysAfterTheDirectWaveInEveryScan) {
+  GprSetup u = Bare();
+  const World world(u.s, {});
+  const GprModel plain(u.s.gpr, world);
+  u.s.gpr.ringing = 0.3;
+  const GprModel ringing(u.s.gpr, world);
+  const double dt = plain.sample_interval_ns();
+  const double f = u.s.gpr.center_freq_ghz;
+  std::vector<std::vector<float>> diffs;
+  for (double x : {0.5, 1.3}) {
+    std::vector<float> a(u.s.gpr.samples), b(u.s.gpr.samples);
+    plain.Trace({{x, 0.0}, 0.0}, a);
+    ringing.Trace({{x, 0.0}, 0.0}, b);
+    std::vector<float> d(a.size());
+    for (size_t k = 0; k < a.size(); ++k) d[k] = b[k] - a[k];
+    diffs.push_back(d);
+  }
+  const auto rms = [&](double t0, double t1) {
+    double sum = 0.0;
+    int n = 0;
+    for (int k = static_cast<int>(t0 / dt); k < static_cast<int>(t1 / dt); ++k, ++n)
+      sum += diffs[0][k] * diffs[0][k];
+    return std::sqrt(sum / n);
+  };
+  const double t0 = u.s.gpr.time_zero_ns;
+  EXPECT_EQ(rms(0.0, t0), 0.0);
+  const double early = rms(t0 + 1.0 / f, t0 + 2.0 / f), late = rms(t0 + 4.0 / f, t0 + 5.0 / f);
+  EXPECT_GT(early, 0.01);
+  // Three periods' decay: e^-1 over three periods.
+  EXPECT_NEAR(late / early, std::exp(-1.0), 0.05);
+  EXPECT_EQ(diffs[0], diffs[1]);
+}
+
+// gpr.clutter: scatterers in the slab echo after the surface and before the
+// window's end, differ from scan to scan, and scale with the key.
+TEST(GprModel, ClutterEchoesFromTheSlabAndScalesWithTheKey) {
+  GprSetup u = Bare();
+  u.s.deck.slab_thickness_m = 0.2;
+  const World plain_world(u.s, {});
+  const GprModel plain(u.s.gpr, plain_world);
+  std::vector<std::vector<float>> by_level;
+  for (double level : {0.5, 1.0}) {
+    u.s.gpr.clutter = level;
+    const World world(u.s, {});
+    ASSERT_EQ(world.scatterers().size(), static_cast<size_t>(std::lround(40.0 * 2.0 * 2.0)));
+    const GprModel model(u.s.gpr, world);
+    std::vector<float> all;
+    for (double x : {0.6, 0.9, 1.2}) {
+      std::vector<float> a(u.s.gpr.samples), b(u.s.gpr.samples);
+      plain.Trace({{x, 0.0}, 0.0}, a);
+      model.Trace({{x, 0.0}, 0.0}, b);
+      for (size_t k = 0; k < a.size(); ++k) all.push_back(b[k] - a[k]);
+    }
+    by_level.push_back(all);
+  }
+  const int samples = u.s.gpr.samples;
+  const double dt = plain.sample_interval_ns();
+  const double surface = u.s.gpr.time_zero_ns + 2.0 * u.s.gpr.antenna_height_m / kSpeedOfLightMPerNs;
+  const double energy_before = [&] {
+    double e = 0.0;
+    for (int k = 0; k < static_cast<int>((surface - 1.3 / u.s.gpr.center_freq_ghz) / dt); ++k)
+      e += by_level[1][k] * by_level[1][k];
+    return e;
+  }();
+  EXPECT_EQ(energy_before, 0.0);
+  double e1 = 0.0, e2 = 0.0, cross = 0.0;
+  for (size_t k = 0; k < by_level[0].size(); ++k) {
+    e1 += by_level[0][k] * by_level[0][k];
+    e2 += by_level[1][k] * by_level[1][k];
+  }
+  EXPECT_GT(e2, 0.0);
+  EXPECT_NEAR(std::sqrt(e2 / e1), 2.0, 0.01);
+  // Scan 0.6 m and scan 1.2 m see different scatterers.
+  for (int k = 0; k < samples; ++k) cross += std::abs(by_level[1][k] - by_level[1][2 * samples + k]);
+  EXPECT_GT(cross, 0.0);
+}
+
+// deck.eps_r_sigma: eps_r varies along the deck with the asked spread around
+// its mean, and the slab bottom's echo arrives when the local eps_r says.
+TEST(GprModel, PermittivityVariesAlongTheDeckAndMovesTheSlabEcho) {
+  GprSetup u = Bare();
+  u.s.deck.length_m = 200.0;
+  u.s.deck.eps_r_sigma = 0.1;
+  u.s.deck.slab_thickness_m = 0.2;
+  const World world(u.s, {});
+  double sum = 0.0, sum_sq = 0.0, lo_x = 0.0, hi_x = 0.0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double x = i * 0.01;
+    const double e = world.EpsR(x);
+    sum += e;
+    sum_sq += e * e;
+    if (e < world.EpsR(lo_x)) lo_x = x;
+    if (e > world.EpsR(hi_x)) hi_x = x;
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, u.s.deck.eps_r, 0.03 * u.s.deck.eps_r);
+  EXPECT_NEAR(std::sqrt(sum_sq / n - mean * mean) / mean, 0.1, 0.02);
+  const GprModel model(u.s.gpr, world);
+  const double dt = model.sample_interval_ns();
+  for (double x : {lo_x, hi_x}) {
+    std::vector<float> trace(u.s.gpr.samples);
+    model.Trace({{x, 0.0}, 0.0}, trace);
+    const double expected = u.s.gpr.time_zero_ns +
+                            2.0 * u.s.gpr.antenna_height_m / kSpeedOfLightMPerNs +
+                            2.0 * 0.2 * std::sqrt(world.EpsR(x)) / kSpeedOfLightMPerNs;
+    int best = static_cast<int>((expected - 0.15) / dt);
+    for (int k = best; k <= static_cast<int>((expected + 0.15) / dt); ++k)
+      if (std::abs(trace[k]) > std::abs(trace[best])) best = k;
+    EXPECT_NEAR(best * dt, expected, 1.5 * dt) << "eps_r " << world.EpsR(x);
+  }
 }
 
 }  // namespace

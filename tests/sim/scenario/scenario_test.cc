@@ -161,6 +161,33 @@ TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
   EXPECT_DOUBLE_EQ(back->encoder.scale_error, 0.0123);
 }
 
+// The keys every plate shares sit beside the list of plates, written whole
+// (`landmarks.wear: 0.4`), from a file or --set; a choice key names its
+// choices when given another.
+TEST(Scenario, PlateWideKeysAndChoices) {
+  core::Expected<Scenario> s = LoadScenarioText(
+      kPlates + "landmarks.wear: 0.4\ndeck:\n  finish: tined\n", "test.yaml",
+      {{"landmarks.glare", "0.5"}});
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_DOUBLE_EQ(s->plate_finish.wear, 0.4);
+  EXPECT_DOUBLE_EQ(s->plate_finish.glare, 0.5);
+  EXPECT_EQ(s->deck.finish, "tined");
+  const std::string text = FormatScenario(*s);
+  EXPECT_NE(text.find("\nlandmarks.wear: 0.4\n"), std::string::npos) << text;
+  core::Expected<Scenario> back = LoadScenarioText(text, "resolved.yaml", {});
+  ASSERT_TRUE(back.ok()) << back.status().message() << "\n" << text;
+  EXPECT_DOUBLE_EQ(back->plate_finish.glare, 0.5);
+  EXPECT_EQ(back->deck.finish, "tined");
+  EXPECT_NE(ErrorOf(kPlates + "deck:\n  finish: brushed\n")
+                .find("test.yaml:4: deck.finish: expected one of broom, tined, smooth (got "
+                      "'brushed')"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "landmarks.wear: 1.5\n").find("landmarks.wear: must be in [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "camera.fps: 4\ncamera:\n  fps: 5\n").find("set twice"),
+            std::string::npos);
+}
+
 TEST(Scenario, GatesAreBoundsThatReadBack) {
   const Scenario s = LoadScenarioText(kPlates +
                                           "gates:\n  e_tri_pct.p95: {max: 0.9}\n"

@@ -1,0 +1,47 @@
+#pragma once
+// The shadow that the survey cart, its mast and the camera cast on the deck
+// in the sun (lighting.*). The casters are boxes fixed to the camera: a
+// camera head just above the optical centre, a boom back to the mast, the
+// mast, and the cart's body behind, out of the camera's view:
+//
+//   camera head  x in [-0.06, 0.06], y in [-0.06, 0.06], z in [h, h + 0.10]
+//   boom         x in [-0.70, 0],    y in [-0.02, 0.02], z in [h + 0.03, h + 0.07]
+//   mast         x in [-0.72, -0.68], y in [-0.02, 0.02], z in [0.35, h + 0.07]
+//   body         x in [-1.60, -0.70], y in [-0.30, 0.30], z in [0.10, 0.35]
+//
+// in metres, in the cart frame: origin on the deck below the camera, x the
+// camera's forward direction (image up) on the deck, z up, h the camera's
+// height. A point on the deck is in shadow when the line towards the sun
+// from it meets a caster; the shadow is hard (the sun's half a degree makes
+// a penumbra of a centimetre or less at these heights).
+
+#include <array>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "core/geometry/rigid3.h"
+#include "sim/scenario/scenario.h"
+
+namespace trisense::sim {
+
+class CartShadow {
+ public:
+  // The shadow for a camera at `deck_from_cam` (deck frame D, z up).
+  CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam);
+
+  // Whether the deck point (x, y) lies in the shadow.
+  bool Contains(float x, float y) const;
+
+ private:
+  struct Box {
+    float min_x, max_x, min_y, max_y, min_z, max_z;
+  };
+  std::array<Box, 4> boxes_;
+  Eigen::Vector2f origin_;   // the cart frame's origin in D
+  Eigen::Vector2f forward_;  // its x axis in D
+  Eigen::Vector2f step_;     // the shadow's shift per metre of caster height, cart frame
+  float min_x_, max_x_, min_y_, max_y_;  // the whole shadow's bounds in the cart frame
+};
+
+}  // namespace trisense::sim

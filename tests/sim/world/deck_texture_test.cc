@@ -1,0 +1,106 @@
+// The deck's surface keys: each changes the texture the way it says.
+#include "sim/world/deck_texture.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace trisense::sim {
+namespace {
+
+// Grey levels along a line from (x0, y0) in steps of (dx, dy).
+std::vector<float> Line(const DeckTexture& t, float x0, float y0, float dx, float dy, int n) {
+  std::vector<float> g;
+  for (int i = 0; i < n; ++i) g.push_back(t.GreyLevel(x0 + i * dx, y0 + i * dy));
+  return g;
+}
+
+// The fine texture's strength: rms difference of neighbouring 1 mm samples.
+double FineVariation(const DeckTexture& t) {
+  const std::vector<float> g = Line(t, 1.0f, 0.3f, 0.001f, 0.0007f, 4000);
+  double sum = 0.0;
+  for (size_t i = 1; i < g.size(); ++i) sum += std::pow(g[i] - g[i - 1], 2);
+  return std::sqrt(sum / (g.size() - 1));
+}
+
+TEST(DeckTexture, ContrastAndSmoothFinishScaleTheFineTexture) {
+  DeckConfig deck;
+  const double broom = FineVariation(DeckTexture(deck, 5));
+  deck.texture_contrast = 2.0;
+  const double doubled = FineVariation(DeckTexture(deck, 5));
+  deck.texture_contrast = 1.0;
+  deck.finish = "smooth";
+  const double smooth = FineVariation(DeckTexture(deck, 5));
+  // Through the sRGB curve the ratios are near, not exactly, the octaves' gains.
+  EXPECT_NEAR(doubled / broom, 2.0, 0.3);
+  EXPECT_NEAR(smooth / broom, 0.3, 0.1);
+}
+
+// Tined: transverse grooves (along y) whose spacing along x lies in the
+// 9.5-28.5 mm of the groove cells, about 53 per metre; a line along y meets none
+// or stays in one.
+TEST(DeckTexture, TinedGroovesRunAcrossTheDeckAtTheirSpacing) {
+  DeckConfig deck;
+  const DeckTexture broom(deck, 9);
+  deck.finish = "tined";
+  const DeckTexture tined(deck, 9);
+  const float step = 0.00025f;
+  const int n = 4000;  // one metre along x
+  const std::vector<float> a = Line(broom, 2.0f, 0.2f, step, 0.0f, n);
+  const std::vector<float> b = Line(tined, 2.0f, 0.2f, step, 0.0f, n);
+  std::vector<double> centres;
+  int start = -1;
+  for (int i = 0; i < n; ++i) {
+    const bool in = b[i] < 0.8f * a[i];
+    if (in && start < 0) start = i;
+    if (!in && start >= 0) {
+      centres.push_back(0.5 * (start + i - 1) * step);
+      start = -1;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(centres.size()), 1.0 / 0.019, 6.0);
+  for (size_t i = 1; i < centres.size(); ++i) {
+    EXPECT_GT(centres[i] - centres[i - 1], 0.0090) << i;
+    EXPECT_LT(centres[i] - centres[i - 1], 0.0290) << i;
+  }
+  // Along y at a groove's centre: the groove all the way (0.5 m).
+  const float x = 2.0f + static_cast<float>(centres[3]);
+  const std::vector<float> along_a = Line(broom, x, -0.25f, 0.0f, 0.001f, 500);
+  const std::vector<float> along_b = Line(tined, x, -0.25f, 0.0f, 0.001f, 500);
+  for (size_t i = 0; i < along_a.size(); ++i) ASSERT_LT(along_b[i], 0.8f * along_a[i]) << i;
+}
+
+// Wet spots cover the asked share of the deck and darken it; repair patches
+// change a few per cent of it.
+TEST(DeckTexture, WetSpotsAndPatchesCoverTheirShare) {
+  DeckConfig deck;
+  const DeckTexture dry(deck, 3);
+  deck.texture.wet_fraction = 0.3;
+  const DeckTexture wet(deck, 3);
+  deck.texture.wet_fraction = 0.0;
+  deck.texture.patch_count = 3;
+  const DeckTexture patched(deck, 3);
+  int wet_points = 0, changed = 0, n = 0;
+  double darkening = 0.0;
+  for (float x = 0.02f; x < deck.length_m; x += 0.05f) {
+    for (float y = -0.5f * static_cast<float>(deck.width_m) + 0.02f; y < 0.5f * deck.width_m;
+         y += 0.05f, ++n) {
+      const float d = dry.GreyLevel(x, y);
+      if (wet.WetShare(x, y) > 0.99f) {
+        ++wet_points;
+        darkening += wet.GreyLevel(x, y) / d;
+      }
+      changed += patched.GreyLevel(x, y) != d;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(wet_points) / n, 0.3, 0.04);
+  EXPECT_NEAR(darkening / wet_points, 0.55, 0.01);
+  // Three patches of 0.3-1.2 m sides on a 36 m^2 deck: 0.75 % to 12 %.
+  EXPECT_GT(changed, n * 0.0075);
+  EXPECT_LT(changed, n * 0.12);
+}
+
+}  // namespace
+}  // namespace trisense::sim
