@@ -1,12 +1,18 @@
 #include "core/image_edges/plate_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace trisense::core {
 
 namespace {
+
+// A contour point belongs to a side of the outline's polygon within this
+// distance of it, and further than kSideEndPx from the side's ends.
+constexpr double kOnSidePx = 1.5;
+constexpr double kSideEndPx = 3.0;
 
 // A side of the outline as a line in ideal pixels (undistorted, pinhole).
 struct Side {
@@ -100,30 +106,98 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
   return out;
 }
 
+// The plates' two colours, pixel by pixel (empty masks without any red).
+struct PaintMasks {
+  cv::Mat red, black;
+};
+
+PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
+                         const PlateDetectorOptions& o, const cv::Mat& kernel) {
+  PaintMasks out;
+  const auto& c = catalogue.top_colors_rgb;
+  const double red_chroma =
+      o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
+  // The frame's median brightness, from its histogram.
+  std::array<int, 256> histogram{};
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) ++histogram[std::max({row[x][0], row[x][1], row[x][2]})];
+  }
+  int median = 0;
+  for (long seen = 0; median < 255; ++median) {
+    seen += histogram[median];
+    if (2 * seen >= static_cast<long>(bgr.total())) break;
+  }
+  const double black_level = o.black_level_share * median;
+  out.red = cv::Mat(bgr.size(), CV_8U);
+  cv::Mat& red = out.red;
+  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int b = row[x][0], g = row[x][1], r = row[x][2];
+      const bool is_red = r - std::max(g, b) >= red_chroma;
+      red.at<std::uint8_t>(y, x) = is_red ? 255 : 0;
+      red_floor.at<float>(y, x) = is_red ? static_cast<float>(std::min(g, b)) : 0.0f;
+    }
+  }
+  // Black has no colour of its own, and the concrete's dark stones are as
+  // dark as a worn black: the plates' black is the dark pixels within about
+  // a checker cell of their red (every black cell borders a red one). The
+  // cell's size in the image: from the larger red cells' areas (dirt splits
+  // some), with half a cell to spare.
+  cv::Mat red_cells;
+  cv::morphologyEx(red, red_cells, cv::MORPH_OPEN, kernel);
+  cv::Mat labels, stats, centroids;
+  const int components = cv::connectedComponentsWithStats(red_cells, labels, stats, centroids, 8);
+  std::vector<int> areas;
+  for (int i = 1; i < components; ++i) {
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area >= kernel.rows * kernel.cols) areas.push_back(area);
+  }
+  if (areas.empty()) return {};
+  std::nth_element(areas.begin(), areas.begin() + areas.size() * 3 / 4, areas.end());
+  const int reach = static_cast<int>(std::lround(1.5 * std::sqrt(areas[areas.size() * 3 / 4])));
+  cv::Mat near_red;
+  cv::dilate(red_cells, near_red,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
+  // Glare adds white to both paints alike: where the nearby red's green and
+  // blue are lifted well beyond what fading does, the black is lifted as much.
+  const cv::Size window(2 * reach + 1, 2 * reach + 1);
+  cv::Mat red_share, floor_sum, red_f;
+  red.convertTo(red_f, CV_32F, 1.0 / 255.0);
+  cv::boxFilter(red_f, red_share, CV_32F, window, cv::Point(-1, -1), false);
+  cv::boxFilter(red_floor, floor_sum, CV_32F, window, cv::Point(-1, -1), false);
+  const double nominal_floor = std::min(c[1][1], c[1][2]);
+  const double fade_margin = 0.25 * median;
+  out.black = cv::Mat::zeros(bgr.size(), CV_8U);
+  cv::Mat& black = out.black;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (!near_red.at<std::uint8_t>(y, x) || red.at<std::uint8_t>(y, x)) continue;
+      const float share = red_share.at<float>(y, x);
+      const double lift = share > 0.0f ? floor_sum.at<float>(y, x) / share - nominal_floor : 0.0;
+      const double level = black_level + std::max(0.0, lift - fade_margin);
+      if (std::max({row[x][0], row[x][1], row[x][2]}) <= level) black.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
                                         const LandmarkCatalogue& catalogue,
                                         const PlateDetectorOptions& o) {
-  const auto& c = catalogue.top_colors_rgb;
-  cv::Mat black(bgr.size(), CV_8U), red(bgr.size(), CV_8U);
-  const double d2 = o.colour_distance * o.colour_distance;
-  for (int y = 0; y < bgr.rows; ++y) {
-    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < bgr.cols; ++x) {
-      const double b = row[x][0], g = row[x][1], r = row[x][2];
-      const auto dist = [&](int k) {
-        return std::pow(r - c[k][0], 2) + std::pow(g - c[k][1], 2) + std::pow(b - c[k][2], 2);
-      };
-      const double d0 = dist(0), d1 = dist(1);
-      black.at<std::uint8_t>(y, x) = d0 < d2 && d0 <= d1 ? 255 : 0;
-      red.at<std::uint8_t>(y, x) = d1 < d2 && d1 < d0 ? 255 : 0;
-    }
-  }
-  cv::Mat mask = black | red;
-  // Cracks and joints are a few pixels wide: opening removes them.
   const int side = 2 * static_cast<int>(std::lround(2.0 * camera.PixelScale())) + 1;  // 5 at 640
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side));
+  const PaintMasks paint = ClassifyPaint(bgr, catalogue, o, kernel);
+  if (paint.red.empty()) return {};
+  const cv::Mat& red = paint.red;
+  const cv::Mat& black = paint.black;
+  cv::Mat mask = black | red;
+  // Cracks and joints are a few pixels wide: opening removes them.
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
   std::vector<std::vector<cv::Point>> contours;
@@ -139,27 +213,31 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     cv::drawContours(region, std::vector<std::vector<cv::Point>>{contour}, 0, 255, cv::FILLED);
     const double n_black = cv::countNonZero(region & black), n_red = cv::countNonZero(region & red);
     if (n_black < o.min_colour_share * area || n_red < o.min_colour_share * area) continue;
-    std::vector<cv::Point> poly;
-    cv::approxPolyDP(contour, poly, 4.0, true);
+    // A plate's outline is convex (a rectangle, cut by the image border at
+    // most): its hull, so that dirt or wear on an edge leaves no notch.
+    std::vector<cv::Point> hull, poly;
+    cv::convexHull(contour, hull);
+    cv::approxPolyDP(hull, poly, 4.0, true);
     if (poly.size() < 3 || poly.size() > 8) continue;
-    // Each polygon side: fit a line to the (undistorted) contour points between its vertices.
-    std::vector<int> vertex_at(poly.size(), -1);
-    for (size_t v = 0; v < poly.size(); ++v) {
-      vertex_at[v] =
-          static_cast<int>(std::find(contour.begin(), contour.end(), poly[v]) - contour.begin());
-    }
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const cv::Point& p : poly) centroid += Ideal(camera, {p.x, p.y});
     centroid /= static_cast<double>(poly.size());
     std::vector<Side> sides;
     for (size_t v = 0; v < poly.size(); ++v) {
-      const int a = vertex_at[v], b = vertex_at[(v + 1) % poly.size()];
+      // Each polygon side: a line fitted to the (undistorted) contour points
+      // on it, clear of its ends.
+      const Eigen::Vector2d pa(poly[v].x, poly[v].y),
+          pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
+      const double length = (pb - pa).norm();
+      const Eigen::Vector2d along = (pb - pa) / length;
       std::vector<cv::Point2f> pts;
       int border = 0, total = 0;
-      const int n = static_cast<int>(contour.size());
-      const int len = ((b - a) % n + n) % n;
-      for (int s = 3; s < len - 3; ++s) {
-        const cv::Point& p = contour[(a + s) % n];
+      for (const cv::Point& p : contour) {
+        const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - pa;
+        const double t = d.dot(along);
+        if (t < kSideEndPx || t > length - kSideEndPx ||
+            std::abs(along.x() * d.y() - along.y() * d.x()) > kOnSidePx)
+          continue;
         ++total;
         if (on_border(p)) {
           ++border;
@@ -171,8 +249,6 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
       Side side;
       if (pts.size() < 8 || border > 0.3 * total) {
         side.real = false;
-        const Eigen::Vector2d pa(poly[v].x, poly[v].y),
-            pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
         side.point = pa;
         side.direction = (pb - pa).normalized();
       } else {

@@ -1,6 +1,6 @@
 #pragma once
-// The plates' black/red tops in one image (paper IV-B.2): pixels near either
-// catalogue colour, cleaned of thin dark lines (cracks) and small blobs,
+// The plates' black/red tops in one image (paper IV-B.2): pixels of either
+// catalogue colour (by chroma and relative brightness), cleaned of thin dark lines (cracks) and small blobs,
 // grouped into regions with both colours. For each region: its outline's
 // straight sides (lines fitted to the undistorted boundary, so sub-pixel),
 // the corners where two real sides meet (not the image border), and on each
@@ -29,15 +29,25 @@ struct PlateSighting {
   std::vector<std::vector<Eigen::Vector2d>> junctions;
 };
 
+// A pixel is the plates' red where its chroma (red over the larger of green
+// and blue) is at least red_chroma_share of the catalogue red's, and their
+// black where it is darker than black_level_share of the frame's median
+// brightness without being red: both relative, so they hold under a shadow,
+// a gain change, vignetting, faded paint and glare up to a point.
 struct PlateDetectorOptions {
-  double colour_distance = 70.0;  // RGB distance to a catalogue colour that counts as plate
+  double red_chroma_share = 0.4;
+  double black_level_share = 0.45;
   double min_area_px = 1500.0;
   double min_colour_share = 0.2;  // each colour covers at least this share of a region
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
-    v({"colour_distance", "", "RGB distance to a catalogue colour that counts as plate", 1, 255},
-      o.colour_distance);
+    v({"red_chroma_share", "", "red: chroma (R - max(G, B)) over the catalogue red's, at least",
+       0.01, 1.0},
+      o.red_chroma_share);
+    v({"black_level_share", "",
+       "black: brightness (max(R, G, B)) over the frame's median, at most", 0.01, 1.0},
+      o.black_level_share);
     v({"min_area_px", "px^2", "smallest plate region (at 640 px wide; scales with its square)", 10,
        1e7},
       o.min_area_px);

@@ -61,6 +61,10 @@ double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from
   return ratios[ratios.size() / 2];
 }
 
+// How far outside its segment (as a fraction of it) a crossing's closest
+// point may fall and still be taken, at the segment's end.
+constexpr double kSegmentSlack = 0.05;
+
 std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track,
                                     const Rigid3d& cam_from_gpr, double metres_per_unit) {
   std::vector<Crossing> out;
@@ -77,9 +81,16 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
         // A quick side test before eq. (1): the two origins on either side of the edge.
         const double a = inward.dot(g[k] - edge.point), b = inward.dot(g[k + 1] - edge.point);
         if ((a < 0) == (b < 0)) continue;
-        const std::optional<SkewLineClosest> c =
+        std::optional<SkewLineClosest> c =
             ClosestOnSegmentLine(edge.point, edge.direction, g[k], d2);
-        if (!c || c->s < 0.0 || c->s > 1.0) continue;
+        // The side test puts the crossing on this segment; the closest point
+        // of the two 3D lines may fall a hair outside it, as when the
+        // crossing is at a frame's own moment.
+        if (!c || c->s < -kSegmentSlack || c->s > 1.0 + kSegmentSlack) continue;
+        if (c->s < 0.0 || c->s > 1.0) {
+          c->s = std::clamp(c->s, 0.0, 1.0);
+          c->point = g[k] + c->s * d2;
+        }
         const double t = edge.direction.dot(c->point - edge.point);
         if (t < edge.t_begin - margin || t > edge.t_end + margin) continue;
         Crossing x;

@@ -112,7 +112,7 @@ TEST(FusionOptions, CheckRefusesEveryOutOfRangeValueNamingTheKey) {
   gpr.min_bar_m = -1;
   EXPECT_FALSE(gpr.Check().ok());
   PlateDetectorOptions detector;
-  detector.colour_distance = 0;
+  detector.red_chroma_share = 0;
   EXPECT_FALSE(detector.Check().ok());
   CorrespondenceOptions correspondence;
   correspondence.skip_cost = -1;
@@ -132,7 +132,7 @@ TEST(FusionOptions, EveryKeyIsDocumentedWithItsDefault) {
     EXPECT_FALSE(d.default_value.empty()) << d.key;
   }
   for (const char* k : {"optimize.beta_max", "vo.extractor.features", "gpr_events.min_bar_m",
-                        "image_edges.colour_distance", "correspondence.skip_cost",
+                        "image_edges.red_chroma_share", "correspondence.skip_cost",
                         "optimize.max_resync_rounds", "use_plate_size"})
     EXPECT_TRUE(keys.count(k)) << k;
 }

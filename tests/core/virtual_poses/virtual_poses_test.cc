@@ -125,6 +125,29 @@ TEST(FindCrossings, StraightTrackOverOnePlate) {
   EXPECT_NEAR(x[1].alpha, 2.0 / 3.0, 1e-9);
 }
 
+// A GPR origin exactly on an edge at a frame's moment, the track above the
+// deck and sinking (map units before the scale): the closest point of the
+// two 3D lines lies a hair beyond the segment the side test found, and the
+// crossing is still taken, at the frame.
+TEST(FindCrossings, ACrossingAtAFramesOwnMomentIsTaken) {
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI, Vector3d::UnitX()));
+  const Rigid3d cam_from_gpr(Eigen::Quaterniond::Identity(), Vector3d(0, 0, 1.2));
+  CameraTrack track;
+  for (int k = 0; k < 15; ++k) {
+    const Vector3d centre(0.3 * k - 0.1, 0.05, 1.2 + 0.13 - 0.01 * k);  // frame 7 at x = 2.0
+    track.frame.push_back(k);
+    track.t_s.push_back(0.2 * k);
+    track.cam_from_world.push_back(Rigid3d(down, -(down * centre)));
+  }
+  const std::vector<Crossing> x = FindCrossings(OnePlate(), track, cam_from_gpr, 1.0);
+  ASSERT_EQ(x.size(), 2u);
+  EXPECT_EQ(x[0].side, 3);
+  EXPECT_EQ(x[0].k, 6);
+  EXPECT_DOUBLE_EQ(x[0].alpha, 1.0);
+  EXPECT_NEAR(x[0].t_s, 1.4, 1e-12);
+  EXPECT_TRUE(x[0].gpr.isApprox(Vector3d(2.0, 0.05, 0.06), 1e-9));
+}
+
 TEST(FindCrossings, TrackBesideThePlateDoesNotCrossIt) {
   const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI, Vector3d::UnitX()));
   const Rigid3d cam_from_gpr(Eigen::Quaterniond::Identity(), Vector3d(0, 0, 1.2));
