@@ -1,0 +1,98 @@
+#pragma once
+// What the fusion's stages share (core/fusion internal): the state they pass
+// on, one run's inputs and report, and the helpers that keep the state
+// consistent and write it to fusion.json.
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/correspondence/correspondence.h"
+#include "core/fusion/fusion_options.h"
+#include "core/fusion/pipeline.h"
+#include "core/gpr_events/gpr_events.h"
+#include "core/image_edges/plate_edges.h"
+#include "core/io/camera_dataset.h"
+#include "core/io/dzt.h"
+#include "core/io/rig.h"
+#include "core/optimize/fusion_optimizer.h"
+#include "core/sync/sync.h"
+#include "core/virtual_poses/virtual_poses.h"
+#include "core/vo/visual_odometry.h"
+
+namespace trisense::core {
+
+using json = nlohmann::ordered_json;
+
+// Everything the stages pass on to each other.
+struct State {
+  CameraModel camera;
+  Rig rig;
+  VoResult vo;
+  CameraTrack track;
+  std::vector<int> track_of_frame;  // -1 where the frame has no pose
+  std::vector<Eigen::Vector3d> points;
+  std::vector<int> anchor;  // first track index that sees each point
+  std::vector<TrackObservation> observations;
+  PlateMap plates;
+  std::vector<Tssm> tssms;
+  double metres_per_unit = 1.0;
+};
+
+// One fusion run: its inputs, the state the stages pass on, and what it
+// reports. Each stage reads and writes its fields as DESIGN.md section 4's
+// table names them.
+struct Run {
+  Run(std::filesystem::path dataset_dir, const FusionOptions& fusion_options, const StageProgressFn& progress_fn,
+      std::filesystem::path fused_dir)
+      : dataset(std::move(dataset_dir)),
+        options(fusion_options),
+        progress(progress_fn),
+        fused(std::move(fused_dir)) {}
+  // Inputs.
+  std::filesystem::path dataset;
+  const FusionOptions& options;
+  const StageProgressFn& progress;
+  std::filesystem::path fused;  // the staged fused/ folder
+  std::vector<FrameRecord> frames;
+  DztFile dzt;
+  double scans_per_m = 0.0;
+  // Passed on.
+  State s;
+  GprEvents events;
+  std::vector<Crossing> crossings;
+  FrameSync sync;
+  std::vector<Eigen::Vector3d> pattern_xyz;
+  std::vector<TrackObservation> pattern_obs;
+  std::vector<PatternDistance> pattern_distances;
+  double kappa = 1.0;
+  // Reported (fusion.json).
+  FusionSummary summary;
+  json report, stages, warnings = json::array();
+};
+
+// The poses of the frames with one (`has` marks them), by frame index.
+std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has);
+// After the poses change: the plates' points again, and each TSSM's crossing
+// found again (same plate edge, same direction, nearest in time).
+void Refresh(State& s);
+// The plates' pattern for the plate-size constraint: each edge's colour
+// changes lie a whole number of checker cells from its first corner.
+void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
+                        std::vector<TrackObservation>* obs,
+                        std::vector<PatternDistance>* distances);
+
+// A warning for fusion.json and the summary.
+void Warn(Run& r, const std::string& warning);
+double Since(std::chrono::steady_clock::time_point t);
+
+// fusion.json's parts.
+json ImportJson(const VoResult& vo);
+json VoJson(const VoStats& s, bool imported);
+json TssmJson(const std::vector<Tssm>& tssms);
+json StepJson(const Eq10Step& st, bool stalled);
+
+}  // namespace trisense::core

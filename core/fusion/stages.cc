@@ -1,0 +1,420 @@
+#include "core/fusion/stages.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/fusion/fused_outputs.h"
+#include "core/georef/georef.h"
+#include "core/gpr/display_chain.h"
+#include "core/io/content_hash.h"
+#include "core/io/csv.h"
+#include "core/scale/local_scale.h"
+#include "core/vo/pose_triangulation.h"
+#include "core/vo/vo_dataset.h"
+#include "core/vo/vo_import.h"
+#include "trisense_version.h"
+
+namespace trisense::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Fewer map points than this and the deck plane is fitted to points
+// triangulated from the images with the poses instead.
+constexpr size_t kMinDeckPoints = 50;
+// The camera's plate-edge localisation, 1 sigma (the uncertainty's model).
+constexpr double kEdgeSigmaPx = 0.5;
+// The plate size fixes the scale no better than this (relative).
+constexpr double kMinScaleSigma = 1e-4;
+
+// vo: the camera track C and the map points, from our VO or an import.
+Expected<std::string> VoStage(Run& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = r.s;
+  const FusionOptions& options = r.options;
+  Expected<VoResult> vo = options.vo_import.empty()
+                              ? RunVisualOdometry(r.dataset, options.vo,
+                                                  [&](size_t d, size_t n) {
+                                                    if (r.progress) r.progress("vo", d, n);
+                                                  })
+                              : ImportVisualOdometry(options.vo_import, s.camera, r.frames);
+  if (!vo.ok()) return vo.status();
+  s.vo = std::move(*vo);
+  r.summary.vo = s.vo.stats;
+  r.report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
+  if (!options.vo_import.empty()) {
+    r.report["vo"]["import"] = ImportJson(s.vo);
+    const json& in = r.report["vo"]["import"];
+    if (in["map_points"] == 0)
+      Warn(r,
+           "the import has no map (trajectory only): eq. (10) has no reprojections "
+           "and holds the frames by their imported relative poses");
+    else if (in["frames_with_observations"].get<int>() < in["frames_posed"].get<int>())
+      Warn(r, "the import has observations in " +
+                  std::to_string(in["frames_with_observations"].get<int>()) + " of " +
+                  std::to_string(in["frames_posed"].get<int>()) +
+                  " posed frames (keyframes only?): the others are held by their "
+                  "imported relative poses");
+  }
+  r.stages["vo"] = {{"wall_s", Since(t0)}};
+  TS_RETURN_IF_ERROR(WriteVoTrajectory(r.fused / "vo_trajectory.tum", s.vo));
+  TS_RETURN_IF_ERROR(WriteVoFrames(r.fused / "vo_frames.csv", s.vo));
+  s.track_of_frame.assign(s.vo.frames.size(), -1);
+  for (size_t f = 0; f < s.vo.frames.size(); ++f) {
+    if (!s.vo.frames[f].has_pose()) continue;
+    s.track_of_frame[f] = static_cast<int>(s.track.frame.size());
+    s.track.frame.push_back(static_cast<int>(f));
+    s.track.t_s.push_back(s.vo.frames[f].t_s);
+    s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
+  }
+  if (s.track.frame.size() < 2) return std::string("visual odometry tracked fewer than two frames");
+  s.points = s.vo.points;
+  s.anchor.assign(s.points.size(), -1);
+  for (size_t k = 0; k < s.track.frame.size(); ++k) {
+    const FrameResult& f = s.vo.frames[s.track.frame[k]];
+    // Keyframes bring all their observations to C; the frames between them a
+    // spread-out subset, enough to hold their pose (and keep the problem small).
+    const size_t stride =
+        f.keyframe ? 1
+                   : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
+    for (size_t i = 0; i < f.observations.size(); ++i) {
+      const FrameObservation& o = f.observations[i];
+      if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
+      if (i % stride == 0)
+        s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
+    }
+  }
+  return std::string();
+}
+
+// gpr_events: the plate bars in the radargram.
+Expected<std::string> GprEventsStage(Run& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Expected<GprEvents> events = DetectPlateBars(r.dzt, r.options.gpr_events);
+  if (!events.ok())
+    return Status::Error((r.dataset / "gpr" / "line.dzt").string() + ": " +
+                         events.status().message());
+  r.events = std::move(*events);
+  r.stages["gpr_events"] = {{"wall_s", Since(t0)},
+                            {"bars", r.events.bars.size()},
+                            {"time_zero_sample", r.events.time_zero_sample}};
+  TS_RETURN_IF_ERROR(WriteGprBars(r.fused / "gpr_bars.csv", r.events.bars));
+  if (r.events.bars.empty()) return std::string("no plate bars found in the radargram");
+  return std::string();
+}
+
+// image_edges: the plates in each posed frame, associated across frames and
+// triangulated (the plate map).
+Expected<std::string> ImageEdgesStage(Run& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = r.s;
+  std::vector<std::vector<PlateSighting>> sightings(r.frames.size());
+  int sighted = 0;
+  for (size_t f = 0; f < r.frames.size(); ++f) {
+    if (s.track_of_frame[f] < 0) continue;
+    const fs::path image = r.dataset / "camera" / r.frames[f].file;
+    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, r.options.image_edges);
+    sighted += static_cast<int>(sightings[f].size());
+    if (r.progress) r.progress("edges", f + 1, r.frames.size());
+  }
+  std::vector<char> has;
+  const std::vector<Rigid3d> poses = FramePoses(s, &has);
+  std::vector<Eigen::Vector3d> deck;
+  for (const Eigen::Vector3d& p : s.points) {
+    if (p.allFinite()) deck.push_back(p);
+  }
+  // An import without a map: the deck from features triangulated with its poses.
+  size_t triangulated = 0;
+  if (deck.size() < kMinDeckPoints) {
+    Expected<std::vector<Eigen::Vector3d>> points =
+        TriangulateWithPoses(r.dataset / "camera", r.frames, s.vo, r.options.vo.extractor);
+    if (!points.ok()) return points.status();
+    Warn(r, "the visual odometry brought " + std::to_string(deck.size()) +
+                " map points: the deck plane is fitted to " + std::to_string(points->size()) +
+                " points triangulated from the images with its poses");
+    deck = std::move(*points);
+    triangulated = deck.size();
+  }
+  s.plates = AssociatePlates(sightings, poses, has, deck);
+  TriangulatePlates(s.plates, poses);
+  int edges = 0;
+  for (const PlateEdges& p : s.plates.plates) {
+    for (const EdgeLine& e : p.edges) edges += e.valid;
+  }
+  r.stages["image_edges"] = {{"wall_s", Since(t0)},
+                             {"sightings", sighted},
+                             {"plates", s.plates.plates.size()},
+                             {"edge_lines", edges},
+                             {"deck_points_triangulated", triangulated}};
+  TS_RETURN_IF_ERROR(WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings,
+                                        s.plates));
+  if (edges == 0) return std::string("no plate edges found in the images");
+  return std::string();
+}
+
+// virtual_poses and correspondence, at the scale the camera height suggests:
+// the TSSMs.
+Expected<std::string> CorrespondenceStage(Run& r) {
+  State& s = r.s;
+  auto t0 = std::chrono::steady_clock::now();
+  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.deck_normal,
+                                              s.plates.deck_offset);
+  r.crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  r.stages["virtual_poses"] = {{"wall_s", Since(t0)},
+                               {"crossings", r.crossings.size()},
+                               {"metres_per_unit_from_height", s.metres_per_unit}};
+  t0 = std::chrono::steady_clock::now();
+  const CorrespondenceResult corr = MatchEvents(
+      r.events.bars, r.crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
+      s.metres_per_unit, r.options.correspondence);
+  s.tssms = corr.tssms;
+  r.stages["correspondence"] = {{"wall_s", Since(t0)},
+                                {"bars", corr.bars},
+                                {"traversals", corr.traversals},
+                                {"matched_plates", corr.matched},
+                                {"tssms", s.tssms.size()}};
+  // A TSSM whose virtual pose is interpolated across frames without a pose.
+  for (const Tssm& t : s.tssms) {
+    const int k = t.crossing.k;
+    if (k + 1 < static_cast<int>(s.track.frame.size()) &&
+        s.track.frame[k + 1] - s.track.frame[k] > 1)
+      Warn(r, "TSSM " + std::to_string(t.p) + " lies in a gap of the camera track: " +
+                  "no pose from frame " + std::to_string(s.track.frame[k] + 1) + " to frame " +
+                  std::to_string(s.track.frame[k + 1] - 1) +
+                  "; its virtual pose is interpolated across the gap");
+  }
+  if (corr.matched < 2)
+    return std::string("fewer than two plate crossings matched between camera and GPR");
+  return std::string();
+}
+
+// scale: one global scale first (for the ablation), then the paper's local scales.
+Expected<std::string> ScaleStage(Run& r) {
+  State& s = r.s;
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    State global = s;
+    ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr,
+                                                           global.metres_per_unit)),
+                global.track, global.points, global.anchor);
+    global.metres_per_unit = 1.0;
+    Refresh(global);
+    r.stages["global_scale"] = {{"tssms", TssmJson(global.tssms)}};
+  }
+  json segments = json::array();
+  for (int pass = 0; pass < 2; ++pass) {
+    // The second pass corrects what the first left over (the GPR offset is now metric).
+    const LocalScales scales =
+        EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
+    if (scales.per_track.empty()) return std::string("the matched crossings give no local scale");
+    ApplyScales(scales, s.track, s.points, s.anchor);
+    s.metres_per_unit = 1.0;
+    Refresh(s);
+    if (pass == 0) {
+      for (const ScaleSegment& seg : scales.segments)
+        segments.push_back(
+            {{"p_from", seg.p_from}, {"p_to", seg.p_to}, {"metres_per_unit", seg.scale}});
+    }
+  }
+  r.stages["scale"] = {{"wall_s", Since(t0)}, {"segments", segments}, {"tssms", TssmJson(s.tssms)}};
+  return std::string();
+}
+
+// sync, then optimize and re-sync until the association settles.
+Expected<std::string> OptimizeStage(Run& r) {
+  State& s = r.s;
+  const FusionOptions& options = r.options;
+  auto t0 = std::chrono::steady_clock::now();
+  r.sync = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), r.scans_per_m);
+  r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
+  if (options.use_plate_size)
+    PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
+  Eq10Problem problem;
+  problem.track = &s.track;
+  problem.points = &s.points;
+  problem.observations = &s.observations;
+  problem.gpr_origin_in_cam = s.rig.cam_from_gpr.translation;
+  problem.tssms = &s.tssms;
+  problem.sync = &r.sync;
+  problem.fx = s.camera.fx;
+  problem.fy = s.camera.fy;
+  problem.use_plate_size = options.use_plate_size;
+  problem.pattern_points = &r.pattern_xyz;
+  problem.pattern_observations = &r.pattern_obs;
+  problem.pattern_distances = &r.pattern_distances;
+  Eq10Options eq10 = options.optimize;
+  json rounds = json::array();
+  // A solve that ends where it started while G still asks for more has
+  // stalled: counted, said, and never taken for convergence of the re-sync.
+  int stalled = 0, solves_run = 0;
+  double stalled_g = 0.0;
+  bool resync_converged = false, last_round_stalled = false, stepped = false;
+  t0 = std::chrono::steady_clock::now();
+  for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
+    const std::vector<Eq10Step> steps = SolveEq10(problem, eq10);
+    Refresh(s);
+    json solves = json::array();
+    last_round_stalled = false;
+    for (const Eq10Step& st : steps) {
+      const bool stall = st.Stalled(eq10.g_tolerance);
+      ++solves_run;
+      stepped = stepped || st.final_cost < st.initial_cost;
+      if (stall) {
+        ++stalled;
+        stalled_g = std::max(stalled_g, st.max_g);
+        last_round_stalled = true;
+      }
+      solves.push_back(StepJson(st, stall));
+    }
+    // Re-sync: the association of frames to scans from the optimised track.
+    // The track is in true metres once kappa is estimated, the encoder's in kappa's.
+    const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0),
+                                      r.scans_per_m, problem.kappa);
+    double change = 0.0;
+    for (size_t k = 0; k < next.scan.size(); ++k)
+      change = std::max(change, std::abs(next.scan[k] - r.sync.scan[k]));
+    r.sync = next;
+    rounds.push_back(
+        {{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
+    if (round == 0) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
+    // Later rounds start where the last one ended.
+    eq10.alpha0 = steps.back().alpha;
+    eq10.beta0 = steps.back().beta;
+    if (change < options.resync_tolerance_scans) {
+      resync_converged = !last_round_stalled;
+      break;
+    }
+  }
+  // A solve that took no step is said, not passed over.
+  if (!stepped)
+    Warn(r,
+         "eq. (10) took no step: every solve ended at its initial cost, so the "
+         "optimised track is the scale stage's");
+  if (stepped && stalled > 0)
+    Warn(r, "eq. (10): " + std::to_string(stalled) + " of " + std::to_string(solves_run) +
+                " solves stalled (no step while the largest |r_G|, " + FormatDouble(stalled_g) +
+                ", was above optimize.g_tolerance)");
+  if (last_round_stalled)
+    Warn(r, "the re-sync stopped on a stalled solve, not on a settled association");
+  r.stages["optimize"] = {{"wall_s", Since(t0)},
+                          {"stepped", stepped},
+                          {"stalled_solves", stalled},
+                          {"resync_converged", resync_converged},
+                          {"rounds", rounds},
+                          {"kappa", problem.kappa},
+                          {"pattern_distances", r.pattern_distances.size()}};
+  r.kappa = problem.kappa;
+  r.summary.encoder_scale = problem.kappa;
+  return std::string();
+}
+
+// Uncertainty, a documented approximation (README "Uncertainty"): each
+// TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
+// a pixel of the camera's edge at the GPR origin's depth) and the encoder's
+// scale, whose error scales every distance: the crew's wheel calibration, or
+// with the plate size the scatter of the fitted plate distances over their
+// number. Returns each TSSM's 1 sigma.
+std::vector<double> Uncertainty(Run& r) {
+  const State& s = r.s;
+  const double depth_m = s.rig.cam_from_gpr.translation.norm();
+  const double edge_sigma_m = std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)),
+                                         kEdgeSigmaPx * depth_m / s.camera.fx);
+  double scale_sigma = s.rig.encoder_scale_sigma;
+  std::string scale_source = "rig.yaml encoder.scale_sigma";
+  if (r.options.use_plate_size && !r.pattern_distances.empty()) {
+    double sum_sq = 0.0;
+    for (const PatternDistance& d : r.pattern_distances)
+      sum_sq += std::pow((r.pattern_xyz[d.a] - r.pattern_xyz[d.b]).norm() / d.distance_m - 1.0, 2);
+    const double n = static_cast<double>(r.pattern_distances.size());
+    scale_sigma = std::max(kMinScaleSigma, std::sqrt(sum_sq / n) / std::sqrt(n));
+    scale_source = "plate size";
+  }
+  std::vector<double> tssm_sigma;
+  for (const Tssm& t : s.tssms) {
+    const double d = (t.crossing.gpr - s.tssms.front().crossing.gpr).norm();
+    tssm_sigma.push_back(t.p == s.tssms.front().p
+                             ? edge_sigma_m
+                             : std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * d));
+  }
+  r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
+                             {"encoder_scale_sigma", scale_sigma},
+                             {"encoder_scale_sigma_from", scale_source}};
+  return tssm_sigma;
+}
+
+// georef: every scan posed in W, and the fused files.
+Expected<std::string> GeorefStage(Run& r) {
+  const State& s = r.s;
+  const std::vector<double> tssm_sigma = Uncertainty(r);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<GeorefScan> scans =
+      Georeference(r.dzt.scans(), r.scans_per_m, s.track, r.sync, s.rig.cam_from_gpr);
+  const auto unposed = static_cast<size_t>(
+      std::count_if(scans.begin(), scans.end(), [](const GeorefScan& g) { return !g.posed; }));
+  r.stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}, {"scans_unposed", unposed}};
+  if (unposed > scans.size() / 100)
+    Warn(r, std::to_string(unposed) + " of " + std::to_string(scans.size()) +
+                " GPR scans have no camera pose of their own (before the first or after "
+                "the last posed frame, or across frames without a pose); gpr_scans.csv "
+                "marks them posed 0");
+  TS_RETURN_IF_ERROR(WriteCameraTrajectory(r.fused / "camera_trajectory.tum", s.track));
+  TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans));
+  TS_RETURN_IF_ERROR(WriteTssms(r.fused / "tssm.csv", s.tssms, s.track, tssm_sigma));
+  TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, s.plates));
+  TS_RETURN_IF_ERROR(WriteTrajectoryPly(r.fused / "trajectory.ply", s.track, scans));
+  Expected<Bscan> radargram = ProcessForDisplay(r.dzt, 0, DisplayChain());
+  if (!radargram.ok()) return radargram.status();
+  TS_RETURN_IF_ERROR(WriteGprCurtainPly(r.fused / "gpr_curtain.ply", scans, *radargram,
+                                        r.dzt.headers[0].rhf_epsr, s.plates.deck_normal));
+  r.report["encoder_scale"] = r.kappa;
+  r.report["frame_scans"] = r.sync.scan;
+  r.report["frame_index"] = s.track.frame;
+  return std::string();
+}
+
+const FusionStage kStages[] = {{"vo", VoStage},
+                               {"gpr_events", GprEventsStage},
+                               {"image_edges", ImageEdgesStage},
+                               {"correspondence", CorrespondenceStage},
+                               {"scale", ScaleStage},
+                               {"optimize", OptimizeStage},
+                               {"georef", GeorefStage}};
+
+}  // namespace
+
+std::span<const FusionStage> FusionStages() { return kStages; }
+
+// The inputs other than the images, and the run's provenance.
+Status ReadInputs(Run& r) {
+  Expected<CameraModel> camera = ReadCalib(r.dataset / "camera" / "calib.yaml");
+  if (!camera.ok()) return camera.status();
+  r.s.camera = *camera;
+  Expected<std::vector<FrameRecord>> frames = ReadFrames(r.dataset / "camera" / "frames.csv");
+  if (!frames.ok()) return frames.status();
+  r.frames = std::move(*frames);
+  Expected<Rig> rig = ReadRig(r.dataset / "rig.yaml");
+  if (!rig.ok()) return rig.status();
+  r.s.rig = *rig;
+  Expected<DztFile> dzt = ReadDzt(r.dataset / "gpr" / "line.dzt");
+  if (!dzt.ok()) return dzt.status();
+  r.dzt = std::move(*dzt);
+  r.scans_per_m = r.dzt.headers[0].rhf_spm;
+  // What this fusion came from: evaluate checks it against the truth.
+  Expected<std::string> dataset_hash = DatasetHash(r.dataset);
+  if (!dataset_hash.ok()) return dataset_hash.status();
+  r.report["provenance"] = {{"dataset_hash", *dataset_hash},
+                            {"vo_import", r.options.vo_import},
+                            {"version", TRISENSE_VERSION}};
+  if (r.dzt.partial_scan_bytes > 0)
+    Warn(r, "gpr/line.dzt: the last scan is cut short (" +
+                std::to_string(r.dzt.partial_scan_bytes) + " bytes); its " +
+                std::to_string(r.dzt.scans()) + " whole scans are used");
+  return Status::Ok();
+}
+
+}  // namespace trisense::core

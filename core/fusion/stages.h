@@ -1,0 +1,29 @@
+#pragma once
+// The fusion's stages in order (DESIGN.md section 4), each a function of the
+// run: vo, gpr_events, image_edges, correspondence (with virtual_poses),
+// scale, optimize (sync, eq. (10), re-sync), georef. A stage returns an error
+// for bad input; otherwise the reason the fusion cannot go on, empty when it
+// can.
+
+#include <string>
+#include <span>
+
+#include "core/fusion/fusion_run.h"
+#include "core/io/status.h"
+
+namespace trisense::core {
+
+using StageFn = Expected<std::string> (*)(Run&);
+
+struct FusionStage {
+  const char* name;
+  StageFn run;
+};
+// The stages, in order.
+std::span<const FusionStage> FusionStages();
+
+// The inputs other than the images (calib.yaml, frames.csv, rig.yaml, the
+// DZT) and the run's provenance.
+Status ReadInputs(Run& r);
+
+}  // namespace trisense::core
