@@ -63,14 +63,16 @@ Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrac
   return WriteTum(path, poses);
 }
 
-Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans) {
-  CsvWriter csv({"j", "l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw", "posed"});
-  for (const GeorefScan& s : scans) {
+Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans,
+                     const std::vector<double>& sigma_m) {
+  CsvWriter csv({"j", "l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw", "posed", "sigma_m"});
+  for (size_t i = 0; i < scans.size(); ++i) {
+    const GeorefScan& s = scans[i];
     const Eigen::Vector3d& t = s.world_from_gpr.translation;
     const Eigen::Quaterniond& q = s.world_from_gpr.rotation;
     csv.Add(s.j).Add(s.l_m).Add(t.x()).Add(t.y()).Add(t.z()).Add(q.x()).Add(q.y()).Add(q.z()).Add(
         q.w());
-    csv.Add(s.posed ? 1 : 0);
+    csv.Add(s.posed ? 1 : 0).Add(sigma_m[i]);
     csv.EndRow();
   }
   return WriteTextFile(path, csv.text());

@@ -21,9 +21,11 @@
 namespace trisense::core {
 
 Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrack& track);
-// j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed: the GPR frame's pose in W for every
-// scan; posed 0 for a scan without a pose of its own (GeorefScan::posed).
-Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans);
+// j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed,sigma_m: the GPR frame's pose in W for
+// every scan; posed 0 for a scan without a pose of its own (GeorefScan::posed);
+// its 1 sigma relative to the first TSSM's GPR origin (README "Uncertainty").
+Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans,
+                     const std::vector<double>& sigma_m);
 // p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin,
 // and sigma_m, the 1 sigma of that origin relative to the first TSSM's.
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,

@@ -318,8 +318,19 @@ Expected<std::string> OptimizeStage(Run& r) {
 // a pixel of the camera's edge at the GPR origin's depth) and the encoder's
 // scale, whose error scales every distance: the crew's wheel calibration, or
 // with the plate size the scatter of the fitted plate distances over their
-// number. Returns each TSSM's 1 sigma.
-std::vector<double> Uncertainty(Run& r) {
+// number. A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR
+// origin, at distance d from it: hypot(sqrt(2) edge, scale d); the first
+// TSSM's own, edge.
+struct UncertaintyModel {
+  double edge_sigma_m = 0.0;
+  double scale_sigma = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the first TSSM's GPR origin
+  double RelativeSigma(const Eigen::Vector3d& x) const {
+    return std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * (x - origin).norm());
+  }
+};
+
+UncertaintyModel Uncertainty(Run& r) {
   const State& s = r.s;
   const double depth_m = s.rig.cam_from_gpr.translation.norm();
   const double edge_sigma_m = std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)),
@@ -334,23 +345,21 @@ std::vector<double> Uncertainty(Run& r) {
     scale_sigma = std::max(kMinScaleSigma, std::sqrt(sum_sq / n) / std::sqrt(n));
     scale_source = "plate size";
   }
-  std::vector<double> tssm_sigma;
-  for (const Tssm& t : s.tssms) {
-    const double d = (t.crossing.gpr - s.tssms.front().crossing.gpr).norm();
-    tssm_sigma.push_back(t.p == s.tssms.front().p
-                             ? edge_sigma_m
-                             : std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * d));
-  }
   r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
                              {"encoder_scale_sigma", scale_sigma},
                              {"encoder_scale_sigma_from", scale_source}};
-  return tssm_sigma;
+  return {edge_sigma_m, scale_sigma, s.tssms.front().crossing.gpr};
 }
 
 // georef: every scan posed in W, and the fused files.
 Expected<std::string> GeorefStage(Run& r) {
   const State& s = r.s;
-  const std::vector<double> tssm_sigma = Uncertainty(r);
+  const UncertaintyModel uncertainty = Uncertainty(r);
+  std::vector<double> tssm_sigma;
+  for (const Tssm& t : s.tssms) {
+    tssm_sigma.push_back(t.p == s.tssms.front().p ? uncertainty.edge_sigma_m
+                                                  : uncertainty.RelativeSigma(t.crossing.gpr));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<GeorefScan> scans =
       Georeference(r.dzt.scans(), r.scans_per_m, s.track, r.sync, s.rig.cam_from_gpr);
@@ -363,7 +372,10 @@ Expected<std::string> GeorefStage(Run& r) {
                 "the last posed frame, or across frames without a pose); gpr_scans.csv "
                 "marks them posed 0");
   TS_RETURN_IF_ERROR(WriteCameraTrajectory(r.fused / "camera_trajectory.tum", s.track));
-  TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans));
+  std::vector<double> scan_sigma;
+  for (const GeorefScan& g : scans)
+    scan_sigma.push_back(uncertainty.RelativeSigma(g.world_from_gpr.translation));
+  TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans, scan_sigma));
   TS_RETURN_IF_ERROR(WriteTssms(r.fused / "tssm.csv", s.tssms, s.track, tssm_sigma));
   TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, s.plates));
   TS_RETURN_IF_ERROR(WriteTrajectoryPly(r.fused / "trajectory.ply", s.track, scans));

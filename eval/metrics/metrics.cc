@@ -153,7 +153,7 @@ void MatchCentres(const std::vector<core::StampedPose>& estimate,
 core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
                         std::vector<Eigen::Vector3d>* a, std::vector<Eigen::Vector3d>* b,
                         std::vector<Eigen::Vector3d>* unposed_a,
-                        std::vector<Eigen::Vector3d>* unposed_b) {
+                        std::vector<Eigen::Vector3d>* unposed_b, std::vector<double>* sigma) {
   Expected<core::CsvTable> fscans =
       core::CsvTable::Read(fused_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
   if (!fscans.ok()) return fscans.status();
@@ -161,6 +161,7 @@ core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
       core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "x_m", "y_m", "z_m"});
   if (!tscans.ok()) return tscans.status();
   const bool marked = fscans->Column("posed") >= 0;
+  const bool has_sigma = sigma && fscans->Column("sigma_m") >= 0;
   const size_t n = std::min(fscans->rows(), tscans->rows());
   for (size_t r = 0; r < n; ++r) {
     bool posed = true;
@@ -176,6 +177,11 @@ core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
     if (posed) {
       a->push_back(fa);
       b->push_back(tb);
+      if (has_sigma) {
+        Expected<double> sd = fscans->Double(r, "sigma_m");
+        if (!sd.ok()) return sd.status();
+        sigma->push_back(*sd);
+      }
     } else if (unposed_a && unposed_b) {
       unposed_a->push_back(fa);
       unposed_b->push_back(tb);
@@ -334,7 +340,9 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
 
   // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
   std::vector<Eigen::Vector3d> a, b, unposed_a, unposed_b;
-  TS_RETURN_IF_ERROR(MatchScans(fused_dir, truth_dir, &a, &b, &unposed_a, &unposed_b));
+  std::vector<double> scan_sigma;
+  TS_RETURN_IF_ERROR(
+      MatchScans(fused_dir, truth_dir, &a, &b, &unposed_a, &unposed_b, &scan_sigma));
   if (a.size() < 3)
     return Status::Error((fused_dir / "gpr_scans.csv").string() +
                          ": fewer than three posed scans to align on");
@@ -392,9 +400,20 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     for (size_t i = 0; i < a.size(); ++i) abs_scan.push_back((deck_from_w * a[i] - b[i]).norm());
     m["tssm_abs_error_mm"] = Summary(abs_tssm);
     m["gpr_abs_error_m"] = Summary(abs_scan);
+    // The share of posed scans whose anchored error lies within their 95 %
+    // interval (the sigma models the along-track error and the scale only).
+    if (scan_sigma.size() == abs_scan.size() && !abs_scan.empty()) {
+      size_t inside = 0;
+      for (size_t i = 0; i < abs_scan.size(); ++i)
+        inside += abs_scan[i] <= 1.959964 * scan_sigma[i];
+      m["gpr_in_95"] = static_cast<double>(inside) / abs_scan.size();
+    } else {
+      m["gpr_in_95"] = nullptr;
+    }
   } else {
     m["tssm_abs_error_mm"] = nullptr;
     m["gpr_abs_error_m"] = nullptr;
+    m["gpr_in_95"] = nullptr;
   }
   // Sync: each frame's fused scan against the scan the GPR origin truly was at.
   const auto& tt = (*truth)["T_cam_from_gpr_true"];

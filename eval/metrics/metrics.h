@@ -34,11 +34,13 @@ void MatchCentres(const std::vector<core::StampedPose>& estimate,
 // truth/gpr_scans.csv, row by row): the pairs of posed scans, which the SE(3)
 // alignment of frame W onto the deck frame is computed on (ate_gpr_m,
 // tssm_error_mm, the viewer), and, if asked, the pairs of scans without a pose
-// of their own (posed 0), scored apart.
+// of their own (posed 0), scored apart, and the posed scans' 1 sigma (where
+// gpr_scans.csv has sigma_m).
 core::Status MatchScans(const std::filesystem::path& fused_dir,
                         const std::filesystem::path& truth_dir, std::vector<Eigen::Vector3d>* a,
                         std::vector<Eigen::Vector3d>* b,
                         std::vector<Eigen::Vector3d>* unposed_a = nullptr,
-                        std::vector<Eigen::Vector3d>* unposed_b = nullptr);
+                        std::vector<Eigen::Vector3d>* unposed_b = nullptr,
+                        std::vector<double>* sigma = nullptr);
 
 }  // namespace trisense::eval

@@ -20,7 +20,7 @@ const char* const kHeadline[] = {"e_tri_pct",         "e_wheel_pct",          "e
                                  "ate_gpr_m.rmse",    "ate_camera_m.rmse",    "tssm_error_mm.median",
                                  "sync_error_mm.median", "tssm_abs_error_mm.median",
                                  "gpr_abs_error_m.median", "d_est_z",       "d_est_in_95",
-                                 "tssm_missed",       "wall_s",
+                                 "gpr_in_95",         "tssm_missed",          "wall_s",
                                  "rss_mb"};
 
 std::string Fmt(const json& v) {

@@ -137,6 +137,24 @@ TEST(Metrics, AbsolutePositionsAnchoredOnTheFirstTssmKeepARigidOffset) {
   EXPECT_NEAR(m["gpr_abs_error_m"]["median"].get<double>(), 0.02, 1e-6);
   EXPECT_NEAR(m["gpr_abs_error_m"]["max"].get<double>(), 0.02, 1e-6);
   EXPECT_NEAR(m["tssm_abs_error_mm"]["median"].get<double>(), 20.0, 1e-3);
+  EXPECT_TRUE(m["gpr_in_95"].is_null());  // gpr_scans.csv without sigma_m
+}
+
+// gpr_in_95: the share of posed scans whose anchored error (here 2 cm, a
+// rigid offset) lies within 1.96 of their sigma_m: the first 101 of 301 with
+// 1.5 cm, the others with 0.5 cm.
+TEST(Metrics, ScansWithinTheir95PercentInterval) {
+  Survey s("scan_sigma");
+  std::string fscans = "j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed,sigma_m\n";
+  for (int j = 0; j <= 300; ++j)
+    fscans += std::to_string(j) + "," + std::to_string(0.0101 * j) + "," +
+              std::to_string(0.01 * j) + ",0.02,0,0,0,0,1,1," + (j <= 100 ? "0.015" : "0.005") +
+              "\n";
+  Survey::Write(s.fused / "gpr_scans.csv", fscans);
+  for (json& t : s.tssms) t["gpr_m"][1] = 0.02;
+  const json m = s.Evaluate();
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_NEAR(m["gpr_in_95"].get<double>(), 101.0 / 301.0, 1e-12);
 }
 
 TEST(Metrics, TheSpanOfTableIFromThePairedTssms) {
