@@ -112,6 +112,9 @@ json VoJson(const VoStats& s, bool imported) {
           {"track_s", s.track_s},
           {"mapping_s", s.mapping_s},
           {"global_ba_s", s.global_ba_s},
+          {"ba_solves", imported ? json(nullptr) : json(s.ba_solves)},
+          {"ba_outliers_removed", imported ? json(nullptr) : json(s.ba_outliers_removed)},
+          {"ba_s", s.ba_s},
           {"wall_s", s.wall_s}};
 }
 

@@ -95,10 +95,8 @@ void VisualOdometry::TryInitialize(int current) {
   map_.AddKeyframe(frames_[current].index, second, frames_[current].features);
   for (size_t i = 0; i < r.points.size(); ++i)
     map_.AddPoint(scale * r.points[i], {{0, r.matches[i].first}, {1, r.matches[i].second}});
-  BundleAdjustmentOptions ba;
-  ba.max_iterations = 20;
   // Only the second keyframe moves; its baseline then sets the scale.
-  BundleAdjust(map_, camera_, {1}, ba);
+  Adjust({1}, 20);
   const double depth = MedianDepth(map_, 0);
   for (MapPoint& p : map_.points()) p.xyz /= depth;
   map_.keyframes()[1].cam_from_world.translation /= depth;
@@ -273,9 +271,7 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   TriangulateNewPoints(map_, kf, neighbours, camera_);
   FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
   PlaceRecognition(kf);
-  BundleAdjustmentOptions ba;
-  ba.max_iterations = options_.local_ba_iterations;
-  BundleAdjust(map_, camera_, FreeKeyframes(kf - options_.local_window + 1, kf), ba);
+  Adjust(FreeKeyframes(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
   CullPoints(map_, kf);
   scene_depth_ = MedianDepth(map_, kf);
   last_keyframe_ = kf;
@@ -323,11 +319,18 @@ void VisualOdometry::PlaceRecognition(int kf) {
   const double jump = (loc.cam_from_world.Inverse().translation - k.Centre()).norm();
   if (jump > 0.03 * scene_depth_) {
     const auto start = std::chrono::steady_clock::now();
-    BundleAdjustmentOptions ba;
-    ba.max_iterations = options_.global_ba_iterations / 2;
-    BundleAdjust(map_, camera_, FreeKeyframes(2, kf), ba);
+    Adjust(FreeKeyframes(2, kf), options_.global_ba_iterations / 2);
     stats_.global_ba_s += Seconds(start);
   }
+}
+
+void VisualOdometry::Adjust(const std::set<int>& free, int max_iterations) {
+  BundleAdjustmentOptions ba;
+  ba.max_iterations = max_iterations;
+  const BundleAdjustmentSummary summary = BundleAdjust(map_, camera_, free, ba);
+  ++stats_.ba_solves;
+  stats_.ba_outliers_removed += summary.outliers_removed;
+  stats_.ba_s += summary.seconds;
 }
 
 VoResult VisualOdometry::Finish() {
@@ -336,10 +339,8 @@ VoResult VisualOdometry::Finish() {
   result.camera = camera_;
   if (map_.keyframes().size() >= 2) {
     const auto ba_start = std::chrono::steady_clock::now();
-    BundleAdjustmentOptions ba;
-    ba.max_iterations = options_.global_ba_iterations;
-    BundleAdjust(map_, camera_, FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1),
-                 ba);
+    Adjust(FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1),
+           options_.global_ba_iterations);
     stats_.global_ba_s += Seconds(ba_start);
   }
   // Every frame against the final map: keyframes take their optimised pose,

@@ -11,6 +11,7 @@
 
 #include <string>
 #include <utility>
+#include <set>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -107,7 +108,10 @@ struct VoStats {
   int relocalizations = 0;
   int place_recognitions = 0;                   // later passes joined to earlier map points
   std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
+  int ba_solves = 0;           // bundle adjustments run (local, global and at initialisation)
+  int ba_outliers_removed = 0;  // observations they dropped by the chi-square test
   double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
+  double ba_s = 0.0;  // all bundle adjustments, a part of track_s and mapping_s
 };
 
 struct VoResult {
@@ -147,6 +151,8 @@ class VisualOdometry {
   std::vector<int> LocalKeyframes(const Eigen::Vector3d& centre) const;
   std::vector<int> PointsOf(const std::vector<int>& keyframes) const;
   std::vector<FrameObservation> Refine(FrameData& frame, const Rigid3d& guess, int* inliers);
+  // Bundle adjustment of the keyframes in `free`, counted in the stats.
+  void Adjust(const std::set<int>& free, int max_iterations);
 
   CameraModel camera_;
   VoOptions options_;
