@@ -57,12 +57,20 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
   // Detect twice the features wanted, then keep the strongest of each grid
   // cell up to its share, and fill the rest with the strongest left anywhere.
   thread_local cv::Ptr<cv::ORB> orb;
-  if (!orb || orb->getMaxFeatures() != 2 * o.features || orb->getNLevels() != o.levels) {
+  if (!orb || orb->getMaxFeatures() != 2 * o.features || orb->getNLevels() != o.levels ||
+      orb->getScaleFactor() != static_cast<float>(o.scale_factor)) {
     orb = cv::ORB::create(2 * o.features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
                           cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
   }
+  orb->setFastThreshold(o.fast_threshold);
   std::vector<cv::KeyPoint> detected;
   orb->detect(gray, detected);
+  // A low-texture image (a trowelled deck, little contrast) does not fill
+  // the detector's budget: detect again with the lower threshold.
+  if (static_cast<int>(detected.size()) < 2 * o.features && o.min_fast_threshold < o.fast_threshold) {
+    orb->setFastThreshold(o.min_fast_threshold);
+    orb->detect(gray, detected);
+  }
   std::sort(detected.begin(), detected.end(),
             [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
   const int cells = o.grid_cols * o.grid_rows;

@@ -21,6 +21,7 @@ struct ExtractorOptions {
   int levels = 8;             // pyramid levels
   double scale_factor = 1.2;  // pyramid scale step
   int fast_threshold = 20;    // FAST threshold (ORB's default)
+  int min_fast_threshold = 7;  // a second detection's, on a low-texture image (ORB-SLAM's)
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -30,8 +31,19 @@ struct ExtractorOptions {
     v({"levels", "", "pyramid levels", 1, 16}, o.levels);
     v({"scale_factor", "", "pyramid scale step", 1.05, 2.0}, o.scale_factor);
     v({"fast_threshold", "", "FAST corner threshold (grey levels)", 1, 100}, o.fast_threshold);
+    v({"min_fast_threshold", "",
+       "FAST threshold of a second detection when the first finds fewer than twice "
+       "`features` keypoints (a low-texture image)",
+       1, 100},
+      o.min_fast_threshold);
   }
-  Status Check() const { return CheckOptions(*this); }
+  Status Check() const {
+    TS_RETURN_IF_ERROR(CheckOptions(*this));
+    if (min_fast_threshold > fast_threshold)
+      return Status::Error("min_fast_threshold: must be at most fast_threshold (" +
+                           std::to_string(fast_threshold) + ")");
+    return Status::Ok();
+  }
 };
 
 struct Features {
