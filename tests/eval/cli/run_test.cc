@@ -190,7 +190,8 @@ TEST(Run, FusesTheSameWithNoTruthInReach) {
 // included; and a --config value changes the run.
 json WithoutWallTimes(json j) {
   if (j.is_object()) {
-    for (const char* time : {"wall_s", "seconds", "extract_s", "track_s", "mapping_s", "global_ba_s"})
+    for (const char* time :
+         {"wall_s", "seconds", "extract_s", "track_s", "mapping_s", "global_ba_s", "ba_s"})
       j.erase(time);
     for (auto& [key, value] : j.items()) value = WithoutWallTimes(value);
   } else if (j.is_array()) {
