@@ -254,6 +254,12 @@ const std::vector<Field<LandmarkConfig>>& LandmarkFields() {
 }
 #undef TS_FIELD
 
+// Letters, digits, _ and . only: what a key or a metric.stat name may hold.
+bool IsKeyName(const std::string& name) {
+  return !name.empty() && name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                 "0123456789_.") == std::string::npos;
+}
+
 std::string ChoiceList(const std::string& key) {
   std::string out;
   for (const std::string& c : ChoicesOf(key)) out += (out.empty() ? "" : ", ") + c;
@@ -386,7 +392,11 @@ class Parser {
     for (const auto& item : node) {
       if (!item.first.IsScalar())
         return Status::Error(Where(item.first, prefix) + ": expected a key name");
-      const std::string key = prefix + "." + item.first.Scalar();
+      const std::string& name = item.first.Scalar();
+      if (!IsKeyName(name))
+        return Status::Error(Where(item.first, prefix) +
+                             ": a fusion key is a name (letters, digits, _ and .)");
+      const std::string key = prefix + "." + name;
       if (item.second.IsMap()) {
         TS_RETURN_IF_ERROR(CheckFusion(item.second, key));
       } else if (!item.second.IsScalar()) {
@@ -416,8 +426,7 @@ class Parser {
       if (!item.first.IsScalar())
         return Status::Error(Where(item.first, "gates") + ": expected a metric.stat name");
       const std::string name = item.first.Scalar();
-      if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                 "0123456789_.") != std::string::npos)
+      if (!IsKeyName(name))
         return Status::Error(Where(item.first, "gates") +
                              ": a gate is named metric.stat (letters, digits, _ and .)");
       const std::string key = "gates." + name;

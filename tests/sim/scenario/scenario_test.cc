@@ -224,6 +224,16 @@ TEST(Scenario, KeysThatAreNotNamesAreErrors) {
             std::string::npos);
 }
 
+// Found by tests/fuzz/scenario_fuzz.cc: a fusion key with a NUL in its name
+// was carried, and written back as a line that loaded as another key.
+TEST(Scenario, FusionKeysAreNames) {
+  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  optimize:\n    \"beta\\0max\": 1\n")
+                .find("test.yaml:5: fusion.optimize: a fusion key is a name"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(kPlates + "fusion:\n  'a b': 1\n").find("a fusion key is a name"),
+            std::string::npos);
+}
+
 // Found by tests/fuzz/scenario_fuzz.cc: a gate named with a control
 // character loaded, and was written back as a line the loader then refused.
 TEST(Scenario, GateNamesAreMetricStatNames) {
