@@ -42,12 +42,8 @@ Expected<Bscan> ProcessForDisplay(const DztFile& file, int channel, const Displa
   double dewow = chain.dewow_ns.value_or(-1.0);
   if (!chain.dewow_ns) {
     // 1.5 periods of the antenna named in the header ("400MHz"), else 2.5 ns.
-    double mhz = 0.0;
-    try {
-      mhz = std::stod(h.rh_antname);
-    } catch (const std::exception&) {
-    }
-    dewow = mhz > 0.0 ? 1.5e3 / mhz : 2.5;
+    const double ghz = DztAntennaFrequencyGhz(h);
+    dewow = ghz > 0.0 ? 1.5 / ghz : 2.5;
   }
   if (dewow > 0.0) Dewow(b, dewow);
   if (chain.background) RemoveBackground(b);

@@ -67,7 +67,7 @@ std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half,
 // Bars: runs above a quarter of a robust maximum, their ends where the
 // energy crosses half the bar's own level.
 std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
-                               const GprEventOptions& o) {
+                               const GprEventOptions& o, double edge_offset_m) {
   std::vector<PlateBar> bars;
   const int n = static_cast<int>(energy.size());
   std::vector<double> sorted = energy;
@@ -103,9 +103,9 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
       bar.level = level;
       const int mid = (j + end) / 2;
       bar.start_scan =
-          Crossing(energy, half_level, mid, std::max(0, j - min_len)) + o.edge_offset_m * spm;
+          Crossing(energy, half_level, mid, std::max(0, j - min_len)) + edge_offset_m * spm;
       bar.end_scan =
-          Crossing(energy, half_level, mid, std::min(n - 1, end + min_len)) - o.edge_offset_m * spm;
+          Crossing(energy, half_level, mid, std::min(n - 1, end + min_len)) - edge_offset_m * spm;
       bar.start_m = bar.start_scan / spm;
       bar.end_m = bar.end_scan / spm;
       if (bar.length_m() >= o.min_bar_m) bars.push_back(bar);
@@ -117,7 +117,18 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
 
 }  // namespace
 
-Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o) {
+double BarEdgeOffsetM(const AntennaFootprint& a) {
+  constexpr double kSpeedOfLightMPerNs = 0.299792458;
+  constexpr double kWidthPerRadius = 0.857;
+  constexpr double kGrowthPerOffset = 0.40;
+  constexpr double kHalfEnergyWidths = 0.545;  // Phi^-1(sqrt(1/2))
+  const double radius_m = kSpeedOfLightMPerNs / a.center_freq_ghz / std::sqrt(a.eps_r) / 4.0 +
+                          a.height_m / std::sqrt(a.eps_r + 1.0);
+  return kGrowthPerOffset * a.tx_rx_offset_m - kHalfEnergyWidths * kWidthPerRadius * radius_m;
+}
+
+Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o,
+                                    double edge_offset_m) {
   if (dzt.channels.empty() || dzt.scans() < 10)
     return Status::Error("GPR: too few scans to find plates");
   const double spm = dzt.headers[0].rhf_spm;
@@ -138,7 +149,7 @@ Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o
   // is the bare deck's trace and the bars' level is even from end to end.
   std::vector<char> on_bar(b.scans, 0);
   out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
-  out.bars = FindBars(out.energy, spm, o);
+  out.bars = FindBars(out.energy, spm, o, edge_offset_m);
   const int margin = static_cast<int>(o.min_bar_m * spm);
   for (const PlateBar& bar : out.bars) {
     const int lo = std::max(0, static_cast<int>(bar.start_scan) - margin);
@@ -147,7 +158,7 @@ Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o
   }
   if (!out.bars.empty()) {
     out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
-    out.bars = FindBars(out.energy, spm, o);
+    out.bars = FindBars(out.energy, spm, o, edge_offset_m);
   }
   return out;
 }

@@ -25,9 +25,6 @@ struct GprEventOptions {
   double background_window_m = 4.0;  // running median length, metres of encoder distance
   double min_bar_m = 0.10;           // shorter bars are not plates
   double max_gap_m = 0.01;           // dips shorter than this inside a bar are bridged
-  // The FDTD reference puts the half-energy point 1.3 mm outside each true
-  // edge at 1.6 GHz (../shared/data/gprmax); bar ends move in by this much.
-  double edge_offset_m = 0.0013;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -39,10 +36,30 @@ struct GprEventOptions {
     v({"min_bar_m", "m", "shorter bars are not plates", 0.0, 5}, o.min_bar_m);
     v({"max_gap_m", "m", "dips shorter than this inside a bar are bridged", 0.0, 1},
       o.max_gap_m);
-    v({"edge_offset_m", "m", "bar ends move in by this much", -0.1, 0.1}, o.edge_offset_m);
   }
   Status Check() const { return CheckOptions(*this); }
 };
+
+// What sets the GPR footprint on the deck: the antenna (rig.yaml `gpr:`),
+// its centre frequency (the DZT header) and the concrete's permittivity.
+struct AntennaFootprint {
+  double center_freq_ghz = 0.0;
+  double eps_r = 1.0;
+  double height_m = 0.0;
+  double tx_rx_offset_m = 0.0;
+};
+
+// How far outside a plate's true edge its bar's half-energy end lies. The
+// antenna's footprint is taken as a Gaussian of width 0.857 A, A =
+// lambda_c / 4 + h / sqrt(eps_r + 1) (Annan's footprint radius, lambda_c the
+// wavelength in the concrete), over the plate's outline grown by 0.40 of the
+// Tx-Rx offset (the plate echoes while either antenna is over it); the
+// energy goes as the square of the plate's share of the footprint, so its
+// half lies 0.545 widths inside the grown outline. Against the FDTD
+// reference (../shared/data/gprmax): 0.4 mm where it measures 1.3 mm at
+// 1.6 GHz, 20 mm up; -5.7 mm at 0.9 GHz, 50 mm up, where its 200 mm plate
+// (too narrow to reach its full level) gives -3.6 mm.
+double BarEdgeOffsetM(const AntennaFootprint& antenna);
 
 struct PlateBar {
   double start_scan = 0.0;  // fractional scan index of the entering edge
@@ -60,6 +77,8 @@ struct GprEvents {
   double scans_per_m = 0.0;
 };
 
-Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& options);
+// `edge_offset_m` (BarEdgeOffsetM) moves each bar's ends in.
+Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& options,
+                                    double edge_offset_m);
 
 }  // namespace trisense::core

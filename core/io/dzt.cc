@@ -1,7 +1,9 @@
 #include "core/io/dzt.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <fstream>
@@ -121,6 +123,24 @@ void EncodeHeader(const DztHeader& in, std::uint8_t* h) {
 
 std::int64_t DztFullScale(int bits) {
   return bits == 8 ? 0x7f : bits == 16 ? 0x7fff : 0x7fffffffLL;
+}
+
+double DztAntennaFrequencyGhz(const DztHeader& header) {
+  const std::string& name = header.rh_antname;
+  const char* begin = name.c_str();
+  char* end = nullptr;
+  const double value = std::strtod(begin, &end);
+  if (end == begin || !(value > 0.0) || !std::isfinite(value)) return 0.0;
+  std::string unit(end);
+  unit.erase(0, unit.find_first_not_of(' '));
+  for (char& c : unit) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (unit.empty() || unit.rfind("mhz", 0) == 0) {
+    // A bare number of four or more digits is a GSSI model, not a frequency.
+    if (unit.empty() && value >= 1000.0) return 0.0;
+    return value / 1000.0;
+  }
+  if (unit.rfind("ghz", 0) == 0) return value;
+  return 0.0;
 }
 
 Expected<DztFile> ParseDzt(const std::vector<std::uint8_t>& bytes, const std::string& name) {

@@ -73,4 +73,9 @@ Status WriteDzt(const std::filesystem::path& path, const DztFile& file);
 // Largest amplitude a sample of `bits` can hold.
 std::int64_t DztFullScale(int bits);
 
+// The antenna's centre frequency as rh_antname states it ("400MHz",
+// "1.6 GHz"; a bare number is MHz), in GHz; 0 when the name gives none
+// (GSSI model numbers such as "5100" are not frequencies).
+double DztAntennaFrequencyGhz(const DztHeader& header);
+
 }  // namespace trisense::core

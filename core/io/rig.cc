@@ -13,6 +13,32 @@ std::string List(std::initializer_list<double> values) {
   return out + "]";
 }
 
+Expected<GprAntenna> ReadGprAntenna(const std::string& file, const YAML::Node& gpr) {
+  if (!gpr.IsMap()) return Status::Error(YamlWhere(file, gpr, "gpr") + ": expected a map");
+  TS_RETURN_IF_ERROR(CheckYamlKeys(
+      file, gpr, {"antenna_height_m", "tx_rx_offset_m", "center_freq_ghz"}, "gpr"));
+  GprAntenna a;
+  struct Field {
+    const char* key;
+    double* value;
+    double lo, hi;
+    bool required;
+  };
+  for (const Field& f : {Field{"antenna_height_m", &a.height_m, 0.0, 1.0, true},
+                         Field{"tx_rx_offset_m", &a.tx_rx_offset_m, 0.0, 1.0, true},
+                         Field{"center_freq_ghz", &a.center_freq_ghz, 0.01, 20.0, false}}) {
+    if (!gpr[f.key] && !f.required) continue;
+    Expected<double> v = YamlDouble(file, gpr, f.key);
+    if (!v.ok()) return v.status();
+    if (!(*v >= f.lo && *v <= f.hi))
+      return Status::Error(YamlWhere(file, gpr[f.key], std::string("gpr.") + f.key) +
+                           ": must be in [" + FormatDouble(f.lo) + ", " + FormatDouble(f.hi) +
+                           "]");
+    *f.value = *v;
+  }
+  return a;
+}
+
 }  // namespace
 
 std::string FormatRig(const Rig& rig) {
@@ -38,6 +64,14 @@ std::string FormatRig(const Rig& rig) {
   }
   out += "# the wheel's calibration: 1 sigma of its scale, relative\n";
   out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) + "\n";
+  if (rig.gpr_antenna) {
+    const GprAntenna& a = *rig.gpr_antenna;
+    out += "# the GPR antenna: height above the deck, transmitter-receiver spacing\n";
+    out += "gpr:\n  antenna_height_m: " + FormatDouble(a.height_m) +
+           "\n  tx_rx_offset_m: " + FormatDouble(a.tx_rx_offset_m) + "\n";
+    if (a.center_freq_ghz > 0.0)
+      out += "  center_freq_ghz: " + FormatDouble(a.center_freq_ghz) + "\n";
+  }
   return out;
 }
 
@@ -46,7 +80,13 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   Rig rig;
-  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder"}));
+  TS_RETURN_IF_ERROR(
+      CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder", "gpr"}));
+  if (const YAML::Node gpr = (*root)["gpr"]) {
+    Expected<GprAntenna> antenna = ReadGprAntenna(file, gpr);
+    if (!antenna.ok()) return antenna.status();
+    rig.gpr_antenna = *antenna;
+  }
   if (const YAML::Node enc = (*root)["encoder"]) {
     if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
     TS_RETURN_IF_ERROR(CheckYamlKeys(file, enc, {"scale_sigma"}, "encoder"));

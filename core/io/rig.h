@@ -32,12 +32,22 @@ struct LandmarkCatalogue {
   std::vector<PlateType> plate_types;
 };
 
+// The GPR antenna's geometry, as its maker or the crew's calibration gives it
+// (`gpr:` in rig.yaml, optional): it sets the footprint that blurs a plate's
+// edge in the radargram.
+struct GprAntenna {
+  double height_m = 0.0;         // antenna above the deck surface
+  double tx_rx_offset_m = 0.0;   // transmitter-receiver spacing along the direction of travel
+  double center_freq_ghz = 0.0;  // 0: as the DZT header's rh_antname says
+};
+
 struct Rig {
   Rigid3d cam_from_gpr;  // T_cam_from_gpr: GPR-frame points into the camera frame
   LandmarkCatalogue landmarks;
   // 1 sigma of the wheel's calibrated scale, relative, as the crew knows it
   // from calibrating it (`encoder: {scale_sigma: ...}`, optional; 0: unknown).
   double encoder_scale_sigma = 0.0;
+  std::optional<GprAntenna> gpr_antenna;
 };
 
 std::string FormatRig(const Rig& rig);

@@ -237,7 +237,7 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   for (size_t f = 0; f < frames->size(); ++f) {
     const int k = pose_of_frame[f];
     if (k >= 0 && k < static_cast<int>(frame_scans.size()))
-      frame_scan.push_back(std::round(frame_scans[k] * 100) / 100);
+      frame_scan.push_back(frame_scans[k]);  // unrounded: the page rounds it once
     else
       frame_scan.push_back(nullptr);
   }

@@ -34,9 +34,11 @@ double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 GprModel::GprModel(const GprConfig& gpr, const World& world, const GprCalibration& calibration)
     : gpr_(gpr), world_(world), cal_(calibration) {
   dt_ns_ = gpr.range_ns / gpr.samples;
-  const double wavelength_m = kSpeedOfLightMPerNs / gpr.center_freq_ghz;
-  sigma_m_ = cal_.footprint_sigma_per_wavelength * wavelength_m;
-  grow_m_ = cal_.edge_growth_per_wavelength * wavelength_m;
+  const double eps_r = world.deck().eps_r;
+  const double radius_m = kSpeedOfLightMPerNs / gpr.center_freq_ghz / std::sqrt(eps_r) / 4.0 +
+                          gpr.antenna_height_m / std::sqrt(eps_r + 1.0);
+  sigma_m_ = cal_.footprint_per_radius * radius_m;
+  grow_m_ = cal_.edge_growth_per_offset * gpr.tx_rx_offset_m;
   // Ricker: (1 - 2 (pi f tau)^2) exp(-(pi f tau)^2); negligible beyond 1.3 / f.
   ricker_half_ns_ = 1.3 / gpr.center_freq_ghz;
   ricker_step_ns_ = dt_ns_ / kRickerOversampling;

@@ -32,11 +32,18 @@ namespace trisense::sim {
 
 inline constexpr double kSpeedOfLightMPerNs = 0.299792458;
 
-// Constants of the footprint and shadow, fitted to the FDTD reference at
-// 1.6 GHz and 20 mm antenna height, scaled with the free-space wavelength.
+// Constants of the footprint and shadow. The footprint's width follows
+// Annan's footprint radius, A = lambda_c / 4 + h / sqrt(eps_r + 1) (lambda_c
+// the wavelength in the concrete, h the antenna's height above it: the
+// antenna couples into the ground, so the permittivity widens or narrows
+// it); a plate echoes while either antenna is over it, so its outline grows
+// with the transmitter-receiver offset. Both factors are fitted to the two
+// FDTD geometries of ../shared/data/gprmax at once (1.6 GHz, 20 mm up, eps_r
+// 7, 30 mm offset; 0.9 GHz, 50 mm, 5.5, 50 mm): the half-energy crossing
+// within 0.9 mm and the 10-90 % ramp within 3 % of each.
 struct GprCalibration {
-  double footprint_sigma_per_wavelength = 0.1137;  // Gaussian footprint width / (c / f)
-  double edge_growth_per_wavelength = 0.0688;      // plate outline grown by this / (c / f)
+  double footprint_per_radius = 0.857;  // Gaussian footprint width / A
+  double edge_growth_per_offset = 0.40;  // plate outline grown by this / Tx-Rx offset
   double shadow_leak = 0.3;                        // amplitude that still passes under a plate
   double direct_amplitude = 0.5;                   // direct coupling, fraction of full scale
   double reflection_gain = 0.8;  // a perfect reflector at the antenna, fraction of full scale

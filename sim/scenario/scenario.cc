@@ -217,6 +217,8 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "noise relative to full scale"),
       TS_FIELD(Scenario, "gpr.antenna_height_m", kDouble, gpr.antenna_height_m, Between(0.0, 0.5),
                "m", "air gap between antenna and deck"),
+      TS_FIELD(Scenario, "gpr.tx_rx_offset_m", kDouble, gpr.tx_rx_offset_m, Between(0.0, 0.5),
+               "m", "transmitter-receiver spacing along the direction of travel"),
       TS_FIELD(Scenario, "gpr.time_zero_ns", kDouble, gpr.time_zero_ns, NonNegative(), "ns",
                "time of the direct wave in the window"),
       TS_FIELD(Scenario, "gpr.bits", kInt, gpr.bits, Between(8, 32), "",

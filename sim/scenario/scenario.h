@@ -117,6 +117,7 @@ struct GprConfig {
   double center_freq_ghz = 1.6;    // antenna centre frequency (Ricker wavelet)
   double noise_sigma = 0.003;      // noise relative to full scale
   double antenna_height_m = 0.02;  // air gap between antenna and deck
+  double tx_rx_offset_m = 0.03;    // transmitter-receiver spacing along the direction of travel
   double time_zero_ns = 0.8;       // time of the direct wave within the window
   int bits = 16;                   // sample depth of the DZT (8, 16 or 32)
   double ringing = 0.0;            // antenna ringing, relative to the direct wave

@@ -60,9 +60,27 @@ TEST(Dzt, ReadsTheRealSir3000File) {
   EXPECT_FLOAT_EQ(h.rhf_spm, 50.0f);
   EXPECT_EQ(f->scans(), 1040);
   EXPECT_EQ(h.rh_antname, "400MHz");
+  EXPECT_DOUBLE_EQ(DztAntennaFrequencyGhz(h), 0.4);
   std::vector<int> every_100;
   for (int s = 0; s < 1040; s += 100) every_100.push_back(s);
   EXPECT_EQ(f->marks, every_100);
+}
+
+TEST(Dzt, AntennaFrequencyFromTheAntennaName) {
+  const auto ghz = [](const std::string& name) {
+    DztHeader h;
+    h.rh_antname = name;
+    return DztAntennaFrequencyGhz(h);
+  };
+  EXPECT_DOUBLE_EQ(ghz("1600MHz"), 1.6);
+  EXPECT_DOUBLE_EQ(ghz("900 mhz"), 0.9);
+  EXPECT_DOUBLE_EQ(ghz("2.6GHz"), 2.6);
+  EXPECT_DOUBLE_EQ(ghz("270"), 0.27);
+  EXPECT_EQ(ghz("5100"), 0.0);  // a GSSI model number
+  EXPECT_EQ(ghz(""), 0.0);
+  EXPECT_EQ(ghz("SIR"), 0.0);
+  EXPECT_EQ(ghz("-400MHz"), 0.0);
+  EXPECT_EQ(ghz("400 furlongs"), 0.0);
 }
 
 TEST(Dzt, RealFileRoundTripsThroughTheWriter) {

@@ -19,6 +19,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
   rig.landmarks.checker_cell_m = 0.04;
   rig.encoder_scale_sigma = 0.003;
+  rig.gpr_antenna = GprAntenna{0.05, 0.04, 0.9};
   const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
   ASSERT_TRUE(WriteTextFile(path, FormatRig(rig)).ok());
   Expected<Rig> back = ReadRig(path);
@@ -30,6 +31,10 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   EXPECT_EQ(back->landmarks.checker_cell_m, 0.04);
   EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
   EXPECT_EQ(back->encoder_scale_sigma, 0.003);
+  ASSERT_TRUE(back->gpr_antenna.has_value());
+  EXPECT_EQ(back->gpr_antenna->height_m, 0.05);
+  EXPECT_EQ(back->gpr_antenna->tx_rx_offset_m, 0.04);
+  EXPECT_EQ(back->gpr_antenna->center_freq_ghz, 0.9);
 }
 
 // The wheel's calibration is optional (a field rig.yaml may not say it).
@@ -46,6 +51,29 @@ TEST(Rig, EncoderScaleSigmaIsOptionalAndChecked) {
             std::string::npos);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigmas: 0.1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("unknown key"), std::string::npos);
+}
+
+// The antenna's geometry is optional too; given, it is checked.
+TEST(Rig, GprAntennaIsOptionalAndChecked) {
+  const std::string base =
+      "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n"
+      "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
+      "0.05\n  dot_diameter_m: 0.01\n";
+  const fs::path path = fs::temp_directory_path() / "trisense_rig_gpr.yaml";
+  ASSERT_TRUE(WriteTextFile(path, base).ok());
+  EXPECT_FALSE(ReadRig(path).value().gpr_antenna.has_value());
+  ASSERT_TRUE(
+      WriteTextFile(path, base + "gpr:\n  antenna_height_m: 0.02\n  tx_rx_offset_m: 0.03\n").ok());
+  const Rig rig = ReadRig(path).value();
+  ASSERT_TRUE(rig.gpr_antenna.has_value());
+  EXPECT_EQ(rig.gpr_antenna->center_freq_ghz, 0.0);  // the DZT header's
+  ASSERT_TRUE(WriteTextFile(path, base + "gpr:\n  antenna_height_m: 0.02\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find("tx_rx_offset_m"), std::string::npos);
+  ASSERT_TRUE(
+      WriteTextFile(path, base + "gpr:\n  antenna_height_m: 2\n  tx_rx_offset_m: 0.03\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find("gpr.antenna_height_m: must be in [0, 1]"),
+            std::string::npos)
+      << ReadRig(path).status().message();
 }
 
 TEST(Rig, NonUnitQuaternionIsRejected) {

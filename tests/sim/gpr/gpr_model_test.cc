@@ -77,8 +77,7 @@ TEST(GprModel, PlateShareRampsOverTheEdge) {
     previous = share;
   }
   EXPECT_NEAR(
-      m.PlateShare(
-          {0.7 - GprCalibration().edge_growth_per_wavelength * kSpeedOfLightMPerNs / 1.6, 0.0}),
+      m.PlateShare({0.7 - GprCalibration().edge_growth_per_offset * u.s.gpr.tx_rx_offset_m, 0.0}),
       0.5, 1e-6);
 }
 

@@ -108,48 +108,60 @@ Findings Measure(const BScan& b) {
   return f;
 }
 
-BScan LoadReference(nlohmann::json* meta) {
-  std::ifstream mf(kDir / "meta.json");
+std::vector<std::vector<double>> ReadTraces(const fs::path& file, int traces, int samples) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<float> raw(static_cast<size_t>(traces) * samples);
+  in.read(reinterpret_cast<char*>(raw.data()),
+          static_cast<std::streamsize>(raw.size() * sizeof(float)));
+  EXPECT_TRUE(in.good()) << file;
+  std::vector<std::vector<double>> out;
+  for (int i = 0; i < traces; ++i)
+    out.emplace_back(raw.begin() + i * samples, raw.begin() + (i + 1) * samples);
+  return out;
+}
+
+BScan LoadReference(const std::string& meta_file, const std::string& bscan_file,
+                    nlohmann::json* meta) {
+  std::ifstream mf(kDir / meta_file);
   *meta = nlohmann::json::parse(mf);
   BScan b;
   b.dt_ns = (*meta)["dt_ps"].get<double>() / 1000.0;
   b.t0_ns = (*meta)["t0_ns"].get<double>();
   b.x_m = (*meta)["x_mid_m"].get<std::vector<double>>();
-  const int traces = (*meta)["n_traces"].get<int>();
-  const int samples = (*meta)["n_samples"].get<int>();
-  std::ifstream in(kDir / "plate_rebar_bscan.f32", std::ios::binary);
-  std::vector<float> raw(static_cast<size_t>(traces) * samples);
-  in.read(reinterpret_cast<char*>(raw.data()),
-          static_cast<std::streamsize>(raw.size() * sizeof(float)));
-  EXPECT_TRUE(in.good());
-  for (int i = 0; i < traces; ++i)
-    b.traces.emplace_back(raw.begin() + i * samples, raw.begin() + (i + 1) * samples);
+  b.traces = ReadTraces(kDir / bscan_file, (*meta)["n_traces"].get<int>(),
+                        (*meta)["n_samples"].get<int>());
   return b;
 }
 
-// The fast model set to the reference geometry; `with_plate` false removes the plate.
+// The fast model set to a reference geometry; `with_plate` false removes the
+// plate; the rebar only where the geometry has one.
 BScan Model(const nlohmann::json& meta, bool with_plate, const GprCalibration& cal = {}) {
+  const nlohmann::json& g = meta["geometry"];
   Scenario s;
   s.deck.length_m = 2.0;
   s.deck.width_m = 8.0;
-  s.deck.eps_r = meta["geometry"]["eps_r"].get<double>();
-  s.deck.conductivity_s_per_m = meta["geometry"]["sigma_S_per_m"].get<double>();
+  s.deck.eps_r = g["eps_r"].get<double>();
+  s.deck.conductivity_s_per_m = g["sigma_S_per_m"].get<double>();
   s.deck.slab_thickness_m = 1.0;  // the reference is a half-space
-  const auto plate_x = meta["geometry"]["plate_x_m"].get<std::vector<double>>();
+  const auto plate_x = g["plate_x_m"].get<std::vector<double>>();
   if (with_plate) {
     // 2D: a plate long across the scan line.
     s.landmarks.push_back({0.5 * (plate_x[0] + plate_x[1]), 0.0, 0.0, plate_x[1] - plate_x[0], 6.0,
-                           meta["geometry"]["plate_thickness_m"].get<double>()});
+                           g["plate_thickness_m"].get<double>()});
   }
-  const double radius = meta["geometry"]["rebar_radius_m"].get<double>();
-  const World world(
-      s, {{false, meta["geometry"]["rebar_x_m"].get<double>(),
-           meta["geometry"]["rebar_centre_depth_m"].get<double>() - radius, 2.0 * radius}});
+  std::vector<RebarBar> rebar;
+  if (g.contains("rebar_x_m")) {
+    const double radius = g["rebar_radius_m"].get<double>();
+    rebar.push_back({false, g["rebar_x_m"].get<double>(),
+                     g["rebar_centre_depth_m"].get<double>() - radius, 2.0 * radius});
+  }
+  const World world(s, rebar);
   s.gpr.samples = meta["n_samples"].get<int>();
   s.gpr.range_ns = s.gpr.samples * meta["dt_ps"].get<double>() / 1000.0;
   s.gpr.time_zero_ns = meta["t0_ns"].get<double>();
-  s.gpr.center_freq_ghz = meta["geometry"]["center_freq_ghz"].get<double>();
-  s.gpr.antenna_height_m = meta["geometry"]["antenna_height_m"].get<double>();
+  s.gpr.center_freq_ghz = g["center_freq_ghz"].get<double>();
+  s.gpr.antenna_height_m = g["antenna_height_m"].get<double>();
+  s.gpr.tx_rx_offset_m = g["tx_rx_offset_m"].get<double>();
   const GprModel model(s.gpr, world, cal);
   BScan b;
   b.dt_ns = model.sample_interval_ns();
@@ -167,7 +179,7 @@ class GprmaxReference : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(kDir / "meta.json")) << "../shared/data/gprmax is part of every checkout";
-    reference_ = LoadReference(&meta_);
+    reference_ = LoadReference("meta.json", "plate_rebar_bscan.f32", &meta_);
   }
   nlohmann::json meta_;
   BScan reference_;
@@ -257,6 +269,74 @@ TEST_F(GprmaxReference, PlateShadowsTheRebar) {
   std::printf("rebar energy under the plate / without the plate: %.3f\n", ratio);
   EXPECT_GT(ratio, 0.05);
   EXPECT_LT(ratio, 0.18);
+}
+
+// The second geometry: 0.9 GHz, antenna 50 mm up, eps_r 5.5, Tx-Rx 50 mm,
+// 61 traces across one edge of a 200 mm plate (plate200_meta.json), measured
+// as its findings are: the early-time energy (window t_p -/+ 1/f_c after t0,
+// t_p the peak of the mean on-plate difference from the bare deck's trace),
+// over its mean 50-150 mm inside the edge.
+struct EdgeFindings {
+  double edge50_outside_mm, ramp_width_m;
+};
+
+EdgeFindings MeasureEdge(const BScan& b, const std::vector<double>& bare, double edge_x_m,
+                         double freq_ghz) {
+  const auto inside = [&](size_t i) {
+    return b.x_m[i] >= edge_x_m + 0.05 - 1e-9 && b.x_m[i] <= edge_x_m + 0.15 + 1e-9;
+  };
+  std::vector<double> mean_diff(bare.size(), 0.0);
+  for (size_t i = 0; i < b.x_m.size(); ++i) {
+    if (!inside(i)) continue;
+    for (size_t k = 0; k < bare.size(); ++k) mean_diff[k] += b.traces[i][k] - bare[k];
+  }
+  const int k0 = static_cast<int>(b.t0_ns / b.dt_ns);
+  int kp = k0;
+  for (int k = k0; k < static_cast<int>(bare.size()); ++k) {
+    if (std::abs(mean_diff[k]) > std::abs(mean_diff[kp])) kp = k;
+  }
+  const int half = static_cast<int>(1.0 / freq_ghz / b.dt_ns);
+  std::vector<double> energy;
+  double level = 0.0;
+  int on = 0;
+  for (size_t i = 0; i < b.x_m.size(); ++i) {
+    double e = 0.0;
+    for (int k = kp - half; k <= kp + half; ++k) e += std::pow(b.traces[i][k] - bare[k], 2);
+    energy.push_back(e);
+    if (inside(i)) level += e, ++on;
+  }
+  level /= on;
+  EdgeFindings f;
+  f.edge50_outside_mm = 1000.0 * (edge_x_m - Crossing(b, energy, 0.5 * level, true));
+  f.ramp_width_m =
+      Crossing(b, energy, 0.9 * level, true) - Crossing(b, energy, 0.1 * level, true);
+  return f;
+}
+
+TEST(GprmaxReferenceEdge, FastModelMatchesTheSecondGeometry) {
+  nlohmann::json meta;
+  const BScan reference = LoadReference("plate200_meta.json", "plate200_edge_bscan.f32", &meta);
+  const double edge = meta["geometry"]["plate_x_m"][0].get<double>();
+  const double freq = meta["geometry"]["center_freq_ghz"].get<double>();
+  const std::vector<double> bare =
+      ReadTraces(kDir / "plate200_bare_mean.f32", 1, meta["n_samples"].get<int>())[0];
+  const EdgeFindings ref = MeasureEdge(reference, bare, edge, freq);
+  const auto& findings = meta["findings"];
+  // Our measurement reproduces the reference's own findings.
+  EXPECT_NEAR(ref.edge50_outside_mm,
+              findings["plate_bar_energy_50pct_offset_outside_mm"].get<double>(), 0.5);
+  EXPECT_NEAR(ref.ramp_width_m, findings["plate_bar_energy_10_90pct_ramp_width_m"].get<double>(),
+              0.002);
+  const BScan fast = Model(meta, true);
+  const EdgeFindings model = MeasureEdge(fast, Model(meta, false).traces[0], edge, freq);
+  std::printf("                      reference   fast model\n");
+  std::printf("50%% energy outside mm  %6.2f      %6.2f\n", ref.edge50_outside_mm,
+              model.edge50_outside_mm);
+  std::printf("10-90%% ramp, m        %.4f      %.4f\n", ref.ramp_width_m, model.ramp_width_m);
+  // The same bounds as at 1.6 GHz for the crossing; the ramp, which the
+  // wavelength alone would make 78 mm, within 10 %.
+  EXPECT_NEAR(model.edge50_outside_mm, ref.edge50_outside_mm, 2.0);
+  EXPECT_NEAR(model.ramp_width_m, ref.ramp_width_m, 0.1 * ref.ramp_width_m);
 }
 
 }  // namespace
