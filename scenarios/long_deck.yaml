@@ -1,5 +1,9 @@
 # A 32 m deck with six plates, surveyed in two passes: scale drift and map
 # reuse over a long span.
+# Field-like by default: calibration as a crew gets it, a consumer camera's
+# timing and exposure, shadow, stains, worn plates, GPR clutter (each key in
+# scenarios/README.md, "Field-like nuisance"). scenarios/ideal.yaml is the
+# paper's survey in the idealised world.
 seed: 1
 deck:
   length_m: 32.0
@@ -7,6 +11,10 @@ deck:
   texture:
     joint_spacing_m: 8.0
     crack_count: 24
+  eps_r_sigma: 0.05            # permittivity along the deck: moisture and chlorides
+  texture:
+    wet_fraction: 0.05          # damp patches
+    patch_count: 2              # repairs of a different mix
 landmarks:
   - {x_m: 3.0, y_m: 0.02, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
   - {x_m: 8.0, y_m: 0.02, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
@@ -25,8 +33,25 @@ trajectory:
 camera:
   fps: 5.0
   height_m: 1.2
+  calib_error_px: 0.3          # a checkerboard calibration: fx, fy, cx, cy to 0.3 px
+  calib_error_k1: 0.005
+  timestamp_jitter_s: 0.002    # a USB camera's host timestamps
+  dropped_frame_rate: 0.01
+  exposure_s: 0.005            # 1/200 s: 2-2.5 mm of motion blur at the cart's speed
+  gain_jitter: 0.03            # auto exposure
+  vignetting: 0.2
 encoder:
   scale_error: 0.005
   slip_rate_per_m: 0.1
   slip_max_m: 0.015
   turn_slip_factor: 6.0
+gpr:
+  ringing: 0.1
+  clutter: 0.3                 # aggregate and voids
+rig:
+  calib_error_m: 0.003         # a mirror-based camera-GPR calibration: 3 mm, 0.3 deg
+  calib_error_deg: 0.3
+lighting:
+  cart_shadow: 0.6             # the cart's and mast's shadow, sun at 60 deg
+landmarks.wear: 0.2             # plates a season on the deck
+landmarks.glare: 0.05

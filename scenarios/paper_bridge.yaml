@@ -3,12 +3,20 @@
 # from the first to the last edge of the first pass is about 4.07 m, as in
 # Table I (e_max = 0.0816 m = 2 % of it). Camera 1.2 m above the deck looking
 # down, the GPR origin under it 3 cm ahead; SIR-3000 settings of section V.
+# Field-like by default: calibration as a crew gets it, a consumer camera's
+# timing and exposure, shadow, stains, worn plates, GPR clutter (each key in
+# scenarios/README.md, "Field-like nuisance"). scenarios/ideal.yaml is the
+# same survey in the idealised world.
 seed: 1
 deck:
   length_m: 8.0
   width_m: 3.6
   eps_r: 7.0
   slab_thickness_m: 0.2
+  eps_r_sigma: 0.05            # permittivity along the deck: moisture and chlorides
+  texture:
+    wet_fraction: 0.05          # damp patches
+    patch_count: 2              # repairs of a different mix
 landmarks:
   - {x_m: 2.0, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
   - {x_m: 5.47, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
@@ -34,6 +42,13 @@ camera:
   noise_sigma: 2.0
   k1: -0.05
   k2: 0.01
+  calib_error_px: 0.3          # a checkerboard calibration: fx, fy, cx, cy to 0.3 px
+  calib_error_k1: 0.005
+  timestamp_jitter_s: 0.002    # a USB camera's host timestamps
+  dropped_frame_rate: 0.01
+  exposure_s: 0.005            # 1/200 s: 2-2.5 mm of motion blur at the cart's speed
+  gain_jitter: 0.03            # auto exposure
+  vignetting: 0.2
 encoder:
   pulses_per_m: 1785
   scale_error: 0.005
@@ -47,9 +62,17 @@ gpr:
   center_freq_ghz: 1.6
   noise_sigma: 0.003
   antenna_height_m: 0.02
+  ringing: 0.1
+  clutter: 0.3                 # aggregate and voids
 rig:
   gpr_offset_x_m: 0.03
   gpr_offset_y_m: 0.0
+  calib_error_m: 0.003         # a mirror-based camera-GPR calibration: 3 mm, 0.3 deg
+  calib_error_deg: 0.3
+lighting:
+  cart_shadow: 0.6             # the cart's and mast's shadow, sun at 60 deg
+landmarks.wear: 0.2             # plates a season on the deck
+landmarks.glare: 0.05
 fusion:
   use_plate_size: false
 # What `trisense gate` holds a study of this scenario at its shipped settings

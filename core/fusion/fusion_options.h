@@ -31,6 +31,11 @@ struct FusionOptions {
       40;                     // reprojections a non-keyframe brings to C (keyframes bring all)
   int max_resync_rounds = 3;  // re-sync and re-optimise at most this many times
   double resync_tolerance_scans = 0.1;  // stop when no frame's scan moves more than this
+  // The fused track between consecutive TSSMs may disagree with the encoder
+  // by this share of the encoder's distance, or by min_tolerance_m if more;
+  // more fails the run (its scale is lost).
+  double plausibility_max_disagreement = 0.1;
+  double plausibility_min_tolerance_m = 0.05;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -49,6 +54,11 @@ struct FusionOptions {
     v({"optimize.resync_tolerance_scans", "scans", "re-sync stops when no frame moves more", 0.0,
        1e6},
       o.resync_tolerance_scans);
+    v({"plausibility.max_disagreement", "",
+       "largest share by which the track between TSSMs may differ from the encoder", 0.001, 10},
+      o.plausibility_max_disagreement);
+    v({"plausibility.min_tolerance_m", "m", "but never less than this", 0.0, 100},
+      o.plausibility_min_tolerance_m);
   }
   Status Check() const { return CheckOptions(*this); }
 };

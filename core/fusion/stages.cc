@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/fusion/fused_outputs.h"
 #include "core/georef/georef.h"
@@ -419,13 +420,64 @@ Expected<std::string> GeorefStage(Run& r) {
   return std::string();
 }
 
+// plausibility: the fused track against the encoder between consecutive
+// TSSMs. The encoder errs over a segment by its scale error and a few slips;
+// a track that disagrees by far more has lost its scale or its shape (a VO
+// that jumped across a gap, a crossing matched to the wrong bar), and the
+// run fails saying where, rather than report a distance no one should trust.
+// Between the two edges of one plate the cart runs straight, so there the
+// straight distance must agree too (a track folded back keeps its length).
+// The fused files stay for inspection.
+Expected<std::string> PlausibilityStage(Run& r) {
+  const State& s = r.s;
+  const FusionOptions& o = r.options;
+  const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
+  json segments = json::array();
+  std::string reason;
+  double worst = 0.0;
+  const auto check = [&](const Tssm& a, const Tssm& b, double fused_m, const char* what) {
+    const double encoder_m = b.l_m - a.l_m;
+    const double off = std::abs(fused_m - encoder_m);
+    worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
+    if (off <= std::max(o.plausibility_min_tolerance_m,
+                        o.plausibility_max_disagreement * encoder_m) ||
+        !reason.empty())
+      return;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the fused track and the encoder disagree between TSSMs %d and %d: %.3f m %s, "
+                  "%.3f m of encoder",
+                  a.p, b.p, fused_m, what, encoder_m);
+    reason = text;
+  };
+  for (size_t i = 1; i < s.tssms.size(); ++i) {
+    const Tssm& a = s.tssms[i - 1];
+    const Tssm& b = s.tssms[i];
+    // The encoder counts kappa of its metres for each metre of track.
+    const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.alpha,
+                                                 b.crossing.k, b.crossing.alpha);
+    check(a, b, track_m, "of track");
+    json segment = {{"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m},
+                    {"encoder_m", b.l_m - a.l_m}};
+    if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
+      const double straight_m = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
+      check(a, b, straight_m, "straight across the plate");
+      segment["straight_m"] = straight_m;
+    }
+    segments.push_back(segment);
+  }
+  r.stages["plausibility"] = {{"segments", segments}, {"worst_disagreement", worst}};
+  return reason;
+}
+
 const FusionStage kStages[] = {{"vo", VoStage},
                                {"gpr_events", GprEventsStage},
                                {"image_edges", ImageEdgesStage},
                                {"correspondence", CorrespondenceStage},
                                {"scale", ScaleStage},
                                {"optimize", OptimizeStage},
-                               {"georef", GeorefStage}};
+                               {"georef", GeorefStage},
+                               {"plausibility", PlausibilityStage}};
 
 }  // namespace
 

@@ -30,15 +30,18 @@ double Crossing(const std::vector<double>& e, double level, int from, int to) {
 // Early-time energy of each scan against the background trace: per sample,
 // the median over a running window of +-half scans, leaving out the scans
 // marked in `skip` (unless too few would be left), evaluated every `stride`
-// scans and held in between.
+// scans and held in between. `reference` gets the median energy of the
+// background trace itself (direct wave and deck surface): the scale a
+// plate's change of the early-time trace is measured on.
 std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half,
-                                const std::vector<char>& skip) {
+                                const std::vector<char>& skip, double* reference) {
   const int n = b.scans;
   const int stride = std::max(1, half / 20);
   std::vector<double> energy(n, 0.0);
   std::vector<double> background(k1 - k0 + 1);
   std::vector<int> rows;
   std::vector<double> column;
+  std::vector<double> background_energy;
   for (int c = 0; c < n; c += stride) {
     const int lo = std::max(0, c - half), hi = std::min(n - 1, c + half);
     const int every = std::max(1, (hi - lo) / 200);
@@ -55,18 +58,25 @@ std::vector<double> EarlyEnergy(const Bscan& b, int k0, int k1, int half,
       for (int j : rows) column.push_back(b.At(j, k));
       background[k - k0] = Median(column);
     }
+    double e_background = 0.0;
+    for (double v : background) e_background += v * v;
+    background_energy.push_back(e_background);
     for (int j = c; j < std::min(n, c + stride); ++j) {
       double e = 0.0;
       for (int k = k0; k <= k1; ++k) e += std::pow(b.At(j, k) - background[k - k0], 2);
       energy[j] = e;
     }
   }
+  *reference = Median(background_energy);
   return energy;
 }
 
 // Bars: runs above a quarter of a robust maximum, their ends where the
-// energy crosses half the bar's own level.
-std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
+// energy crosses half the bar's own level; a bar must stand above the floor
+// by min_bar_contrast of the background trace's energy (a metal plate
+// changes the early-time trace by a good share of it; a permittivity that
+// drifts along the deck or clutter, by far less).
+std::vector<PlateBar> FindBars(const std::vector<double>& energy, double reference, double spm,
                                const GprEventOptions& o, double edge_offset_m) {
   std::vector<PlateBar> bars;
   const int n = static_cast<int>(energy.size());
@@ -98,6 +108,10 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double spm,
       std::vector<double> middle(energy.begin() + j + (end - j) / 4,
                                  energy.begin() + end - (end - j) / 4 + 1);
       const double level = Median(middle);
+      if (level - floor_level < o.min_bar_contrast * reference) {
+        j = end + 1;
+        continue;
+      }
       const double half_level = floor_level + 0.5 * (level - floor_level);
       PlateBar bar;
       bar.level = level;
@@ -148,8 +162,9 @@ Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o
   // second pass leaves the scans of those bars out of the background, so it
   // is the bare deck's trace and the bars' level is even from end to end.
   std::vector<char> on_bar(b.scans, 0);
-  out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
-  out.bars = FindBars(out.energy, spm, o, edge_offset_m);
+  double reference = 0.0;
+  out.energy = EarlyEnergy(b, k0, k1, half, on_bar, &reference);
+  out.bars = FindBars(out.energy, reference, spm, o, edge_offset_m);
   const int margin = static_cast<int>(o.min_bar_m * spm);
   for (const PlateBar& bar : out.bars) {
     const int lo = std::max(0, static_cast<int>(bar.start_scan) - margin);
@@ -157,8 +172,8 @@ Expected<GprEvents> DetectPlateBars(const DztFile& dzt, const GprEventOptions& o
     for (int j = lo; j <= hi; ++j) on_bar[j] = 1;
   }
   if (!out.bars.empty()) {
-    out.energy = EarlyEnergy(b, k0, k1, half, on_bar);
-    out.bars = FindBars(out.energy, spm, o, edge_offset_m);
+    out.energy = EarlyEnergy(b, k0, k1, half, on_bar, &reference);
+    out.bars = FindBars(out.energy, reference, spm, o, edge_offset_m);
   }
   return out;
 }

@@ -762,6 +762,27 @@ Expected<Scenario> LoadScenario(const std::string& path, const std::vector<Overr
   return s;
 }
 
+Scenario Idealised(Scenario s) {
+  const Scenario d;
+  s.rig.calib_error_m = d.rig.calib_error_m;
+  s.rig.calib_error_deg = d.rig.calib_error_deg;
+  s.camera.calib_error_px = d.camera.calib_error_px;
+  s.camera.calib_error_k1 = d.camera.calib_error_k1;
+  s.camera.timestamp_jitter_s = d.camera.timestamp_jitter_s;
+  s.camera.dropped_frame_rate = d.camera.dropped_frame_rate;
+  s.camera.exposure_s = d.camera.exposure_s;
+  s.camera.gain_jitter = d.camera.gain_jitter;
+  s.camera.vignetting = d.camera.vignetting;
+  s.lighting.cart_shadow = d.lighting.cart_shadow;
+  s.deck.texture.wet_fraction = d.deck.texture.wet_fraction;
+  s.deck.texture.patch_count = d.deck.texture.patch_count;
+  s.deck.eps_r_sigma = d.deck.eps_r_sigma;
+  s.plate_finish = d.plate_finish;
+  s.gpr.ringing = d.gpr.ringing;
+  s.gpr.clutter = d.gpr.clutter;
+  return s;
+}
+
 std::string FormatScenario(const Scenario& scenario) {
   Scenario s = scenario;
   core::NestedYamlWriter yaml("# resolved scenario '" + s.name +

@@ -186,6 +186,13 @@ core::Expected<Scenario> LoadScenario(const std::string& path,
 core::Expected<Scenario> LoadScenarioText(const std::string& text, const std::string& origin,
                                           const std::vector<Override>& overrides);
 
+// The same survey in the idealised world: every field-like nuisance key
+// (scenarios/README.md, "Field-like nuisance") back at its default, off:
+// exact calibration and timing, no blur, gain change, vignetting or shadow,
+// no wet spots or patches, new plates, no GPR ringing, clutter or
+// permittivity drift. scenarios/ideal.yaml is Idealised(paper_bridge.yaml).
+Scenario Idealised(Scenario scenario);
+
 // The fully resolved scenario as YAML that LoadScenarioText reads back unchanged.
 std::string FormatScenario(const Scenario& scenario);
 

@@ -12,7 +12,7 @@ add_test(NAME eval/gate/accuracy
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/gate)
 set_tests_properties(eval/gate/accuracy PROPERTIES LABELS integration TIMEOUT 1200)
 trisense_test(NAME eval/metrics/metrics SOURCES metrics/metrics_test.cc DEPS trisense_eval_metrics trisense_core_io LABELS unit)
-trisense_test(NAME eval/viewer/exports SOURCES viewer/exports_test.cc DEPS trisense_core_io trisense_core_geometry nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME eval/viewer/exports SOURCES viewer/exports_test.cc DEPS trisense_core_io trisense_core_geometry trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 # The viewer in headless Chromium (Debian's), driven by playwright-core from
 # npm (viewer/package-lock.json pins it; installed into the build tree).
 set(viewer_test_npm ${CMAKE_CURRENT_BINARY_DIR}/viewer_npm)
@@ -24,4 +24,4 @@ add_test(NAME eval/viewer/browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_browser.sh $<TARGET_FILE:trisense>
                  ${PROJECT_SOURCE_DIR} ${viewer_test_npm}/node_modules ${PROJECT_BINARY_DIR}/viewer_test)
 set_tests_properties(eval/viewer/browser PROPERTIES LABELS integration TIMEOUT 600)
-trisense_test(NAME eval/vo_import/fusion SOURCES vo_import/import_fusion_test.cc DEPS trisense_core_vo trisense_core_io trisense_core_fusion nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME eval/vo_import/fusion SOURCES vo_import/import_fusion_test.cc DEPS trisense_core_vo trisense_core_io trisense_core_fusion trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)

@@ -1,5 +1,6 @@
-// The plates' tops found in rendered frames of straight_line, against the
-// truth: every detected corner within 1 px of the true corner projected with
+// The plates' tops found in rendered frames of straight_line in the
+// idealised world (calib.yaml is the rendering camera, so the truth projects
+// exactly), against the truth: every detected corner within 1 px of the true corner projected with
 // the true pose; every colour change on a side at a checker cell boundary;
 // and from all frames with the true poses, each plate corner triangulated
 // within 2 mm and each edge line within 2 mm of the true edge's ends.
@@ -33,7 +34,7 @@ struct Survey {
 
 const Survey& Straight() {
   static const Survey run = [] {
-    const fs::path out = sim::SimulateOnce("straight_line", "edges_straight", 0);
+    const fs::path out = sim::SimulateOnce("straight_line", "edges_straight", 0, {}, true);
     Survey r;
     r.camera = ReadCalib(out / "dataset/camera/calib.yaml").value();
     r.rig = ReadRig(out / "dataset/rig.yaml").value();

@@ -204,12 +204,12 @@ TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
   const fs::path root = testing::TempDir("run_config");
   Result r = RunCli("run " + kStraight + " --seed 3 --out " + (root / "run").string() +
                     " --set camera.width_px=320 --set camera.height_px=240"
-                    " --set fusion.optimize.beta_max=1e7 --set fusion.vo.extractor.features=900");
+                    " --set fusion.optimize.beta_max=1e7 --set fusion.vo.extractor.features=1200");
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path config = root / "run/fused/fusion_config.yaml";
   const std::string text = core::ReadTextFile(config).value();
   EXPECT_NE(text.find("  beta_max: 1e+07\n"), std::string::npos) << text;
-  EXPECT_NE(text.find("    features: 900\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("    features: 1200\n"), std::string::npos) << text;
   r = RunCli("fuse " + (root / "run/dataset").string() + " --config " + config.string() +
              " --out " + (root / "again").string());
   ASSERT_EQ(r.code, 0) << r.err;

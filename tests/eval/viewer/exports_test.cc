@@ -12,6 +12,7 @@
 #include "core/io/ply.h"
 #include "core/io/tum.h"
 #include "tests/cli_runner.h"
+#include "tests/sim/dataset/simulated.h"
 
 namespace trisense::testing {
 namespace {
@@ -22,9 +23,9 @@ class ExportsTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     run_ = new fs::path(TempDir("exports") / "run");
-    const CliResult r =
-        RunCli("run " + std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml --out " +
-               run_->string() + " --seed 57");
+    // The idealised world: an exact calibration, so the map is as flat as the deck.
+    const CliResult r = RunCli("run " + sim::IdealisedScenarioFile("straight_line") + " --out " +
+                               run_->string() + " --seed 57");
     ASSERT_EQ(r.code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete run_; }

@@ -13,6 +13,7 @@
 #include "core/io/csv.h"
 #include "core/vo/vo_dataset.h"
 #include "tests/cli_runner.h"
+#include "tests/sim/dataset/simulated.h"
 #include "tests/eval/vo_import/import_builder.h"
 
 namespace trisense::testing {
@@ -32,14 +33,16 @@ struct Outcome {
   int code = -1;
 };
 
-// Simulates straight_line for `seed` (320x240) and runs trisense's VO on it once.
+// Simulates straight_line for `seed` (320x240) in the idealised world (the
+// optimiser's properties, with an exact calibration) and runs trisense's VO
+// on it once.
 struct Survey {
   fs::path run;
   core::VoResult vo;
   explicit Survey(int seed) {
     run = TempDir("import_" + std::to_string(seed)) / "run";
-    const CliResult r = RunCli("simulate " + std::string(TRISENSE_SOURCE_DIR) +
-                               "/scenarios/straight_line.yaml --out " + run.string() + " --seed " +
+    const CliResult r = RunCli("simulate " + sim::IdealisedScenarioFile("straight_line") +
+                               " --out " + run.string() + " --seed " +
                                std::to_string(seed) +
                                " --set camera.width_px=320 --set camera.height_px=240" + kEncoder);
     EXPECT_EQ(r.code, 0) << r.err;

@@ -12,11 +12,12 @@
 namespace trisense::sim {
 namespace {
 
+// straight_line in the idealised world: each test adds the nuisance it is about.
 Scenario Straight() {
   core::Expected<Scenario> s =
       LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
                    {{"camera.width_px", "320"}, {"camera.height_px", "240"}});
-  return s.value();
+  return Idealised(s.value());
 }
 
 TEST(CameraRenderer, BytesDoNotDependOnTheThreadCount) {

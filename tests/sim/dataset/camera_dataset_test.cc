@@ -46,8 +46,9 @@ Dataset Read(const fs::path& out) {
   return d;
 }
 
+// The idealised world: exact timestamps, every frame.
 TEST(CameraDataset, FilesAgreeWithEachOther) {
-  const fs::path out = SimulateOnce("straight_line", "straight", 2);
+  const fs::path out = SimulateOnce("straight_line", "straight_ideal", 2, {}, true);
   const Dataset d = Read(out);
   ASSERT_EQ(d.frames.size(), d.poses.size());
   ASSERT_GT(d.frames.size(), 20u);
@@ -111,11 +112,12 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> FitLine(const std::vector<Eigen::Vec
 // is measured from the ray caster's plate-top coverage at 8 x 8 samples per
 // pixel: lines through the half-coverage points of the plate's two sides,
 // intersected. The PNG itself is then checked on both sides of each corner.
+// The idealised world: calib.yaml is the rendering camera, no blur or shadow.
 TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
-  const fs::path out = SimulateOnce("straight_line", "straight", 2);
+  const fs::path out = SimulateOnce("straight_line", "straight_ideal", 2, {}, true);
   const Dataset d = Read(out);
-  const Scenario scenario =
-      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", {}).value();
+  const Scenario scenario = Idealised(
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", {}).value());
   const World world(scenario);
   const CameraRenderer fine(world, d.camera, 8);
   int checked = 0;
@@ -168,8 +170,10 @@ TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
   std::cout << "checked " << checked << " corners, worst error " << worst << " px\n";
 }
 
-// OpenCV's ORB with default settings (at most 500) finds at least 450
-// keypoints on every frame, with keypoints in every cell of a 4 x 4 grid.
+// The deck's texture: OpenCV's ORB with default settings (at most 500) finds
+// at least 450 keypoints on every frame of the idealised world, with
+// keypoints in every cell of a 4 x 4 grid. (The field-like world has smooth
+// repair patches and the cart's shadow, where a cell may rightly have none.)
 // ORB keeps its 500 best over the whole image and shuns the borders (31 px
 // and more on coarse levels), so corner cells hold about 20 on average and
 // the centre cells about 50.
@@ -201,11 +205,11 @@ void ExpectOrbEverywhere(const fs::path& out) {
 }
 
 TEST(CameraDataset, OrbFindsKeypointsEverywhereOnStraightLine) {
-  ExpectOrbEverywhere(SimulateOnce("straight_line", "straight", 2));
+  ExpectOrbEverywhere(SimulateOnce("straight_line", "straight_ideal", 2, {}, true));
 }
 
 TEST(CameraDataset, OrbFindsKeypointsEverywhereOnPaperBridge) {
-  ExpectOrbEverywhere(SimulateOnce("paper_bridge", "paper", 0));
+  ExpectOrbEverywhere(SimulateOnce("paper_bridge", "paper_ideal", 0, {}, true));
 }
 
 TEST(CameraDataset, SameSeedGivesIdenticalPngsForAnyThreadCount) {

@@ -19,13 +19,15 @@ struct Pair {
 };
 
 Pair RenderBoth(double path_length_m) {
-  core::Expected<Scenario> s =
+  // The idealised world: the rasteriser draws no shadow, blur or vignetting.
+  core::Expected<Scenario> loaded =
       LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
                    {{"camera.k1", "0"}, {"camera.k2", "0"}});
-  const World world(*s);
-  const CartMotion motion(*s);
+  const Scenario s = Idealised(loaded.value());
+  const World world(s);
+  const CartMotion motion(s);
   Pair p;
-  p.camera = ScenarioCamera(*s);
+  p.camera = ScenarioCamera(s);
   const core::Rigid3d pose = motion.DeckFromCamera(motion.TimeAtPathLength(path_length_m));
   const CameraRenderer embree(world, p.camera, 4);
   OsmesaRasterizer osmesa(world, p.camera, 4);

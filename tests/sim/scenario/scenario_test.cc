@@ -34,6 +34,28 @@ TEST(Scenario, MinimalScenarioTakesTheDefaults) {
   EXPECT_DOUBLE_EQ(s->landmarks[0].thickness_m, LandmarkConfig().thickness_m);
 }
 
+// scenarios/ideal.yaml is the field-like default's survey with every
+// nuisance key off, and the shipped scenarios are field-like.
+TEST(Scenario, IdealIsTheDefaultSurveyWithoutTheNuisance) {
+  const std::string dir = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/";
+  Scenario field = LoadScenario(dir + "paper_bridge.yaml", {}).value();
+  Scenario ideal = LoadScenario(dir + "ideal.yaml", {}).value();
+  EXPECT_GT(field.rig.calib_error_m, 0.0);
+  EXPECT_GT(field.camera.exposure_s, 0.0);
+  EXPECT_GT(field.gpr.clutter, 0.0);
+  field.gates.clear();  // each is gated on its own studies
+  ideal.gates.clear();
+  const auto body = [](const std::string& text) { return text.substr(text.find('\n')); };
+  EXPECT_EQ(body(FormatScenario(Idealised(field))), body(FormatScenario(ideal)));
+  EXPECT_NE(FormatScenario(field), FormatScenario(ideal));
+  for (const char* name : {"straight_line", "long_deck"}) {
+    const Scenario s = LoadScenario(dir + name + ".yaml", {}).value();
+    EXPECT_EQ(s.camera.calib_error_px, field.camera.calib_error_px) << name;
+    EXPECT_EQ(s.plate_finish.wear, field.plate_finish.wear) << name;
+    EXPECT_EQ(s.gpr.ringing, field.gpr.ringing) << name;
+  }
+}
+
 TEST(Scenario, UnknownKeyNamesFileLineAndSuggests) {
   const std::string msg = ErrorOf(kPlates + "camera:\n  fsp: 10\n");
   EXPECT_NE(msg.find("test.yaml:4: camera.fsp: unknown key"), std::string::npos) << msg;

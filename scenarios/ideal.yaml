@@ -1,0 +1,68 @@
+# The paper's bridge-deck procedure (Chou et al., Fig. 2): two metal plates,
+# three passes over both joined by U-turns, twelve edge crossings. The span
+# from the first to the last edge of the first pass is about 4.07 m, as in
+# Table I (e_max = 0.0816 m = 2 % of it). Camera 1.2 m above the deck looking
+# down, the GPR origin under it 3 cm ahead; SIR-3000 settings of section V.
+# The idealised world, for regression and comparison: exact calibration, no
+# blur, no dropped frames, no shadow, new plates, no GPR clutter (the
+# nuisance keys at their defaults). paper_bridge.yaml is the same survey,
+# field-like.
+seed: 1
+deck:
+  length_m: 8.0
+  width_m: 3.6
+  eps_r: 7.0
+  slab_thickness_m: 0.2
+landmarks:
+  - {x_m: 2.0, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
+  - {x_m: 5.47, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
+trajectory:
+  passes: 3
+  speed_mps: 0.4
+  start_x_m: 0.8
+  end_x_m: 7.0
+  line_y_m: 0.0
+  pass_spacing_m: 0.04
+  turn_radius_m: 0.5
+  turn_speed_factor: 0.7
+  speed_jitter: 0.08
+  lateral_wander_m: 0.025
+  wander_wavelength_m: 1.2
+  tilt_jitter_deg: 0.3
+camera:
+  width_px: 640
+  height_px: 480
+  hfov_deg: 60.0
+  fps: 5.0
+  height_m: 1.2
+  noise_sigma: 2.0
+  k1: -0.05
+  k2: 0.01
+encoder:
+  pulses_per_m: 1785
+  scale_error: 0.005
+  slip_rate_per_m: 0.1
+  slip_max_m: 0.015
+  turn_slip_factor: 6.0
+gpr:
+  scans_per_m: 390
+  samples: 1024
+  range_ns: 8.0
+  center_freq_ghz: 1.6
+  noise_sigma: 0.003
+  antenna_height_m: 0.02
+rig:
+  gpr_offset_x_m: 0.03
+  gpr_offset_y_m: 0.0
+fusion:
+  use_plate_size: false
+# What `trisense gate` holds a study of this scenario at its shipped settings
+# to (the CI accuracy gate, tests/eval/gate/accuracy_gate.sh; margins in
+# scenarios/README.md).
+gates:
+  e_tri_pct.median: {max: 0.65}
+  e_tri_pct.p95: {max: 1.0}
+  success_rate: {min: 0.99}
+  ate_gpr_m.rmse.median: {max: 0.02}
+  tssm_error_mm.median.median: {max: 15}
+  sync_error_mm.median.median: {max: 3}
