@@ -347,7 +347,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     return Status::Error((fused_dir / "gpr_scans.csv").string() +
                          ": fewer than three posed scans to align on");
   const core::Sim3d to_deck = core::AlignUmeyama(a, b, false);
-  Expected<core::CsvTable> tscans = core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m"});
+  Expected<core::CsvTable> tscans =
+      core::CsvTable::Read(truth_dir / "gpr_scans.csv", {"j", "l_m", "x_m", "y_m"});
   if (!tscans.ok()) return tscans.status();
   // Every scan (DESIGN.md section 5), aligned on the posed ones.
   std::vector<double> gpr_err;
@@ -423,6 +424,14 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
                                    Eigen::Vector3d(tr[0], tr[1], tr[2]));
   const double spm =
       *tscans->Double(tscans->rows() - 1, "j") / *tscans->Double(tscans->rows() - 1, "l_m");
+  // Every scan's true position (not only the posed ones: index j is scan j).
+  std::vector<Eigen::Vector3d> true_scans;
+  for (size_t r = 0; r < tscans->rows(); ++r) {
+    Expected<double> x = tscans->Double(r, "x_m"), y = tscans->Double(r, "y_m");
+    if (!x.ok()) return x.status();
+    if (!y.ok()) return y.status();
+    true_scans.emplace_back(*x, *y, 0.0);
+  }
   const std::vector<double> frame_scans = (*fusion)["frame_scans"].get<std::vector<double>>();
   const std::vector<int> frame_index = (*fusion)["frame_index"].get<std::vector<int>>();
   std::vector<double> sync_err;
@@ -436,8 +445,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     const size_t reach = static_cast<size_t>(spm);
     size_t best = cursor;
     double best_d = 1e18;
-    for (size_t j = cursor; j < b.size() && j < cursor + reach; ++j) {
-      const double d = (b[j] - g).head<2>().squaredNorm();
+    for (size_t j = cursor; j < true_scans.size() && j < cursor + reach; ++j) {
+      const double d = (true_scans[j] - g).head<2>().squaredNorm();
       if (d < best_d) {
         best_d = d;
         best = j;
@@ -446,10 +455,10 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     cursor = best;
     // Sub-scan: project onto the segment towards the neighbour.
     double fraction = 0.0;
-    if (best + 1 < b.size()) {
-      const Eigen::Vector2d seg = (b[best + 1] - b[best]).head<2>();
+    if (best + 1 < true_scans.size()) {
+      const Eigen::Vector2d seg = (true_scans[best + 1] - true_scans[best]).head<2>();
       if (seg.squaredNorm() > 0)
-        fraction = std::clamp((g - b[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
+        fraction = std::clamp((g - true_scans[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
     }
     sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
   }

@@ -119,6 +119,24 @@ TEST(Metrics, ScansWithoutAPoseOfTheirOwnAreScoredApart) {
   EXPECT_NEAR(m["ate_gpr_m"]["median"].get<double>(), 0.0, 1e-6);
 }
 
+// Scans before the first posed frame (posed 0) leave the sync's figure
+// alone: each frame's scan is found among every true scan, not the posed
+// ones (it was off by the 50 unposed scans, 0.5 m, before).
+TEST(Metrics, SyncErrorIsNotShiftedByUnposedScansAtTheStart) {
+  Survey survey("unposed_start");
+  std::string fscans = "j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed\n";
+  for (int j = 0; j <= 300; ++j) {
+    const bool posed = j >= 50;
+    fscans += std::to_string(j) + "," + std::to_string(0.0101 * j) + "," +
+              std::to_string(posed ? 0.01 * j : 0.5) + ",0,0,0,0,0,1," + (posed ? "1" : "0") +
+              "\n";
+  }
+  Survey::Write(survey.fused / "gpr_scans.csv", fscans);
+  const json m = survey.Evaluate();
+  EXPECT_EQ(m["scans_unposed"], 50);
+  EXPECT_NEAR(m["sync_error_mm"]["max"].get<double>(), 0.0, 1e-6);
+}
+
 // The GPR origins 2 cm to the side of where the camera puts them, as an
 // error of the calibrated T_cam_from_gpr would: a rigid offset that the
 // SE(3)-aligned ATE removes and the first-TSSM anchor keeps.

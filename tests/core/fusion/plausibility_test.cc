@@ -1,0 +1,87 @@
+// The plausibility stage against hand-made tracks: the fused track between
+// two TSSMs of one plate agrees with the encoder (passes), folds back with
+// the right length (fails: the straight distance), or runs too long (fails:
+// the length); a disagreement within the tolerance passes.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "core/fusion/fusion_run.h"
+#include "core/fusion/stages.h"
+
+namespace trisense::core {
+namespace {
+
+// A camera track every 0.1 m of `x(k)` along W's x axis, the GPR origin at
+// the camera (identity extrinsic), and the two TSSMs of plate 0 at track
+// points 2 (entering) and 8 (leaving) with encoder readings 1.0 and 1.0 + l.
+struct Survey {
+  FusionOptions options;
+  StageProgressFn progress;
+  Run run{"dataset", options, progress, "fused"};
+
+  Survey(const std::function<double(int)>& x, double encoder_m) {
+    run.s.rig.cam_from_gpr = Rigid3d();
+    for (int k = 0; k <= 10; ++k) {
+      run.s.track.frame.push_back(k);
+      run.s.track.t_s.push_back(0.25 * k);
+      run.s.track.cam_from_world.push_back(
+          Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(-x(k), 0.0, 0.0)));
+    }
+    for (int i = 0; i < 2; ++i) {
+      Tssm t;
+      t.p = i + 1;
+      t.crossing.plate = 0;
+      t.crossing.k = i == 0 ? 2 : 8;
+      t.crossing.entering = i == 0;
+      t.crossing.gpr = Eigen::Vector3d(x(t.crossing.k), 0.0, 0.0);
+      t.l_m = 1.0 + i * encoder_m;
+      run.s.tssms.push_back(t);
+    }
+  }
+
+  std::string Check() {
+    for (const FusionStage& stage : FusionStages()) {
+      if (std::string(stage.name) == "plausibility") return stage.run(run).value();
+    }
+    ADD_FAILURE() << "no plausibility stage";
+    return "";
+  }
+};
+
+double Straight(int k) { return 0.1 * k; }
+double Folded(int k) { return k <= 5 ? 0.1 * k : 0.5 - 0.1 * (k - 5); }
+
+TEST(Plausibility, AStraightTrackThatAgreesWithTheEncoderPasses) {
+  Survey survey(Straight, 0.6);
+  EXPECT_EQ(survey.Check(), "");
+  EXPECT_LT(survey.run.stages["plausibility"]["worst_disagreement"].get<double>(), 1e-9);
+  EXPECT_NEAR(survey.run.stages["plausibility"]["segments"][0]["straight_m"].get<double>(), 0.6,
+              1e-9);
+}
+
+TEST(Plausibility, ATrackFoldedBackAcrossAPlateFails) {
+  Survey survey(Folded, 0.6);  // 0.6 m of track, as the encoder says, but 0.2 m apart
+  const std::string reason = survey.Check();
+  EXPECT_NE(reason.find("between TSSMs 1 and 2: 0.000 m straight across the plate, 0.600 m of "
+                        "encoder"),
+            std::string::npos)
+      << reason;
+}
+
+TEST(Plausibility, ATrackTwiceTheEncodersLengthFails) {
+  Survey survey(Straight, 0.3);
+  EXPECT_NE(survey.Check().find("0.600 m of track, 0.300 m of encoder"), std::string::npos);
+}
+
+TEST(Plausibility, ADisagreementWithinTheToleranceIsASlip) {
+  Survey survey(Straight, 0.56);  // 4 cm: under max(5 cm, 10 % of 0.56 m)
+  EXPECT_EQ(survey.Check(), "");
+  survey.options.plausibility_max_disagreement = 0.05;  // tighter: 4 cm is too much
+  survey.options.plausibility_min_tolerance_m = 0.01;
+  EXPECT_NE(survey.Check(), "");
+}
+
+}  // namespace
+}  // namespace trisense::core
