@@ -10,7 +10,9 @@ namespace trisense::core {
 namespace {
 
 // A contour point belongs to a side of the outline's polygon within this
-// distance of it, and further than kSideEndPx from the side's ends.
+// distance of it, and further than kSideEndPx from the side's ends (pixels of
+// a 640-px-wide image, times CameraModel::PixelScale(), as the polygon's 4 px
+// tolerance).
 constexpr double kOnSidePx = 1.5;
 constexpr double kSideEndPx = 3.0;
 
@@ -217,12 +219,13 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     // most): its hull, so that dirt or wear on an edge leaves no notch.
     std::vector<cv::Point> hull, poly;
     cv::convexHull(contour, hull);
-    cv::approxPolyDP(hull, poly, 4.0, true);
+    cv::approxPolyDP(hull, poly, 4.0 * camera.PixelScale(), true);
     if (poly.size() < 3 || poly.size() > 8) continue;
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const cv::Point& p : poly) centroid += Ideal(camera, {p.x, p.y});
     centroid /= static_cast<double>(poly.size());
     std::vector<Side> sides;
+    const double px = camera.PixelScale();
     for (size_t v = 0; v < poly.size(); ++v) {
       // Each polygon side: a line fitted to the (undistorted) contour points
       // on it, clear of its ends.
@@ -235,8 +238,8 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
       for (const cv::Point& p : contour) {
         const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - pa;
         const double t = d.dot(along);
-        if (t < kSideEndPx || t > length - kSideEndPx ||
-            std::abs(along.x() * d.y() - along.y() * d.x()) > kOnSidePx)
+        if (t < kSideEndPx * px || t > length - kSideEndPx * px ||
+            std::abs(along.x() * d.y() - along.y() * d.x()) > kOnSidePx * px)
           continue;
         ++total;
         if (on_border(p)) {

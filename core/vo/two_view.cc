@@ -110,13 +110,15 @@ Rigid3d FromCv(const cv::Mat& r, const cv::Mat& t) {
 }  // namespace
 
 std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b,
+                                                        double pixel_scale,
                                                         const TwoViewOptions& o) {
   std::vector<int> best_of_b(b.size(), -1);
   std::vector<int> dist_of_b(b.size(), 256);
+  const double radius = o.search_radius_px * pixel_scale;
   for (size_t i = 0; i < a.size(); ++i) {
     const cv::KeyPoint& kp = a.keypoints[i];
     NearestTwo nearest;
-    for (int j : b.InRadius({kp.pt.x, kp.pt.y}, o.search_radius_px, kp.octave - 1, kp.octave + 1)) {
+    for (int j : b.InRadius({kp.pt.x, kp.pt.y}, radius, kp.octave - 1, kp.octave + 1)) {
       nearest.Offer(DescriptorDistance(a.Descriptor(i), b.Descriptor(j)), j);
     }
     if (!nearest.Accept(o.max_descriptor_distance, o.ratio)) continue;
@@ -135,7 +137,7 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
 TwoViewResult InitializeTwoView(const Features& first, const Features& second,
                                 const CameraModel& camera, const TwoViewOptions& o) {
   TwoViewResult result;
-  const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, o);
+  const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, camera.PixelScale(), o);
   if (static_cast<int>(matches.size()) < o.min_matches) {
     result.reason = "too few matches (" + std::to_string(matches.size()) + ")";
     return result;

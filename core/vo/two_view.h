@@ -20,7 +20,7 @@
 namespace trisense::core {
 
 struct TwoViewOptions {
-  double search_radius_px = 120.0;   // where a feature may have moved between the views
+  double search_radius_px = 120.0;   // where a feature may have moved, per 640 px of image width
   int max_descriptor_distance = 50;  // Hamming
   double ratio = 0.9;                // best / second-best descriptor distance
   int min_matches = 100;
@@ -30,7 +30,7 @@ struct TwoViewOptions {
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
-    v({"search_radius_px", "px", "how far a feature may move between the two views", 5, 2000},
+    v({"search_radius_px", "px", "how far a feature may move between the two views (per 640 px of width)", 5, 2000},
       o.search_radius_px);
     v({"max_descriptor_distance", "", "Hamming distance of a match", 1, 256},
       o.max_descriptor_distance);
@@ -57,7 +57,9 @@ struct TwoViewResult {
 
 // Features matched between two views: best descriptor within the search radius,
 // ratio test, one-to-one.
+// `pixel_scale`: CameraModel::PixelScale(), the search radius is per 640 px.
 std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b,
+                                                        double pixel_scale,
                                                         const TwoViewOptions& o);
 
 TwoViewResult InitializeTwoView(const Features& first, const Features& second,

@@ -173,12 +173,13 @@ std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rig
   std::vector<ProjectedMatch> matches;
   std::vector<PoseObservation> obs;
   // Wide search first, then a narrow one around the refined pose.
+  const double px = camera_.PixelScale();
   for (double radius : {15.0, 6.0}) {
     ProjectionSearchOptions o;
-    o.radius_px = radius;
+    o.radius_px = radius * px;
     matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
     if (matches.size() < 10 && radius > 10.0) {
-      o.radius_px = 35.0;
+      o.radius_px = 35.0 * px;
       matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
     }
     obs.clear();

@@ -315,5 +315,22 @@ TEST(Run, PlatesNeverCrossedFailWithAReason) {
   EXPECT_EQ(ReadJson(dir / "fused/fusion.json")["status"], "failed");
 }
 
+// A 1280 x 720 camera with the same field of view: the VO's search radii and
+// the plate detector's pixel tolerances scale with the width
+// (CameraModel::PixelScale), so it works without retuning, within the
+// 640 x 480 figures (field-like straight_line, 30 trials: e_tri at most
+// 1.18 %, GPR ATE at most 0.0123 m, TSSM error median at most 10 mm).
+TEST(Run, AWiderCameraWorksWithoutRetuning) {
+  const fs::path dir = testing::TempDir("run_1280") / "run";
+  const Result r = RunCli("run " + kStraight + " --seed 12 --out " + dir.string() +
+                          " --set camera.width_px=1280 --set camera.height_px=720");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json m = ReadJson(dir / "metrics.json");
+  EXPECT_EQ(m["status"], "ok") << m["reason"];
+  EXPECT_LT(m["e_tri_pct"].get<double>(), 1.18);
+  EXPECT_LT(m["ate_gpr_m"]["rmse"].get<double>(), 0.0123);
+  EXPECT_LT(m["tssm_error_mm"]["median"].get<double>(), 10.0);
+}
+
 }  // namespace
 }  // namespace trisense::eval
