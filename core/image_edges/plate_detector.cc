@@ -11,8 +11,8 @@ namespace {
 
 // A contour point belongs to a side of the outline's polygon within this
 // distance of it, and further than kSideEndPx from the side's ends (pixels of
-// a 640-px-wide image, times CameraModel::PixelScale(), as the polygon's 4 px
-// tolerance).
+// a 640-px-wide image, times CameraModel::PixelScale() on wider ones, as the
+// polygon's 4 px tolerance; never less, as the contour is in whole pixels).
 constexpr double kOnSidePx = 1.5;
 constexpr double kSideEndPx = 3.0;
 
@@ -219,13 +219,13 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     // most): its hull, so that dirt or wear on an edge leaves no notch.
     std::vector<cv::Point> hull, poly;
     cv::convexHull(contour, hull);
-    cv::approxPolyDP(hull, poly, 4.0 * camera.PixelScale(), true);
+    cv::approxPolyDP(hull, poly, 4.0 * std::max(1.0, camera.PixelScale()), true);
     if (poly.size() < 3 || poly.size() > 8) continue;
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const cv::Point& p : poly) centroid += Ideal(camera, {p.x, p.y});
     centroid /= static_cast<double>(poly.size());
     std::vector<Side> sides;
-    const double px = camera.PixelScale();
+    const double px = std::max(1.0, camera.PixelScale());
     for (size_t v = 0; v < poly.size(); ++v) {
       // Each polygon side: a line fitted to the (undistorted) contour points
       // on it, clear of its ends.

@@ -91,7 +91,7 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
 
 int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const CameraModel& camera) {
   ProjectionSearchOptions o;
-  o.radius_px = 3.0 * camera.PixelScale();
+  o.radius_px = 3.0 * std::max(1.0, camera.PixelScale());
   o.max_distance = 50;
   o.ratio = 1.0;
   std::vector<int> candidates;

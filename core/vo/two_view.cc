@@ -137,7 +137,7 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
 TwoViewResult InitializeTwoView(const Features& first, const Features& second,
                                 const CameraModel& camera, const TwoViewOptions& o) {
   TwoViewResult result;
-  const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, camera.PixelScale(), o);
+  const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, std::max(1.0, camera.PixelScale()), o);
   if (static_cast<int>(matches.size()) < o.min_matches) {
     result.reason = "too few matches (" + std::to_string(matches.size()) + ")";
     return result;

@@ -57,7 +57,8 @@ struct TwoViewResult {
 
 // Features matched between two views: best descriptor within the search radius,
 // ratio test, one-to-one.
-// `pixel_scale`: CameraModel::PixelScale(), the search radius is per 640 px.
+// `pixel_scale`: CameraModel::PixelScale() on images wider than 640 px, else
+// 1; the search radius is per 640 px.
 std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const Features& b,
                                                         double pixel_scale,
                                                         const TwoViewOptions& o);

@@ -173,7 +173,7 @@ std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rig
   std::vector<ProjectedMatch> matches;
   std::vector<PoseObservation> obs;
   // Wide search first, then a narrow one around the refined pose.
-  const double px = camera_.PixelScale();
+  const double px = std::max(1.0, camera_.PixelScale());  // keypoints are whole pixels at most
   for (double radius : {15.0, 6.0}) {
     ProjectionSearchOptions o;
     o.radius_px = radius * px;

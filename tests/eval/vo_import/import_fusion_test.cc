@@ -96,7 +96,7 @@ TEST(ImportFusion, OptimisationStepsAndDoesNoHarmForEveryShape) {
     const Survey survey(seed);
     for (const auto& [name, shape] : shapes) {
       const Outcome o = survey.Fuse(name, shape, name == "truth");
-      ASSERT_EQ(o.code, 0) << name << " seed " << seed;
+      ASSERT_EQ(o.code, 0) << name << " seed " << seed << ": " << o.fusion.value("reason", "");
       EXPECT_TRUE(OptimisationStepped(o.fusion)) << name << " seed " << seed;
       const json& by_stage = o.metrics["e_tri_pct_by_stage"];
       scale[name].push_back(by_stage["scale"].get<double>());
