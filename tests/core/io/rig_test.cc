@@ -11,6 +11,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A rig.yaml with only what is required: identity extrinsic, a catalogue.
+const std::string kMinimalRig =
+    "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n"
+    "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
+    "0.05\n  dot_diameter_m: 0.01\n";
+
 TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   Rig rig;
   rig.cam_from_gpr =
@@ -39,10 +45,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
 
 // The wheel's calibration is optional (a field rig.yaml may not say it).
 TEST(Rig, EncoderScaleSigmaIsOptionalAndChecked) {
-  const std::string base =
-      "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n"
-      "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
-      "0.05\n  dot_diameter_m: 0.01\n";
+  const std::string base = kMinimalRig;
   const fs::path path = fs::temp_directory_path() / "trisense_rig_encoder.yaml";
   ASSERT_TRUE(WriteTextFile(path, base).ok());
   EXPECT_EQ(ReadRig(path).value().encoder_scale_sigma, 0.0);
@@ -55,10 +58,7 @@ TEST(Rig, EncoderScaleSigmaIsOptionalAndChecked) {
 
 // The antenna's geometry is optional too; given, it is checked.
 TEST(Rig, GprAntennaIsOptionalAndChecked) {
-  const std::string base =
-      "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n"
-      "landmarks:\n  top_colors_rgb: [[0, 0, 0], [255, 0, 0]]\n  checker_cell_m: "
-      "0.05\n  dot_diameter_m: 0.01\n";
+  const std::string base = kMinimalRig;
   const fs::path path = fs::temp_directory_path() / "trisense_rig_gpr.yaml";
   ASSERT_TRUE(WriteTextFile(path, base).ok());
   EXPECT_FALSE(ReadRig(path).value().gpr_antenna.has_value());
