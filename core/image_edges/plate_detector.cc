@@ -19,7 +19,22 @@ constexpr double kSideEndPx = 3.0;
 // A side of the outline as a line in ideal pixels (undistorted, pinhole).
 struct Side {
   Eigen::Vector2d point, direction;
-  bool real = true;  // false where the outline runs along the image border
+  bool real = true;        // a line fitted to the plate's edge
+  bool on_border = false;  // the outline runs along the image border here
+  std::array<Eigen::Vector2d, 2> ends;  // the polygon's vertices, image pixels
+  std::vector<cv::Point2f> points;      // the outline's points on it, ideal pixels
+
+  // The line through the points; the contour runs through the plate's
+  // outermost pixel centres, the edge itself is half a pixel further out.
+  void Fit(const Eigen::Vector2d& centroid) {
+    cv::Vec4f line;
+    cv::fitLine(points, line, cv::DIST_HUBER, 0, 0.01, 0.01);
+    point = Eigen::Vector2d(line[2], line[3]);
+    direction = Eigen::Vector2d(line[0], line[1]);
+    Eigen::Vector2d normal(-direction.y(), direction.x());
+    if (normal.dot(centroid - point) > 0) normal = -normal;
+    point += 0.5 * normal;
+  }
 };
 
 Eigen::Vector2d Ideal(const CameraModel& c, const Eigen::Vector2d& px) {
@@ -108,10 +123,14 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
   return out;
 }
 
-// The plates' two colours, pixel by pixel (empty masks without any red).
+// The plates' two colours, pixel by pixel (empty masks without any red),
+// and the side of a checker cell in pixels.
 struct PaintMasks {
   cv::Mat red, black;
+  double cell_px = 0.0;
 };
+
+constexpr double kCellShareOfLargest = 0.3;
 
 PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
                          const PlateDetectorOptions& o, const cv::Mat& kernel) {
@@ -146,20 +165,26 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
   // Black has no colour of its own, and the concrete's dark stones are as
   // dark as a worn black: the plates' black is the dark pixels within about
   // a checker cell of their red (every black cell borders a red one). The
-  // cell's size in the image: from the larger red cells' areas (dirt splits
-  // some), with half a cell to spare.
+  // cell's size in the image: from the red cells' areas (4-connected, as
+  // the red cells touch at their corners; the larger ones, as dirt splits
+  // some and the red dots in the black cells are a tenth of a cell), with
+  // half a cell to spare.
   cv::Mat red_cells;
   cv::morphologyEx(red, red_cells, cv::MORPH_OPEN, kernel);
   cv::Mat labels, stats, centroids;
-  const int components = cv::connectedComponentsWithStats(red_cells, labels, stats, centroids, 8);
+  const int components = cv::connectedComponentsWithStats(red_cells, labels, stats, centroids, 4);
   std::vector<int> areas;
+  int largest = 0;
+  for (int i = 1; i < components; ++i) largest = std::max(largest, stats.at<int>(i, cv::CC_STAT_AREA));
   for (int i = 1; i < components; ++i) {
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (area >= kernel.rows * kernel.cols) areas.push_back(area);
+    if (area >= kernel.rows * kernel.cols && area >= kCellShareOfLargest * largest)
+      areas.push_back(area);
   }
   if (areas.empty()) return {};
   std::nth_element(areas.begin(), areas.begin() + areas.size() * 3 / 4, areas.end());
-  const int reach = static_cast<int>(std::lround(1.5 * std::sqrt(areas[areas.size() * 3 / 4])));
+  out.cell_px = std::sqrt(areas[areas.size() * 3 / 4]);
+  const int reach = static_cast<int>(std::lround(1.5 * out.cell_px));
   cv::Mat near_red;
   cv::dilate(red_cells, near_red,
              cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
@@ -187,6 +212,127 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
   return out;
 }
 
+// The outline's points that belong to the plate's body: a band of the
+// cart's shadow or a dark joint beside a plate passes for its black, but it
+// is narrower than the plate's cells, so an opening by half a cell removes it
+// while the plate stays (its corners cut by a few pixels at most, given back
+// by growing the body again by kBodySlackPx).
+constexpr double kBodySlackPx = 4.0;
+
+cv::Mat PlateBodies(const cv::Mat& mask, double cell_px, double px) {
+  const int k = 2 * static_cast<int>(std::lround(0.25 * cell_px)) + 1;
+  const int slack = 2 * static_cast<int>(std::lround(kBodySlackPx * px)) + 1;
+  cv::Mat body;
+  cv::morphologyEx(mask, body, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  cv::dilate(body, body, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(slack, slack)));
+  return body;
+}
+
+// Each side of the outline's polygon: a line fitted to the (undistorted)
+// outline points on it, clear of its ends; a side along the image border,
+// or too short to fit, is not real.
+std::vector<Side> FitSides(const std::vector<cv::Point>& poly, const std::vector<cv::Point>& outline,
+                           const CameraModel& camera, const Eigen::Vector2d& centroid,
+                           const cv::Size& image) {
+  const double px = std::max(1.0, camera.PixelScale());
+  const auto on_border = [&](const cv::Point& p) {
+    return p.x <= 2 || p.y <= 2 || p.x >= image.width - 3 || p.y >= image.height - 3;
+  };
+  std::vector<Side> sides;
+  for (size_t v = 0; v < poly.size(); ++v) {
+    const Eigen::Vector2d pa(poly[v].x, poly[v].y),
+        pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
+    const double length = (pb - pa).norm();
+    const Eigen::Vector2d along = (pb - pa) / length;
+    Side side;
+    side.ends = {pa, pb};
+    int border = 0, total = 0;
+    for (const cv::Point& p : outline) {
+      const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - pa;
+      const double t = d.dot(along);
+      if (t < kSideEndPx * px || t > length - kSideEndPx * px ||
+          std::abs(along.x() * d.y() - along.y() * d.x()) > kOnSidePx * px)
+        continue;
+      ++total;
+      if (on_border(p)) {
+        ++border;
+        continue;
+      }
+      const Eigen::Vector2d ideal = Ideal(camera, {p.x, p.y});
+      side.points.emplace_back(static_cast<float>(ideal.x()), static_cast<float>(ideal.y()));
+    }
+    side.on_border = total > 0 && border > 0.3 * total;
+    side.point = pa;
+    side.direction = along;
+    side.real = side.points.size() >= 8 && !side.on_border;
+    if (side.real) side.Fit(centroid);
+    sides.push_back(std::move(side));
+  }
+  return sides;
+}
+
+// Two neighbouring sides closer to parallel than this are one side (the
+// polygon splits a side that the lens bends), and a corner is where two
+// sides meet at more than kMinCornerDeg.
+constexpr double kParallelDeg = 8.0;
+constexpr double kMinCornerDeg = 30.0;
+
+double AngleDeg(const Side& a, const Side& b) {
+  const double c = std::abs(a.direction.dot(b.direction));
+  return std::acos(std::min(1.0, c)) * 180.0 / M_PI;
+}
+
+// The polygon's sides as the plate's: near-parallel neighbours joined, and
+// a corner worn, dirty or in glare (cut off, so the polygon has one or two
+// short sides there, not real) restored where its two sides meet, if that is
+// within the cut's reach.
+void JoinSides(std::vector<Side>& sides, const Eigen::Vector2d& centroid, double px) {
+  for (bool changed = true; changed && sides.size() > 3;) {
+    changed = false;
+    for (size_t i = 0; i < sides.size() && sides.size() > 3; ++i) {
+      Side& a = sides[i];
+      Side& b = sides[(i + 1) % sides.size()];
+      if (a.real && b.real && AngleDeg(a, b) < kParallelDeg) {
+        a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+        a.ends[1] = b.ends[1];
+        a.Fit(centroid);
+        sides.erase(sides.begin() + static_cast<long>((i + 1) % sides.size()));
+        changed = true;
+        break;
+      }
+    }
+  }
+  for (bool changed = true; changed && sides.size() > 3;) {
+    changed = false;
+    const size_t m = sides.size();
+    for (size_t i = 0; i < m && !changed; ++i) {
+      // A run of short sides from i + 1 to i + run between real sides i and i + run + 1.
+      if (!sides[i].real) continue;
+      size_t run = 0;
+      double cut = 0.0;
+      while (run < 2 && !sides[(i + run + 1) % m].real && !sides[(i + run + 1) % m].on_border) {
+        const Side& c = sides[(i + run + 1) % m];
+        cut += (c.ends[1] - c.ends[0]).norm();
+        ++run;
+      }
+      const Side& after = sides[(i + run + 1) % m];
+      if (run == 0 || !after.real || m - run < 3 || AngleDeg(sides[i], after) < kMinCornerDeg)
+        continue;
+      const std::optional<Eigen::Vector2d> x = Intersect(sides[i], after);
+      const Eigen::Vector2d mid =
+          0.5 * (sides[(i + 1) % m].ends[0] + sides[(i + run) % m].ends[1]);
+      if (!x || (*x - mid).norm() > cut + 2.0 * px) continue;
+      for (size_t r = 0; r < run; ++r) {
+        const size_t at = (i + 1) % sides.size();
+        sides.erase(sides.begin() + static_cast<long>(at));
+        if (at < i) --i;
+      }
+      changed = true;
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
@@ -202,12 +348,11 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
   // Cracks and joints are a few pixels wide: opening removes them.
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+  const double px = std::max(1.0, camera.PixelScale());
+  const cv::Mat bodies = PlateBodies(mask, paint.cell_px, px);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   std::vector<PlateSighting> out;
-  const auto on_border = [&](const cv::Point& p) {
-    return p.x <= 2 || p.y <= 2 || p.x >= bgr.cols - 3 || p.y >= bgr.rows - 3;
-  };
   for (const auto& contour : contours) {
     const double area = cv::contourArea(contour);
     if (area < o.min_area_px * camera.PixelScale() * camera.PixelScale()) continue;
@@ -215,58 +360,22 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     cv::drawContours(region, std::vector<std::vector<cv::Point>>{contour}, 0, 255, cv::FILLED);
     const double n_black = cv::countNonZero(region & black), n_red = cv::countNonZero(region & red);
     if (n_black < o.min_colour_share * area || n_red < o.min_colour_share * area) continue;
+    std::vector<cv::Point> outline;
+    for (const cv::Point& p : contour) {
+      if (bodies.at<std::uint8_t>(p)) outline.push_back(p);
+    }
+    if (outline.size() < 3) continue;
     // A plate's outline is convex (a rectangle, cut by the image border at
     // most): its hull, so that dirt or wear on an edge leaves no notch.
     std::vector<cv::Point> hull, poly;
-    cv::convexHull(contour, hull);
-    cv::approxPolyDP(hull, poly, 4.0 * std::max(1.0, camera.PixelScale()), true);
+    cv::convexHull(outline, hull);
+    cv::approxPolyDP(hull, poly, 4.0 * px, true);
     if (poly.size() < 3 || poly.size() > 8) continue;
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const cv::Point& p : poly) centroid += Ideal(camera, {p.x, p.y});
     centroid /= static_cast<double>(poly.size());
-    std::vector<Side> sides;
-    const double px = std::max(1.0, camera.PixelScale());
-    for (size_t v = 0; v < poly.size(); ++v) {
-      // Each polygon side: a line fitted to the (undistorted) contour points
-      // on it, clear of its ends.
-      const Eigen::Vector2d pa(poly[v].x, poly[v].y),
-          pb(poly[(v + 1) % poly.size()].x, poly[(v + 1) % poly.size()].y);
-      const double length = (pb - pa).norm();
-      const Eigen::Vector2d along = (pb - pa) / length;
-      std::vector<cv::Point2f> pts;
-      int border = 0, total = 0;
-      for (const cv::Point& p : contour) {
-        const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - pa;
-        const double t = d.dot(along);
-        if (t < kSideEndPx * px || t > length - kSideEndPx * px ||
-            std::abs(along.x() * d.y() - along.y() * d.x()) > kOnSidePx * px)
-          continue;
-        ++total;
-        if (on_border(p)) {
-          ++border;
-          continue;
-        }
-        const Eigen::Vector2d ideal = Ideal(camera, {p.x, p.y});
-        pts.emplace_back(static_cast<float>(ideal.x()), static_cast<float>(ideal.y()));
-      }
-      Side side;
-      if (pts.size() < 8 || border > 0.3 * total) {
-        side.real = false;
-        side.point = pa;
-        side.direction = (pb - pa).normalized();
-      } else {
-        cv::Vec4f line;
-        cv::fitLine(pts, line, cv::DIST_HUBER, 0, 0.01, 0.01);
-        side.point = Eigen::Vector2d(line[2], line[3]);
-        side.direction = Eigen::Vector2d(line[0], line[1]);
-        // The contour runs through the plate's outermost pixel centres; the
-        // edge itself is half a pixel further out.
-        Eigen::Vector2d normal(-side.direction.y(), side.direction.x());
-        if (normal.dot(centroid - side.point) > 0) normal = -normal;
-        side.point += 0.5 * normal;
-      }
-      sides.push_back(side);
-    }
+    std::vector<Side> sides = FitSides(poly, outline, camera, centroid, bgr.size());
+    JoinSides(sides, centroid, px);
     PlateSighting s;
     const size_t m = sides.size();
     s.corners.resize(m);
@@ -277,8 +386,10 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     for (size_t i = 0; i < m; ++i) {
       const Side& before = sides[(i + m - 1) % m];
       const Side& after = sides[i];
-      const std::optional<Eigen::Vector2d> x =
-          before.real && after.real ? Intersect(before, after) : std::nullopt;
+      const std::optional<Eigen::Vector2d> x = before.real && after.real &&
+                                                       AngleDeg(before, after) >= kMinCornerDeg
+                                                   ? Intersect(before, after)
+                                                   : std::nullopt;
       s.corner_valid[i] = x.has_value();
       if (x) s.corners[i] = ToNormalized(camera, *x);
     }

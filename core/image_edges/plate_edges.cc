@@ -110,6 +110,61 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
   return true;
 }
 
+namespace {
+
+// The deck plane under each posed frame: the plane of the deck points
+// within kLocalDeckReach camera heights of the point under the camera (about
+// the deck in its view), where there are
+// enough of them (a monocular map bends and changes scale along a long
+// deck, so a plane fitted to the whole deck can be far from the deck the
+// frame sees), the whole deck's plane otherwise.
+constexpr double kLocalDeckReach = 1.0;
+constexpr size_t kMinLocalDeckPoints = 30;
+constexpr size_t kMaxLocalDeckPoints = 400;
+
+struct DeckPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+  double height = 0.0;  // of the frame's camera above it
+};
+
+std::vector<DeckPlane> LocalDeckPlanes(const PlateMap& map, const std::vector<Rigid3d>& poses,
+                                       const std::vector<char>& has_pose,
+                                       const std::vector<Eigen::Vector3d>& deck_points,
+                                       double height) {
+  std::vector<DeckPlane> planes(poses.size());
+  const double reach = kLocalDeckReach * height;
+  std::vector<Eigen::Vector3d> near;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    if (!has_pose[k]) continue;
+    const Eigen::Vector3d c = poses[k].Inverse().translation;
+    DeckPlane& plane = planes[k];
+    plane.normal = map.deck_normal;
+    plane.offset = map.deck_offset;
+    near.clear();
+    for (const Eigen::Vector3d& p : deck_points) {
+      const Eigen::Vector3d d = p - c;
+      const double along_normal = d.dot(map.deck_normal);
+      if (d.squaredNorm() - along_normal * along_normal < reach * reach) near.push_back(p);
+    }
+    if (near.size() > kMaxLocalDeckPoints) {
+      const size_t stride = near.size() / kMaxLocalDeckPoints + 1;
+      for (size_t i = 0; i * stride < near.size(); ++i) near[i] = near[i * stride];
+      near.resize((near.size() + stride - 1) / stride);
+    }
+    Eigen::Vector3d normal;
+    double offset;
+    if (near.size() >= kMinLocalDeckPoints && FitPlane(near, c, &normal, &offset)) {
+      plane.normal = normal;
+      plane.offset = offset;
+    }
+    plane.height = plane.normal.dot(c) - plane.offset;
+  }
+  return planes;
+}
+
+}  // namespace
+
 PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
                          const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
                          const std::vector<Eigen::Vector3d>& deck_points) {
@@ -129,7 +184,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
   }
   if (heights.empty()) return map;
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
-  const double radius = kCornerRadius * heights[heights.size() / 2];
+  const std::vector<DeckPlane> planes =
+      LocalDeckPlanes(map, poses, has_pose, deck_points, heights[heights.size() / 2]);
 
   // Canonical corners: running means of the corners' footprints on the deck.
   struct Corner {
@@ -153,10 +209,10 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
       for (size_t c = 0; c < sight.corners.size(); ++c) {
         if (!sight.corner_valid[c]) continue;
         const std::optional<Eigen::Vector3d> x =
-            OnPlane(poses[k], sight.corners[c], map.deck_normal, map.deck_offset);
+            OnPlane(poses[k], sight.corners[c], planes[k].normal, planes[k].offset);
         if (!x) continue;
         int best = -1;
-        double best_d = radius;
+        double best_d = kCornerRadius * planes[k].height;
         for (size_t i = 0; i < corners.size(); ++i) {
           const double d = (corners[i].Mean() - *x).norm();
           if (d < best_d) {

@@ -9,6 +9,8 @@
 
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "core/image_edges/plate_detector.h"
 #include "core/image_edges/plate_edges.h"
@@ -122,6 +124,70 @@ TEST(DetectPlates, ColourChangesSitOnCheckerCellBoundaries) {
   EXPECT_GT(checked, 40);
 }
 
+// A drawn plate, 3 x 6 cells of 40 px from (200, 80), on speckled grey
+// concrete: the catalogue's checker with its dots.
+cv::Mat DrawnPlate(const LandmarkCatalogue& catalogue) {
+  cv::Mat bgr(480, 640, CV_8UC3);
+  std::mt19937 gen(3);
+  std::uniform_int_distribution<int> grey(110, 190);
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      const auto v = static_cast<std::uint8_t>(grey(gen));
+      bgr.at<cv::Vec3b>(y, x) = {v, v, v};
+    }
+  }
+  const auto colour = [&](int i) {
+    const auto& c = catalogue.top_colors_rgb[i];
+    return cv::Scalar(c[2], c[1], c[0]);
+  };
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      const cv::Point at(200 + 40 * col, 80 + 40 * row);
+      const int first = (row + col) % 2;
+      cv::rectangle(bgr, cv::Rect(at.x, at.y, 40, 40), colour(first), cv::FILLED);
+      cv::rectangle(bgr, cv::Rect(at.x + 14, at.y + 14, 12, 12), colour(1 - first), cv::FILLED);
+    }
+  }
+  return bgr;
+}
+
+std::vector<Eigen::Vector2d> ValidCorners(const std::vector<PlateSighting>& sightings,
+                                          const CameraModel& camera) {
+  std::vector<Eigen::Vector2d> out;
+  for (const PlateSighting& s : sightings) {
+    for (size_t c = 0; c < s.corners.size(); ++c) {
+      if (s.corner_valid[c])
+        out.push_back({camera.fx * s.corners[c].x() + camera.cx,
+                       camera.fy * s.corners[c].y() + camera.cy});
+    }
+  }
+  return out;
+}
+
+TEST(DetectPlates, AWornCornerAndAShadowBesideThePlateLeaveItsFourCorners) {
+  // The field-like failures: a corner whose paint is gone (the outline's
+  // polygon cuts it off) and the cart's mast shadow touching a side (dark,
+  // so within reach of the red it passes for the plate's black). Both
+  // plates, clean and spoilt, give the same four corners.
+  const CameraModel camera;
+  const LandmarkCatalogue catalogue;
+  const cv::Mat clean = DrawnPlate(catalogue);
+  cv::Mat spoilt = clean.clone();
+  cv::circle(spoilt, {319, 319}, 9, cv::Scalar(150, 150, 150), cv::FILLED);
+  cv::line(spoilt, {320, 200}, {639, 330}, cv::Scalar(30, 30, 30), 16);
+  const std::vector<Eigen::Vector2d> want = ValidCorners(DetectPlates(clean, camera, catalogue), camera);
+  const std::vector<Eigen::Vector2d> got = ValidCorners(DetectPlates(spoilt, camera, catalogue), camera);
+  ASSERT_EQ(want.size(), 4u);
+  ASSERT_EQ(got.size(), 4u);
+  for (const Eigen::Vector2d& w : want) {
+    EXPECT_NEAR(w.x(), std::round(w.x() * 2) / 2, 0.2) << "clean corner " << w.transpose();
+    double best = 1e9;
+    for (const Eigen::Vector2d& g : got) best = std::min(best, (g - w).norm());
+    EXPECT_LT(best, 1.0) << "corner " << w.transpose();
+    std::printf("corner (%.2f, %.2f): spoilt plate's %.3f px from it\n", w.x(), w.y(), best);
+  }
+}
+
 TEST(PlateEdges, TriangulatedFromTheTruePosesMatchTheTruePlates) {
   const Survey& r = Straight();
   std::vector<Vector3d> deck;
@@ -167,6 +233,52 @@ TEST(PlateEdges, TriangulatedFromTheTruePosesMatchTheTruePlates) {
       "%d edge lines; corners within %.2f mm, lines within %.2f mm of the true edges' ends\n",
       edges, 1e3 * worst_corner, 1e3 * worst_line);
   EXPECT_GE(edges, 6);
+}
+
+TEST(PlateEdges, AMapBentAlongTheDeckStillMapsEachPlateOnce) {
+  // A monocular map of a long deck bends. Here the straight survey is bent
+  // onto a cylinder of radius 6 m along the deck: each frame's pose and the
+  // deck points move with the deck under the camera, so every image still
+  // fits its pose, but a plane fitted to the whole deck is centimetres off
+  // under the plates. Each plate is one plate of the map all the same, and
+  // its four corners gather nine in ten of the corners the detector found.
+  const Survey& r = Straight();
+  constexpr double kRadius = 6.0;
+  const auto bend = [&](const Vector3d& p) {
+    const double a = p.x() / kRadius;
+    return Vector3d((kRadius + p.z()) * std::sin(a), p.y(), (kRadius + p.z()) * std::cos(a) - kRadius);
+  };
+  // The bend near deck point x: rigid, tangent to it there.
+  const auto bend_at = [&](double x) {
+    const double a = x / kRadius;
+    Eigen::Matrix3d rot;
+    rot << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
+    const Vector3d at(x, 0, 0);
+    return Rigid3d(rot, bend(at) - rot * at);
+  };
+  std::vector<Rigid3d> cam_from_map;
+  for (const Rigid3d& p : r.cam_from_deck)
+    cam_from_map.push_back(p * bend_at(p.Inverse().translation.x()).Inverse());
+  std::vector<Vector3d> deck;
+  for (double x = 0.0; x <= 4.0; x += 0.05) {
+    for (double y = -1.0; y <= 1.0; y += 0.05) deck.push_back(bend({x, y, 0.0}));
+  }
+  const std::vector<char> has(r.frames.size(), 1);
+  const PlateMap map = AssociatePlates(r.sightings, cam_from_map, has, deck);
+  ASSERT_EQ(map.plates.size(), r.plates.size());
+  // The corners the detector found, against those the plate map's four
+  // corners of each plate gathered.
+  int seen = 0, assigned = 0;
+  for (const std::vector<PlateSighting>& frame : r.sightings) {
+    for (const PlateSighting& s : frame) {
+      for (bool valid : s.corner_valid) seen += valid;
+    }
+  }
+  for (const PlateEdges& plate : map.plates) {
+    for (int c : plate.corner_point) assigned += static_cast<int>(map.points[c].frames.size());
+  }
+  std::printf("%d of the %d corner sightings in the plate map's corners\n", assigned, seen);
+  EXPECT_GE(assigned, 0.9 * seen);
 }
 
 }  // namespace
