@@ -8,7 +8,7 @@ double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-void Warn(Run& r, const std::string& warning) { r.warnings.push_back(warning); }
+void Warn(FusionRun& r, const std::string& warning) { r.warnings.push_back(warning); }
 
 std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has) {
   std::vector<Rigid3d> poses(s.track_of_frame.size());

@@ -1,7 +1,8 @@
 #pragma once
-// What the fusion's stages share (core/fusion internal): the state they pass
-// on, one run's inputs and report, and the helpers that keep the state
-// consistent and write it to fusion.json.
+// What the fusion's stages share: the state they pass on, one run's inputs
+// and report, and the helpers that keep the state consistent and write it to
+// fusion.json. Callers of Fuse see it through AfterStageFn (pipeline.h),
+// between two stages; it lives as long as the Fuse call.
 
 #include <nlohmann/json.hpp>
 
@@ -45,8 +46,8 @@ struct State {
 // One fusion run: its inputs, the state the stages pass on, and what it
 // reports. Each stage reads and writes its fields as DESIGN.md section 4's
 // table names them.
-struct Run {
-  Run(std::filesystem::path dataset_dir, const FusionOptions& fusion_options, const StageProgressFn& progress_fn,
+struct FusionRun {
+  FusionRun(std::filesystem::path dataset_dir, const FusionOptions& fusion_options, const StageProgressFn& progress_fn,
       std::filesystem::path fused_dir)
       : dataset(std::move(dataset_dir)),
         options(fusion_options),
@@ -86,7 +87,7 @@ void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
                         std::vector<PatternDistance>* distances);
 
 // A warning for fusion.json and the summary.
-void Warn(Run& r, const std::string& warning);
+void Warn(FusionRun& r, const std::string& warning);
 double Since(std::chrono::steady_clock::time_point t);
 
 // fusion.json's parts.

@@ -10,7 +10,8 @@ namespace trisense::core {
 namespace fs = std::filesystem;
 
 Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
-                             const FusionOptions& options, const StageProgressFn& progress) {
+                             const FusionOptions& options, const StageProgressFn& progress,
+                             const AfterStageFn& after_stage) {
   const auto start = std::chrono::steady_clock::now();
   TS_RETURN_IF_ERROR(options.Check());
   Expected<StagedDir> fused = StagedDir::Create(out_dir / "fused");
@@ -18,11 +19,12 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   // The configuration this run used, every key resolved.
   TS_RETURN_IF_ERROR(
       WriteTextFile(fused->path() / "fusion_config.yaml", FormatFusionOptions(options)));
-  Run r(dataset, options, progress, fused->path());
+  FusionRun r(dataset, options, progress, fused->path());
   TS_RETURN_IF_ERROR(ReadInputs(r));
   // The stages in turn, until one cannot go on: that stage and its reason
   // are the result (a failed fusion still writes what it has).
   std::string failed_stage, reason;
+  FusionSummary& summary = r.summary;
   for (const FusionStage& stage : FusionStages()) {
     Expected<std::string> outcome = stage.run(r);
     if (!outcome.ok()) return outcome.status();
@@ -31,18 +33,21 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
       reason = *outcome;
       break;
     }
+    if (after_stage && !after_stage(stage.name, r)) {
+      summary.stopped_after = stage.name;
+      reason = std::string("stopped after ") + stage.name;
+      break;
+    }
   }
-  FusionSummary& summary = r.summary;
   summary.ok = reason.empty();
   summary.reason = reason;
   for (const json& w : r.warnings) summary.warnings.push_back(w.get<std::string>());
   summary.tssms = static_cast<int>(r.s.tssms.size());
   summary.wall_s = Since(start);
-  r.report["status"] = summary.ok ? "ok" : "failed";
-  if (!summary.ok) {
-    r.report["reason"] = reason;
-    r.report["failed_stage"] = failed_stage;
-  }
+  r.report["status"] = summary.ok ? "ok" : !summary.stopped_after.empty() ? "stopped" : "failed";
+  if (!summary.stopped_after.empty()) r.report["stopped_after"] = summary.stopped_after;
+  if (!summary.ok) r.report["reason"] = reason;
+  if (!failed_stage.empty()) r.report["failed_stage"] = failed_stage;
   r.report["stages"] = r.stages;
   r.report["warnings"] = r.warnings;
   r.report["wall_s"] = summary.wall_s;

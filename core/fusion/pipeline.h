@@ -17,9 +17,18 @@ namespace trisense::core {
 
 using StageProgressFn = std::function<void(const std::string& stage, size_t done, size_t total)>;
 
+struct FusionRun;
+// Called after each stage that went on, with the run so far (its typed
+// state, core/fusion/fusion_run.h): a study, a test or a tuner reads or
+// changes the state there, or records a variant in the run's report;
+// returning false stops the fusion after that stage (fusion.json says
+// "stopped" and which stage, and the folder holds what the run had).
+using AfterStageFn = std::function<bool(const char* stage, FusionRun& run)>;
+
 struct FusionSummary {
   bool ok = false;
   std::string reason;  // why the fusion failed, when !ok (a result, not a crash)
+  std::string stopped_after;  // the stage after which AfterStageFn stopped it (then !ok)
   VoStats vo;
   int tssms = 0;               // matched three-sensor synchronisation moments
   double encoder_scale = 1.0;  // kappa: encoder distance / true distance (1 unless estimated)
@@ -32,6 +41,7 @@ struct FusionSummary {
 // result returns ok = false with the reason, and writes what it has.
 Expected<FusionSummary> Fuse(const std::filesystem::path& dataset,
                              const std::filesystem::path& out_dir, const FusionOptions& options,
-                             const StageProgressFn& progress = {});
+                             const StageProgressFn& progress = {},
+                             const AfterStageFn& after_stage = {});
 
 }  // namespace trisense::core

@@ -32,7 +32,7 @@ constexpr double kEdgeSigmaPx = 0.5;
 constexpr double kMinScaleSigma = 1e-4;
 
 // vo: the camera track C and the map points, from our VO or an import.
-Expected<std::string> VoStage(Run& r) {
+Expected<std::string> VoStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
   const FusionOptions& options = r.options;
@@ -95,7 +95,7 @@ Expected<std::string> VoStage(Run& r) {
 // The bars' edge offset from the antenna's footprint: rig.yaml's antenna
 // geometry, the DZT header's frequency (or rig.yaml's) and permittivity.
 // Without them the half-energy ends are taken as the edges, and said.
-double EdgeOffset(Run& r, nlohmann::json* out) {
+double EdgeOffset(FusionRun& r, nlohmann::json* out) {
   const DztHeader& h = r.dzt.headers[0];
   const std::optional<GprAntenna>& antenna = r.s.rig.gpr_antenna;
   const double freq = antenna && antenna->center_freq_ghz > 0.0 ? antenna->center_freq_ghz
@@ -119,7 +119,7 @@ double EdgeOffset(Run& r, nlohmann::json* out) {
   return offset;
 }
 
-Expected<std::string> GprEventsStage(Run& r) {
+Expected<std::string> GprEventsStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json edges;
   const double edge_offset = EdgeOffset(r, &edges);
@@ -139,7 +139,7 @@ Expected<std::string> GprEventsStage(Run& r) {
 
 // image_edges: the plates in each posed frame, associated across frames and
 // triangulated (the plate map).
-Expected<std::string> ImageEdgesStage(Run& r) {
+Expected<std::string> ImageEdgesStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
   std::vector<std::vector<PlateSighting>> sightings(r.frames.size());
@@ -173,14 +173,16 @@ Expected<std::string> ImageEdgesStage(Run& r) {
   }
   s.plates = AssociatePlates(sightings, poses, has, deck);
   TriangulatePlates(s.plates, poses);
-  int edges = 0;
+  int edges = 0, local_planes = 0;
   for (const PlateEdges& p : s.plates.plates) {
     for (const EdgeLine& e : p.edges) edges += e.valid;
   }
+  for (const DeckPlane& d : s.plates.frame_deck) local_planes += d.local;
   r.stages["image_edges"] = {{"wall_s", Since(t0)},
                              {"sightings", sighted},
                              {"plates", s.plates.plates.size()},
                              {"edge_lines", edges},
+                             {"frames_on_a_local_deck_plane", local_planes},
                              {"deck_points_triangulated", triangulated}};
   TS_RETURN_IF_ERROR(WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings,
                                         s.plates));
@@ -190,11 +192,10 @@ Expected<std::string> ImageEdgesStage(Run& r) {
 
 // virtual_poses and correspondence, at the scale the camera height suggests:
 // the TSSMs.
-Expected<std::string> CorrespondenceStage(Run& r) {
+Expected<std::string> CorrespondenceStage(FusionRun& r) {
   State& s = r.s;
   auto t0 = std::chrono::steady_clock::now();
-  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.deck_normal,
-                                              s.plates.deck_offset);
+  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.frame_deck);
   r.crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
   r.stages["virtual_poses"] = {{"wall_s", Since(t0)},
                                {"crossings", r.crossings.size()},
@@ -224,19 +225,10 @@ Expected<std::string> CorrespondenceStage(Run& r) {
   return std::string();
 }
 
-// scale: one global scale first (for the ablation), then the paper's local scales.
-Expected<std::string> ScaleStage(Run& r) {
+// scale: the paper's local scales (eq. 2).
+Expected<std::string> ScaleStage(FusionRun& r) {
   State& s = r.s;
   const auto t0 = std::chrono::steady_clock::now();
-  {
-    State global = s;
-    ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr,
-                                                           global.metres_per_unit)),
-                global.track, global.points, global.anchor);
-    global.metres_per_unit = 1.0;
-    Refresh(global);
-    r.stages["global_scale"] = {{"tssms", TssmJson(global.tssms)}};
-  }
   json segments = json::array();
   for (int pass = 0; pass < 2; ++pass) {
     // The second pass corrects what the first left over (the GPR offset is now metric).
@@ -257,7 +249,7 @@ Expected<std::string> ScaleStage(Run& r) {
 }
 
 // sync, then optimize and re-sync until the association settles.
-Expected<std::string> OptimizeStage(Run& r) {
+Expected<std::string> OptimizeStage(FusionRun& r) {
   State& s = r.s;
   const FusionOptions& options = r.options;
   auto t0 = std::chrono::steady_clock::now();
@@ -361,7 +353,7 @@ struct UncertaintyModel {
   }
 };
 
-UncertaintyModel Uncertainty(Run& r) {
+UncertaintyModel Uncertainty(FusionRun& r) {
   const State& s = r.s;
   const double depth_m = s.rig.cam_from_gpr.translation.norm();
   const double edge_sigma_m = std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)),
@@ -383,7 +375,7 @@ UncertaintyModel Uncertainty(Run& r) {
 }
 
 // georef: every scan posed in W, and the fused files.
-Expected<std::string> GeorefStage(Run& r) {
+Expected<std::string> GeorefStage(FusionRun& r) {
   const State& s = r.s;
   const UncertaintyModel uncertainty = Uncertainty(r);
   std::vector<double> tssm_sigma;
@@ -428,7 +420,7 @@ Expected<std::string> GeorefStage(Run& r) {
 // Between the two edges of one plate the cart runs straight, so there the
 // straight distance must agree too (a track folded back keeps its length).
 // The fused files stay for inspection.
-Expected<std::string> PlausibilityStage(Run& r) {
+Expected<std::string> PlausibilityStage(FusionRun& r) {
   const State& s = r.s;
   const FusionOptions& o = r.options;
   const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
@@ -484,7 +476,7 @@ const FusionStage kStages[] = {{"vo", VoStage},
 std::span<const FusionStage> FusionStages() { return kStages; }
 
 // The inputs other than the images, and the run's provenance.
-Status ReadInputs(Run& r) {
+Status ReadInputs(FusionRun& r) {
   Expected<CameraModel> camera = ReadCalib(r.dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
   r.s.camera = *camera;

@@ -13,7 +13,7 @@
 
 namespace trisense::core {
 
-using StageFn = Expected<std::string> (*)(Run&);
+using StageFn = Expected<std::string> (*)(FusionRun&);
 
 struct FusionStage {
   const char* name;
@@ -24,6 +24,6 @@ std::span<const FusionStage> FusionStages();
 
 // The inputs other than the images (calib.yaml, frames.csv, rig.yaml, the
 // DZT) and the run's provenance.
-Status ReadInputs(Run& r);
+Status ReadInputs(FusionRun& r);
 
 }  // namespace trisense::core

@@ -39,14 +39,19 @@ std::optional<Eigen::Vector3d> OnPlane(const Rigid3d& cam_from_world, const Eige
 // depth: centimetres for a few frames. The plate's top is a plane the four
 // corners fix well (each is found in both image directions), so such points
 // are placed where their rays meet that plane, averaged over their frames.
-void OntoPlateTop(PlateMap& map, const PlateEdges& plate, const std::vector<Rigid3d>& poses) {
+void OntoPlateTop(PlateMap& map, PlateEdges& plate, const std::vector<Rigid3d>& poses) {
   std::vector<Eigen::Vector3d> corners;
+  int viewer_frame = -1;
   for (int c : plate.corner_point) {
-    if (c >= 0 && map.points[c].valid) corners.push_back(map.points[c].xyz);
+    if (c < 0 || !map.points[c].valid) continue;
+    corners.push_back(map.points[c].xyz);
+    viewer_frame = map.points[c].frames.front();
   }
   if (corners.size() < 3) return;
   const PrincipalAxes top = FitPrincipalAxes(corners);
-  const Eigen::Vector3d normal = top.PlaneNormal();
+  Eigen::Vector3d normal = top.PlaneNormal();
+  if (normal.dot(poses[viewer_frame].Inverse().translation - top.mean) < 0) normal = -normal;
+  plate.top_normal = normal;
   const double offset = normal.dot(top.mean);
   for (EdgePoint& p : map.points) {
     if (p.plate != plate.id || p.side < 0 || !p.valid) continue;
@@ -112,28 +117,17 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
 
 namespace {
 
-// The deck plane under each posed frame: the plane of the deck points
-// within kLocalDeckReach camera heights of the point under the camera (about
-// the deck in its view), where there are
-// enough of them (a monocular map bends and changes scale along a long
-// deck, so a plane fitted to the whole deck can be far from the deck the
-// frame sees), the whole deck's plane otherwise.
-constexpr double kLocalDeckReach = 1.0;
+// The deck plane under each posed frame: the plane of the deck points in
+// its view (a cone of 45 degrees around its optical axis, wider than any
+// camera the bench renders, so the plane never rests on a sliver of the
+// deck), where there are enough of them, the whole deck's plane otherwise.
 constexpr size_t kMinLocalDeckPoints = 30;
 constexpr size_t kMaxLocalDeckPoints = 400;
 
-struct DeckPlane {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  double offset = 0.0;
-  double height = 0.0;  // of the frame's camera above it
-};
-
 std::vector<DeckPlane> LocalDeckPlanes(const PlateMap& map, const std::vector<Rigid3d>& poses,
                                        const std::vector<char>& has_pose,
-                                       const std::vector<Eigen::Vector3d>& deck_points,
-                                       double height) {
+                                       const std::vector<Eigen::Vector3d>& deck_points) {
   std::vector<DeckPlane> planes(poses.size());
-  const double reach = kLocalDeckReach * height;
   std::vector<Eigen::Vector3d> near;
   for (size_t k = 0; k < poses.size(); ++k) {
     if (!has_pose[k]) continue;
@@ -143,9 +137,8 @@ std::vector<DeckPlane> LocalDeckPlanes(const PlateMap& map, const std::vector<Ri
     plane.offset = map.deck_offset;
     near.clear();
     for (const Eigen::Vector3d& p : deck_points) {
-      const Eigen::Vector3d d = p - c;
-      const double along_normal = d.dot(map.deck_normal);
-      if (d.squaredNorm() - along_normal * along_normal < reach * reach) near.push_back(p);
+      const Eigen::Vector3d q = poses[k] * p;
+      if (q.z() > 0 && std::abs(q.x()) < q.z() && std::abs(q.y()) < q.z()) near.push_back(p);
     }
     if (near.size() > kMaxLocalDeckPoints) {
       const size_t stride = near.size() / kMaxLocalDeckPoints + 1;
@@ -157,8 +150,9 @@ std::vector<DeckPlane> LocalDeckPlanes(const PlateMap& map, const std::vector<Ri
     if (near.size() >= kMinLocalDeckPoints && FitPlane(near, c, &normal, &offset)) {
       plane.normal = normal;
       plane.offset = offset;
+      plane.local = true;
     }
-    plane.height = plane.normal.dot(c) - plane.offset;
+    plane.camera_height = plane.normal.dot(c) - plane.offset;
   }
   return planes;
 }
@@ -170,7 +164,6 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
                          const std::vector<Eigen::Vector3d>& deck_points) {
   PlateMap map;
   Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
-  std::vector<double> heights;
   for (size_t k = 0; k < poses.size(); ++k) {
     if (has_pose[k]) {
       viewer = poses[k].Inverse().translation;
@@ -178,14 +171,8 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
     }
   }
   if (!FitPlane(deck_points, viewer, &map.deck_normal, &map.deck_offset)) return map;
-  for (size_t k = 0; k < poses.size(); ++k) {
-    if (has_pose[k])
-      heights.push_back(map.deck_normal.dot(poses[k].Inverse().translation) - map.deck_offset);
-  }
-  if (heights.empty()) return map;
-  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
-  const std::vector<DeckPlane> planes =
-      LocalDeckPlanes(map, poses, has_pose, deck_points, heights[heights.size() / 2]);
+  map.frame_deck = LocalDeckPlanes(map, poses, has_pose, deck_points);
+  const std::vector<DeckPlane>& planes = map.frame_deck;
 
   // Canonical corners: running means of the corners' footprints on the deck.
   struct Corner {
@@ -212,7 +199,7 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
             OnPlane(poses[k], sight.corners[c], planes[k].normal, planes[k].offset);
         if (!x) continue;
         int best = -1;
-        double best_d = kCornerRadius * planes[k].height;
+        double best_d = kCornerRadius * planes[k].camera_height;
         for (size_t i = 0; i < corners.size(); ++i) {
           const double d = (corners[i].Mean() - *x).norm();
           if (d < best_d) {
@@ -250,14 +237,16 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
     // Counter-clockwise seen from above (from the cameras' side of the deck).
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int m : members) centre += corners[m].Mean() / 4.0;
+    const Eigen::Vector3d up = map.frame_deck[corners[members[0]].frames.front()].normal;
     const Eigen::Vector3d u = (corners[members[0]].Mean() - centre).normalized();
-    const Eigen::Vector3d v = map.deck_normal.cross(u);
+    const Eigen::Vector3d v = up.cross(u);
     std::sort(members.begin(), members.end(), [&](int a, int b) {
       const Eigen::Vector3d da = corners[a].Mean() - centre, db = corners[b].Mean() - centre;
       return std::atan2(da.dot(v), da.dot(u)) < std::atan2(db.dot(v), db.dot(u));
     });
     PlateEdges plate;
     plate.id = static_cast<int>(map.plates.size());
+    plate.top_normal = up;
     for (int c = 0; c < 4; ++c) {
       EdgePoint p;
       p.plate = plate.id;

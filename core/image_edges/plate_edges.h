@@ -39,28 +39,43 @@ struct EdgeLine {
 
 struct PlateEdges {
   int id = 0;
+  Eigen::Vector3d top_normal = Eigen::Vector3d::UnitZ();  // unit, towards the cameras
   std::array<int, 4> corner_point{
       {-1, -1, -1, -1}};  // EdgePoint index of each corner, counter-clockwise seen from above
   std::array<EdgeLine, 4> edges;  // edge i from corner i to corner i + 1
 };
 
+// The deck plane under one frame, in the map: a monocular map bends and
+// changes scale along a long deck, so the plane of the whole deck can be far
+// from the deck a frame sees.
+struct DeckPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, towards the camera
+  double offset = 0.0;                                // plane: normal . x = offset
+  double camera_height = 0.0;                         // the frame's camera above it
+  bool local = false;  // fitted to the deck points in the frame's view (else the whole deck's)
+};
+
 struct PlateMap {
   std::vector<EdgePoint> points;
   std::vector<PlateEdges> plates;
-  Eigen::Vector3d deck_normal = Eigen::Vector3d::UnitZ();  // unit, towards the cameras
-  double deck_offset = 0.0;                                // plane: normal . x = offset
+  Eigen::Vector3d deck_normal = Eigen::Vector3d::UnitZ();  // the whole deck's plane: unit, towards
+  double deck_offset = 0.0;                                // the cameras; normal . x = offset
+  std::vector<DeckPlane> frame_deck;  // under each posed frame (by frame index, as the sightings),
+                                      // in the map as it was associated (before any scaling)
 };
 
 // Groups the sightings of all frames (sightings[k], camera poses poses[k];
-// frames without a pose have empty sightings) into plates and points.
+// frames without a pose have empty sightings) into plates and points, by
+// where their corners fall on the deck plane under each frame.
 // `deck_points` are points on the deck (map points, or points triangulated
-// with the poses), to which the deck plane is fitted.
+// with the poses), to which the deck planes are fitted.
 PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
                          const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
                          const std::vector<Eigen::Vector3d>& deck_points);
 
 // Triangulates every point with the given poses (the colour changes on the
-// plate's top plane through its corners) and fits the edge lines.
+// plate's top plane through its corners), fits the edge lines and the top's
+// normal.
 void TriangulatePlates(PlateMap& map, const std::vector<Rigid3d>& poses);
 
 // Plane through points by RANSAC and least squares: normal . x = offset, normal towards `viewer`.

@@ -49,11 +49,15 @@ double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_
 }
 
 double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr,
-                               const Eigen::Vector3d& deck_normal, double deck_offset) {
+                               const std::vector<DeckPlane>& frame_deck) {
   std::vector<double> ratios;
-  for (const Rigid3d& pose : track.cam_from_world) {
-    const double height_units = deck_normal.dot(pose.Inverse().translation) - deck_offset;
-    const double height_m = -(pose.rotation * deck_normal).dot(cam_from_gpr.translation);
+  for (size_t i = 0; i < track.cam_from_world.size(); ++i) {
+    const Rigid3d& pose = track.cam_from_world[i];
+    const size_t k = static_cast<size_t>(track.frame[i]);
+    if (k >= frame_deck.size()) continue;
+    const DeckPlane& deck = frame_deck[k];
+    const double height_units = deck.normal.dot(pose.Inverse().translation) - deck.offset;
+    const double height_m = -(pose.rotation * deck.normal).dot(cam_from_gpr.translation);
     if (height_units > 0 && height_m > 0) ratios.push_back(height_m / height_units);
   }
   if (ratios.empty()) return 1.0;
@@ -74,7 +78,7 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
       const EdgeLine& edge = plate.edges[side];
       if (!edge.valid) continue;
       // The plate's inside is to the left of the edge, seen from above.
-      const Eigen::Vector3d inward = plates.deck_normal.cross(edge.direction);
+      const Eigen::Vector3d inward = plate.top_normal.cross(edge.direction);
       const double margin = 0.02 * (edge.t_end - edge.t_begin);
       for (size_t k = 0; k + 1 < g.size(); ++k) {
         const Eigen::Vector3d d2 = g[k + 1] - g[k];

@@ -63,9 +63,10 @@ double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double al
 // Metres per map unit from the camera's height: the GPR origin touches the
 // deck, so the calibration's camera-to-GPR offset along the deck normal is the
 // camera's height in metres, and the frames' distance to the deck plane is
-// the same height in map units.
+// the same height in map units (each frame's, above the deck plane under it;
+// the median over the frames).
 double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr,
-                               const Eigen::Vector3d& deck_normal, double deck_offset);
+                               const std::vector<DeckPlane>& frame_deck);
 
 // Every crossing of a valid plate edge by the GPR origin's track, in time order.
 std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& track,

@@ -17,6 +17,7 @@
 #include "eval/cli/progress.h"
 #include "eval/fusion_keys/fusion_keys.h"
 #include "eval/metrics/metrics.h"
+#include "eval/study/ablation.h"
 #include "eval/viewer/viewer.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
@@ -175,13 +176,16 @@ namespace {
 // The fusion with a progress line, single-threaded OpenCV (a study runs many
 // at once), and its warnings printed.
 core::Expected<core::FusionSummary> FuseWithProgress(const fs::path& dataset, const fs::path& out,
-                                                     const core::FusionOptions& options) {
+                                                     const core::FusionOptions& options,
+                                                     const core::AfterStageFn& after_stage = {}) {
   Progress progress;
   cv::setNumThreads(1);
-  core::Expected<core::FusionSummary> summary =
-      core::Fuse(dataset, out, options, [&](const std::string& stage, size_t done, size_t total) {
+  core::Expected<core::FusionSummary> summary = core::Fuse(
+      dataset, out, options,
+      [&](const std::string& stage, size_t done, size_t total) {
         progress.Update(stage, done, total);
-      });
+      },
+      after_stage);
   progress.Finish();
   if (summary.ok()) {
     for (const std::string& w : summary->warnings)
@@ -321,7 +325,8 @@ int RunRun(const SimulateArgs& args) {
   const core::Expected<core::FusionOptions> options = FusionOptionsOf(*scenario);
   if (!options.ok()) return Fail(options.status().message(), kExitBadInput);
   const core::Expected<core::FusionSummary> fused =
-      FuseWithProgress(fs::path(args.out) / "dataset", args.out, *options);
+      FuseWithProgress(fs::path(args.out) / "dataset", args.out, *options,
+                       args.global_scale_variant ? RecordGlobalScaleVariant : core::AfterStageFn());
   if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);

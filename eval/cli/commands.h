@@ -23,6 +23,8 @@ struct SimulateArgs {
   // run only: a folder `simulate` wrote for this scenario (fusion keys aside),
   // whose dataset/ and truth/ are linked into `out` instead of simulated again.
   std::string simulated;
+  // run only: record the ablation's global-scale variant in fusion.json.
+  bool global_scale_variant = false;
 };
 
 int RunSimulate(const SimulateArgs& args);

@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
   run->add_option("--simulated", run_args.simulated,
                   "fuse and score the survey simulated in this folder (same scenario up to its "
                   "fusion keys) instead of simulating it again");
+  run->add_flag("--global-scale-variant", run_args.global_scale_variant,
+                "also record the ablation's global-scale variant (fusion.json "
+                "stages.global_scale, metrics.json e_tri_pct_by_stage.global_scale)");
 
   FuseArgs fuse_args;
   CLI::App* fuse = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");

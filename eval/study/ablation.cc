@@ -3,10 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "core/fusion/fusion_run.h"
 #include "core/io/csv.h"
+#include "core/scale/local_scale.h"
 #include "core/io/file_util.h"
 #include "eval/stats/quantile.h"
 #include "eval/study/trial_log.h"
@@ -29,8 +32,22 @@ double Number(const json& j) { return j.is_number() ? j.get<double>() : kInf; }
 
 }  // namespace
 
+bool RecordGlobalScaleVariant(const char* stage, core::FusionRun& r) {
+  if (std::string_view(stage) != "correspondence") return true;
+  core::State global = r.s;
+  core::ApplyScales(core::EstimateGlobalScale(global.tssms,
+                                              core::GprTrack(global.track, global.rig.cam_from_gpr,
+                                                             global.metres_per_unit)),
+                    global.track, global.points, global.anchor);
+  global.metres_per_unit = 1.0;
+  core::Refresh(global);
+  r.stages["global_scale"] = {{"tssms", core::TssmJson(global.tssms)}};
+  return true;
+}
+
 core::Expected<AblationOutcome> RunAblation(MonteCarloOptions o) {
   o.spec.consecutive_seeds = true;
+  o.trial_args = {"--global-scale-variant"};
   o.spec.sweeps = {Sweep{"fusion.use_plate_size", {"false", "true"}}};
   core::Expected<StudyOutcome> study = RunMonteCarlo(o);
   if (!study.ok()) return study.status();

@@ -12,7 +12,20 @@
 #include "core/io/status.h"
 #include "eval/study/montecarlo.h"
 
+namespace trisense::core {
+struct FusionRun;
+}
+
 namespace trisense::eval {
+
+// The ablation's global-scale variant, off the production path: an
+// AfterStageFn (core/fusion/pipeline.h) that, after the correspondence
+// stage, scales a copy of the state by one scale from the first and last
+// TSSM and records its TSSMs in fusion.json (stages.global_scale.tssms,
+// which metrics.json's e_tri_pct_by_stage.global_scale scores); the fusion
+// goes on unchanged. Each ablation trial runs with it
+// (`trisense run --global-scale-variant`).
+bool RecordGlobalScaleVariant(const char* stage, core::FusionRun& run);
 
 struct AblationOutcome {
   StudyOutcome study;

@@ -368,6 +368,7 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
       if (!yaml.ok()) return yaml.status();
       std::vector<std::string> argv = {o.trial_executable, "run", yaml->string(), "--out",
                                        dir.string(), "--threads", "1"};
+      argv.insert(argv.end(), o.trial_args.begin(), o.trial_args.end());
       if (share) {
         argv.push_back("--simulated");
         argv.push_back(survey_dir(plan.replicate).string());

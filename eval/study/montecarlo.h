@@ -32,6 +32,7 @@ struct MonteCarloOptions {
   Shard shard;
   bool keep_images = false;      // keep each trial's images, frame overlays and curtain PLY
   std::string trial_executable;  // the trisense binary; each trial is its `run`
+  std::vector<std::string> trial_args;  // after each trial's `run SCENARIO --out DIR`
   std::string command_line;      // recorded in study.json
   std::function<void(const StudyProgress&)> progress;
   std::function<void(const std::string&)> warn;

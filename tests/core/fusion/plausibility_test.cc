@@ -19,7 +19,7 @@ namespace {
 struct Survey {
   FusionOptions options;
   StageProgressFn progress;
-  Run run{"dataset", options, progress, "fused"};
+  FusionRun run{"dataset", options, progress, "fused"};
 
   Survey(const std::function<double(int)>& x, double encoder_m) {
     run.s.rig.cam_from_gpr = Rigid3d();

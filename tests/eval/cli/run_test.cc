@@ -119,6 +119,28 @@ TEST(Run, FusedOutputs) {
             f["stages"]["vo"]["wall_s"].get<double>());
 }
 
+TEST(Run, TheGlobalScaleVariantIsTheAblationsAlone) {
+  // The production fusion does not compute the ablation's global-scale
+  // variant; `--global-scale-variant` records it beside the same fusion.
+  const fs::path& plain = StraightRun();
+  EXPECT_FALSE(ReadJson(plain / "fused/fusion.json")["stages"].contains("global_scale"));
+  EXPECT_TRUE(ReadJson(plain / "metrics.json")["e_tri_pct_by_stage"]["global_scale"].is_null());
+  const fs::path dir = testing::TempDir("run_global_scale") / "run";
+  const Result r = RunCli("run " + kStraight + " --seed 3 --global-scale-variant --simulated " +
+                          plain.string() + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json fusion = ReadJson(dir / "fused/fusion.json");
+  ASSERT_TRUE(fusion["stages"].contains("global_scale"));
+  EXPECT_EQ(fusion["stages"]["global_scale"]["tssms"].size(),
+            fusion["stages"]["scale"]["tssms"].size());
+  const json metrics = ReadJson(dir / "metrics.json");
+  EXPECT_GT(metrics["e_tri_pct_by_stage"]["global_scale"].get<double>(), 0.0);
+  for (const char* file : {"tssm.csv", "gpr_scans.csv", "camera_trajectory.tum"})
+    EXPECT_EQ(core::ReadTextFile(dir / "fused" / file).value(),
+              core::ReadTextFile(plain / "fused" / file).value())
+        << file;
+}
+
 TEST(Run, EvaluateReproducesTheMetrics) {
   const fs::path dir = StraightRun();
   const json before = ReadJson(dir / "metrics.json");
