@@ -39,7 +39,7 @@ CorrespondenceResult MatchEvents(const std::vector<PlateBar>& bars,
   result.traversals = n;
   if (n == 0 || m == 0) return result;
   const auto length = [&](const Crossing& a, const Crossing& b) {
-    return metres_per_unit * TrackLength(g, a.k, a.alpha, b.k, b.alpha);
+    return metres_per_unit * TrackLength(g, a.k, a.fraction, b.k, b.fraction);
   };
   const auto pair_cost = [&](int i, int j) {
     const double camera = length(t[i].enter, t[i].leave);

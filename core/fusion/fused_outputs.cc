@@ -91,7 +91,7 @@ Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& ts
         .Add(t.scan)
         .Add(t.l_m)
         .Add(track.frame[c.k])
-        .Add(c.alpha)
+        .Add(c.fraction)
         .Add(c.plate)
         .Add(c.plate * 4 + c.side);
     csv.Add(c.entering ? 1 : 0).Add(c.t_s);

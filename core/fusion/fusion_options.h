@@ -26,7 +26,7 @@ struct FusionOptions {
   GprEventOptions gpr_events;
   PlateDetectorOptions image_edges;
   CorrespondenceOptions correspondence;
-  Eq10Options optimize;  // the penalised optimisation and its continuation
+  PenalisedFusionOptions optimize;  // the penalised optimisation and its continuation
   int observations_per_frame =
       40;                     // reprojections a non-keyframe brings to C (keyframes bring all)
   int max_resync_rounds = 3;  // re-sync and re-optimise at most this many times

@@ -134,7 +134,7 @@ json TssmJson(const std::vector<Tssm>& tssms) {
 }
 
 // One solve of eq. (10), as fusion.json reports it.
-json StepJson(const Eq10Step& st, bool stalled) {
+json StepJson(const ContinuationStep& st, bool stalled) {
   return {{"alpha", st.alpha},
           {"beta", st.beta},
           {"iterations", st.iterations},

@@ -94,6 +94,6 @@ double Since(std::chrono::steady_clock::time_point t);
 json ImportJson(const VoResult& vo);
 json VoJson(const VoStats& s, bool imported);
 json TssmJson(const std::vector<Tssm>& tssms);
-json StepJson(const Eq10Step& st, bool stalled);
+json StepJson(const ContinuationStep& st, bool stalled);
 
 }  // namespace trisense::core

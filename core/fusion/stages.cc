@@ -257,7 +257,7 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
   if (options.use_plate_size)
     PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
-  Eq10Problem problem;
+  PenalisedFusionProblem problem;
   problem.track = &s.track;
   problem.points = &s.points;
   problem.observations = &s.observations;
@@ -270,7 +270,7 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   problem.pattern_points = &r.pattern_xyz;
   problem.pattern_observations = &r.pattern_obs;
   problem.pattern_distances = &r.pattern_distances;
-  Eq10Options eq10 = options.optimize;
+  PenalisedFusionOptions schedule = options.optimize;
   json rounds = json::array();
   // A solve that ends where it started while G still asks for more has
   // stalled: counted, said, and never taken for convergence of the re-sync.
@@ -279,12 +279,12 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   bool resync_converged = false, last_round_stalled = false, stepped = false;
   t0 = std::chrono::steady_clock::now();
   for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
-    const std::vector<Eq10Step> steps = SolveEq10(problem, eq10);
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, schedule);
     Refresh(s);
     json solves = json::array();
     last_round_stalled = false;
-    for (const Eq10Step& st : steps) {
-      const bool stall = st.Stalled(eq10.g_tolerance);
+    for (const ContinuationStep& st : steps) {
+      const bool stall = st.Stalled(schedule.g_tolerance);
       ++solves_run;
       stepped = stepped || st.final_cost < st.initial_cost;
       if (stall) {
@@ -306,8 +306,8 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
         {{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
     if (round == 0) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
     // Later rounds start where the last one ended.
-    eq10.alpha0 = steps.back().alpha;
-    eq10.beta0 = steps.back().beta;
+    schedule.alpha0 = steps.back().alpha;
+    schedule.beta0 = steps.back().beta;
     if (change < options.resync_tolerance_scans) {
       resync_converged = !last_round_stalled;
       break;
@@ -446,8 +446,8 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
     const Tssm& a = s.tssms[i - 1];
     const Tssm& b = s.tssms[i];
     // The encoder counts kappa of its metres for each metre of track.
-    const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.alpha,
-                                                 b.crossing.k, b.crossing.alpha);
+    const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
+                                                 b.crossing.k, b.crossing.fraction);
     check(a, b, track_m, "of track");
     json segment = {{"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m},
                     {"encoder_m", b.l_m - a.l_m}};

@@ -66,9 +66,9 @@ class EncoderIncrementCost {
 // Parameter blocks: (rotation, translation) of frames k_a .. k_b + 1, then kappa.
 class EdgeDistanceCost {
  public:
-  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double alpha_a, double alpha_b,
+  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double fraction_a, double fraction_b,
                    double dl_m)
-      : origin_(origin_in_cam), frames_(frames), alpha_a_(alpha_a), alpha_b_(alpha_b), dl_(dl_m) {}
+      : origin_(origin_in_cam), frames_(frames), fraction_a_(fraction_a), fraction_b_(fraction_b), dl_(dl_m) {}
 
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
@@ -78,8 +78,8 @@ class EdgeDistanceCost {
     // Frames k_a .. k_b + 1: the virtual pose p-1 lies between g[0] and g[1],
     // the virtual pose p between g[n-2] and g[n-1].
     const int n = frames_;
-    const Eigen::Matrix<T, 3, 1> va = g[0] + T(alpha_a_) * (g[1] - g[0]);
-    const Eigen::Matrix<T, 3, 1> vb = g[n - 2] + T(alpha_b_) * (g[n - 1] - g[n - 2]);
+    const Eigen::Matrix<T, 3, 1> va = g[0] + T(fraction_a_) * (g[1] - g[0]);
+    const Eigen::Matrix<T, 3, 1> vb = g[n - 2] + T(fraction_b_) * (g[n - 1] - g[n - 2]);
     T length;
     if (n == 2) {
       length = SafeNorm<T>(vb - va);
@@ -95,9 +95,9 @@ class EdgeDistanceCost {
 
   // `frames` = k_b - k_a + 2 poses.
   static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames,
-                                            double alpha_a, double alpha_b, double dl_m) {
+                                            double fraction_a, double fraction_b, double dl_m) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeDistanceCost, 4>(
-        new EdgeDistanceCost(origin_in_cam, frames, alpha_a, alpha_b, dl_m));
+        new EdgeDistanceCost(origin_in_cam, frames, fraction_a, fraction_b, dl_m));
     for (int i = 0; i < frames; ++i) {
       cost->AddParameterBlock(4);
       cost->AddParameterBlock(3);
@@ -110,7 +110,7 @@ class EdgeDistanceCost {
  private:
   Eigen::Vector3d origin_;
   int frames_;
-  double alpha_a_, alpha_b_;
+  double fraction_a_, fraction_b_;
   double dl_;
 };
 

@@ -64,7 +64,7 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
                  const Tssm& b, double kappa) {
   int first = 0, count = 0;
   if (!Span(a, b, blocks.frames(), &first, &count)) return 0.0;
-  const EdgeDistanceCost cost(origin, count, a.crossing.alpha, b.crossing.alpha, b.l_m - a.l_m);
+  const EdgeDistanceCost cost(origin, count, a.crossing.fraction, b.crossing.fraction, b.l_m - a.l_m);
   std::vector<const double*> p;
   for (int i = 0; i < count; ++i) {
     p.push_back(blocks.q(first + i));
@@ -78,7 +78,7 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
 
 }  // namespace
 
-std::vector<double> GResiduals(const Eq10Problem& problem) {
+std::vector<double> GResiduals(const PenalisedFusionProblem& problem) {
   const PoseBlocks blocks(*problem.track, problem.kappa);
   std::vector<double> out;
   for (size_t p = 1; p < problem.tssms->size(); ++p) {
@@ -88,8 +88,8 @@ std::vector<double> GResiduals(const Eq10Problem& problem) {
   return out;
 }
 
-std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
-  std::vector<Eq10Step> steps;
+std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, const PenalisedFusionOptions& o) {
+  std::vector<ContinuationStep> steps;
   CameraTrack& track = *pr.track;
   const int n = static_cast<int>(track.cam_from_world.size());
   PoseBlocks blocks(track, pr.kappa, pr.use_plate_size ? pr.pattern_points : nullptr);
@@ -147,8 +147,8 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
     }
     blocks_of.push_back(&kappa);
     problem.AddResidualBlock(
-        EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.alpha,
-                                 tssms[p].crossing.alpha, tssms[p].l_m - tssms[p - 1].l_m),
+        EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
+                                 tssms[p].crossing.fraction, tssms[p].l_m - tssms[p - 1].l_m),
         &g_loss, blocks_of);
   }
   // Plate size: the pattern points' reprojections and their known spacing.
@@ -213,7 +213,7 @@ std::vector<Eq10Step> SolveEq10(Eq10Problem& pr, const Eq10Options& o) {
                  ceres::TAKE_OWNERSHIP);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    Eq10Step step;
+    ContinuationStep step;
     step.alpha = alpha;
     step.beta = beta;
     step.iterations = static_cast<int>(summary.iterations.size());

@@ -43,7 +43,9 @@ struct PatternDistance {
   double distance_m = 0.0;
 };
 
-struct Eq10Problem {
+// Eq. (10)'s unknowns (the track, the map points, kappa: in/out) and what
+// holds them: the reprojections, the TSSMs and the frames' sync to scans.
+struct PenalisedFusionProblem {
   CameraTrack* track = nullptr;
   std::vector<Eigen::Vector3d>* points = nullptr;
   const std::vector<TrackObservation>* observations = nullptr;
@@ -60,7 +62,9 @@ struct Eq10Problem {
   double kappa = 1.0;  // in/out: the encoder's scale factor
 };
 
-struct Eq10Options {
+// The continuation schedule of the penalty weights (alpha on F, beta on G),
+// the stop and the solver's limits.
+struct PenalisedFusionOptions {
   double alpha0 = 1e2;     // first weight of F (it grows by sqrt(growth) per step: F stays soft)
   double alpha_max = 1e5;  // last weight of F
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
@@ -100,7 +104,8 @@ struct Eq10Options {
   Status Check() const { return CheckOptions(*this); }
 };
 
-struct Eq10Step {
+// One continuation step: one solve at the weights (alpha, beta).
+struct ContinuationStep {
   int relative_terms = 0;  // between-frame terms in the problem
   double alpha = 0.0, beta = 0.0;
   int iterations = 0;
@@ -118,9 +123,9 @@ struct Eq10Step {
 };
 
 // Solves in place; returns one report per continuation step.
-std::vector<Eq10Step> SolveEq10(Eq10Problem& problem, const Eq10Options& options);
+std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& problem, const PenalisedFusionOptions& options);
 
 // The unweighted relative G residuals of the current poses (one per TSSM pair).
-std::vector<double> GResiduals(const Eq10Problem& problem);
+std::vector<double> GResiduals(const PenalisedFusionProblem& problem);
 
 }  // namespace trisense::core

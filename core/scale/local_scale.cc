@@ -23,7 +23,7 @@ LocalScales FromBreaks(const std::vector<const Tssm*>& edges,
     const Tssm& a = *edges[i];
     const Tssm& b = *edges[i + 1];
     const double units =
-        TrackLength(g, a.crossing.k, a.crossing.alpha, b.crossing.k, b.crossing.alpha);
+        TrackLength(g, a.crossing.k, a.crossing.fraction, b.crossing.k, b.crossing.fraction);
     if (units <= 0) continue;
     const double s = (b.l_m - a.l_m) / units;
     out.segments.push_back({a.p, b.p, s});

@@ -11,7 +11,7 @@ FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Ve
   out.scan.resize(g.size());
   for (size_t k = 0; k < g.size(); ++k) {
     // Signed: frames before the first virtual pose get readings below l_0.
-    out.l_m[k] = first.l_m + kappa * TrackLength(g, first.crossing.k, first.crossing.alpha,
+    out.l_m[k] = first.l_m + kappa * TrackLength(g, first.crossing.k, first.crossing.fraction,
                                                  static_cast<int>(k), 0.0);
     out.scan[k] = out.l_m[k] * scans_per_m;
   }

@@ -34,18 +34,18 @@ std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1,
   return out;
 }
 
-double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double alpha_a, int k_b,
-                   double alpha_b) {
-  if (k_b + alpha_b < k_a + alpha_a) return -TrackLength(g, k_b, alpha_b, k_a, alpha_a);
-  const auto at = [&](int k, double alpha) {
+double TrackLength(const std::vector<Eigen::Vector3d>& g, int k_a, double fraction_a, int k_b,
+                   double fraction_b) {
+  if (k_b + fraction_b < k_a + fraction_a) return -TrackLength(g, k_b, fraction_b, k_a, fraction_a);
+  const auto at = [&](int k, double fraction) {
     return k + 1 < static_cast<int>(g.size())
-               ? Eigen::Vector3d((1 - alpha) * g[k] + alpha * g[k + 1])
+               ? Eigen::Vector3d((1 - fraction) * g[k] + fraction * g[k + 1])
                : g[k];
   };
-  if (k_a == k_b) return (at(k_b, alpha_b) - at(k_a, alpha_a)).norm();
-  double length = (g[k_a + 1] - at(k_a, alpha_a)).norm();
+  if (k_a == k_b) return (at(k_b, fraction_b) - at(k_a, fraction_a)).norm();
+  double length = (g[k_a + 1] - at(k_a, fraction_a)).norm();
   for (int k = k_a + 1; k < k_b; ++k) length += (g[k + 1] - g[k]).norm();
-  return length + (at(k_b, alpha_b) - g[k_b]).norm();
+  return length + (at(k_b, fraction_b) - g[k_b]).norm();
 }
 
 double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from_gpr,
@@ -101,7 +101,7 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
         x.plate = plate.id;
         x.side = side;
         x.k = static_cast<int>(k);
-        x.alpha = c->s;
+        x.fraction = c->s;
         x.entering = a < 0;
         x.t_s = track.t_s[k] + c->s * (track.t_s[k + 1] - track.t_s[k]);
         x.gpr = c->point;
@@ -111,7 +111,7 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
     }
   }
   std::sort(out.begin(), out.end(),
-            [](const Crossing& x, const Crossing& y) { return x.k + x.alpha < y.k + y.alpha; });
+            [](const Crossing& x, const Crossing& y) { return x.k + x.fraction < y.k + y.fraction; });
   return out;
 }
 

@@ -46,19 +46,19 @@ struct Crossing {
   int plate = 0;
   int side = 0;
   int k = 0;                                      // track index of the frame before the crossing
-  double alpha = 0.0;                             // fraction towards track index k + 1
+  double fraction = 0.0;                          // towards track index k + 1 (0..1)
   bool entering = false;                          // into the plate
   double t_s = 0.0;                               // camera clock
   Eigen::Vector3d gpr = Eigen::Vector3d::Zero();  // virtual GPR origin
   Rigid3d cam_from_world;                         // virtual camera pose
 };
 
-// Length of the track from fraction alpha_a after point k_a to fraction
-// alpha_b after point k_b (paper eqs. 2, 4, 8: the first partial segment,
+// Length of the track from fraction fraction_a after point k_a to fraction
+// fraction_b after point k_b (paper eqs. 2, 4, 8: the first partial segment,
 // the whole segments between, the last partial segment). Negative if b is
 // before a.
-double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double alpha_a, int k_b,
-                   double alpha_b);
+double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double fraction_a, int k_b,
+                   double fraction_b);
 
 // Metres per map unit from the camera's height: the GPR origin touches the
 // deck, so the calibration's camera-to-GPR offset along the deck normal is the

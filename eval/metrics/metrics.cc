@@ -119,8 +119,8 @@ std::optional<core::Rigid3d> PoseAt(const std::vector<core::StampedPose>& poses,
   if (after->t_s == t) return after->world_from_sensor;
   if (after == poses.begin()) return std::nullopt;
   const auto before = after - 1;
-  const double alpha = (t - before->t_s) / (after->t_s - before->t_s);
-  return core::Interpolate(before->world_from_sensor, after->world_from_sensor, alpha);
+  const double fraction = (t - before->t_s) / (after->t_s - before->t_s);
+  return core::Interpolate(before->world_from_sensor, after->world_from_sensor, fraction);
 }
 
 // D_from_W anchored on one moment alone, the first fused TSSM's time: the

@@ -21,7 +21,7 @@ Crossing At(int plate, double x, bool entering) {
   Crossing c;
   c.plate = plate;
   c.k = static_cast<int>(x / 0.05);
-  c.alpha = x / 0.05 - c.k;
+  c.fraction = x / 0.05 - c.k;
   c.entering = entering;
   return c;
 }

@@ -102,7 +102,7 @@ TEST(FusionOptions, CheckRefusesEveryOutOfRangeValueNamingTheKey) {
   }
   EXPECT_GE(numeric, 45);
   // Each stage's struct checks itself, with the key's own name.
-  Eq10Options eq10;
+  PenalisedFusionOptions eq10;
   eq10.beta_max = 0.0;
   EXPECT_EQ(eq10.Check().message().rfind("beta_max: must be in [", 0), 0u);
   ExtractorOptions extractor;

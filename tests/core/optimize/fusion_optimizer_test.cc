@@ -84,9 +84,9 @@ Survey MakeSurvey(double encoder_scale) {
     Tssm t;
     t.p = e + 1;
     t.crossing.k = k;
-    t.crossing.alpha = (edges[e] - g[k].x()) / (g[k + 1].x() - g[k].x());
+    t.crossing.fraction = (edges[e] - g[k].x()) / (g[k + 1].x() - g[k].x());
     t.crossing.entering = e % 2 == 0;
-    t.l_m = 10.0 + encoder_scale * (along[k] + t.crossing.alpha * (along[k + 1] - along[k]));
+    t.l_m = 10.0 + encoder_scale * (along[k] + t.crossing.fraction * (along[k + 1] - along[k]));
     t.scan = 390.0 * t.l_m;
     s.tssms.push_back(t);
   }
@@ -117,8 +117,8 @@ Survey MakeSurvey(double encoder_scale) {
   return s;
 }
 
-Eq10Problem ProblemOf(Survey& s, CameraTrack& track) {
-  Eq10Problem p;
+PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
+  PenalisedFusionProblem p;
   p.track = &track;
   p.points = &s.points;
   p.observations = &s.observations;
@@ -136,16 +136,16 @@ double WorstCentreError(const CameraTrack& a, const CameraTrack& b) {
   return worst;
 }
 
-TEST(SolveEq10, ContinuationRecoversTheMetricTrajectory) {
+TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
-  Eq10Problem problem = ProblemOf(s, track);
+  PenalisedFusionProblem problem = ProblemOf(s, track);
   const double before = WorstCentreError(track, s.truth);
   // Weights that start far too small, so the continuation has to raise them.
-  Eq10Options options;
+  PenalisedFusionOptions options;
   options.alpha0 = 1e-2;
   options.beta0 = 1e-1;
-  const std::vector<Eq10Step> steps = SolveEq10(problem, options);
+  const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
   ASSERT_GE(steps.size(), 3u);
   const double after = WorstCentreError(track, s.truth);
   std::printf("worst centre error %.1f mm before, %.3f mm after, %zu steps, max |r_G| %.2e\n",
@@ -165,14 +165,14 @@ TEST(SolveEq10, ContinuationRecoversTheMetricTrajectory) {
     EXPECT_GT(steps[i].alpha, steps[i - 1].alpha);
     EXPECT_LT(steps[i].max_g, steps[i - 1].max_g);
   }
-  for (const Eq10Step& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
+  for (const ContinuationStep& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
   EXPECT_DOUBLE_EQ(problem.kappa, 1.0);  // held without the plate size
 }
 
 // A solve that ends at its initial cost with G above its tolerance stalled
 // (fusion.json says so and warns); one that met the tolerance did not.
-TEST(SolveEq10, AStepWithoutProgressWhileGIsOffIsAStall) {
-  Eq10Step step;
+TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
+  ContinuationStep step;
   step.initial_cost = step.final_cost = 5.0;
   step.max_g = 0.12;
   EXPECT_TRUE(step.Stalled(1e-3));
@@ -183,27 +183,27 @@ TEST(SolveEq10, AStepWithoutProgressWhileGIsOffIsAStall) {
   EXPECT_FALSE(step.Stalled(1e-3));
 }
 
-TEST(SolveEq10, PlateSizeMakesTheEncoderScaleObservable) {
+TEST(SolvePenalisedFusion, PlateSizeMakesTheEncoderScaleObservable) {
   Survey s = MakeSurvey(1.03);
   CameraTrack track = s.start;
-  Eq10Problem problem = ProblemOf(s, track);
+  PenalisedFusionProblem problem = ProblemOf(s, track);
   problem.use_plate_size = true;
   problem.pattern_points = &s.pattern;
   problem.pattern_observations = &s.pattern_observations;
   problem.pattern_distances = &s.pattern_distances;
-  SolveEq10(problem, Eq10Options{});
+  SolvePenalisedFusion(problem, PenalisedFusionOptions{});
   std::printf("kappa %.5f, worst centre error %.3f mm\n", problem.kappa,
               1e3 * WorstCentreError(track, s.truth));
   EXPECT_NEAR(problem.kappa, 1.03, 0.002);
   EXPECT_LT(WorstCentreError(track, s.truth), 3e-3);
 }
 
-TEST(SolveEq10, WithoutThePlateSizeAWrongEncoderScaleStays) {
+TEST(SolvePenalisedFusion, WithoutThePlateSizeAWrongEncoderScaleStays) {
   // The same encoder, no plate size: the map follows the encoder, 3 % long.
   Survey s = MakeSurvey(1.03);
   CameraTrack track = s.start;
-  Eq10Problem problem = ProblemOf(s, track);
-  SolveEq10(problem, Eq10Options{});
+  PenalisedFusionProblem problem = ProblemOf(s, track);
+  SolvePenalisedFusion(problem, PenalisedFusionOptions{});
   const double last =
       (Centre(track.cam_from_world.back()) - Centre(track.cam_from_world.front())).norm();
   const double truth =

@@ -30,11 +30,11 @@ std::vector<Vector3d> MapCentres() {
   return c;
 }
 
-Tssm Edge(int p, int k, double alpha, bool entering, double l_m) {
+Tssm Edge(int p, int k, double fraction, bool entering, double l_m) {
   Tssm t;
   t.p = p;
   t.crossing.k = k;
-  t.crossing.alpha = alpha;
+  t.crossing.fraction = fraction;
   t.crossing.entering = entering;
   t.l_m = l_m;
   return t;

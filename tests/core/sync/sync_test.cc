@@ -25,7 +25,7 @@ TEST(SyncFrames, KnownSpeedProfile) {
   Tssm first;
   first.p = 1;
   first.crossing.k = 12;
-  first.crossing.alpha = (Travelled(t_p) - Travelled(1.2)) / (Travelled(1.3) - Travelled(1.2));
+  first.crossing.fraction = (Travelled(t_p) - Travelled(1.2)) / (Travelled(1.3) - Travelled(1.2));
   first.crossing.entering = true;
   first.l_m = l0;
   first.scan = l0 * spm;
@@ -54,7 +54,7 @@ TEST(SyncFrames, EncoderScaleStretchesTheReadings) {
   for (int k = 0; k < 20; ++k) g.push_back(Vector3d(0.05 * k, 0.0, 0.0));
   Tssm first;
   first.crossing.k = 4;
-  first.crossing.alpha = 0.5;
+  first.crossing.fraction = 0.5;
   first.l_m = 2.0;
   const double kappa = 1.03, spm = 390.0;
   const FrameSync sync = SyncFrames({first}, g, spm, kappa);

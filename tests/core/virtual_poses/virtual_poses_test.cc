@@ -113,7 +113,7 @@ TEST(FindCrossings, StraightTrackOverOnePlate) {
   EXPECT_TRUE(x[0].entering);
   EXPECT_EQ(x[0].side, 3);
   EXPECT_EQ(x[0].k, 6);
-  EXPECT_NEAR(x[0].alpha, 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(x[0].fraction, 2.0 / 3.0, 1e-9);
   EXPECT_NEAR(x[0].t_s, 1.2 + 0.2 * 2.0 / 3.0, 1e-9);
   EXPECT_TRUE(x[0].gpr.isApprox(Vector3d(2.0, 0.05, 0.0), 1e-9));
   // The virtual camera pose is interpolated at the same fraction.
@@ -122,7 +122,7 @@ TEST(FindCrossings, StraightTrackOverOnePlate) {
   EXPECT_FALSE(x[1].entering);
   EXPECT_EQ(x[1].side, 1);
   EXPECT_EQ(x[1].k, 8);
-  EXPECT_NEAR(x[1].alpha, 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(x[1].fraction, 2.0 / 3.0, 1e-9);
 }
 
 // A GPR origin exactly on an edge at a frame's moment, the track above the
@@ -143,7 +143,7 @@ TEST(FindCrossings, ACrossingAtAFramesOwnMomentIsTaken) {
   ASSERT_EQ(x.size(), 2u);
   EXPECT_EQ(x[0].side, 3);
   EXPECT_EQ(x[0].k, 6);
-  EXPECT_DOUBLE_EQ(x[0].alpha, 1.0);
+  EXPECT_DOUBLE_EQ(x[0].fraction, 1.0);
   EXPECT_NEAR(x[0].t_s, 1.4, 1e-12);
   EXPECT_TRUE(x[0].gpr.isApprox(Vector3d(2.0, 0.05, 0.06), 1e-9));
 }
