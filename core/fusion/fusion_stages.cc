@@ -1,0 +1,324 @@
+// The fusion stages: the sensors brought together (TSSMs, scale, sync and
+// eq. (10), the georeferenced scans) and the result checked.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "core/fusion/fused_outputs.h"
+#include "core/fusion/stages.h"
+#include "core/georef/georef.h"
+#include "core/gpr/display_chain.h"
+#include "core/scale/local_scale.h"
+
+namespace trisense::core {
+
+namespace {
+
+// The camera's plate-edge localisation, 1 sigma (the uncertainty's model).
+constexpr double kEdgeSigmaPx = 0.5;
+// The plate size fixes the scale no better than this (relative).
+constexpr double kMinScaleSigma = 1e-4;
+
+// Uncertainty, a documented approximation (README "Uncertainty"): each
+// TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
+// a pixel of the camera's edge at the GPR origin's depth) and the encoder's
+// scale, whose error scales every distance: the crew's wheel calibration, or
+// with the plate size the scatter of the fitted plate distances over their
+// number. A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR
+// origin, at distance d from it: hypot(sqrt(2) edge, scale d); the first
+// TSSM's own, edge.
+struct UncertaintyModel {
+  double edge_sigma_m = 0.0;
+  double scale_sigma = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the first TSSM's GPR origin
+  double RelativeSigma(const Eigen::Vector3d& x) const {
+    return std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * (x - origin).norm());
+  }
+};
+
+UncertaintyModel Uncertainty(FusionRun& r) {
+  const State& s = r.s;
+  const double depth_m = s.rig.cam_from_gpr.translation.norm();
+  const double edge_sigma_m = std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)),
+                                         kEdgeSigmaPx * depth_m / s.camera.fx);
+  double scale_sigma = s.rig.encoder_scale_sigma;
+  std::string scale_source = "rig.yaml encoder.scale_sigma";
+  if (r.options.use_plate_size && !r.pattern_distances.empty()) {
+    double sum_sq = 0.0;
+    for (const PatternDistance& d : r.pattern_distances)
+      sum_sq += std::pow((r.pattern_xyz[d.a] - r.pattern_xyz[d.b]).norm() / d.distance_m - 1.0, 2);
+    const double n = static_cast<double>(r.pattern_distances.size());
+    scale_sigma = std::max(kMinScaleSigma, std::sqrt(sum_sq / n) / std::sqrt(n));
+    scale_source = "plate size";
+  }
+  r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
+                             {"encoder_scale_sigma", scale_sigma},
+                             {"encoder_scale_sigma_from", scale_source}};
+  return {edge_sigma_m, scale_sigma, s.tssms.front().crossing.gpr};
+}
+
+}  // namespace
+
+// virtual_poses and correspondence, at the scale the camera height suggests:
+// the TSSMs.
+Expected<std::string> CorrespondenceStage(FusionRun& r) {
+  State& s = r.s;
+  auto t0 = std::chrono::steady_clock::now();
+  s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.frame_deck);
+  r.crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  r.stages["virtual_poses"] = {{"wall_s", Since(t0)},
+                               {"crossings", r.crossings.size()},
+                               {"metres_per_unit_from_height", s.metres_per_unit}};
+  t0 = std::chrono::steady_clock::now();
+  const CorrespondenceResult corr = MatchEvents(
+      r.events.bars, r.crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
+      s.metres_per_unit, r.options.correspondence);
+  s.tssms = corr.tssms;
+  r.stages["correspondence"] = {{"wall_s", Since(t0)},
+                                {"bars", corr.bars},
+                                {"traversals", corr.traversals},
+                                {"matched_plates", corr.matched},
+                                {"tssms", s.tssms.size()}};
+  // A TSSM whose virtual pose is interpolated across frames without a pose.
+  for (const Tssm& t : s.tssms) {
+    const int k = t.crossing.k;
+    if (k + 1 < static_cast<int>(s.track.frame.size()) &&
+        s.track.frame[k + 1] - s.track.frame[k] > 1)
+      Warn(r, "TSSM " + std::to_string(t.p) + " lies in a gap of the camera track: " +
+                  "no pose from frame " + std::to_string(s.track.frame[k] + 1) + " to frame " +
+                  std::to_string(s.track.frame[k + 1] - 1) +
+                  "; its virtual pose is interpolated across the gap");
+  }
+  if (corr.matched < 2)
+    return std::string("fewer than two plate crossings matched between camera and GPR");
+  return std::string();
+}
+
+// scale: the paper's local scales (eq. 2).
+Expected<std::string> ScaleStage(FusionRun& r) {
+  State& s = r.s;
+  const auto t0 = std::chrono::steady_clock::now();
+  json segments = json::array();
+  for (int pass = 0; pass < 2; ++pass) {
+    // The second pass corrects what the first left over (the GPR offset is now metric).
+    const LocalScales scales =
+        EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
+    if (scales.per_track.empty()) return std::string("the matched crossings give no local scale");
+    ApplyScales(scales, s.track, s.points, s.anchor);
+    s.metres_per_unit = 1.0;
+    Refresh(s);
+    if (pass == 0) {
+      for (const ScaleSegment& seg : scales.segments)
+        segments.push_back(
+            {{"p_from", seg.p_from}, {"p_to", seg.p_to}, {"metres_per_unit", seg.scale}});
+    }
+  }
+  r.stages["scale"] = {{"wall_s", Since(t0)}, {"segments", segments}, {"tssms", TssmJson(s.tssms)}};
+  return std::string();
+}
+
+namespace {
+
+// Eq. (10) over the run's state: the track, the map, the TSSMs and the sync
+// (and the plate pattern with the plate size).
+PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
+  State& s = r.s;
+  PenalisedFusionProblem problem;
+  problem.track = &s.track;
+  problem.points = &s.points;
+  problem.observations = &s.observations;
+  problem.gpr_origin_in_cam = s.rig.cam_from_gpr.translation;
+  problem.tssms = &s.tssms;
+  problem.sync = &r.sync;
+  problem.fx = s.camera.fx;
+  problem.fy = s.camera.fy;
+  problem.use_plate_size = r.options.use_plate_size;
+  problem.pattern_points = &r.pattern_xyz;
+  problem.pattern_observations = &r.pattern_obs;
+  problem.pattern_distances = &r.pattern_distances;
+  return problem;
+}
+
+// What the solves of the re-sync rounds came to. A solve that ends where it
+// started while G still asks for more has stalled: counted, said, and never
+// taken for convergence of the re-sync.
+struct SolveTally {
+  int stalled = 0, solves = 0;
+  double stalled_g = 0.0;
+  bool stepped = false, last_round_stalled = false;
+
+  json Round(const std::vector<ContinuationStep>& steps, double g_tolerance) {
+    json out = json::array();
+    last_round_stalled = false;
+    for (const ContinuationStep& st : steps) {
+      const bool stall = st.Stalled(g_tolerance);
+      ++solves;
+      stepped = stepped || st.final_cost < st.initial_cost;
+      if (stall) {
+        ++stalled;
+        stalled_g = std::max(stalled_g, st.max_g);
+        last_round_stalled = true;
+      }
+      out.push_back(StepJson(st, stall));
+    }
+    return out;
+  }
+
+  // A solve that took no step, or stalled, is said, not passed over.
+  void Warnings(FusionRun& r) const {
+    if (!stepped)
+      Warn(r,
+           "eq. (10) took no step: every solve ended at its initial cost, so the "
+           "optimised track is the scale stage's");
+    if (stepped && stalled > 0)
+      Warn(r, "eq. (10): " + std::to_string(stalled) + " of " + std::to_string(solves) +
+                  " solves stalled (no step while the largest |r_G|, " + FormatDouble(stalled_g) +
+                  ", was above optimize.g_tolerance)");
+    if (last_round_stalled)
+      Warn(r, "the re-sync stopped on a stalled solve, not on a settled association");
+  }
+};
+
+}  // namespace
+
+// sync, then optimize and re-sync until the association settles.
+Expected<std::string> OptimizeStage(FusionRun& r) {
+  State& s = r.s;
+  const FusionOptions& options = r.options;
+  auto t0 = std::chrono::steady_clock::now();
+  r.sync = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), r.scans_per_m);
+  r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
+  if (options.use_plate_size)
+    PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
+  PenalisedFusionProblem problem = PenalisedProblemOf(r);
+  PenalisedFusionOptions schedule = options.optimize;
+  json rounds = json::array();
+  SolveTally tally;
+  bool resync_converged = false;
+  t0 = std::chrono::steady_clock::now();
+  for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, schedule);
+    Refresh(s);
+    json solves = tally.Round(steps, schedule.g_tolerance);
+    // Re-sync: the association of frames to scans from the optimised track.
+    // The track is in true metres once kappa is estimated, the encoder's in kappa's.
+    const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0),
+                                      r.scans_per_m, problem.kappa);
+    double change = 0.0;
+    for (size_t k = 0; k < next.scan.size(); ++k)
+      change = std::max(change, std::abs(next.scan[k] - r.sync.scan[k]));
+    r.sync = next;
+    rounds.push_back(
+        {{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
+    if (round == 0) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
+    // Later rounds start where the last one ended.
+    schedule.alpha0 = steps.back().alpha;
+    schedule.beta0 = steps.back().beta;
+    if (change < options.resync_tolerance_scans) {
+      resync_converged = !tally.last_round_stalled;
+      break;
+    }
+  }
+  tally.Warnings(r);
+  r.stages["optimize"] = {{"wall_s", Since(t0)},
+                          {"stepped", tally.stepped},
+                          {"stalled_solves", tally.stalled},
+                          {"resync_converged", resync_converged},
+                          {"rounds", rounds},
+                          {"kappa", problem.kappa},
+                          {"pattern_distances", r.pattern_distances.size()}};
+  r.kappa = problem.kappa;
+  r.summary.encoder_scale = problem.kappa;
+  return std::string();
+}
+
+// georef: every scan posed in W, and the fused files.
+Expected<std::string> GeorefStage(FusionRun& r) {
+  const State& s = r.s;
+  const UncertaintyModel uncertainty = Uncertainty(r);
+  std::vector<double> tssm_sigma;
+  for (const Tssm& t : s.tssms) {
+    tssm_sigma.push_back(t.p == s.tssms.front().p ? uncertainty.edge_sigma_m
+                                                  : uncertainty.RelativeSigma(t.crossing.gpr));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<GeorefScan> scans =
+      Georeference(r.dzt.scans(), r.scans_per_m, s.track, r.sync, s.rig.cam_from_gpr);
+  const auto unposed = static_cast<size_t>(
+      std::count_if(scans.begin(), scans.end(), [](const GeorefScan& g) { return !g.posed; }));
+  r.stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}, {"scans_unposed", unposed}};
+  if (unposed > scans.size() / 100)
+    Warn(r, std::to_string(unposed) + " of " + std::to_string(scans.size()) +
+                " GPR scans have no camera pose of their own (before the first or after "
+                "the last posed frame, or across frames without a pose); gpr_scans.csv "
+                "marks them posed 0");
+  TS_RETURN_IF_ERROR(WriteCameraTrajectory(r.fused / "camera_trajectory.tum", s.track));
+  std::vector<double> scan_sigma;
+  for (const GeorefScan& g : scans)
+    scan_sigma.push_back(uncertainty.RelativeSigma(g.world_from_gpr.translation));
+  TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans, scan_sigma));
+  TS_RETURN_IF_ERROR(WriteTssms(r.fused / "tssm.csv", s.tssms, s.track, tssm_sigma));
+  TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, s.plates));
+  TS_RETURN_IF_ERROR(WriteTrajectoryPly(r.fused / "trajectory.ply", s.track, scans));
+  Expected<Bscan> radargram = ProcessForDisplay(r.dzt, 0, DisplayChain());
+  if (!radargram.ok()) return radargram.status();
+  TS_RETURN_IF_ERROR(WriteGprCurtainPly(r.fused / "gpr_curtain.ply", scans, *radargram,
+                                        r.dzt.headers[0].rhf_epsr, s.plates.deck_normal));
+  r.report["encoder_scale"] = r.kappa;
+  r.report["frame_scans"] = r.sync.scan;
+  r.report["frame_index"] = s.track.frame;
+  return std::string();
+}
+
+// plausibility: the fused track against the encoder between consecutive
+// TSSMs. The encoder errs over a segment by its scale error and a few slips;
+// a track that disagrees by far more has lost its scale or its shape (a VO
+// that jumped across a gap, a crossing matched to the wrong bar), and the
+// run fails saying where, rather than report a distance no one should trust.
+// Between the two edges of one plate the cart runs straight, so there the
+// straight distance must agree too (a track folded back keeps its length).
+// The fused files stay for inspection.
+Expected<std::string> PlausibilityStage(FusionRun& r) {
+  const State& s = r.s;
+  const FusionOptions& o = r.options;
+  const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
+  json segments = json::array();
+  std::string reason;
+  double worst = 0.0;
+  const auto check = [&](const Tssm& a, const Tssm& b, double fused_m, const char* what) {
+    const double encoder_m = b.l_m - a.l_m;
+    const double off = std::abs(fused_m - encoder_m);
+    worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
+    if (off <= std::max(o.plausibility_min_tolerance_m,
+                        o.plausibility_max_disagreement * encoder_m) ||
+        !reason.empty())
+      return;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the fused track and the encoder disagree between TSSMs %d and %d: %.3f m %s, "
+                  "%.3f m of encoder",
+                  a.p, b.p, fused_m, what, encoder_m);
+    reason = text;
+  };
+  for (size_t i = 1; i < s.tssms.size(); ++i) {
+    const Tssm& a = s.tssms[i - 1];
+    const Tssm& b = s.tssms[i];
+    // The encoder counts kappa of its metres for each metre of track.
+    const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
+                                                 b.crossing.k, b.crossing.fraction);
+    check(a, b, track_m, "of track");
+    json segment = {{"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m},
+                    {"encoder_m", b.l_m - a.l_m}};
+    if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
+      const double straight_m = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
+      check(a, b, straight_m, "straight across the plate");
+      segment["straight_m"] = straight_m;
+    }
+    segments.push_back(segment);
+  }
+  r.stages["plausibility"] = {{"segments", segments}, {"worst_disagreement", worst}};
+  return reason;
+}
+
+}  // namespace trisense::core

@@ -1,0 +1,186 @@
+// The sensor stages: each sensor's data on its own (the camera's track and
+// map, the GPR's plate bars, the plates' edges in the images).
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/fusion/fused_outputs.h"
+#include "core/fusion/stages.h"
+#include "core/vo/pose_triangulation.h"
+#include "core/vo/vo_dataset.h"
+#include "core/vo/vo_import.h"
+
+namespace trisense::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Fewer map points than this and the deck plane is fitted to points
+// triangulated from the images with the poses instead.
+constexpr size_t kMinDeckPoints = 50;
+
+// gpr_events: the plate bars in the radargram.
+// The bars' edge offset from the antenna's footprint: rig.yaml's antenna
+// geometry, the DZT header's frequency (or rig.yaml's) and permittivity.
+// Without them the half-energy ends are taken as the edges, and said.
+double EdgeOffset(FusionRun& r, nlohmann::json* out) {
+  const DztHeader& h = r.dzt.headers[0];
+  const std::optional<GprAntenna>& antenna = r.s.rig.gpr_antenna;
+  const double freq = antenna && antenna->center_freq_ghz > 0.0 ? antenna->center_freq_ghz
+                                                                 : DztAntennaFrequencyGhz(h);
+  if (!antenna || !(freq > 0.0) || !(h.rhf_epsr >= 1.0)) {
+    Warn(r, std::string("GPR bar edges uncorrected for the antenna's footprint: ") +
+                (!antenna ? "rig.yaml has no gpr: antenna geometry"
+                 : freq > 0.0 ? "the DZT header's rhf_epsr is below 1"
+                              : "no centre frequency in rig.yaml gpr.center_freq_ghz or the DZT "
+                                "header's antenna name '" + h.rh_antname + "'"));
+    (*out)["edge_offset_m"] = 0.0;
+    return 0.0;
+  }
+  const AntennaFootprint footprint{freq, h.rhf_epsr, antenna->height_m, antenna->tx_rx_offset_m};
+  const double offset = BarEdgeOffsetM(footprint);
+  (*out)["edge_offset_m"] = offset;
+  (*out)["footprint"] = {{"center_freq_ghz", freq},
+                         {"eps_r", footprint.eps_r},
+                         {"antenna_height_m", footprint.height_m},
+                         {"tx_rx_offset_m", footprint.tx_rx_offset_m}};
+  return offset;
+}
+
+}  // namespace
+
+// vo: the camera track C and the map points, from our VO or an import.
+Expected<std::string> VoStage(FusionRun& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = r.s;
+  const FusionOptions& options = r.options;
+  Expected<VoResult> vo = options.vo_import.empty()
+                              ? RunVisualOdometry(r.dataset, options.vo,
+                                                  [&](size_t d, size_t n) {
+                                                    if (r.progress) r.progress("vo", d, n);
+                                                  })
+                              : ImportVisualOdometry(options.vo_import, s.camera, r.frames);
+  if (!vo.ok()) return vo.status();
+  s.vo = std::move(*vo);
+  r.summary.vo = s.vo.stats;
+  r.report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
+  if (!options.vo_import.empty()) {
+    r.report["vo"]["import"] = ImportJson(s.vo);
+    const json& in = r.report["vo"]["import"];
+    if (in["map_points"] == 0)
+      Warn(r,
+           "the import has no map (trajectory only): eq. (10) has no reprojections "
+           "and holds the frames by their imported relative poses");
+    else if (in["frames_with_observations"].get<int>() < in["frames_posed"].get<int>())
+      Warn(r, "the import has observations in " +
+                  std::to_string(in["frames_with_observations"].get<int>()) + " of " +
+                  std::to_string(in["frames_posed"].get<int>()) +
+                  " posed frames (keyframes only?): the others are held by their "
+                  "imported relative poses");
+  }
+  r.stages["vo"] = {{"wall_s", Since(t0)}};
+  TS_RETURN_IF_ERROR(WriteVoTrajectory(r.fused / "vo_trajectory.tum", s.vo));
+  TS_RETURN_IF_ERROR(WriteVoFrames(r.fused / "vo_frames.csv", s.vo));
+  s.track_of_frame.assign(s.vo.frames.size(), -1);
+  for (size_t f = 0; f < s.vo.frames.size(); ++f) {
+    if (!s.vo.frames[f].has_pose()) continue;
+    s.track_of_frame[f] = static_cast<int>(s.track.frame.size());
+    s.track.frame.push_back(static_cast<int>(f));
+    s.track.t_s.push_back(s.vo.frames[f].t_s);
+    s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
+  }
+  if (s.track.frame.size() < 2) return std::string("visual odometry tracked fewer than two frames");
+  s.points = s.vo.points;
+  s.anchor.assign(s.points.size(), -1);
+  for (size_t k = 0; k < s.track.frame.size(); ++k) {
+    const FrameResult& f = s.vo.frames[s.track.frame[k]];
+    // Keyframes bring all their observations to C; the frames between them a
+    // spread-out subset, enough to hold their pose (and keep the problem small).
+    const size_t stride =
+        f.keyframe ? 1
+                   : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
+    for (size_t i = 0; i < f.observations.size(); ++i) {
+      const FrameObservation& o = f.observations[i];
+      if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
+      if (i % stride == 0)
+        s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
+    }
+  }
+  return std::string();
+}
+
+Expected<std::string> GprEventsStage(FusionRun& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json edges;
+  const double edge_offset = EdgeOffset(r, &edges);
+  Expected<GprEvents> events = DetectPlateBars(r.dzt, r.options.gpr_events, edge_offset);
+  if (!events.ok())
+    return Status::Error((r.dataset / "gpr" / "line.dzt").string() + ": " +
+                         events.status().message());
+  r.events = std::move(*events);
+  r.stages["gpr_events"] = {{"wall_s", Since(t0)},
+                            {"bars", r.events.bars.size()},
+                            {"time_zero_sample", r.events.time_zero_sample}};
+  r.stages["gpr_events"].update(edges);
+  TS_RETURN_IF_ERROR(WriteGprBars(r.fused / "gpr_bars.csv", r.events.bars));
+  if (r.events.bars.empty()) return std::string("no plate bars found in the radargram");
+  return std::string();
+}
+
+// image_edges: the plates in each posed frame, associated across frames and
+// triangulated (the plate map).
+Expected<std::string> ImageEdgesStage(FusionRun& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  State& s = r.s;
+  std::vector<std::vector<PlateSighting>> sightings(r.frames.size());
+  int sighted = 0;
+  for (size_t f = 0; f < r.frames.size(); ++f) {
+    if (s.track_of_frame[f] < 0) continue;
+    const fs::path image = r.dataset / "camera" / r.frames[f].file;
+    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, r.options.image_edges);
+    sighted += static_cast<int>(sightings[f].size());
+    if (r.progress) r.progress("edges", f + 1, r.frames.size());
+  }
+  std::vector<char> has;
+  const std::vector<Rigid3d> poses = FramePoses(s, &has);
+  std::vector<Eigen::Vector3d> deck;
+  for (const Eigen::Vector3d& p : s.points) {
+    if (p.allFinite()) deck.push_back(p);
+  }
+  // An import without a map: the deck from features triangulated with its poses.
+  size_t triangulated = 0;
+  if (deck.size() < kMinDeckPoints) {
+    Expected<std::vector<Eigen::Vector3d>> points =
+        TriangulateWithPoses(r.dataset / "camera", r.frames, s.vo, r.options.vo.extractor);
+    if (!points.ok()) return points.status();
+    Warn(r, "the visual odometry brought " + std::to_string(deck.size()) +
+                " map points: the deck plane is fitted to " + std::to_string(points->size()) +
+                " points triangulated from the images with its poses");
+    deck = std::move(*points);
+    triangulated = deck.size();
+  }
+  s.plates = AssociatePlates(sightings, poses, has, deck);
+  TriangulatePlates(s.plates, poses);
+  int edges = 0, local_planes = 0;
+  for (const PlateEdges& p : s.plates.plates) {
+    for (const EdgeLine& e : p.edges) edges += e.valid;
+  }
+  for (const DeckPlane& d : s.plates.frame_deck) local_planes += d.local;
+  r.stages["image_edges"] = {{"wall_s", Since(t0)},
+                             {"sightings", sighted},
+                             {"plates", s.plates.plates.size()},
+                             {"edge_lines", edges},
+                             {"frames_on_a_local_deck_plane", local_planes},
+                             {"deck_points_triangulated", triangulated}};
+  TS_RETURN_IF_ERROR(WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings,
+                                        s.plates));
+  if (edges == 0) return std::string("no plate edges found in the images");
+  return std::string();
+}
+
+}  // namespace trisense::core
