@@ -117,10 +117,11 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d&
 
 namespace {
 
-// The deck plane under each posed frame: the plane of the deck points in
-// its view (a cone of 45 degrees around its optical axis, wider than any
-// camera the bench renders, so the plane never rests on a sliver of the
-// deck), where there are enough of them, the whole deck's plane otherwise.
+// The deck plane under each posed frame: the plane of the deck points
+// within 45 degrees of its optical axis in both image directions (the
+// shipped scenarios' cameras see 30 degrees either side, so the plane rests
+// on the deck in view and a margin around it), where there are enough of
+// them, the whole deck's plane otherwise.
 constexpr size_t kMinLocalDeckPoints = 30;
 constexpr size_t kMaxLocalDeckPoints = 400;
 
