@@ -27,10 +27,8 @@ struct FusionOptions {
   PlateDetectorOptions image_edges;
   CorrespondenceOptions correspondence;
   PenalisedFusionOptions optimize;  // the penalised optimisation and its continuation
-  int observations_per_frame =
-      40;                     // reprojections a non-keyframe brings to C (keyframes bring all)
-  int max_resync_rounds = 3;  // re-sync and re-optimise at most this many times
-  double resync_tolerance_scans = 0.1;  // stop when no frame's scan moves more than this
+  int observations_per_frame = 40;  // reprojections a non-keyframe brings to C (about)
+  int observations_per_keyframe = 80;  // and a keyframe
   // The fused track between consecutive TSSMs may disagree with the encoder
   // by this share of the encoder's distance, or by min_tolerance_m if more;
   // more fails the run (its scale is lost).
@@ -49,11 +47,9 @@ struct FusionOptions {
     v({"optimize.observations_per_frame", "", "reprojections a non-keyframe brings to eq. (10)", 1,
        100000},
       o.observations_per_frame);
-    v({"optimize.max_resync_rounds", "", "re-sync and re-optimise at most this many times", 0, 100},
-      o.max_resync_rounds);
-    v({"optimize.resync_tolerance_scans", "scans", "re-sync stops when no frame moves more", 0.0,
-       1e6},
-      o.resync_tolerance_scans);
+    v({"optimize.observations_per_keyframe", "", "reprojections a keyframe brings to eq. (10)", 1,
+       100000},
+      o.observations_per_keyframe);
     v({"plausibility.max_disagreement", "",
        "largest share by which the track between TSSMs may differ from the encoder", 0.001, 10},
       o.plausibility_max_disagreement);

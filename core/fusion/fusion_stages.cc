@@ -131,6 +131,7 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   problem.gpr_origin_in_cam = s.rig.cam_from_gpr.translation;
   problem.tssms = &s.tssms;
   problem.sync = &r.sync;
+  problem.scans_per_m = r.scans_per_m;
   problem.fx = s.camera.fx;
   problem.fy = s.camera.fy;
   problem.use_plate_size = r.options.use_plate_size;
@@ -140,29 +141,23 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   return problem;
 }
 
-// What the solves of the re-sync rounds came to. A solve that ends where it
-// started while G still asks for more has stalled: counted, said, and never
-// taken for convergence of the re-sync.
+// What the steps came to. A solve that ends where it started while G still
+// asks for more has stalled: counted, said, and never taken for convergence
+// of the re-sync.
 struct SolveTally {
   int stalled = 0, solves = 0;
   double stalled_g = 0.0;
-  bool stepped = false, last_round_stalled = false;
+  bool stepped = false, last_stalled = false;
 
-  json Round(const std::vector<ContinuationStep>& steps, double g_tolerance) {
-    json out = json::array();
-    last_round_stalled = false;
-    for (const ContinuationStep& st : steps) {
-      const bool stall = st.Stalled(g_tolerance);
-      ++solves;
-      stepped = stepped || st.final_cost < st.initial_cost;
-      if (stall) {
-        ++stalled;
-        stalled_g = std::max(stalled_g, st.max_g);
-        last_round_stalled = true;
-      }
-      out.push_back(StepJson(st, stall));
+  json Step(const ContinuationStep& st, double g_tolerance) {
+    last_stalled = st.Stalled(g_tolerance);
+    ++solves;
+    stepped = stepped || st.final_cost < st.initial_cost;
+    if (last_stalled) {
+      ++stalled;
+      stalled_g = std::max(stalled_g, st.max_g);
     }
-    return out;
+    return StepJson(st, last_stalled);
   }
 
   // A solve that took no step, or stalled, is said, not passed over.
@@ -175,14 +170,17 @@ struct SolveTally {
       Warn(r, "eq. (10): " + std::to_string(stalled) + " of " + std::to_string(solves) +
                   " solves stalled (no step while the largest |r_G|, " + FormatDouble(stalled_g) +
                   ", was above optimize.g_tolerance)");
-    if (last_round_stalled)
+    if (last_stalled)
       Warn(r, "the re-sync stopped on a stalled solve, not on a settled association");
   }
 };
 
 }  // namespace
 
-// sync, then optimize and re-sync until the association settles.
+// sync, then eq. (10)'s continuation, re-synced after each step until G
+// holds and the association settles. Each step is a round of fusion.json
+// (its solve, the scans the re-sync moved, the TSSMs after it); `optimized`
+// is the first step's TSSMs, before any re-sync.
 Expected<std::string> OptimizeStage(FusionRun& r) {
   State& s = r.s;
   const FusionOptions& options = r.options;
@@ -192,39 +190,30 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   if (options.use_plate_size)
     PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
   PenalisedFusionProblem problem = PenalisedProblemOf(r);
-  PenalisedFusionOptions schedule = options.optimize;
   json rounds = json::array();
   SolveTally tally;
-  bool resync_converged = false;
   t0 = std::chrono::steady_clock::now();
-  for (int round = 0; round < options.max_resync_rounds + 1; ++round) {
-    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, schedule);
-    Refresh(s);
-    json solves = tally.Round(steps, schedule.g_tolerance);
-    // Re-sync: the association of frames to scans from the optimised track.
-    // The track is in true metres once kappa is estimated, the encoder's in kappa's.
-    const FrameSync next = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0),
-                                      r.scans_per_m, problem.kappa);
-    double change = 0.0;
-    for (size_t k = 0; k < next.scan.size(); ++k)
-      change = std::max(change, std::abs(next.scan[k] - r.sync.scan[k]));
-    r.sync = next;
-    rounds.push_back(
-        {{"solves", solves}, {"max_scan_change", change}, {"tssms", TssmJson(s.tssms)}});
-    if (round == 0) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
-    // Later rounds start where the last one ended.
-    schedule.alpha0 = steps.back().alpha;
-    schedule.beta0 = steps.back().beta;
-    if (change < options.resync_tolerance_scans) {
-      resync_converged = !tally.last_round_stalled;
-      break;
-    }
-  }
+  const std::vector<ContinuationStep> steps =
+      SolvePenalisedFusion(problem, options.optimize, [&](const ContinuationStep& step) {
+        Refresh(s);
+        rounds.push_back({{"solves", json::array({tally.Step(step, options.optimize.g_tolerance)})},
+                          {"max_scan_change", step.max_scan_change < 0
+                                                  ? json(nullptr)
+                                                  : json(step.max_scan_change)},
+                          {"tssms", TssmJson(s.tssms)}});
+        if (rounds.size() == 1) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
+      });
+  Refresh(s);
   tally.Warnings(r);
+  const ContinuationStep& last = steps.back();
+  const bool resync_converged = last.max_scan_change >= 0 &&
+                                last.max_scan_change < options.optimize.resync_tolerance_scans &&
+                                !tally.last_stalled;
   r.stages["optimize"] = {{"wall_s", Since(t0)},
                           {"stepped", tally.stepped},
                           {"stalled_solves", tally.stalled},
                           {"resync_converged", resync_converged},
+                          {"g_converged", last.max_g < options.optimize.g_tolerance},
                           {"rounds", rounds},
                           {"kappa", problem.kappa},
                           {"pattern_distances", r.pattern_distances.size()}};

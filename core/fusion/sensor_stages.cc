@@ -97,11 +97,12 @@ Expected<std::string> VoStage(FusionRun& r) {
   s.anchor.assign(s.points.size(), -1);
   for (size_t k = 0; k < s.track.frame.size(); ++k) {
     const FrameResult& f = s.vo.frames[s.track.frame[k]];
-    // Keyframes bring all their observations to C; the frames between them a
-    // spread-out subset, enough to hold their pose (and keep the problem small).
-    const size_t stride =
-        f.keyframe ? 1
-                   : std::max<size_t>(1, f.observations.size() / options.observations_per_frame);
+    // Every frame brings a spread-out subset of its observations to C,
+    // keyframes a larger one: enough to hold the pose and the map, and the
+    // problem small (the reprojections are most of eq. (10)'s cost).
+    const size_t wanted = static_cast<size_t>(f.keyframe ? options.observations_per_keyframe
+                                                         : options.observations_per_frame);
+    const size_t stride = std::max<size_t>(1, f.observations.size() / wanted);
     for (size_t i = 0; i < f.observations.size(); ++i) {
       const FrameObservation& o = f.observations[i];
       if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);

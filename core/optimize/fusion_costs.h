@@ -1,17 +1,22 @@
 #pragma once
 // The penalty terms of the paper's eq. (10), as Ceres cost functors on camera
-// poses (cam_from_world: Eigen quaternion x y z w, translation). The GPR
+// poses (cam_from_world as one block: Eigen quaternion x y z w, then the
+// translation; core/vo/reprojection_error.h's PoseManifold). The GPR
 // origin of a pose is g = R^T (o - t), o the origin in the camera frame
 // (T_cam_from_gpr's translation, metres).
 //
 // F (eq. 7), one per pair of consecutive frames:
-//   r_F = (|g_k - g_(k-1)| - dl_k) / dl_k,   dl_k = (l_(j_k) - l_(j_(k-1))) / kappa from the sync.
+//   r_F = (|g_k - g_(k-1)| - dl_k) / dl_k,   dl_k = (l_(j_k) - l_(j_(k-1))) / kappa from the sync
+// (read at every evaluation, so a re-sync moves it; 0 where the cart stood,
+// dl_k below 0.1 mm: no increment to match).
 // G (eq. 9), one per pair of consecutive TSSMs p-1, p:
 //   r_G = ((d_v(p) - d_v(p-1)) - dl_p) / dl_p,   dl_p = (l_(j_p) - l_(j_(p-1))) / kappa
 // with d_v(p) - d_v(p-1) the GPR track's length from virtual pose p-1 to
 // virtual pose p (eq. 8): the partial first segment, the whole segments,
 // the partial last one, at the virtual poses' fixed fractions. kappa is the
-// encoder's scale factor (1, or estimated when the plate size is used). The
+// encoder's scale factor (1, or estimated when the plate size is used). A
+// shift s may be added to r_G (the method of multipliers: beta (r_G + s)^2
+// has its minimum where r_G = 0 once s has grown to the multiplier). The
 // weights alpha and beta multiply the squared residuals through a scaled
 // loss, so the continuation can raise them without rebuilding the problem.
 
@@ -26,10 +31,9 @@
 namespace trisense::core {
 
 template <typename T>
-Eigen::Matrix<T, 3, 1> GprOriginOf(const T* rotation, const T* translation,
-                                   const Eigen::Vector3d& origin_in_cam) {
-  const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
-  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
+Eigen::Matrix<T, 3, 1> GprOriginOf(const T* pose, const Eigen::Vector3d& origin_in_cam) {
+  const Eigen::Map<const Eigen::Quaternion<T>> q(pose);
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(pose + 4);
   return q.conjugate() * (origin_in_cam.cast<T>() - t);
 }
 
@@ -41,40 +45,51 @@ T SafeNorm(const Eigen::Matrix<T, 3, 1>& v) {
 
 class EncoderIncrementCost {
  public:
-  EncoderIncrementCost(const Eigen::Vector3d& origin_in_cam, double dl_m)
+  static constexpr double kStanding = 1e-4;  // m: increments below this are a standing cart
+
+  EncoderIncrementCost(const Eigen::Vector3d& origin_in_cam, const double* dl_m)
       : origin_(origin_in_cam), dl_(dl_m) {}
 
   template <typename T>
-  bool operator()(const T* q0, const T* t0, const T* q1, const T* t1, const T* kappa,
-                  T* residual) const {
-    const Eigen::Matrix<T, 3, 1> step = GprOriginOf(q1, t1, origin_) - GprOriginOf(q0, t0, origin_);
-    const T dl = T(dl_) / kappa[0];
+  bool operator()(const T* pose0, const T* pose1, const T* kappa, T* residual) const {
+    if (*dl_ < kStanding) {
+      residual[0] = T(0);
+      return true;
+    }
+    const Eigen::Matrix<T, 3, 1> step = GprOriginOf(pose1, origin_) - GprOriginOf(pose0, origin_);
+    const T dl = T(*dl_) / kappa[0];
     residual[0] = (SafeNorm(step) - dl) / dl;
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& origin_in_cam, double dl_m) {
-    return new ceres::AutoDiffCostFunction<EncoderIncrementCost, 1, 4, 3, 4, 3, 1>(
+  static ceres::CostFunction* Create(const Eigen::Vector3d& origin_in_cam, const double* dl_m) {
+    return new ceres::AutoDiffCostFunction<EncoderIncrementCost, 1, 7, 7, 1>(
         new EncoderIncrementCost(origin_in_cam, dl_m));
   }
 
  private:
   Eigen::Vector3d origin_;
-  double dl_;
+  const double* dl_;
 };
 
-// Parameter blocks: (rotation, translation) of frames k_a .. k_b + 1, then kappa.
+// Parameter blocks: the poses of frames k_a .. k_b + 1, then kappa.
 class EdgeDistanceCost {
  public:
-  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double fraction_a, double fraction_b,
-                   double dl_m)
-      : origin_(origin_in_cam), frames_(frames), fraction_a_(fraction_a), fraction_b_(fraction_b), dl_(dl_m) {}
+  // `shift` (may be null: none) is read at every evaluation.
+  EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double fraction_a,
+                   double fraction_b, double dl_m, const double* shift = nullptr)
+      : origin_(origin_in_cam),
+        frames_(frames),
+        fraction_a_(fraction_a),
+        fraction_b_(fraction_b),
+        dl_(dl_m),
+        shift_(shift) {}
 
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
     std::vector<Eigen::Matrix<T, 3, 1>> g;
-    for (int i = 0; i < frames_; ++i) g.push_back(GprOriginOf(p[2 * i], p[2 * i + 1], origin_));
-    const T kappa = p[2 * frames_][0];
+    for (int i = 0; i < frames_; ++i) g.push_back(GprOriginOf(p[i], origin_));
+    const T kappa = p[frames_][0];
     // Frames k_a .. k_b + 1: the virtual pose p-1 lies between g[0] and g[1],
     // the virtual pose p between g[n-2] and g[n-1].
     const int n = frames_;
@@ -89,19 +104,17 @@ class EdgeDistanceCost {
       length += SafeNorm<T>(vb - g[n - 2]);
     }
     const T dl = T(dl_) / kappa;
-    residual[0] = (length - dl) / dl;
+    residual[0] = (length - dl) / dl + T(shift_ ? *shift_ : 0.0);
     return true;
   }
 
   // `frames` = k_b - k_a + 2 poses.
   static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames,
-                                            double fraction_a, double fraction_b, double dl_m) {
+                                            double fraction_a, double fraction_b, double dl_m,
+                                            const double* shift = nullptr) {
     auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeDistanceCost, 4>(
-        new EdgeDistanceCost(origin_in_cam, frames, fraction_a, fraction_b, dl_m));
-    for (int i = 0; i < frames; ++i) {
-      cost->AddParameterBlock(4);
-      cost->AddParameterBlock(3);
-    }
+        new EdgeDistanceCost(origin_in_cam, frames, fraction_a, fraction_b, dl_m, shift));
+    for (int i = 0; i < frames; ++i) cost->AddParameterBlock(7);
     cost->AddParameterBlock(1);
     cost->SetNumResiduals(1);
     return cost;
@@ -112,6 +125,7 @@ class EdgeDistanceCost {
   int frames_;
   double fraction_a_, fraction_b_;
   double dl_;
+  const double* shift_;
 };
 
 // The between-frame term for frames the reprojections do not hold (an
@@ -135,9 +149,9 @@ class RelativePoseCost {
         sigma_length_(sigma_length) {}
 
   template <typename T>
-  bool operator()(const T* qa, const T* ta, const T* qb, const T* tb, T* r) const {
-    const Eigen::Map<const Eigen::Quaternion<T>> a(qa), b(qb);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> pa(ta), pb(tb);
+  bool operator()(const T* pose_a, const T* pose_b, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> a(pose_a), b(pose_b);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> pa(pose_a + 4), pb(pose_b + 4);
     const Eigen::Quaternion<T> q_ba = b * a.conjugate();
     const Eigen::Matrix<T, 3, 1> t_ba = pb - q_ba * pa;
     const Eigen::Quaternion<T> dq = q_.cast<T>().conjugate() * q_ba;
@@ -154,7 +168,7 @@ class RelativePoseCost {
   static ceres::CostFunction* Create(const Eigen::Quaterniond& q_ba, const Eigen::Vector3d& t_ba,
                                      double sigma_rad, double sigma_direction,
                                      double sigma_length) {
-    return new ceres::AutoDiffCostFunction<RelativePoseCost, 7, 4, 3, 4, 3>(
+    return new ceres::AutoDiffCostFunction<RelativePoseCost, 7, 7, 7>(
         new RelativePoseCost(q_ba, t_ba, sigma_rad, sigma_direction, sigma_length));
   }
 

@@ -28,23 +28,20 @@ class PoseBlocks {
       const Rigid3d& p = track.cam_from_world[k];
       const double qt[7] = {p.rotation.x(),    p.rotation.y(),    p.rotation.z(),   p.rotation.w(),
                             p.translation.x(), p.translation.y(), p.translation.z()};
-      std::copy(qt, qt + 7, q(k));
+      std::copy(qt, qt + 7, pose(k));
     }
     *this->kappa() = kappa;
     for (size_t i = 0; pattern && i < pattern->size(); ++i)
       std::copy((*pattern)[i].data(), (*pattern)[i].data() + 3, this->pattern(static_cast<int>(i)));
   }
   int frames() const { return frames_; }
-  double* q(int k) { return &v_[7 * k]; }  // qx qy qz qw of cam_from_world
-  double* t(int k) { return &v_[7 * k + 4]; }
-  const double* q(int k) const { return &v_[7 * k]; }
-  const double* t(int k) const { return &v_[7 * k + 4]; }
+  double* pose(int k) { return &v_[7 * k]; }  // qx qy qz qw tx ty tz of cam_from_world
+  const double* pose(int k) const { return &v_[7 * k]; }
   double* kappa() { return &v_[7 * frames_]; }
   double* pattern(int i) { return &v_[7 * frames_ + 1 + 3 * i]; }
   Rigid3d CamFromWorld(int k) const {
-    const double* a = q(k);
-    const double* b = t(k);
-    return Rigid3d(Eigen::Quaterniond(a[3], a[0], a[1], a[2]), Eigen::Vector3d(b[0], b[1], b[2]));
+    const double* a = pose(k);
+    return Rigid3d(Eigen::Quaterniond(a[3], a[0], a[1], a[2]), Eigen::Vector3d(a[4], a[5], a[6]));
   }
 
  private:
@@ -66,10 +63,7 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
   if (!Span(a, b, blocks.frames(), &first, &count)) return 0.0;
   const EdgeDistanceCost cost(origin, count, a.crossing.fraction, b.crossing.fraction, b.l_m - a.l_m);
   std::vector<const double*> p;
-  for (int i = 0; i < count; ++i) {
-    p.push_back(blocks.q(first + i));
-    p.push_back(blocks.t(first + i));
-  }
+  for (int i = 0; i < count; ++i) p.push_back(blocks.pose(first + i));
   p.push_back(&kappa);
   double r = 0.0;
   cost(p.data(), &r);
@@ -88,7 +82,9 @@ std::vector<double> GResiduals(const PenalisedFusionProblem& problem) {
   return out;
 }
 
-std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, const PenalisedFusionOptions& o) {
+std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
+                                                   const PenalisedFusionOptions& o,
+                                                   const StepFn& on_step) {
   std::vector<ContinuationStep> steps;
   CameraTrack& track = *pr.track;
   const int n = static_cast<int>(track.cam_from_world.size());
@@ -105,8 +101,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
   for (const TrackObservation& ob : *pr.observations) {
     if (seen[ob.point] < 2 || !(*pr.points)[ob.point].allFinite()) continue;
     problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                             &huber, blocks.q(ob.track), blocks.t(ob.track),
-                             (*pr.points)[ob.point].data());
+                             &huber, blocks.pose(ob.track), (*pr.points)[ob.point].data());
   }
   // Between-frame terms where a frame has too few reprojections to hold its pose.
   std::vector<int> reprojections(n, 0);
@@ -121,34 +116,37 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
     problem.AddResidualBlock(
         RelativePoseCost::Create(b_from_a.rotation, b_from_a.translation, o.relative_sigma_rad,
                                  o.relative_sigma_direction, o.relative_sigma_length),
-        nullptr, blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k));
+        nullptr, blocks.pose(k - 1), blocks.pose(k));
     ++relative_terms;
   }
-  // F: consecutive frames.
+  // F: consecutive frames, their increments from the sync (moved by each re-sync).
   ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP),
                                     ceres::TAKE_OWNERSHIP);
+  std::vector<double> increment(n, 0.0);
+  const auto take_sync = [&] {
+    for (int k = 1; k < n; ++k) increment[k] = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
+  };
+  take_sync();
   for (int k = 1; k < n; ++k) {
-    const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
-    if (dl < 1e-4) continue;  // a standing cart has no increment to match
-    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, dl), &f_loss,
-                             blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k), &kappa);
+    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, &increment[k]),
+                             &f_loss, blocks.pose(k - 1), blocks.pose(k), &kappa);
   }
   // G: consecutive TSSMs.
   ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
                                     ceres::TAKE_OWNERSHIP);
   const std::vector<Tssm>& tssms = *pr.tssms;
+  std::vector<double>& shift = pr.g_shift;
+  if (shift.size() != tssms.size()) shift.assign(tssms.size(), 0.0);
   for (size_t p = 1; p < tssms.size(); ++p) {
     int first = 0, count = 0;
     if (!Span(tssms[p - 1], tssms[p], n, &first, &count)) continue;
     std::vector<double*> blocks_of;
-    for (int i = 0; i < count; ++i) {
-      blocks_of.push_back(blocks.q(first + i));
-      blocks_of.push_back(blocks.t(first + i));
-    }
+    for (int i = 0; i < count; ++i) blocks_of.push_back(blocks.pose(first + i));
     blocks_of.push_back(&kappa);
     problem.AddResidualBlock(
         EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
-                                 tssms[p].crossing.fraction, tssms[p].l_m - tssms[p - 1].l_m),
+                                 tssms[p].crossing.fraction, tssms[p].l_m - tssms[p - 1].l_m,
+                                 &shift[p]),
         &g_loss, blocks_of);
   }
   // Plate size: the pattern points' reprojections and their known spacing.
@@ -156,8 +154,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
   if (pr.use_plate_size && pr.pattern_points && !pr.pattern_distances->empty()) {
     for (const TrackObservation& ob : *pr.pattern_observations) {
       problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                               &huber, blocks.q(ob.track), blocks.t(ob.track),
-                               blocks.pattern(ob.point));
+                               &huber, blocks.pose(ob.track), blocks.pattern(ob.point));
     }
     for (const PatternDistance& d : *pr.pattern_distances) {
       problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss,
@@ -169,14 +166,11 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
     problem.SetParameterBlockConstant(&kappa);
   }
   for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.q(k)))
-      problem.SetManifold(blocks.q(k), new ceres::EigenQuaternionManifold);
+    if (problem.HasParameterBlock(blocks.pose(k)))
+      problem.SetManifold(blocks.pose(k), new PoseManifold);
   }
   // The first frame is the world frame.
-  if (problem.HasParameterBlock(blocks.q(0))) {
-    problem.SetParameterBlockConstant(blocks.q(0));
-    problem.SetParameterBlockConstant(blocks.t(0));
-  }
+  if (problem.HasParameterBlock(blocks.pose(0))) problem.SetParameterBlockConstant(blocks.pose(0));
 
   ceres::Solver::Options so;
   // Eliminate only the map points (their residuals are all 2-dimensional
@@ -190,10 +184,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
   const auto keep = [&](double* block) {
     if (problem.HasParameterBlock(block)) ordering->AddElementToGroup(block, 1);
   };
-  for (int k = 0; k < n; ++k) {
-    keep(blocks.q(k));
-    keep(blocks.t(k));
-  }
+  for (int k = 0; k < n; ++k) keep(blocks.pose(k));
   keep(&kappa);
   if (pr.use_plate_size && pr.pattern_points) {
     for (size_t i = 0; i < pr.pattern_points->size(); ++i)
@@ -202,10 +193,21 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
   so.linear_solver_ordering = ordering;
   so.linear_solver_type = ceres::SPARSE_SCHUR;
   so.max_num_iterations = o.iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.trust_region_strategy_type = o.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
+  const auto max_g = [&] {
+    double g = 0.0;
+    for (size_t p = 1; p < tssms.size(); ++p) {
+      g = std::max(g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p],
+                                         kappa)));
+    }
+    return g;
+  };
   double alpha = o.alpha0, beta = o.beta0;
-  for (;;) {
+  double last_g = max_g();
+  for (int step_index = 1;; ++step_index) {
     const auto start = std::chrono::steady_clock::now();
     f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
                  ceres::TAKE_OWNERSHIP);
@@ -222,29 +224,54 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr, c
     step.final_cost = summary.final_cost;
     step.kappa = kappa;
     step.termination = ceres::TerminationTypeToString(summary.termination_type);
-    for (size_t p = 1; p < tssms.size(); ++p) {
-      step.max_g = std::max(step.max_g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam,
-                                                           tssms[p - 1], tssms[p], kappa)));
-    }
+    step.max_g = max_g();
     double f2 = 0.0;
     int nf = 0;
     for (int k = 1; k < n; ++k) {
-      const double dl = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
-      if (dl < 1e-4) continue;
-      const EncoderIncrementCost cost(pr.gpr_origin_in_cam, dl);
+      if (increment[k] < EncoderIncrementCost::kStanding) continue;
+      const EncoderIncrementCost cost(pr.gpr_origin_in_cam, &increment[k]);
       double r = 0.0;
-      cost(blocks.q(k - 1), blocks.t(k - 1), blocks.q(k), blocks.t(k), &kappa, &r);
+      cost(blocks.pose(k - 1), blocks.pose(k), &kappa, &r);
       f2 += r * r;
       ++nf;
     }
     step.rms_f = nf ? std::sqrt(f2 / nf) : 0.0;
+    for (int k = 0; k < n; ++k) track.cam_from_world[k] = blocks.CamFromWorld(k);
+    // Re-sync: the frames' encoder readings from the track just solved (in
+    // true metres once kappa is estimated, the encoder's in kappa's), and F's
+    // increments with them.
+    bool settled = true;
+    if (step_index <= o.max_resync_rounds) {
+      std::vector<Eigen::Vector3d> g(n);
+      for (int k = 0; k < n; ++k) g[k] = GprOriginOf(blocks.pose(k), pr.gpr_origin_in_cam);
+      FrameSync next = SyncFrames(tssms, g, pr.scans_per_m, kappa);
+      step.max_scan_change = 0.0;
+      for (int k = 0; k < n; ++k)
+        step.max_scan_change = std::max(step.max_scan_change, std::abs(next.scan[k] - pr.sync->scan[k]));
+      *pr.sync = std::move(next);
+      take_sync();
+      settled = step.max_scan_change < o.resync_tolerance_scans;
+    }
     step.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     steps.push_back(step);
-    if (step.max_g < o.g_tolerance || beta >= o.beta_max) break;
+    if (on_step) on_step(step);
+    if ((step.max_g < o.g_tolerance && settled) || step_index >= o.max_steps) break;
+    if (o.multipliers) {
+      for (size_t p = 1; p < tssms.size(); ++p)
+        shift[p] += GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p], kappa);
+      // The multiplier is 2 beta s: a larger beta keeps it with a smaller shift.
+      if (step.max_g >= o.g_tolerance && step.max_g > o.g_progress * last_g &&
+          beta < o.beta_max) {
+        const double grown = std::min(o.beta_max, beta * o.growth);
+        for (double& x : shift) x *= beta / grown;
+        beta = grown;
+      }
+    } else {
+      beta = std::min(o.beta_max, beta * o.growth);
+    }
     alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
-    beta *= o.growth;
+    last_g = step.max_g;
   }
-  for (int k = 0; k < n; ++k) track.cam_from_world[k] = blocks.CamFromWorld(k);
   pr.kappa = kappa;
   if (pr.use_plate_size && pr.pattern_points) {
     for (size_t i = 0; i < pr.pattern_points->size(); ++i) {

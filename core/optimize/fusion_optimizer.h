@@ -5,7 +5,28 @@
 // penalties of fusion_costs.h. As the paper does, alpha and beta start small
 // and grow by a factor per step, each solve warm-started from the last, until
 // G's largest relative residual is below a tolerance (G is the hard
-// constraint, beta > alpha, and beta grows faster). The first frame's pose is held fixed: it is the
+// constraint, beta > alpha, and beta grows faster).
+//
+// A pure penalty needs beta so large (1e8 on a relative residual) that the
+// problem is stiff: Levenberg-Marquardt then crawls along the constraint,
+// tens of iterations a solve, none converging in the iterations a survey
+// can afford. With `multipliers` (the default) G's constraint is solved by
+// the method of multipliers instead (Nocedal & Wright, Numerical
+// Optimization, 17.3): after each step every G residual gets a shift s_p +=
+// r_G,p, the next step minimises beta (r_G + s)^2, and beta grows only when
+// a step has not cut the largest |r_G| to `g_progress` of the last; the
+// minimum is the constrained one (r_G = 0) at a moderate beta, each step
+// converging in a few iterations. `multipliers: false` is the paper's plain
+// continuation.
+//
+// F's increments come from the sync (eqs. 3-5: the track's own length from
+// the first TSSM), so F holds each step near the last track's shape; the
+// paper re-syncs after the optimisation and optimises again. Here the
+// re-sync follows every step (up to `max_resync_rounds` of them), in the
+// same Ceres problem: the shape F holds moves with the solution instead of
+// pulling against G for a whole continuation. It stops when G is within its
+// tolerance and no frame's scan moved by more than `resync_tolerance_scans`
+// (or after `max_steps`). The first frame's pose is held fixed: it is the
 // world frame W (the remaining gauge once F and G fix the scale).
 //
 // A frame with fewer than `min_observations` reprojections in C (an import
@@ -20,6 +41,7 @@
 // whose reprojections join C and whose known spacing ties the map to metres;
 // the GPR bars' encoder lengths then make kappa observable through G.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,7 +73,8 @@ struct PenalisedFusionProblem {
   const std::vector<TrackObservation>* observations = nullptr;
   Eigen::Vector3d gpr_origin_in_cam = Eigen::Vector3d::Zero();
   const std::vector<Tssm>* tssms = nullptr;
-  const FrameSync* sync = nullptr;
+  FrameSync* sync = nullptr;  // in/out: re-synced after each step
+  double scans_per_m = 1.0;   // the GPR's, for the sync's scans
   double fx = 500.0, fy = 500.0;
   // Plate size (optional).
   bool use_plate_size = false;
@@ -60,10 +83,13 @@ struct PenalisedFusionProblem {
       nullptr;  // point = index into pattern_points
   const std::vector<PatternDistance>* pattern_distances = nullptr;
   double kappa = 1.0;  // in/out: the encoder's scale factor
+  // In/out: the multipliers' shift of each G residual (index p: TSSMs p-1, p;
+  // empty: none yet), so that a re-sync's solve starts from the last.
+  std::vector<double> g_shift;
 };
 
-// The continuation schedule of the penalty weights (alpha on F, beta on G),
-// the stop and the solver's limits.
+// The continuation schedule of the penalty weights (alpha on F, beta on G)
+// and of G's multipliers, the stop and the solver's limits.
 struct PenalisedFusionOptions {
   double alpha0 = 1e2;     // first weight of F (it grows by sqrt(growth) per step: F stays soft)
   double alpha_max = 1e5;  // last weight of F
@@ -71,8 +97,15 @@ struct PenalisedFusionOptions {
   double growth = 100.0;   // factor per continuation step
   double beta_max = 1e8;   // last weight of G
   double g_tolerance =
-      1e-3;            // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
-  int iterations = 6;  // Levenberg-Marquardt iterations per step
+      1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
+  bool multipliers = true;   // the method of multipliers on G (false: the plain penalty)
+  double g_progress = 0.25;  // with multipliers, beta grows when max |r_G| fell less than this
+  int max_steps = 12;        // continuation steps at most
+  int max_resync_rounds = 12;  // re-sync after each of the first this many steps (0: never)
+  double resync_tolerance_scans = 0.5;  // settled when no frame's scan moves more
+  int iterations = 60;       // trust-region iterations per step at most
+  double function_tolerance = 1e-4;  // a step has converged when the cost changes less (relative)
+  bool dogleg = true;  // Powell's dogleg trust region (false: Levenberg-Marquardt)
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
   // The between-frame term, for frames with fewer reprojections than this.
   int min_observations = 20;
@@ -89,8 +122,27 @@ struct PenalisedFusionOptions {
     v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
       o.growth);
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
-    v({"iterations", "", "Levenberg-Marquardt iterations per continuation step", 1, 1000},
+    v({"multipliers", "", "solve G by the method of multipliers (false: the plain penalty)"},
+      o.multipliers);
+    v({"g_progress", "", "with multipliers, beta grows when a step leaves max |r_G| above this share of the last",
+       1e-6, 1},
+      o.g_progress);
+    v({"max_steps", "", "continuation steps at most", 1, 1000}, o.max_steps);
+    v({"max_resync_rounds", "", "re-sync after each of the first this many steps (0: never)", 0,
+       1000},
+      o.max_resync_rounds);
+    v({"resync_tolerance_scans", "scans", "the sync has settled when no frame's scan moves more",
+       0.0, 1e6},
+      o.resync_tolerance_scans);
+    v({"iterations", "", "trust-region iterations per continuation step at most", 1, 1000},
       o.iterations);
+    v({"function_tolerance", "", "a step has converged when the cost changes by less (relative)",
+       1e-16, 1},
+      o.function_tolerance);
+    v({"dogleg", "",
+       "Powell's dogleg trust region: a rejected step shrinks it without a new factorisation "
+       "(false: Levenberg-Marquardt)"},
+      o.dogleg);
     v({"pattern_weight", "", "weight of the plate-size distances", 0.0, 1e14}, o.pattern_weight);
     v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
        10000},
@@ -113,6 +165,7 @@ struct ContinuationStep {
   double max_g = 0.0;  // largest |r_G| after the step
   double rms_f = 0.0;  // rms r_F after the step
   double kappa = 1.0;
+  double max_scan_change = -1.0;  // the re-sync after the step: largest scan moved (-1: none)
   double seconds = 0.0;
   std::string termination;
 
@@ -122,8 +175,13 @@ struct ContinuationStep {
   }
 };
 
+// Called after each step and its re-sync, with the track (and the sync) updated.
+using StepFn = std::function<void(const ContinuationStep&)>;
+
 // Solves in place; returns one report per continuation step.
-std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& problem, const PenalisedFusionOptions& options);
+std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& problem,
+                                                   const PenalisedFusionOptions& options,
+                                                   const StepFn& on_step = nullptr);
 
 // The unweighted relative G residuals of the current poses (one per TSSM pair).
 std::vector<double> GResiduals(const PenalisedFusionProblem& problem);

@@ -13,10 +13,9 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
                                      const BundleAdjustmentOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BundleAdjustmentSummary summary;
-  // Poses as raw blocks: quaternion (x y z w) and translation per keyframe.
+  // Poses as raw blocks: quaternion (x y z w) then translation, one block a keyframe.
   struct PoseBlock {
-    double q[4];
-    double t[3];
+    double qt[7];
   };
   std::map<int, PoseBlock> poses;
   std::set<int> points;
@@ -41,21 +40,20 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
       auto [it, inserted] = poses.try_emplace(o.keyframe);
       if (inserted) {
         const Rigid3d& p = map.keyframes()[o.keyframe].cam_from_world;
-        std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, it->second.q);
-        std::copy(p.translation.data(), p.translation.data() + 3, it->second.t);
+        std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, it->second.qt);
+        std::copy(p.translation.data(), p.translation.data() + 3, it->second.qt + 4);
       }
       const Features& f = map.keyframes()[o.keyframe].features;
       problem.AddResidualBlock(ReprojectionError::Create(f.normalized[o.keypoint], camera.fx,
                                                          camera.fy, f.SigmaPx(o.keypoint)),
-                               loss, it->second.q, it->second.t, xyz[id].data());
+                               loss, it->second.qt, xyz[id].data());
       residuals.push_back({o.keyframe, o.keypoint, id});
     }
   }
   for (auto& [kf, block] : poses) {
-    problem.SetManifold(block.q, new ceres::EigenQuaternionManifold);
+    problem.SetManifold(block.qt, new PoseManifold);
     if (!free.count(kf)) {
-      problem.SetParameterBlockConstant(block.q);
-      problem.SetParameterBlockConstant(block.t);
+      problem.SetParameterBlockConstant(block.qt);
     } else {
       ++summary.keyframes;
     }
@@ -76,8 +74,8 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
   for (auto& [kf, block] : poses) {
     if (!free.count(kf)) continue;
     map.keyframes()[kf].cam_from_world =
-        Rigid3d(Eigen::Quaterniond(block.q[3], block.q[0], block.q[1], block.q[2]),
-                Eigen::Vector3d(block.t[0], block.t[1], block.t[2]));
+        Rigid3d(Eigen::Quaterniond(block.qt[3], block.qt[0], block.qt[1], block.qt[2]),
+                Eigen::Vector3d(block.qt[4], block.qt[5], block.qt[6]));
   }
   for (int id : points) map.points()[id].xyz = xyz[id];
   if (options.remove_outliers) {

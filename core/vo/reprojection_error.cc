@@ -7,8 +7,8 @@ namespace trisense::core {
 bool ReprojectionError::Evaluate(double const* const* parameters, double* residuals,
                                  double** jacobians) const {
   const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
-  const Eigen::Map<const Eigen::Vector3d> t(parameters[1]);
-  const Eigen::Map<const Eigen::Vector3d> x(parameters[2]);
+  const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
+  const Eigen::Map<const Eigen::Vector3d> x(parameters[1]);
   const Eigen::Vector3d v = q.vec();
   const double w = q.w();
   const Eigen::Vector3d vx = v.cross(x);
@@ -28,14 +28,11 @@ bool ReprojectionError::Evaluate(double const* const* parameters, double* residu
     dp_dq.leftCols<3>() = -2.0 * w * skew_x + 2.0 * (v.dot(x) * Eigen::Matrix3d::Identity() +
                                                      v * x.transpose() - 2.0 * x * v.transpose());
     dp_dq.col(3) = 2.0 * vx;
-    Eigen::Map<Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> j(jacobians[0]);
-    j = dr_dp * dp_dq;
+    Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>> j(jacobians[0]);
+    j.leftCols<4>() = dr_dp * dp_dq;
+    j.rightCols<3>() = dr_dp;
   }
   if (jacobians[1]) {
-    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(jacobians[1]);
-    j = dr_dp;
-  }
-  if (jacobians[2]) {
     // dp/dX of Eigen's formula for the (possibly unnormalised) q it is given.
     Eigen::Matrix3d dp_dx = Eigen::Matrix3d::Identity();
     for (int c = 0; c < 3; ++c) {
@@ -43,7 +40,7 @@ bool ReprojectionError::Evaluate(double const* const* parameters, double* residu
       const Eigen::Vector3d ve = v.cross(e);
       dp_dx.col(c) = e + 2.0 * w * ve + 2.0 * v.cross(ve);
     }
-    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(jacobians[2]);
+    Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(jacobians[1]);
     j = dr_dp * dp_dx;
   }
   return true;

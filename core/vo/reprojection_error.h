@@ -4,19 +4,26 @@
 //   r = S (x_obs - pi(p)),   p = R(q) X + t,   pi(p) = (p_x / p_z, p_y / p_z)
 // with S = diag(fx, fy) / sigma, x_obs the keypoint's undistorted normalised
 // position and sigma its pixel standard deviation. Parameter blocks: the
-// camera's cam_from_world rotation as an Eigen quaternion (x y z w), its
-// translation, the point. Jacobians are analytic:
+// camera's cam_from_world pose as one block, an Eigen quaternion (x y z w)
+// then the translation (PoseManifold below), and the point. One block per
+// pose, not two, halves the pose blocks the Schur complement has to address
+// (each of its cells is looked up and locked). Jacobians are analytic:
 //   dr/dp = -S dpi/dp,   dp/dX = R,   dp/dt = I,
 //   dp/dv = -2w [X]x + 2 ((v.X) I + v X^T - 2 X v^T),   dp/dw = 2 v x X
 // (the derivative of Eigen's q * X = X + 2w (v x X) + 2 v x (v x X), q = (v, w)).
 
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
 
 namespace trisense::core {
 
-class ReprojectionError : public ceres::SizedCostFunction<2, 4, 3, 3> {
+// The manifold of a pose block: the quaternion's and the translation's.
+using PoseManifold = ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>;
+
+class ReprojectionError : public ceres::SizedCostFunction<2, 7, 3> {
  public:
   ReprojectionError(const Eigen::Vector2d& observed_normalized, double fx, double fy,
                     double sigma_px)

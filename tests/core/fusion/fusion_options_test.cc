@@ -26,7 +26,7 @@ TEST(FusionOptions, KeysSetTheirFieldsAndTheRestKeepDefaults) {
       ReadFusionOptions(Config("set", "use_plate_size: true\nvo_import: /data/orb\n")).value();
   EXPECT_TRUE(o.use_plate_size);
   EXPECT_EQ(o.vo_import, "/data/orb");
-  EXPECT_EQ(o.max_resync_rounds, FusionOptions().max_resync_rounds);
+  EXPECT_EQ(o.optimize.max_resync_rounds, FusionOptions().optimize.max_resync_rounds);
   const FusionOptions empty = ReadFusionOptions(Config("empty", "")).value();
   EXPECT_FALSE(empty.use_plate_size);
   EXPECT_TRUE(empty.vo_import.empty());

@@ -12,19 +12,17 @@
 #include <random>
 
 #include "core/virtual_poses/virtual_poses.h"
+#include "core/vo/reprojection_error.h"
 
 namespace trisense::core {
 namespace {
 
 using Eigen::Vector3d;
 
-struct Pose {
-  std::array<double, 4> q;  // x y z w
-  std::array<double, 3> t;
-};
+using Pose = std::array<double, 7>;  // qx qy qz qw tx ty tz
 
 Pose MakePose(const Eigen::Quaterniond& q, const Vector3d& t) {
-  return {{q.x(), q.y(), q.z(), q.w()}, {t.x(), t.y(), t.z()}};
+  return {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
 }
 
 double Evaluate(const ceres::CostFunction& cost, const std::vector<const double*>& blocks) {
@@ -39,13 +37,14 @@ TEST(EncoderIncrementCost, HandComputedTranslation) {
   const Vector3d origin(0, 0, 1);
   const Pose a = MakePose(Eigen::Quaterniond::Identity(), {0, 0, 0});
   const Pose b = MakePose(Eigen::Quaterniond::Identity(), {-3, -4, 0});
-  std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, 4.0));
+  const double dl = 4.0;
+  std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, &dl));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
               (5.0 - 4.0) / 4.0, 1e-12);
   // An encoder that over-counts by 25 %: 4 m read are 3.2 m travelled.
   kappa = 1.25;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
               (5.0 - 3.2) / 3.2, 1e-12);
 }
 
@@ -56,9 +55,10 @@ TEST(EncoderIncrementCost, HandComputedRotation) {
   const Pose a = MakePose(Eigen::Quaterniond::Identity(), {0, 0, 0});
   const Pose b =
       MakePose(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ())), {0, 0, 0});
-  std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, 1.0));
+  const double dl = 1.0;
+  std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, &dl));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.q.data(), a.t.data(), b.q.data(), b.t.data(), &kappa}),
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
               std::sqrt(2.0) - 1.0, 1e-12);
 }
 
@@ -74,10 +74,7 @@ double EdgeResidual(const std::vector<Pose>& poses, double alpha_a, double alpha
   std::unique_ptr<ceres::CostFunction> cost(EdgeDistanceCost::Create(
       Vector3d::Zero(), static_cast<int>(poses.size()), alpha_a, alpha_b, dl));
   std::vector<const double*> blocks;
-  for (const Pose& p : poses) {
-    blocks.push_back(p.q.data());
-    blocks.push_back(p.t.data());
-  }
+  for (const Pose& p : poses) blocks.push_back(p.data());
   blocks.push_back(&kappa);
   return Evaluate(*cost, blocks);
 }
@@ -125,25 +122,22 @@ TEST(FusionCosts, JacobiansMatchNumericDifferentiation) {
   const Pose a = MakePose(qa, {0.1, -0.2, 1.1}), b = MakePose(qb, {0.4, 0.1, 1.0});
   const Vector3d origin(0.03, 0.01, 1.2);
   double kappa = 1.02;
-  ceres::EigenQuaternionManifold quaternion;
+  const PoseManifold pose;
   const ceres::NumericDiffOptions numeric;
   ceres::GradientChecker::ProbeResults result;
 
-  std::unique_ptr<ceres::CostFunction> f(EncoderIncrementCost::Create(origin, 0.5));
-  const std::vector<const ceres::Manifold*> f_manifolds = {&quaternion, nullptr, &quaternion,
-                                                           nullptr, nullptr};
-  const std::vector<const double*> f_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(),
-                                               &kappa};
+  const double dl = 0.5;
+  std::unique_ptr<ceres::CostFunction> f(EncoderIncrementCost::Create(origin, &dl));
+  const std::vector<const ceres::Manifold*> f_manifolds = {&pose, &pose, nullptr};
+  const std::vector<const double*> f_blocks = {a.data(), b.data(), &kappa};
   EXPECT_TRUE(
       ceres::GradientChecker(f.get(), &f_manifolds, numeric).Probe(f_blocks.data(), 1e-6, &result))
       << result.error_log;
 
   const Pose c = MakePose(qb, {0.9, 0.3, 1.05});
   std::unique_ptr<ceres::CostFunction> g(EdgeDistanceCost::Create(origin, 3, 0.3, 0.6, 0.9));
-  const std::vector<const ceres::Manifold*> g_manifolds = {
-      &quaternion, nullptr, &quaternion, nullptr, &quaternion, nullptr, nullptr};
-  const std::vector<const double*> g_blocks = {a.q.data(), a.t.data(), b.q.data(), b.t.data(),
-                                               c.q.data(), c.t.data(), &kappa};
+  const std::vector<const ceres::Manifold*> g_manifolds = {&pose, &pose, &pose, nullptr};
+  const std::vector<const double*> g_blocks = {a.data(), b.data(), c.data(), &kappa};
   EXPECT_TRUE(
       ceres::GradientChecker(g.get(), &g_manifolds, numeric).Probe(g_blocks.data(), 1e-6, &result))
       << result.error_log;

@@ -125,6 +125,7 @@ PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
   p.gpr_origin_in_cam = kOriginInCam;
   p.tssms = &s.tssms;
   p.sync = &s.sync;
+  p.scans_per_m = 390.0;
   p.fx = p.fy = 554.0;
   return p;
 }
@@ -136,6 +137,11 @@ double WorstCentreError(const CameraTrack& a, const CameraTrack& b) {
   return worst;
 }
 
+double SurveyLength(const Survey& s) {
+  return (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
+}
+
+// The paper's plain continuation, on the encoder's own sync.
 TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
@@ -145,6 +151,9 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   PenalisedFusionOptions options;
   options.alpha0 = 1e-2;
   options.beta0 = 1e-1;
+  options.multipliers = false;
+  options.max_resync_rounds = 0;
+  options.iterations = 6;  // few enough that each step leaves G to the next
   const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
   ASSERT_GE(steps.size(), 3u);
   const double after = WorstCentreError(track, s.truth);
@@ -152,10 +161,8 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
               1e3 * before, 1e3 * after, steps.size(), steps.back().max_g);
   // G holds each plate-to-plate distance to g_tolerance (relative), so no
   // centre can be further off than that share of the survey's length.
-  const double length =
-      (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
   EXPECT_GT(before, 0.1);
-  EXPECT_LT(after, options.g_tolerance * length);
+  EXPECT_LT(after, options.g_tolerance * SurveyLength(s));
   EXPECT_LT(steps.back().max_g, options.g_tolerance);
   for (double r : GResiduals(problem)) EXPECT_LT(std::abs(r), options.g_tolerance);
   // The weights grow from step to step, G's faster than F's, and G's
@@ -167,6 +174,48 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   }
   for (const ContinuationStep& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
   EXPECT_DOUBLE_EQ(problem.kappa, 1.0);  // held without the plate size
+}
+
+// The defaults: G by the method of multipliers, the sync re-derived from the
+// track after every step (it starts from the shrunk track's, 3-4 % short).
+// The same answer as the plain continuation, with G met at a beta no larger
+// than its, and the sync settled on the encoder's.
+TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta) {
+  Survey plain_survey = MakeSurvey(1.0);
+  CameraTrack plain_track = plain_survey.start;
+  PenalisedFusionProblem plain = ProblemOf(plain_survey, plain_track);
+  PenalisedFusionOptions plain_options;
+  plain_options.multipliers = false;
+  plain_options.max_resync_rounds = 0;
+  const std::vector<ContinuationStep> plain_steps = SolvePenalisedFusion(plain, plain_options);
+
+  Survey s = MakeSurvey(1.0);
+  CameraTrack track = s.start;
+  PenalisedFusionProblem problem = ProblemOf(s, track);
+  const FrameSync encoder = s.sync;
+  std::vector<Vector3d> g;
+  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+  s.sync = SyncFrames(s.tssms, g, 390.0);
+  int calls = 0;
+  const PenalisedFusionOptions options;
+  const std::vector<ContinuationStep> steps =
+      SolvePenalisedFusion(problem, options, [&](const ContinuationStep&) { ++calls; });
+  const double after = WorstCentreError(track, s.truth);
+  double sync_off = 0.0;
+  for (size_t k = 0; k < encoder.scan.size(); ++k)
+    sync_off = std::max(sync_off, std::abs(s.sync.scan[k] - encoder.scan[k]));
+  std::printf("multipliers: %zu steps, beta %.0e (plain: %zu steps, beta %.0e), worst centre "
+              "error %.3f mm, sync %.3f scans off the encoder's\n",
+              steps.size(), steps.back().beta, plain_steps.size(), plain_steps.back().beta,
+              1e3 * after, sync_off);
+  EXPECT_EQ(calls, static_cast<int>(steps.size()));
+  EXPECT_LT(steps.back().max_g, options.g_tolerance);
+  EXPECT_LT(after, options.g_tolerance * SurveyLength(s));
+  EXPECT_LE(steps.back().beta, plain_steps.back().beta);
+  EXPECT_GE(steps.back().max_scan_change, 0.0);
+  EXPECT_LT(steps.back().max_scan_change, options.resync_tolerance_scans);
+  EXPECT_LT(sync_off, 390.0 * options.g_tolerance * SurveyLength(s));
+  for (const ContinuationStep& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
 }
 
 // A solve that ends at its initial cost with G above its tolerance stalled

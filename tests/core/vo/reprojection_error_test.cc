@@ -14,17 +14,16 @@ namespace {
 TEST(ReprojectionError, AnalyticJacobianMatchesNumericDifferentiation) {
   const std::unique_ptr<ceres::CostFunction> cost(
       ReprojectionError::Create({0.12, -0.07}, 554.0, 560.0, 1.44));
-  ceres::EigenQuaternionManifold quaternion;
-  const std::vector<const ceres::Manifold*> manifolds = {&quaternion, nullptr, nullptr};
+  const PoseManifold pose_manifold;
+  const std::vector<const ceres::Manifold*> manifolds = {&pose_manifold, nullptr};
   ceres::NumericDiffOptions numeric;
   const ceres::GradientChecker checker(cost.get(), &manifolds, numeric);
   for (int trial = 0; trial < 5; ++trial) {
     const Eigen::Quaterniond q = Eigen::Quaterniond(
         Eigen::AngleAxisd(0.3 + 0.4 * trial, Eigen::Vector3d(1, -2, 0.5 + trial).normalized()));
-    double rotation[4] = {q.x(), q.y(), q.z(), q.w()};
-    double translation[3] = {0.1 * trial, -0.2, 1.5};
+    double pose[7] = {q.x(), q.y(), q.z(), q.w(), 0.1 * trial, -0.2, 1.5};
     double point[3] = {0.3, -0.1 * trial, 0.8};
-    const double* parameters[] = {rotation, translation, point};
+    const double* parameters[] = {pose, point};
     ceres::GradientChecker::ProbeResults results;
     EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
   }
@@ -38,8 +37,8 @@ TEST(ReprojectionError, ResidualIsTheWeightedImageError) {
   const Eigen::Vector2d observed(p.x() / p.z() + 0.01, p.y() / p.z() - 0.02);
   const std::unique_ptr<ceres::CostFunction> cost(
       ReprojectionError::Create(observed, camera.fx, camera.fy, 2.0));
-  double rotation[4] = {q.x(), q.y(), q.z(), q.w()};
-  const double* parameters[] = {rotation, t.data(), x.data()};
+  double pose[7] = {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
+  const double* parameters[] = {pose, x.data()};
   double r[2];
   ASSERT_TRUE(cost->Evaluate(parameters, r, nullptr));
   EXPECT_NEAR(r[0], camera.fx * 0.01 / 2.0, 1e-9);
