@@ -15,8 +15,9 @@
 // Optimization, 17.3): after each step every G residual gets a shift s_p +=
 // r_G,p, the next step minimises beta (r_G + s)^2, and beta grows only when
 // a step has not cut the largest |r_G| to `g_progress` of the last; the
-// minimum is the constrained one (r_G = 0) at a moderate beta, each step
-// converging in a few iterations. `multipliers: false` is the paper's plain
+// minimum is the constrained one (r_G = 0) without beta having to grow
+// further, and the steps after the first at beta's largest converge in a
+// few to a few tens of iterations. `multipliers: false` is the paper's plain
 // continuation.
 //
 // F's increments come from the sync (eqs. 3-5: the track's own length from
