@@ -70,6 +70,7 @@ struct FusionRun {
   std::vector<TrackObservation> pattern_obs;
   std::vector<PatternDistance> pattern_distances;
   double kappa = 1.0;
+  bool g_measured = false;  // eq. (10) weighed G by the encoder's noise
   // Reported (fusion.json).
   FusionSummary summary;
   json report, stages, warnings = json::array();

@@ -22,28 +22,41 @@ constexpr double kMinScaleSigma = 1e-4;
 
 // Uncertainty, a documented approximation (README "Uncertainty"): each
 // TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
-// a pixel of the camera's edge at the GPR origin's depth) and the encoder's
-// scale, whose error scales every distance: the crew's wheel calibration, or
+// a pixel of the camera's edge at the GPR origin's depth), the encoder's
+// scale, whose error scales every distance (the crew's wheel calibration, or
 // with the plate size the scatter of the fitted plate distances over their
-// number. A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR
-// origin, at distance d from it: hypot(sqrt(2) edge, scale d); the first
-// TSSM's own, edge.
+// number), and the wheel's random walk (its slips, rig.yaml; none once the
+// plate size measures the distances and G is weighed by the encoder's
+// noise). A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR
+// origin, at distance d from it: sqrt(2 edge^2 + (scale d)^2 + walk^2 d);
+// the first TSSM's own, edge.
 struct UncertaintyModel {
   double edge_sigma_m = 0.0;
   double scale_sigma = 0.0;
+  double walk_sigma_m_per_sqrt_m = 0.0;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the first TSSM's GPR origin
   double RelativeSigma(const Eigen::Vector3d& x) const {
-    return std::hypot(std::sqrt(2.0) * edge_sigma_m, scale_sigma * (x - origin).norm());
+    const double d = (x - origin).norm();
+    return std::sqrt(2.0 * edge_sigma_m * edge_sigma_m + scale_sigma * scale_sigma * d * d +
+                     walk_sigma_m_per_sqrt_m * walk_sigma_m_per_sqrt_m * d);
   }
 };
 
-UncertaintyModel Uncertainty(FusionRun& r) {
+// A TSSM's along-track localisation, 1 sigma: the GPR's scan spacing
+// (uniform) and half a pixel of the camera's edge at the GPR origin's depth.
+double EdgeSigma(const FusionRun& r) {
   const State& s = r.s;
   const double depth_m = s.rig.cam_from_gpr.translation.norm();
-  const double edge_sigma_m = std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)),
-                                         kEdgeSigmaPx * depth_m / s.camera.fx);
+  return std::hypot(1.0 / (r.scans_per_m * std::sqrt(12.0)), kEdgeSigmaPx * depth_m / s.camera.fx);
+}
+
+UncertaintyModel Uncertainty(FusionRun& r) {
+  const State& s = r.s;
+  const double edge_sigma_m = EdgeSigma(r);
   double scale_sigma = s.rig.encoder_scale_sigma;
+  double walk_sigma = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   std::string scale_source = "rig.yaml encoder.scale_sigma";
+  if (r.g_measured) walk_sigma = 0.0;
   if (r.options.use_plate_size && !r.pattern_distances.empty()) {
     double sum_sq = 0.0;
     for (const PatternDistance& d : r.pattern_distances)
@@ -54,8 +67,9 @@ UncertaintyModel Uncertainty(FusionRun& r) {
   }
   r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
                              {"encoder_scale_sigma", scale_sigma},
-                             {"encoder_scale_sigma_from", scale_source}};
-  return {edge_sigma_m, scale_sigma, s.tssms.front().crossing.gpr};
+                             {"encoder_scale_sigma_from", scale_source},
+                             {"encoder_walk_sigma_m_per_sqrt_m", walk_sigma}};
+  return {edge_sigma_m, scale_sigma, walk_sigma, s.tssms.front().crossing.gpr};
 }
 
 }  // namespace
@@ -138,6 +152,8 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   problem.pattern_points = &r.pattern_xyz;
   problem.pattern_observations = &r.pattern_obs;
   problem.pattern_distances = &r.pattern_distances;
+  problem.edge_sigma_m = EdgeSigma(r);
+  problem.encoder_walk_sigma_m_per_sqrt_m = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   return problem;
 }
 
@@ -206,6 +222,7 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   Refresh(s);
   tally.Warnings(r);
   const ContinuationStep& last = steps.back();
+  r.g_measured = last.beta == 0.0;
   const bool resync_converged = last.max_scan_change >= 0 &&
                                 last.max_scan_change < options.optimize.resync_tolerance_scans &&
                                 !tally.last_stalled;
@@ -214,6 +231,7 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
                           {"stalled_solves", tally.stalled},
                           {"resync_converged", resync_converged},
                           {"g_converged", last.max_g < options.optimize.g_tolerance},
+                          {"g_measured", r.g_measured},
                           {"rounds", rounds},
                           {"kappa", problem.kappa},
                           {"pattern_distances", r.pattern_distances.size()}};

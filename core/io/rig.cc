@@ -1,5 +1,7 @@
 #include "core/io/rig.h"
 
+#include <utility>
+
 #include "core/io/csv.h"
 #include "core/io/yaml_util.h"
 
@@ -62,8 +64,10 @@ std::string FormatRig(const Rig& rig) {
     out += "    - {length_m: " + FormatDouble(p.length_m) +
            ", width_m: " + FormatDouble(p.width_m) + "}\n";
   }
-  out += "# the wheel's calibration: 1 sigma of its scale, relative\n";
-  out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) + "\n";
+  out += "# the wheel's calibration: 1 sigma of its scale (relative) and of its random\n"
+         "# error, which grows with the square root of the travel (slips and skids)\n";
+  out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) +
+         "\n  walk_sigma_m_per_sqrt_m: " + FormatDouble(rig.encoder_walk_sigma_m_per_sqrt_m) + "\n";
   if (rig.gpr_antenna) {
     const GprAntenna& a = *rig.gpr_antenna;
     out += "# the GPR antenna: height above the deck, transmitter-receiver spacing\n";
@@ -89,14 +93,19 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   }
   if (const YAML::Node enc = (*root)["encoder"]) {
     if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
-    TS_RETURN_IF_ERROR(CheckYamlKeys(file, enc, {"scale_sigma"}, "encoder"));
-    if (enc["scale_sigma"]) {
-      Expected<double> sigma = YamlDouble(file, enc, "scale_sigma");
+    TS_RETURN_IF_ERROR(
+        CheckYamlKeys(file, enc, {"scale_sigma", "walk_sigma_m_per_sqrt_m"}, "encoder"));
+    const std::pair<const char*, double*> sigmas[] = {
+        {"scale_sigma", &rig.encoder_scale_sigma},
+        {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m}};
+    for (const auto& [key, value] : sigmas) {
+      if (!enc[key]) continue;
+      Expected<double> sigma = YamlDouble(file, enc, key);
       if (!sigma.ok()) return sigma.status();
       if (*sigma < 0.0 || *sigma > 0.5)
-        return Status::Error(YamlWhere(file, enc["scale_sigma"], "encoder.scale_sigma") +
+        return Status::Error(YamlWhere(file, enc[key], std::string("encoder.") + key) +
                              ": must be in [0, 0.5]");
-      rig.encoder_scale_sigma = *sigma;
+      *value = *sigma;
     }
   }
   const YAML::Node extr = (*root)["T_cam_from_gpr"];

@@ -47,6 +47,11 @@ struct Rig {
   // 1 sigma of the wheel's calibrated scale, relative, as the crew knows it
   // from calibrating it (`encoder: {scale_sigma: ...}`, optional; 0: unknown).
   double encoder_scale_sigma = 0.0;
+  // 1 sigma of the wheel's random error, which grows with the square root of
+  // the travel (slips and skids: `encoder: {walk_sigma_m_per_sqrt_m: ...}`,
+  // optional; 0: unknown), metres per square-root metre, as repeated runs
+  // over a known distance show it.
+  double encoder_walk_sigma_m_per_sqrt_m = 0.0;
   std::optional<GprAntenna> gpr_antenna;
 };
 

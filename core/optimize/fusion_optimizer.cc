@@ -131,9 +131,15 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, &increment[k]),
                              &f_loss, blocks.pose(k - 1), blocks.pose(k), &kappa);
   }
-  // G: consecutive TSSMs.
+  // G: consecutive TSSMs, held hard (beta's continuation and the
+  // multipliers' shifts) or, once the camera measures metres, weighed by the
+  // encoder's noise.
+  const bool kappa_free = pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty();
+  const bool measured =
+      o.measured_g && kappa_free && (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
   ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
                                     ceres::TAKE_OWNERSHIP);
+  std::vector<std::unique_ptr<ceres::LossFunction>> g_noise;
   const std::vector<Tssm>& tssms = *pr.tssms;
   std::vector<double>& shift = pr.g_shift;
   if (shift.size() != tssms.size()) shift.assign(tssms.size(), 0.0);
@@ -143,11 +149,20 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     std::vector<double*> blocks_of;
     for (int i = 0; i < count; ++i) blocks_of.push_back(blocks.pose(first + i));
     blocks_of.push_back(&kappa);
+    const double dl = tssms[p].l_m - tssms[p - 1].l_m;
+    ceres::LossFunction* loss = &g_loss;
+    if (measured) {
+      const double variance = 2.0 * pr.edge_sigma_m * pr.edge_sigma_m +
+                              pr.encoder_walk_sigma_m_per_sqrt_m *
+                                  pr.encoder_walk_sigma_m_per_sqrt_m * dl;
+      g_noise.push_back(
+          std::make_unique<ceres::ScaledLoss>(nullptr, dl * dl / variance, ceres::TAKE_OWNERSHIP));
+      loss = g_noise.back().get();
+    }
     problem.AddResidualBlock(
         EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
-                                 tssms[p].crossing.fraction, tssms[p].l_m - tssms[p - 1].l_m,
-                                 &shift[p]),
-        &g_loss, blocks_of);
+                                 tssms[p].crossing.fraction, dl, measured ? nullptr : &shift[p]),
+        loss, blocks_of);
   }
   // Plate size: the pattern points' reprojections and their known spacing.
   ceres::ScaledLoss pattern_loss(nullptr, o.pattern_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
@@ -161,10 +176,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
                                blocks.pattern(d.a), blocks.pattern(d.b));
     }
   }
-  if (problem.HasParameterBlock(&kappa) &&
-      !(pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty())) {
-    problem.SetParameterBlockConstant(&kappa);
-  }
+  if (problem.HasParameterBlock(&kappa) && !kappa_free) problem.SetParameterBlockConstant(&kappa);
   for (int k = 0; k < n; ++k) {
     if (problem.HasParameterBlock(blocks.pose(k)))
       problem.SetManifold(blocks.pose(k), new PoseManifold);
@@ -211,13 +223,14 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     const auto start = std::chrono::steady_clock::now();
     f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
                  ceres::TAKE_OWNERSHIP);
-    g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
-                 ceres::TAKE_OWNERSHIP);
+    if (!measured)
+      g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
+                   ceres::TAKE_OWNERSHIP);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     ContinuationStep step;
     step.alpha = alpha;
-    step.beta = beta;
+    step.beta = measured ? 0.0 : beta;
     step.iterations = static_cast<int>(summary.iterations.size());
     step.relative_terms = relative_terms;
     step.initial_cost = summary.initial_cost;
@@ -255,8 +268,9 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     step.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     steps.push_back(step);
     if (on_step) on_step(step);
-    if ((step.max_g < o.g_tolerance && settled) || step_index >= o.max_steps) break;
-    if (o.multipliers) {
+    if (((measured || step.max_g < o.g_tolerance) && settled) || step_index >= o.max_steps) break;
+    // Measured, G keeps its weights; held hard, its weight and shifts grow.
+    if (!measured && o.multipliers) {
       for (size_t p = 1; p < tssms.size(); ++p)
         shift[p] += GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p], kappa);
       // The multiplier is 2 beta s: a larger beta keeps it with a smaller shift.
@@ -266,7 +280,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
         for (double& x : shift) x *= beta / grown;
         beta = grown;
       }
-    } else {
+    } else if (!measured) {
       beta = std::min(o.beta_max, beta * o.growth);
     }
     alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));

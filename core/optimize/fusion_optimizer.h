@@ -40,7 +40,12 @@
 // With the plate size, two more things enter: the encoder's scale factor
 // kappa (dividing every encoder distance) and the plates' pattern points,
 // whose reprojections join C and whose known spacing ties the map to metres;
-// the GPR bars' encoder lengths then make kappa observable through G.
+// the GPR bars' encoder lengths then make kappa observable through G. The
+// camera then measures metres itself, and G is weighed as the measurement it
+// is (`measured_g`): residual p by 1 / sigma_p^2, sigma_p^2 = (2 e^2 + w^2
+// dl_p) / dl_p^2 with e a TSSM's edge sigma and w the wheel's random walk
+// (m / sqrt(m), rig.yaml), no continuation and no multipliers on it; the
+// steps re-sync until the association settles.
 
 #include <functional>
 #include <string>
@@ -84,6 +89,11 @@ struct PenalisedFusionProblem {
       nullptr;  // point = index into pattern_points
   const std::vector<PatternDistance>* pattern_distances = nullptr;
   double kappa = 1.0;  // in/out: the encoder's scale factor
+  // The encoder's distance between two TSSMs errs by both TSSMs' edge
+  // localisation and by the slips between them (a random walk): G's noise,
+  // when G is weighed as a measurement (options.measured_g).
+  double edge_sigma_m = 0.0;                   // one TSSM's encoder reading, 1 sigma
+  double encoder_walk_sigma_m_per_sqrt_m = 0.0;  // rig.yaml's
   // In/out: the multipliers' shift of each G residual (index p: TSSMs p-1, p;
   // empty: none yet), so that a re-sync's solve starts from the last.
   std::vector<double> g_shift;
@@ -97,6 +107,11 @@ struct PenalisedFusionOptions {
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
   double growth = 100.0;   // factor per continuation step
   double beta_max = 1e8;   // last weight of G
+  // With the plate size the camera measures metres and kappa is free: G is
+  // then one more measurement, each distance weighed by its noise (1 /
+  // sigma^2 of the relative residual), not a constraint that would force the
+  // slips between two TSSMs into the track.
+  bool measured_g = true;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
   bool multipliers = true;   // the method of multipliers on G (false: the plain penalty)
@@ -120,6 +135,10 @@ struct PenalisedFusionOptions {
     v({"alpha_max", "", "last weight of F", 1e-6, 1e12}, o.alpha_max);
     v({"beta0", "", "first weight of G, the edge-to-edge encoder distances", 1e-6, 1e14}, o.beta0);
     v({"beta_max", "", "last weight of G", 1e-6, 1e14}, o.beta_max);
+    v({"measured_g", "",
+       "with the plate size, weigh G by the encoder's noise (TSSM edges, rig.yaml walk sigma) "
+       "instead of holding it hard"},
+      o.measured_g);
     v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
       o.growth);
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
@@ -160,7 +179,7 @@ struct PenalisedFusionOptions {
 // One continuation step: one solve at the weights (alpha, beta).
 struct ContinuationStep {
   int relative_terms = 0;  // between-frame terms in the problem
-  double alpha = 0.0, beta = 0.0;
+  double alpha = 0.0, beta = 0.0;  // beta 0: G weighed by its noise (measured_g)
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;
   double max_g = 0.0;  // largest |r_G| after the step
@@ -170,9 +189,10 @@ struct ContinuationStep {
   double seconds = 0.0;
   std::string termination;
 
-  // Ended where it started while G still asks for more: the schedule stalled.
+  // Ended where it started while G, held hard, still asks for more: the
+  // schedule stalled.
   bool Stalled(double g_tolerance) const {
-    return final_cost >= initial_cost && max_g > g_tolerance;
+    return beta > 0.0 && final_cost >= initial_cost && max_g > g_tolerance;
   }
 };
 

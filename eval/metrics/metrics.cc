@@ -307,13 +307,16 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["status"] = "ok";
   m["reason"] = "";
   // The headline distance as the fusion says it, with the fusion's own 1 sigma
-  // (fusion.json uncertainty: the two ends' localisation and the scale's).
+  // (fusion.json uncertainty: the two ends' localisation, the scale's and the
+  // wheel's random walk over the distance).
   m["d_est_m"] = d_est;
   if ((*fusion).contains("uncertainty")) {
     const json& u = (*fusion)["uncertainty"];
-    const double sigma =
-        std::hypot(std::sqrt(2.0) * u["tssm_sigma_m"].get<double>(),
-                   u["encoder_scale_sigma"].get<double>() * d_est);
+    const double edge = u["tssm_sigma_m"].get<double>();
+    const double scale = u["encoder_scale_sigma"].get<double>();
+    const double walk = u.value("encoder_walk_sigma_m_per_sqrt_m", 0.0);
+    const double sigma = std::sqrt(2.0 * edge * edge + scale * scale * d_est * d_est +
+                                   walk * walk * d_est);
     m["d_est_sigma_m"] = sigma;
     m["d_est_z"] = (d_est - d_gt) / sigma;
     m["d_est_in_95"] = std::abs(d_est - d_gt) <= 1.959964 * sigma ? 1 : 0;

@@ -131,6 +131,7 @@ core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World
   rig.cam_from_gpr = core::Rigid3d(error * truth.rotation, truth.translation + dt);
   rig.landmarks = world.catalogue();
   rig.encoder_scale_sigma = s.encoder.scale_sigma;
+  rig.encoder_walk_sigma_m_per_sqrt_m = EncoderModel::WalkSigma(s.encoder);
   rig.gpr_antenna = core::GprAntenna{s.gpr.antenna_height_m, s.gpr.tx_rx_offset_m, 0.0};
   return rig;
 }

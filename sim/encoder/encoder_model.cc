@@ -65,6 +65,13 @@ double EncoderModel::PathLengthOfScan(std::int64_t j, double scans_per_m) const 
   return PathLengthAtReading(pulses / config_.pulses_per_m);
 }
 
+double EncoderModel::WalkSigma(const EncoderConfig& config) {
+  // E[u^2] of u uniform in [a, 1]: (1 - a^3) / (3 (1 - a)).
+  constexpr double kLow = 0.2;
+  const double mean_square = (1.0 - kLow * kLow * kLow) / (3.0 * (1.0 - kLow));
+  return config.slip_max_m * std::sqrt(std::max(0.0, config.slip_rate_per_m) * mean_square);
+}
+
 double EncoderModel::SlipSum() const {
   double sum = 0.0;
   for (const SlipEvent& e : slips_) sum += e.magnitude_m;

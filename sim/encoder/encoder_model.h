@@ -34,6 +34,11 @@ class EncoderModel {
   // True path length at which the GPR fires scan j (the first pulse at or past j / spm).
   double PathLengthOfScan(std::int64_t j, double scans_per_m) const;
 
+  // 1 sigma of the slips' sum over a metre of straight travel (their random
+  // walk: events at slip_rate_per_m, each of either sign and a uniform share
+  // of a fifth to all of slip_max_m), metres per square-root metre.
+  static double WalkSigma(const EncoderConfig& config);
+
   const std::vector<SlipEvent>& slips() const { return slips_; }
   double SlipSum() const;
   const EncoderConfig& config() const { return config_; }

@@ -25,6 +25,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
   rig.landmarks.checker_cell_m = 0.04;
   rig.encoder_scale_sigma = 0.003;
+  rig.encoder_walk_sigma_m_per_sqrt_m = 0.0031;
   rig.gpr_antenna = GprAntenna{0.05, 0.04, 0.9};
   const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
   ASSERT_TRUE(WriteTextFile(path, FormatRig(rig)).ok());
@@ -37,6 +38,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   EXPECT_EQ(back->landmarks.checker_cell_m, 0.04);
   EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
   EXPECT_EQ(back->encoder_scale_sigma, 0.003);
+  EXPECT_EQ(back->encoder_walk_sigma_m_per_sqrt_m, 0.0031);
   ASSERT_TRUE(back->gpr_antenna.has_value());
   EXPECT_EQ(back->gpr_antenna->height_m, 0.05);
   EXPECT_EQ(back->gpr_antenna->tx_rx_offset_m, 0.04);
@@ -44,13 +46,18 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
 }
 
 // The wheel's calibration is optional (a field rig.yaml may not say it).
-TEST(Rig, EncoderScaleSigmaIsOptionalAndChecked) {
+TEST(Rig, EncoderSigmasAreOptionalAndChecked) {
   const std::string base = kMinimalRig;
   const fs::path path = fs::temp_directory_path() / "trisense_rig_encoder.yaml";
   ASSERT_TRUE(WriteTextFile(path, base).ok());
   EXPECT_EQ(ReadRig(path).value().encoder_scale_sigma, 0.0);
+  EXPECT_EQ(ReadRig(path).value().encoder_walk_sigma_m_per_sqrt_m, 0.0);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigma: -1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("encoder.scale_sigma: must be in [0, 0.5]"),
+            std::string::npos);
+  ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  walk_sigma_m_per_sqrt_m: 0.7\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find(
+                "encoder.walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
             std::string::npos);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigmas: 0.1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("unknown key"), std::string::npos);

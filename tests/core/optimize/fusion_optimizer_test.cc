@@ -222,6 +222,7 @@ TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta)
 // (fusion.json says so and warns); one that met the tolerance did not.
 TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
   ContinuationStep step;
+  step.beta = 1e6;
   step.initial_cost = step.final_cost = 5.0;
   step.max_g = 0.12;
   EXPECT_TRUE(step.Stalled(1e-3));
@@ -229,6 +230,10 @@ TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
   EXPECT_FALSE(step.Stalled(1e-3));
   step.max_g = 0.12;
   step.final_cost = 4.0;
+  EXPECT_FALSE(step.Stalled(1e-3));
+  // G weighed by its noise asks for no tolerance: a settled step is no stall.
+  step.beta = 0.0;
+  step.final_cost = 5.0;
   EXPECT_FALSE(step.Stalled(1e-3));
 }
 
@@ -245,6 +250,46 @@ TEST(SolvePenalisedFusion, PlateSizeMakesTheEncoderScaleObservable) {
               1e3 * WorstCentreError(track, s.truth));
   EXPECT_NEAR(problem.kappa, 1.03, 0.002);
   EXPECT_LT(WorstCentreError(track, s.truth), 3e-3);
+}
+
+// With the plate size the camera measures metres, and a slip of the wheel
+// between two TSSMs is the encoder's error, not the track's: G weighed by
+// the encoder's noise leaves the track where the camera puts it, G held
+// hard stretches the track by the slip.
+TEST(SolvePenalisedFusion, WithThePlateSizeASlipStaysInTheEncoder) {
+  const auto solve = [](bool measured) {
+    Survey s = MakeSurvey(1.03);
+    // 2 cm over-counted between the second and third TSSM (x 1.6 and 2.5 m).
+    constexpr double kSlip = 0.02;
+    for (size_t p = 2; p < s.tssms.size(); ++p) {
+      s.tssms[p].l_m += kSlip;
+      s.tssms[p].scan = 390.0 * s.tssms[p].l_m;
+    }
+    for (int k = 0; k < kFrames; ++k) {
+      if (Centre(s.truth.cam_from_world[k]).x() < 2.0) continue;
+      s.sync.l_m[k] += kSlip;
+      s.sync.scan[k] = 390.0 * s.sync.l_m[k];
+    }
+    CameraTrack track = s.start;
+    PenalisedFusionProblem problem = ProblemOf(s, track);
+    problem.use_plate_size = true;
+    problem.pattern_points = &s.pattern;
+    problem.pattern_observations = &s.pattern_observations;
+    problem.pattern_distances = &s.pattern_distances;
+    problem.edge_sigma_m = 0.001;
+    problem.encoder_walk_sigma_m_per_sqrt_m = 0.003;
+    PenalisedFusionOptions options;
+    options.measured_g = measured;
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
+    EXPECT_EQ(steps.back().beta == 0.0, measured);
+    return WorstCentreError(track, s.truth);
+  };
+  const double hard = solve(false), measured = solve(true);
+  std::printf("worst centre error: G hard %.2f mm, G measured %.2f mm\n", 1e3 * hard,
+              1e3 * measured);
+  EXPECT_GT(hard, 0.01);  // most of the slip went into the track
+  EXPECT_LT(measured, 0.004);
+  EXPECT_LT(measured, hard / 3.0);
 }
 
 TEST(SolvePenalisedFusion, WithoutThePlateSizeAWrongEncoderScaleStays) {

@@ -209,6 +209,13 @@ TEST(Metrics, TheHeadlineDistanceWithItsSigma) {
   far.tssms[3]["gpr_m"][0] = 2.3 + 0.008;  // 2.6 sigma
   far.fusion["uncertainty"] = s.fusion["uncertainty"];
   EXPECT_EQ(far.Evaluate()["d_est_in_95"], 0);
+  // The wheel's slips walk over the distance: sigma^2 grows by walk^2 d.
+  far.fusion["uncertainty"]["encoder_walk_sigma_m_per_sqrt_m"] = 0.005;
+  const json walked = far.Evaluate();
+  EXPECT_NEAR(walked["d_est_sigma_m"].get<double>(),
+              std::sqrt(2.0 * 0.002 * 0.002 + std::pow(0.001 * 1.308, 2) + 0.005 * 0.005 * 1.308),
+              1e-12);
+  EXPECT_EQ(walked["d_est_in_95"], 1);  // 8 mm off, 1.3 sigma of 6.2 mm
 }
 
 TEST(Metrics, PairsByEncoderReadingNotByOrder) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace trisense::sim {
 namespace {
 
@@ -84,6 +86,27 @@ TEST(EncoderModel, SlipsAreMoreLikelyInTurns) {
   const double rate_straight = (enc.slips().size() - in_turn) / straight_m;
   EXPECT_NEAR(rate_straight, c.slip_rate_per_m, 0.2);
   EXPECT_GT(rate_turn, 3.0 * rate_straight);
+}
+
+// rig.yaml's walk sigma is the slips' own statistics: over many surveys the
+// straights' slip sum per square-root metre scatters by it.
+TEST(EncoderModel, WalkSigmaIsTheSpreadOfTheSlipsOnStraights) {
+  const CartPath path = Path();
+  EncoderConfig c;
+  c.slip_rate_per_m = 0.4;
+  c.slip_max_m = 0.02;
+  c.turn_slip_factor = 1.0;  // the walk is the straights'; here the turns walk alike
+  double sum_sq = 0.0;
+  const int surveys = 4000;
+  for (int seed = 0; seed < surveys; ++seed) {
+    const double sum = EncoderModel(c, path, seed).SlipSum();
+    sum_sq += sum * sum;
+  }
+  const double measured = std::sqrt(sum_sq / surveys / path.length_m());
+  // 4000 surveys: the rms is known to about 1/sqrt(2 * 4000) = 1.1 %.
+  EXPECT_NEAR(measured, EncoderModel::WalkSigma(c), 0.05 * EncoderModel::WalkSigma(c));
+  c.slip_rate_per_m = 0.0;
+  EXPECT_EQ(EncoderModel::WalkSigma(c), 0.0);
 }
 
 TEST(EncoderModel, ScansFireWhenTheCountReachesEachStep) {
