@@ -4,6 +4,7 @@
 // keyframe mapping it triggers, amortised).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
 
 #include <opencv2/core.hpp>
@@ -65,29 +66,35 @@ void BM_OrbExtract(benchmark::State& state) {
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// One pass over the frames per iteration, timed per frame.
-void BM_TrackFrame(benchmark::State& state) {
+// The whole VO (extraction, tracking, keyframes, local mapping and bundle
+// adjustment) over the same frames as BM_OrbExtract, a fresh VO per pass;
+// the time shown is per frame (the pass's wall time over its frames), so it
+// reads against BM_OrbExtract's directly.
+void BM_VoSequence(benchmark::State& state) {
   cv::setNumThreads(1);
   const Frames& f = Rendered(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     core::VisualOdometry vo(f.camera, core::VoOptions());
     for (size_t k = 0; k < f.gray.size(); ++k)
       vo.AddFrame(static_cast<int>(k), k / f.fps, f.gray[k]);
     benchmark::DoNotOptimize(vo.map().keyframes().size());
+    state.SetIterationTime(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+        static_cast<double>(f.gray.size()));
   }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * f.gray.size()));
-  state.counters["frames_per_s"] = benchmark::Counter(
-      static_cast<double>(f.gray.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["camera_rate_x"] = benchmark::Counter(
-      static_cast<double>(f.gray.size()) / f.fps, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["camera_rate_x"] =
+      benchmark::Counter(1.0 / f.fps, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_OrbExtract)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TrackFrame)
+BENCHMARK(BM_VoSequence)
     ->Args({640, 480})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(2);
+    ->UseManualTime()
+    ->Iterations(3);
 
 }  // namespace
 

@@ -30,10 +30,13 @@ struct FusionOptions {
   int observations_per_frame = 40;  // reprojections a non-keyframe brings to C (about)
   int observations_per_keyframe = 80;  // and a keyframe
   // The fused track between consecutive TSSMs may disagree with the encoder
-  // by this share of the encoder's distance, or by min_tolerance_m if more;
-  // more fails the run (its scale is lost).
+  // by this share of the encoder's distance, or by min_tolerance_m, or by
+  // encoder_sigmas of the encoder's own noise over the segment (its TSSMs'
+  // edges and the wheel's random walk, rig.yaml), whichever is most; more
+  // fails the run (its scale is lost).
   double plausibility_max_disagreement = 0.1;
   double plausibility_min_tolerance_m = 0.05;
+  double plausibility_encoder_sigmas = 4.0;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -55,6 +58,10 @@ struct FusionOptions {
       o.plausibility_max_disagreement);
     v({"plausibility.min_tolerance_m", "m", "but never less than this", 0.0, 100},
       o.plausibility_min_tolerance_m);
+    v({"plausibility.encoder_sigmas", "",
+       "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)",
+       0.0, 100},
+      o.plausibility_encoder_sigmas);
   }
   Status Check() const { return CheckOptions(*this); }
 };

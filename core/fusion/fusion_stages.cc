@@ -279,8 +279,9 @@ Expected<std::string> GeorefStage(FusionRun& r) {
 }
 
 // plausibility: the fused track against the encoder between consecutive
-// TSSMs. The encoder errs over a segment by its scale error and a few slips;
-// a track that disagrees by far more has lost its scale or its shape (a VO
+// TSSMs. The encoder errs over a segment by its scale error and a few slips
+// (rig.yaml's walk sigma says how many); a track that disagrees by far more
+// has lost its scale or its shape (a VO
 // that jumped across a gap, a crossing matched to the wrong bar), and the
 // run fails saying where, rather than report a distance no one should trust.
 // Between the two edges of one plate the cart runs straight, so there the
@@ -293,12 +294,16 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
   json segments = json::array();
   std::string reason;
   double worst = 0.0;
+  const double edge_m = EdgeSigma(r);
+  const double walk = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   const auto check = [&](const Tssm& a, const Tssm& b, double fused_m, const char* what) {
     const double encoder_m = b.l_m - a.l_m;
     const double off = std::abs(fused_m - encoder_m);
+    const double noise_m = std::sqrt(2.0 * edge_m * edge_m + walk * walk * encoder_m);
     worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
-    if (off <= std::max(o.plausibility_min_tolerance_m,
-                        o.plausibility_max_disagreement * encoder_m) ||
+    if (off <= std::max({o.plausibility_min_tolerance_m,
+                         o.plausibility_max_disagreement * encoder_m,
+                         o.plausibility_encoder_sigmas * noise_m}) ||
         !reason.empty())
       return;
     char text[200];

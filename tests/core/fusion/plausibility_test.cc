@@ -1,7 +1,8 @@
 // The plausibility stage against hand-made tracks: the fused track between
 // two TSSMs of one plate agrees with the encoder (passes), folds back with
 // the right length (fails: the straight distance), or runs too long (fails:
-// the length); a disagreement within the tolerance passes.
+// the length); a disagreement within the tolerance (10 %, 5 cm, or 4 sigmas
+// of the wheel's known noise) passes.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -23,6 +24,8 @@ struct Survey {
 
   Survey(const std::function<double(int)>& x, double encoder_m) {
     run.s.rig.cam_from_gpr = Rigid3d();
+    run.scans_per_m = 400.0;  // a TSSM's edge: 0.7 mm of scan spacing
+    run.s.camera.fx = 500.0;
     for (int k = 0; k <= 10; ++k) {
       run.s.track.frame.push_back(k);
       run.s.track.t_s.push_back(0.25 * k);
@@ -80,6 +83,17 @@ TEST(Plausibility, ADisagreementWithinTheToleranceIsASlip) {
   EXPECT_EQ(survey.Check(), "");
   survey.options.plausibility_max_disagreement = 0.05;  // tighter: 4 cm is too much
   survey.options.plausibility_min_tolerance_m = 0.01;
+  EXPECT_NE(survey.Check(), "");
+}
+
+// A wheel known to slip a lot (rig.yaml's walk sigma) may be off by more
+// than 10 %: a 7.5 cm slip across a 0.6 m plate is its noise, not a lost scale.
+TEST(Plausibility, TheToleranceGrowsWithTheEncodersKnownNoise) {
+  Survey survey(Straight, 0.675);  // 7.5 cm over: more than max(5 cm, 10 %)
+  EXPECT_NE(survey.Check(), "");
+  survey.run.s.rig.encoder_walk_sigma_m_per_sqrt_m = 0.034;  // 2.6 cm over 0.6 m: 4 sigma 10 cm
+  EXPECT_EQ(survey.Check(), "");
+  survey.options.plausibility_encoder_sigmas = 2.0;
   EXPECT_NE(survey.Check(), "");
 }
 
