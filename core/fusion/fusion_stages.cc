@@ -56,8 +56,8 @@ UncertaintyModel Uncertainty(FusionRun& r) {
   double scale_sigma = s.rig.encoder_scale_sigma;
   double walk_sigma = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   std::string scale_source = "rig.yaml encoder.scale_sigma";
-  if (r.g_measured) walk_sigma = 0.0;
   if (r.options.use_plate_size && !r.pattern_distances.empty()) {
+    if (r.g_measured) walk_sigma = 0.0;  // the camera measures the distances
     double sum_sq = 0.0;
     for (const PatternDistance& d : r.pattern_distances)
       sum_sq += std::pow((r.pattern_xyz[d.a] - r.pattern_xyz[d.b]).norm() / d.distance_m - 1.0, 2);

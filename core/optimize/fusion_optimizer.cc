@@ -135,8 +135,8 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
   // multipliers' shifts) or, once the camera measures metres, weighed by the
   // encoder's noise.
   const bool kappa_free = pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty();
-  const bool measured =
-      o.measured_g && kappa_free && (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
+  const bool measured = (kappa_free ? o.measured_g : o.measured_g_without_plate_size) &&
+                        (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
   ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
                                     ceres::TAKE_OWNERSHIP);
   std::vector<std::unique_ptr<ceres::LossFunction>> g_noise;

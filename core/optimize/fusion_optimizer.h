@@ -112,6 +112,9 @@ struct PenalisedFusionOptions {
   // sigma^2 of the relative residual), not a constraint that would force the
   // slips between two TSSMs into the track.
   bool measured_g = true;
+  // Without the plate size too (the encoder is then the only metre: its
+  // noise against the reprojections' hold on the track's shape).
+  bool measured_g_without_plate_size = false;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
   bool multipliers = true;   // the method of multipliers on G (false: the plain penalty)
@@ -139,6 +142,9 @@ struct PenalisedFusionOptions {
        "with the plate size, weigh G by the encoder's noise (TSSM edges, rig.yaml walk sigma) "
        "instead of holding it hard"},
       o.measured_g);
+    v({"measured_g_without_plate_size", "",
+       "weigh G by the encoder's noise without the plate size too (kappa stays 1)"},
+      o.measured_g_without_plate_size);
     v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
       o.growth);
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
