@@ -82,217 +82,305 @@ std::vector<double> GResiduals(const PenalisedFusionProblem& problem) {
   return out;
 }
 
+namespace {
+
+// Eq. (10) as one Ceres problem over PoseBlocks' parameters, built term by
+// term; the weights alpha and beta are scaled losses the schedule resets,
+// F's increments and G's shifts are read through pointers at every
+// evaluation, so neither a re-sync nor a multiplier update rebuilds it.
+class PenalisedProblem {
+ public:
+  PenalisedProblem(PenalisedFusionProblem& pr, const PenalisedFusionOptions& o)
+      : pr_(pr),
+        o_(o),
+        n_(static_cast<int>(pr.track->cam_from_world.size())),
+        blocks_(*pr.track, pr.kappa, pr.use_plate_size ? pr.pattern_points : nullptr),
+        problem_(ProblemOptions()),
+        huber_(std::sqrt(kChi2Of2Dof95)),
+        f_loss_(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP),
+                ceres::TAKE_OWNERSHIP),
+        g_loss_(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
+                ceres::TAKE_OWNERSHIP),
+        pattern_loss_(nullptr, o.pattern_weight, ceres::DO_NOT_TAKE_OWNERSHIP),
+        increment_(n_, 0.0) {
+    const bool kappa_free =
+        pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty();
+    measured_ = (kappa_free ? o.measured_g : o.measured_g_without_plate_size) &&
+                (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
+    if (pr.g_shift.size() != pr.tssms->size()) pr.g_shift.assign(pr.tssms->size(), 0.0);
+    AddReprojections();
+    AddEncoderIncrements();
+    AddEdgeDistances();
+    if (kappa_free) AddPlateSize();
+    if (problem_.HasParameterBlock(kappa()) && !kappa_free)
+      problem_.SetParameterBlockConstant(kappa());
+    for (int k = 0; k < n_; ++k) {
+      if (problem_.HasParameterBlock(blocks_.pose(k)))
+        problem_.SetManifold(blocks_.pose(k), new PoseManifold);
+    }
+    // The first frame is the world frame.
+    if (problem_.HasParameterBlock(blocks_.pose(0)))
+      problem_.SetParameterBlockConstant(blocks_.pose(0));
+  }
+
+  bool measured() const { return measured_; }
+  double* kappa() { return blocks_.kappa(); }
+
+  // One solve at the weights (alpha, beta; beta unused when G is measured),
+  // its report, and the track written back.
+  ContinuationStep Solve(double alpha, double beta) {
+    f_loss_.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
+                  ceres::TAKE_OWNERSHIP);
+    if (!measured_)
+      g_loss_.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
+                    ceres::TAKE_OWNERSHIP);
+    ceres::Solver::Summary summary;
+    ceres::Solve(SolverOptions(), &problem_, &summary);
+    ContinuationStep step;
+    step.alpha = alpha;
+    step.beta = measured_ ? 0.0 : beta;
+    step.iterations = static_cast<int>(summary.iterations.size());
+    step.relative_terms = relative_terms_;
+    step.initial_cost = summary.initial_cost;
+    step.final_cost = summary.final_cost;
+    step.kappa = *kappa();
+    step.termination = ceres::TerminationTypeToString(summary.termination_type);
+    step.max_g = MaxG();
+    step.rms_f = RmsF();
+    for (int k = 0; k < n_; ++k) pr_.track->cam_from_world[k] = blocks_.CamFromWorld(k);
+    return step;
+  }
+
+  // Re-sync: the frames' encoder readings from the track just solved (in
+  // true metres once kappa is estimated, the encoder's in kappa's), and F's
+  // increments with them. Returns the largest scan a frame moved.
+  double ReSync() {
+    std::vector<Eigen::Vector3d> g(n_);
+    for (int k = 0; k < n_; ++k) g[k] = GprOriginOf(blocks_.pose(k), pr_.gpr_origin_in_cam);
+    FrameSync next = SyncFrames(*pr_.tssms, g, pr_.scans_per_m, *kappa());
+    double moved = 0.0;
+    for (int k = 0; k < n_; ++k) moved = std::max(moved, std::abs(next.scan[k] - pr_.sync->scan[k]));
+    *pr_.sync = std::move(next);
+    TakeSync();
+    return moved;
+  }
+
+  // The largest |r_G| of the current parameters.
+  double MaxG() {
+    double g = 0.0;
+    for (size_t p = 1; p < pr_.tssms->size(); ++p) g = std::max(g, std::abs(G(p)));
+    return g;
+  }
+
+  // The method of multipliers: each G residual's shift grows by where it ended.
+  void ShiftG() {
+    const std::vector<Tssm>& tssms = *pr_.tssms;
+    for (size_t p = 1; p < tssms.size(); ++p) pr_.g_shift[p] += G(p);
+  }
+
+  // Written back: kappa and the plate pattern points.
+  void Finish() {
+    pr_.kappa = *kappa();
+    if (pr_.use_plate_size && pr_.pattern_points) {
+      for (size_t i = 0; i < pr_.pattern_points->size(); ++i) {
+        const double* x = blocks_.pattern(static_cast<int>(i));
+        (*pr_.pattern_points)[i] = Eigen::Vector3d(x[0], x[1], x[2]);
+      }
+    }
+  }
+
+ private:
+  static ceres::Problem::Options ProblemOptions() {
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return po;
+  }
+
+  bool Usable(const TrackObservation& ob) const {
+    return seen_[ob.point] >= 2 && (*pr_.points)[ob.point].allFinite();
+  }
+
+  // C: every frame's reprojections (points seen at least twice), and the
+  // between-frame term where a frame has too few of them to hold its pose.
+  void AddReprojections() {
+    seen_.assign(pr_.points->size(), 0);
+    for (const TrackObservation& ob : *pr_.observations) ++seen_[ob.point];
+    std::vector<int> reprojections(n_, 0);
+    for (const TrackObservation& ob : *pr_.observations) {
+      if (!Usable(ob)) continue;
+      problem_.AddResidualBlock(
+          ReprojectionError::Create(ob.normalized, pr_.fx, pr_.fy, ob.sigma_px), &huber_,
+          blocks_.pose(ob.track), (*pr_.points)[ob.point].data());
+      ++reprojections[ob.track];
+    }
+    const CameraTrack& track = *pr_.track;
+    for (int k = 1; k < n_; ++k) {
+      if (reprojections[k - 1] >= o_.min_observations && reprojections[k] >= o_.min_observations)
+        continue;
+      const Rigid3d b_from_a = track.cam_from_world[k] * track.cam_from_world[k - 1].Inverse();
+      problem_.AddResidualBlock(
+          RelativePoseCost::Create(b_from_a.rotation, b_from_a.translation, o_.relative_sigma_rad,
+                                   o_.relative_sigma_direction, o_.relative_sigma_length),
+          nullptr, blocks_.pose(k - 1), blocks_.pose(k));
+      ++relative_terms_;
+    }
+  }
+
+  // F: consecutive frames, their increments from the sync (moved by each re-sync).
+  void AddEncoderIncrements() {
+    TakeSync();
+    for (int k = 1; k < n_; ++k) {
+      problem_.AddResidualBlock(
+          EncoderIncrementCost::Create(pr_.gpr_origin_in_cam, &increment_[k]), &f_loss_,
+          blocks_.pose(k - 1), blocks_.pose(k), kappa());
+    }
+  }
+
+  void TakeSync() {
+    for (int k = 1; k < n_; ++k) increment_[k] = pr_.sync->l_m[k] - pr_.sync->l_m[k - 1];
+  }
+
+  // G: consecutive TSSMs, held hard (beta's continuation and the
+  // multipliers' shifts) or weighed by the encoder's noise.
+  void AddEdgeDistances() {
+    const std::vector<Tssm>& tssms = *pr_.tssms;
+    for (size_t p = 1; p < tssms.size(); ++p) {
+      int first = 0, count = 0;
+      if (!Span(tssms[p - 1], tssms[p], n_, &first, &count)) continue;
+      std::vector<double*> blocks_of;
+      for (int i = 0; i < count; ++i) blocks_of.push_back(blocks_.pose(first + i));
+      blocks_of.push_back(kappa());
+      const double dl = tssms[p].l_m - tssms[p - 1].l_m;
+      ceres::LossFunction* loss = &g_loss_;
+      if (measured_) {
+        const double walk = pr_.encoder_walk_sigma_m_per_sqrt_m;
+        const double variance = 2.0 * pr_.edge_sigma_m * pr_.edge_sigma_m + walk * walk * dl;
+        g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(nullptr, dl * dl / variance,
+                                                                ceres::TAKE_OWNERSHIP));
+        loss = g_noise_.back().get();
+      }
+      problem_.AddResidualBlock(
+          EdgeDistanceCost::Create(pr_.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
+                                   tssms[p].crossing.fraction, dl,
+                                   measured_ ? nullptr : &pr_.g_shift[p]),
+          loss, blocks_of);
+    }
+  }
+
+  // Plate size: the pattern points' reprojections and their known spacing.
+  void AddPlateSize() {
+    for (const TrackObservation& ob : *pr_.pattern_observations) {
+      problem_.AddResidualBlock(
+          ReprojectionError::Create(ob.normalized, pr_.fx, pr_.fy, ob.sigma_px), &huber_,
+          blocks_.pose(ob.track), blocks_.pattern(ob.point));
+    }
+    for (const PatternDistance& d : *pr_.pattern_distances) {
+      problem_.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss_,
+                                blocks_.pattern(d.a), blocks_.pattern(d.b));
+    }
+  }
+
+  ceres::Solver::Options SolverOptions() {
+    ceres::Solver::Options so;
+    // Eliminate only the map points (their residuals are all 2-dimensional
+    // reprojections of one pose and one point, Ceres's fast Schur case);
+    // poses, kappa and the plate pattern points stay in the reduced system,
+    // in the order of PoseBlocks' buffer.
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (Eigen::Vector3d& x : *pr_.points) {
+      if (problem_.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 0);
+    }
+    const auto keep = [&](double* block) {
+      if (problem_.HasParameterBlock(block)) ordering->AddElementToGroup(block, 1);
+    };
+    for (int k = 0; k < n_; ++k) keep(blocks_.pose(k));
+    keep(kappa());
+    if (pr_.use_plate_size && pr_.pattern_points) {
+      for (size_t i = 0; i < pr_.pattern_points->size(); ++i)
+        keep(blocks_.pattern(static_cast<int>(i)));
+    }
+    so.linear_solver_ordering = ordering;
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    so.max_num_iterations = o_.iterations;
+    so.function_tolerance = o_.function_tolerance;
+    so.trust_region_strategy_type = o_.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    return so;
+  }
+
+  double G(size_t p) {
+    const std::vector<Tssm>& tssms = *pr_.tssms;
+    return GResidual(blocks_, pr_.gpr_origin_in_cam, tssms[p - 1], tssms[p], *kappa());
+  }
+
+  double RmsF() {
+    double f2 = 0.0;
+    int nf = 0;
+    for (int k = 1; k < n_; ++k) {
+      if (increment_[k] < EncoderIncrementCost::kStanding) continue;
+      const EncoderIncrementCost cost(pr_.gpr_origin_in_cam, &increment_[k]);
+      double r = 0.0;
+      cost(blocks_.pose(k - 1), blocks_.pose(k), kappa(), &r);
+      f2 += r * r;
+      ++nf;
+    }
+    return nf ? std::sqrt(f2 / nf) : 0.0;
+  }
+
+  PenalisedFusionProblem& pr_;
+  const PenalisedFusionOptions& o_;
+  int n_;
+  PoseBlocks blocks_;
+  ceres::Problem problem_;
+  ceres::HuberLoss huber_;
+  ceres::LossFunctionWrapper f_loss_, g_loss_;
+  ceres::ScaledLoss pattern_loss_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> g_noise_;  // measured: one weight per G
+  std::vector<double> increment_;  // F's, from the sync
+  std::vector<int> seen_;          // observations per map point
+  int relative_terms_ = 0;
+  bool measured_ = false;
+};
+
+}  // namespace
+
 std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
                                                    const PenalisedFusionOptions& o,
                                                    const StepFn& on_step) {
   std::vector<ContinuationStep> steps;
-  CameraTrack& track = *pr.track;
-  const int n = static_cast<int>(track.cam_from_world.size());
-  PoseBlocks blocks(track, pr.kappa, pr.use_plate_size ? pr.pattern_points : nullptr);
-  double& kappa = *blocks.kappa();
-
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  ceres::HuberLoss huber(std::sqrt(kChi2Of2Dof95));
-  // C: every frame's reprojections (points seen at least twice).
-  std::vector<int> seen(pr.points->size(), 0);
-  for (const TrackObservation& ob : *pr.observations) ++seen[ob.point];
-  for (const TrackObservation& ob : *pr.observations) {
-    if (seen[ob.point] < 2 || !(*pr.points)[ob.point].allFinite()) continue;
-    problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                             &huber, blocks.pose(ob.track), (*pr.points)[ob.point].data());
-  }
-  // Between-frame terms where a frame has too few reprojections to hold its pose.
-  std::vector<int> reprojections(n, 0);
-  for (const TrackObservation& ob : *pr.observations) {
-    if (seen[ob.point] >= 2 && (*pr.points)[ob.point].allFinite()) ++reprojections[ob.track];
-  }
-  int relative_terms = 0;
-  for (int k = 1; k < n; ++k) {
-    if (reprojections[k - 1] >= o.min_observations && reprojections[k] >= o.min_observations)
-      continue;
-    const Rigid3d b_from_a = track.cam_from_world[k] * track.cam_from_world[k - 1].Inverse();
-    problem.AddResidualBlock(
-        RelativePoseCost::Create(b_from_a.rotation, b_from_a.translation, o.relative_sigma_rad,
-                                 o.relative_sigma_direction, o.relative_sigma_length),
-        nullptr, blocks.pose(k - 1), blocks.pose(k));
-    ++relative_terms;
-  }
-  // F: consecutive frames, their increments from the sync (moved by each re-sync).
-  ceres::LossFunctionWrapper f_loss(new ceres::ScaledLoss(nullptr, o.alpha0, ceres::TAKE_OWNERSHIP),
-                                    ceres::TAKE_OWNERSHIP);
-  std::vector<double> increment(n, 0.0);
-  const auto take_sync = [&] {
-    for (int k = 1; k < n; ++k) increment[k] = pr.sync->l_m[k] - pr.sync->l_m[k - 1];
-  };
-  take_sync();
-  for (int k = 1; k < n; ++k) {
-    problem.AddResidualBlock(EncoderIncrementCost::Create(pr.gpr_origin_in_cam, &increment[k]),
-                             &f_loss, blocks.pose(k - 1), blocks.pose(k), &kappa);
-  }
-  // G: consecutive TSSMs, held hard (beta's continuation and the
-  // multipliers' shifts) or, once the camera measures metres, weighed by the
-  // encoder's noise.
-  const bool kappa_free = pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty();
-  const bool measured = (kappa_free ? o.measured_g : o.measured_g_without_plate_size) &&
-                        (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
-  ceres::LossFunctionWrapper g_loss(new ceres::ScaledLoss(nullptr, o.beta0, ceres::TAKE_OWNERSHIP),
-                                    ceres::TAKE_OWNERSHIP);
-  std::vector<std::unique_ptr<ceres::LossFunction>> g_noise;
-  const std::vector<Tssm>& tssms = *pr.tssms;
-  std::vector<double>& shift = pr.g_shift;
-  if (shift.size() != tssms.size()) shift.assign(tssms.size(), 0.0);
-  for (size_t p = 1; p < tssms.size(); ++p) {
-    int first = 0, count = 0;
-    if (!Span(tssms[p - 1], tssms[p], n, &first, &count)) continue;
-    std::vector<double*> blocks_of;
-    for (int i = 0; i < count; ++i) blocks_of.push_back(blocks.pose(first + i));
-    blocks_of.push_back(&kappa);
-    const double dl = tssms[p].l_m - tssms[p - 1].l_m;
-    ceres::LossFunction* loss = &g_loss;
-    if (measured) {
-      const double variance = 2.0 * pr.edge_sigma_m * pr.edge_sigma_m +
-                              pr.encoder_walk_sigma_m_per_sqrt_m *
-                                  pr.encoder_walk_sigma_m_per_sqrt_m * dl;
-      g_noise.push_back(
-          std::make_unique<ceres::ScaledLoss>(nullptr, dl * dl / variance, ceres::TAKE_OWNERSHIP));
-      loss = g_noise.back().get();
-    }
-    problem.AddResidualBlock(
-        EdgeDistanceCost::Create(pr.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
-                                 tssms[p].crossing.fraction, dl, measured ? nullptr : &shift[p]),
-        loss, blocks_of);
-  }
-  // Plate size: the pattern points' reprojections and their known spacing.
-  ceres::ScaledLoss pattern_loss(nullptr, o.pattern_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
-  if (pr.use_plate_size && pr.pattern_points && !pr.pattern_distances->empty()) {
-    for (const TrackObservation& ob : *pr.pattern_observations) {
-      problem.AddResidualBlock(ReprojectionError::Create(ob.normalized, pr.fx, pr.fy, ob.sigma_px),
-                               &huber, blocks.pose(ob.track), blocks.pattern(ob.point));
-    }
-    for (const PatternDistance& d : *pr.pattern_distances) {
-      problem.AddResidualBlock(PatternDistanceCost::Create(d.distance_m), &pattern_loss,
-                               blocks.pattern(d.a), blocks.pattern(d.b));
-    }
-  }
-  if (problem.HasParameterBlock(&kappa) && !kappa_free) problem.SetParameterBlockConstant(&kappa);
-  for (int k = 0; k < n; ++k) {
-    if (problem.HasParameterBlock(blocks.pose(k)))
-      problem.SetManifold(blocks.pose(k), new PoseManifold);
-  }
-  // The first frame is the world frame.
-  if (problem.HasParameterBlock(blocks.pose(0))) problem.SetParameterBlockConstant(blocks.pose(0));
-
-  ceres::Solver::Options so;
-  // Eliminate only the map points (their residuals are all 2-dimensional
-  // reprojections of one pose and one point, Ceres's fast Schur case); poses,
-  // kappa and the plate pattern points stay in the reduced system, in the
-  // order of PoseBlocks' buffer.
-  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (Eigen::Vector3d& x : *pr.points) {
-    if (problem.HasParameterBlock(x.data())) ordering->AddElementToGroup(x.data(), 0);
-  }
-  const auto keep = [&](double* block) {
-    if (problem.HasParameterBlock(block)) ordering->AddElementToGroup(block, 1);
-  };
-  for (int k = 0; k < n; ++k) keep(blocks.pose(k));
-  keep(&kappa);
-  if (pr.use_plate_size && pr.pattern_points) {
-    for (size_t i = 0; i < pr.pattern_points->size(); ++i)
-      keep(blocks.pattern(static_cast<int>(i)));
-  }
-  so.linear_solver_ordering = ordering;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
-  so.max_num_iterations = o.iterations;
-  so.function_tolerance = o.function_tolerance;
-  so.trust_region_strategy_type = o.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  const auto max_g = [&] {
-    double g = 0.0;
-    for (size_t p = 1; p < tssms.size(); ++p) {
-      g = std::max(g, std::abs(GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p],
-                                         kappa)));
-    }
-    return g;
-  };
+  PenalisedProblem problem(pr, o);
   double alpha = o.alpha0, beta = o.beta0;
-  double last_g = max_g();
+  double last_g = problem.MaxG();
   for (int step_index = 1;; ++step_index) {
     const auto start = std::chrono::steady_clock::now();
-    f_loss.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
-                 ceres::TAKE_OWNERSHIP);
-    if (!measured)
-      g_loss.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
-                   ceres::TAKE_OWNERSHIP);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    ContinuationStep step;
-    step.alpha = alpha;
-    step.beta = measured ? 0.0 : beta;
-    step.iterations = static_cast<int>(summary.iterations.size());
-    step.relative_terms = relative_terms;
-    step.initial_cost = summary.initial_cost;
-    step.final_cost = summary.final_cost;
-    step.kappa = kappa;
-    step.termination = ceres::TerminationTypeToString(summary.termination_type);
-    step.max_g = max_g();
-    double f2 = 0.0;
-    int nf = 0;
-    for (int k = 1; k < n; ++k) {
-      if (increment[k] < EncoderIncrementCost::kStanding) continue;
-      const EncoderIncrementCost cost(pr.gpr_origin_in_cam, &increment[k]);
-      double r = 0.0;
-      cost(blocks.pose(k - 1), blocks.pose(k), &kappa, &r);
-      f2 += r * r;
-      ++nf;
-    }
-    step.rms_f = nf ? std::sqrt(f2 / nf) : 0.0;
-    for (int k = 0; k < n; ++k) track.cam_from_world[k] = blocks.CamFromWorld(k);
-    // Re-sync: the frames' encoder readings from the track just solved (in
-    // true metres once kappa is estimated, the encoder's in kappa's), and F's
-    // increments with them.
+    ContinuationStep step = problem.Solve(alpha, beta);
     bool settled = true;
     if (step_index <= o.max_resync_rounds) {
-      std::vector<Eigen::Vector3d> g(n);
-      for (int k = 0; k < n; ++k) g[k] = GprOriginOf(blocks.pose(k), pr.gpr_origin_in_cam);
-      FrameSync next = SyncFrames(tssms, g, pr.scans_per_m, kappa);
-      step.max_scan_change = 0.0;
-      for (int k = 0; k < n; ++k)
-        step.max_scan_change = std::max(step.max_scan_change, std::abs(next.scan[k] - pr.sync->scan[k]));
-      *pr.sync = std::move(next);
-      take_sync();
+      step.max_scan_change = problem.ReSync();
       settled = step.max_scan_change < o.resync_tolerance_scans;
     }
     step.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     steps.push_back(step);
     if (on_step) on_step(step);
-    if (((measured || step.max_g < o.g_tolerance) && settled) || step_index >= o.max_steps) break;
-    // Measured, G keeps its weights; held hard, its weight and shifts grow.
-    if (!measured && o.multipliers) {
-      for (size_t p = 1; p < tssms.size(); ++p)
-        shift[p] += GResidual(blocks, pr.gpr_origin_in_cam, tssms[p - 1], tssms[p], kappa);
+    const bool g_done = problem.measured() || step.max_g < o.g_tolerance;
+    if ((g_done && settled) || step_index >= o.max_steps) break;
+    // Measured, G keeps its weights; held hard, its shifts and weight grow.
+    if (!problem.measured() && o.multipliers) {
+      problem.ShiftG();
       // The multiplier is 2 beta s: a larger beta keeps it with a smaller shift.
-      if (step.max_g >= o.g_tolerance && step.max_g > o.g_progress * last_g &&
-          beta < o.beta_max) {
+      if (step.max_g >= o.g_tolerance && step.max_g > o.g_progress * last_g && beta < o.beta_max) {
         const double grown = std::min(o.beta_max, beta * o.growth);
-        for (double& x : shift) x *= beta / grown;
+        for (double& x : pr.g_shift) x *= beta / grown;
         beta = grown;
       }
-    } else if (!measured) {
+    } else if (!problem.measured()) {
       beta = std::min(o.beta_max, beta * o.growth);
     }
     alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
     last_g = step.max_g;
   }
-  pr.kappa = kappa;
-  if (pr.use_plate_size && pr.pattern_points) {
-    for (size_t i = 0; i < pr.pattern_points->size(); ++i) {
-      const double* x = blocks.pattern(static_cast<int>(i));
-      (*pr.pattern_points)[i] = Eigen::Vector3d(x[0], x[1], x[2]);
-    }
-  }
+  problem.Finish();
   return steps;
 }
 
