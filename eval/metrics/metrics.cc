@@ -190,11 +190,10 @@ core::Status MatchScans(const fs::path& fused_dir, const fs::path& truth_dir,
   return core::Status::Ok();
 }
 
-Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
+namespace {
 
-Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
-  Expected<json> truth = ReadJson(truth_dir / "truth.json");
-  if (!truth.ok()) return truth.status();
+// truth/tssm.csv.
+Expected<std::vector<TrueTssm>> ReadTrueTssms(const fs::path& truth_dir) {
   Expected<core::CsvTable> ttssm =
       core::CsvTable::Read(truth_dir / "tssm.csv", {"p", "t_s", "l_m", "x_m", "y_m", "z_m"});
   if (!ttssm.ok()) return ttssm.status();
@@ -205,20 +204,16 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
                                           *ttssm->Double(r, "z_m")),
                           *ttssm->Double(r, "t_s")});
   }
-  json m;
-  const bool has_span = (*truth)["span"].is_object();
-  const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
-  m["d_gt_m"] = has_span ? json(d_gt) : json(nullptr);
-  m["e_wheel_m"] = has_span ? (*truth)["e_wheel_m"] : json(nullptr);
-  m["e_wheel_pct"] = has_span ? (*truth)["e_wheel_pct"] : json(nullptr);
-  m["e_max_m"] = has_span ? (*truth)["e_max_m"] : json(nullptr);
-  m["e_max_pct"] = has_span ? (*truth)["e_max_pct"] : json(nullptr);
-  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
-  if (!fusion.ok()) return fusion.status();
-  // Only a fused/ made from the dataset this truth describes is scored.
+  return true_tssms;
+}
+
+// Only a fused/ made from the dataset this truth describes is scored: what
+// both were made from, or why they cannot be scored together.
+Expected<json> Provenance(const json& truth, const json& fusion, const fs::path& truth_dir,
+                          const fs::path& fused_dir) {
   const std::string made_from =
-      (*fusion).value("provenance", json::object()).value("dataset_hash", std::string());
-  const std::string described = (*truth).value("dataset_hash", std::string());
+      fusion.value("provenance", json::object()).value("dataset_hash", std::string());
+  const std::string described = truth.value("dataset_hash", std::string());
   if (made_from.empty() || described.empty())
     return Status::Error(
         (made_from.empty() ? fused_dir / "fusion.json" : truth_dir / "truth.json").string() +
@@ -229,11 +224,180 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
                          "); fuse that dataset again");
   Expected<std::string> truth_hash = core::FolderHash(truth_dir);
   if (!truth_hash.ok()) return truth_hash.status();
-  m["provenance"] = {{"dataset_hash", described},
-                     {"truth_hash", *truth_hash},
-                     {"scenario", (*truth).value("scenario", std::string())},
-                     {"seed", (*truth).value("seed", json())},
-                     {"version", TRISENSE_VERSION}};
+  return json{{"dataset_hash", described},
+              {"truth_hash", *truth_hash},
+              {"scenario", truth.value("scenario", std::string())},
+              {"seed", truth.value("seed", json())},
+              {"version", TRISENSE_VERSION}};
+}
+
+// Sync: each frame's fused scan against the scan the GPR origin truly was
+// at, in mm of travel.
+Expected<json> SyncErrorMm(const json& truth, const json& fusion, const core::CsvTable& tscans,
+                           const std::vector<core::StampedPose>& tcam) {
+  const auto& tt = truth["T_cam_from_gpr_true"];
+  const auto tr = tt["translation_m"].get<std::vector<double>>();
+  const auto tq = tt["rotation_xyzw"].get<std::vector<double>>();
+  const core::Rigid3d cam_from_gpr(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]),
+                                   Eigen::Vector3d(tr[0], tr[1], tr[2]));
+  const double spm =
+      *tscans.Double(tscans.rows() - 1, "j") / *tscans.Double(tscans.rows() - 1, "l_m");
+  // Every scan's true position (not only the posed ones: index j is scan j).
+  std::vector<Eigen::Vector3d> true_scans;
+  for (size_t r = 0; r < tscans.rows(); ++r) {
+    Expected<double> x = tscans.Double(r, "x_m"), y = tscans.Double(r, "y_m");
+    if (!x.ok()) return x.status();
+    if (!y.ok()) return y.status();
+    true_scans.emplace_back(*x, *y, 0.0);
+  }
+  const std::vector<double> frame_scans = fusion["frame_scans"].get<std::vector<double>>();
+  const std::vector<int> frame_index = fusion["frame_index"].get<std::vector<int>>();
+  std::vector<double> sync_err;
+  size_t cursor = 0;
+  for (size_t k = 0; k < frame_index.size(); ++k) {
+    const Eigen::Vector3d g =
+        (tcam[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
+    // Nearest true scan position, searched a metre forward from the last
+    // frame's (the track comes back over itself on later passes, so a
+    // global search would find the wrong pass).
+    const size_t reach = static_cast<size_t>(spm);
+    size_t best = cursor;
+    double best_d = 1e18;
+    for (size_t j = cursor; j < true_scans.size() && j < cursor + reach; ++j) {
+      const double d = (true_scans[j] - g).head<2>().squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+    cursor = best;
+    // Sub-scan: project onto the segment towards the neighbour.
+    double fraction = 0.0;
+    if (best + 1 < true_scans.size()) {
+      const Eigen::Vector2d seg = (true_scans[best + 1] - true_scans[best]).head<2>();
+      if (seg.squaredNorm() > 0)
+        fraction = std::clamp((g - true_scans[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
+    }
+    sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
+  }
+  return Summary(sync_err);
+}
+// Absolute positions, anchored on the first TSSM only (no fit): what a crew
+// gets when it ties the survey to one surveyed plate edge. The TSSMs' and
+// posed scans' errors, and the share of scans within their 95 % interval
+// (the sigma models the along-track error and the scale only).
+json AnchoredErrors(const json& final_tssms, const std::vector<core::StampedPose>& fcam,
+                    const std::vector<core::StampedPose>& tcam,
+                    const std::vector<TrueTssm>& true_tssms,
+                    const std::map<int, Eigen::Vector3d>& paired,
+                    const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                    const std::vector<double>& scan_sigma) {
+  json out;
+  std::optional<double> first_t;
+  for (const json& t : final_tssms) {
+    if (t.contains("t_s") && (!first_t || t["t_s"].get<double>() < *first_t))
+      first_t = t["t_s"].get<double>();
+  }
+  const std::optional<core::Rigid3d> anchor =
+      first_t ? AnchorAt(fcam, tcam, *first_t) : std::nullopt;
+  if (anchor) {
+    const core::Rigid3d& deck_from_w = *anchor;
+    std::vector<double> abs_tssm, abs_scan;
+    for (const TrueTssm& t : true_tssms) {
+      if (paired.count(t.p))
+        abs_tssm.push_back(1000.0 * (deck_from_w * paired.at(t.p) - t.xyz).norm());
+    }
+    for (size_t i = 0; i < a.size(); ++i) abs_scan.push_back((deck_from_w * a[i] - b[i]).norm());
+    out["tssm_abs_error_mm"] = Summary(abs_tssm);
+    out["gpr_abs_error_m"] = Summary(abs_scan);
+    // The share of posed scans whose anchored error lies within their 95 %
+    // interval (the sigma models the along-track error and the scale only).
+    if (scan_sigma.size() == abs_scan.size() && !abs_scan.empty()) {
+      size_t inside = 0;
+      for (size_t i = 0; i < abs_scan.size(); ++i)
+        inside += abs_scan[i] <= 1.959964 * scan_sigma[i];
+      out["gpr_in_95"] = static_cast<double>(inside) / abs_scan.size();
+    } else {
+      out["gpr_in_95"] = nullptr;
+    }
+  } else {
+    out["tssm_abs_error_mm"] = nullptr;
+    out["gpr_abs_error_m"] = nullptr;
+    out["gpr_in_95"] = nullptr;
+  }
+  return out;
+}
+
+// The headline distance's 1 sigma as the fusion says it (fusion.json
+// uncertainty: the two ends' localisation, the scale's and the wheel's
+// random walk over the distance), and the error in its units.
+json HeadlineSigma(const json& fusion, double d_est, double d_gt) {
+  if (!fusion.contains("uncertainty")) return {{"d_est_sigma_m", nullptr}};
+  const json& u = fusion["uncertainty"];
+  const double edge = u["tssm_sigma_m"].get<double>();
+  const double scale = u["encoder_scale_sigma"].get<double>();
+  const double walk = u.value("encoder_walk_sigma_m_per_sqrt_m", 0.0);
+  const double sigma =
+      std::sqrt(2.0 * edge * edge + scale * scale * d_est * d_est + walk * walk * d_est);
+  return {{"d_est_sigma_m", sigma},
+          {"d_est_z", (d_est - d_gt) / sigma},
+          {"d_est_in_95", std::abs(d_est - d_gt) <= 1.959964 * sigma ? 1 : 0}};
+}
+
+// A missing camera pose at either end of the first pass's span (TSSMs
+// p_first, p_last), named as the cause; empty when both ends had one.
+std::string NoPoseAtSpan(const std::vector<TrueTssm>& true_tssms, int p_first, int p_last,
+                         const std::map<int, Eigen::Vector3d>& paired,
+                         const std::vector<int>& frame_index, const std::vector<double>& posed_t) {
+  for (const TrueTssm& t : true_tssms) {
+    if ((t.p == p_first || t.p == p_last) && !paired.count(t.p)) {
+      const std::string why = NoPoseAt(t.p == p_first ? "first plate edge" : "last plate edge",
+                                       t.t_s, frame_index, posed_t);
+      if (!why.empty()) return why;
+    }
+  }
+  return "";
+}
+
+// The frames the VO posed (tracked or relocalised) by vo_frames.csv, if any.
+Status ReadVoPosed(const fs::path& fused_dir, std::vector<int>* frame_index,
+                   std::vector<double>* posed_t) {
+  if (!fs::exists(fused_dir / "vo_frames.csv")) return Status::Ok();
+  Expected<core::CsvTable> vo =
+      core::CsvTable::Read(fused_dir / "vo_frames.csv", {"index", "t_s", "status"});
+  if (!vo.ok()) return vo.status();
+  for (size_t r = 0; r < vo->rows(); ++r) {
+    const std::string status = *vo->String(r, "status");
+    if (status != "tracked" && status != "relocalized") continue;
+    frame_index->push_back(static_cast<int>(*vo->Integer(r, "index")));
+    posed_t->push_back(*vo->Double(r, "t_s"));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
+
+Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
+  Expected<json> truth = ReadJson(truth_dir / "truth.json");
+  if (!truth.ok()) return truth.status();
+  Expected<std::vector<TrueTssm>> read_tssms = ReadTrueTssms(truth_dir);
+  if (!read_tssms.ok()) return read_tssms.status();
+  const std::vector<TrueTssm>& true_tssms = *read_tssms;
+  json m;
+  const bool has_span = (*truth)["span"].is_object();
+  const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
+  m["d_gt_m"] = has_span ? json(d_gt) : json(nullptr);
+  m["e_wheel_m"] = has_span ? (*truth)["e_wheel_m"] : json(nullptr);
+  m["e_wheel_pct"] = has_span ? (*truth)["e_wheel_pct"] : json(nullptr);
+  m["e_max_m"] = has_span ? (*truth)["e_max_m"] : json(nullptr);
+  m["e_max_pct"] = has_span ? (*truth)["e_max_pct"] : json(nullptr);
+  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
+  if (!fusion.ok()) return fusion.status();
+  Expected<json> provenance = Provenance(*truth, *fusion, truth_dir, fused_dir);
+  if (!provenance.ok()) return provenance.status();
+  m["provenance"] = *provenance;
   const auto fail = [&](const std::string& reason) {
     m["e_tri_m"] = nullptr;
     m["e_tri_pct"] = nullptr;
@@ -248,15 +412,8 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   // A missing camera pose at either end of the span, named as the cause.
   const auto no_pose_at_span = [&](const std::map<int, Eigen::Vector3d>& paired,
                                    const std::vector<int>& frame_index,
-                                   const std::vector<double>& posed_t) -> std::string {
-    for (const TrueTssm& t : true_tssms) {
-      if ((t.p == p_first || t.p == p_last) && !paired.count(t.p)) {
-        const std::string why = NoPoseAt(t.p == p_first ? "first plate edge" : "last plate edge",
-                                         t.t_s, frame_index, posed_t);
-        if (!why.empty()) return why;
-      }
-    }
-    return "";
+                                   const std::vector<double>& posed_t) {
+    return NoPoseAtSpan(true_tssms, p_first, p_last, paired, frame_index, posed_t);
   };
   if ((*fusion)["status"] != "ok") {
     const std::string reason = (*fusion).value("reason", std::string("fusion failed"));
@@ -264,17 +421,7 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     // whether a span edge had no camera pose.
     std::vector<int> frame_index;
     std::vector<double> posed_t;
-    if (has_span && fs::exists(fused_dir / "vo_frames.csv")) {
-      Expected<core::CsvTable> vo =
-          core::CsvTable::Read(fused_dir / "vo_frames.csv", {"index", "t_s", "status"});
-      if (!vo.ok()) return vo.status();
-      for (size_t r = 0; r < vo->rows(); ++r) {
-        const std::string status = *vo->String(r, "status");
-        if (status != "tracked" && status != "relocalized") continue;
-        frame_index.push_back(static_cast<int>(*vo->Integer(r, "index")));
-        posed_t.push_back(*vo->Double(r, "t_s"));
-      }
-    }
+    if (has_span) TS_RETURN_IF_ERROR(ReadVoPosed(fused_dir, &frame_index, &posed_t));
     const std::string why = no_pose_at_span({}, frame_index, posed_t);
     return fail(why.empty() ? reason : why + "; the fusion: " + reason);
   }
@@ -306,23 +453,9 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   m["e_tri_pct"] = 100.0 * e_tri / d_gt;
   m["status"] = "ok";
   m["reason"] = "";
-  // The headline distance as the fusion says it, with the fusion's own 1 sigma
-  // (fusion.json uncertainty: the two ends' localisation, the scale's and the
-  // wheel's random walk over the distance).
+  // The headline distance as the fusion says it, with the fusion's own 1 sigma.
   m["d_est_m"] = d_est;
-  if ((*fusion).contains("uncertainty")) {
-    const json& u = (*fusion)["uncertainty"];
-    const double edge = u["tssm_sigma_m"].get<double>();
-    const double scale = u["encoder_scale_sigma"].get<double>();
-    const double walk = u.value("encoder_walk_sigma_m_per_sqrt_m", 0.0);
-    const double sigma = std::sqrt(2.0 * edge * edge + scale * scale * d_est * d_est +
-                                   walk * walk * d_est);
-    m["d_est_sigma_m"] = sigma;
-    m["d_est_z"] = (d_est - d_gt) / sigma;
-    m["d_est_in_95"] = std::abs(d_est - d_gt) <= 1.959964 * sigma ? 1 : 0;
-  } else {
-    m["d_est_sigma_m"] = nullptr;
-  }
+  m.update(HeadlineSigma(*fusion, d_est, d_gt));
   // The whole survey: first to last true TSSM.
   const TrueTssm& first_all = true_tssms.front();
   const TrueTssm& last_all = true_tssms.back();
@@ -385,87 +518,10 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     for (size_t i = 0; i < ca.size(); ++i) cam_err.push_back((cam_to_deck * ca[i] - cb[i]).norm());
     m["ate_camera_m"] = Summary(cam_err);
   }
-  // Absolute positions, anchored on the first TSSM only (no fit): what a
-  // crew gets when it ties the survey to one surveyed plate edge.
-  std::optional<double> first_t;
-  for (const json& t : final_tssms) {
-    if (t.contains("t_s") && (!first_t || t["t_s"].get<double>() < *first_t))
-      first_t = t["t_s"].get<double>();
-  }
-  const std::optional<core::Rigid3d> anchor =
-      first_t ? AnchorAt(*fcam, *tcam, *first_t) : std::nullopt;
-  if (anchor) {
-    const core::Rigid3d& deck_from_w = *anchor;
-    std::vector<double> abs_tssm, abs_scan;
-    for (const TrueTssm& t : true_tssms) {
-      if (paired.count(t.p))
-        abs_tssm.push_back(1000.0 * (deck_from_w * paired.at(t.p) - t.xyz).norm());
-    }
-    for (size_t i = 0; i < a.size(); ++i) abs_scan.push_back((deck_from_w * a[i] - b[i]).norm());
-    m["tssm_abs_error_mm"] = Summary(abs_tssm);
-    m["gpr_abs_error_m"] = Summary(abs_scan);
-    // The share of posed scans whose anchored error lies within their 95 %
-    // interval (the sigma models the along-track error and the scale only).
-    if (scan_sigma.size() == abs_scan.size() && !abs_scan.empty()) {
-      size_t inside = 0;
-      for (size_t i = 0; i < abs_scan.size(); ++i)
-        inside += abs_scan[i] <= 1.959964 * scan_sigma[i];
-      m["gpr_in_95"] = static_cast<double>(inside) / abs_scan.size();
-    } else {
-      m["gpr_in_95"] = nullptr;
-    }
-  } else {
-    m["tssm_abs_error_mm"] = nullptr;
-    m["gpr_abs_error_m"] = nullptr;
-    m["gpr_in_95"] = nullptr;
-  }
-  // Sync: each frame's fused scan against the scan the GPR origin truly was at.
-  const auto& tt = (*truth)["T_cam_from_gpr_true"];
-  const auto tr = tt["translation_m"].get<std::vector<double>>();
-  const auto tq = tt["rotation_xyzw"].get<std::vector<double>>();
-  const core::Rigid3d cam_from_gpr(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]),
-                                   Eigen::Vector3d(tr[0], tr[1], tr[2]));
-  const double spm =
-      *tscans->Double(tscans->rows() - 1, "j") / *tscans->Double(tscans->rows() - 1, "l_m");
-  // Every scan's true position (not only the posed ones: index j is scan j).
-  std::vector<Eigen::Vector3d> true_scans;
-  for (size_t r = 0; r < tscans->rows(); ++r) {
-    Expected<double> x = tscans->Double(r, "x_m"), y = tscans->Double(r, "y_m");
-    if (!x.ok()) return x.status();
-    if (!y.ok()) return y.status();
-    true_scans.emplace_back(*x, *y, 0.0);
-  }
-  const std::vector<double> frame_scans = (*fusion)["frame_scans"].get<std::vector<double>>();
-  const std::vector<int> frame_index = (*fusion)["frame_index"].get<std::vector<int>>();
-  std::vector<double> sync_err;
-  size_t cursor = 0;
-  for (size_t k = 0; k < frame_index.size(); ++k) {
-    const Eigen::Vector3d g =
-        ((*tcam)[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
-    // Nearest true scan position, searched a metre forward from the last
-    // frame's (the track comes back over itself on later passes, so a
-    // global search would find the wrong pass).
-    const size_t reach = static_cast<size_t>(spm);
-    size_t best = cursor;
-    double best_d = 1e18;
-    for (size_t j = cursor; j < true_scans.size() && j < cursor + reach; ++j) {
-      const double d = (true_scans[j] - g).head<2>().squaredNorm();
-      if (d < best_d) {
-        best_d = d;
-        best = j;
-      }
-    }
-    cursor = best;
-    // Sub-scan: project onto the segment towards the neighbour.
-    double fraction = 0.0;
-    if (best + 1 < true_scans.size()) {
-      const Eigen::Vector2d seg = (true_scans[best + 1] - true_scans[best]).head<2>();
-      if (seg.squaredNorm() > 0)
-        fraction = std::clamp((g - true_scans[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
-    }
-    sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
-  }
-  m["sync_error_mm"] = Summary(sync_err);
+  m.update(AnchoredErrors(final_tssms, *fcam, *tcam, true_tssms, paired, a, b, scan_sigma));
+  Expected<json> sync_error = SyncErrorMm(*truth, *fusion, *tscans, *tcam);
+  if (!sync_error.ok()) return sync_error.status();
+  m["sync_error_mm"] = *sync_error;
   json walls;
   for (const auto& [name, stage] : stages.items()) {
     if (stage.contains("wall_s")) walls[name] = stage["wall_s"];
