@@ -207,6 +207,245 @@ Expected<json> ReadStudyJson(const fs::path& dir) {
   }
 }
 
+namespace {
+
+// One study's run after its checks: the trials still to do, run as child
+// processes in a pool; with a sweep over fusion keys alone, each
+// replicate's survey is simulated once (OUT/simulated/NNNNNN) and its
+// trials are `run --simulated` on it. Every finished trial is appended to
+// trials.jsonl at once, so an interrupted study resumes where it stopped.
+class StudyRun {
+ public:
+  StudyRun(const MonteCarloOptions& o, fs::path log_path, std::vector<TrialRecord> records)
+      : o_(o),
+        log_path_(std::move(log_path)),
+        records_(std::move(records)),
+        share_(SweepsFusionKeysOnly(o.spec)),
+        pool_(o.threads > 0 ? o.threads
+                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))) {}
+
+  // The trials of the log are this shard's, each once; the rest are to do.
+  Status Resume() {
+    const int total_all = o_.spec.TotalTrials();
+    for (const TrialRecord& r : records_) {
+      if (r.trial < 0 || r.trial >= total_all || !o_.shard.Has(r.trial) || done_.count(r.trial))
+        return Status::Error(log_path_.string() + ": trial " + std::to_string(r.trial) +
+                             " does not belong here or appears twice");
+      done_.insert(r.trial);
+      outcome_.failed += r.status != "ok";
+    }
+    std::vector<int> todo;
+    for (int t = 0; t < total_all; ++t) {
+      if (o_.shard.Has(t)) {
+        ++outcome_.total;
+        if (!done_.count(t)) todo.push_back(t);
+      }
+    }
+    outcome_.resumed = static_cast<int>(done_.size());
+    if (share_) {
+      // A replicate's trials together, so its survey's images go early.
+      std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
+        return a % o_.spec.trials < b % o_.spec.trials;
+      });
+      for (const int t : todo) ++trials_left_[t % o_.spec.trials];
+      for (const auto& [replicate, left] : trials_left_) {
+        if (fs::exists(SurveyDone(replicate))) survey_[replicate] = Survey::kReady;
+      }
+    }
+    pending_.assign(todo.begin(), todo.end());
+    return Status::Ok();
+  }
+
+  Expected<StudyOutcome> Run() {
+    start_ = NowS();
+    Report();
+    while (!pending_.empty() || !pool_.Empty()) {
+      while (!pool_.Full()) {
+        Expected<bool> started = StartNext();
+        if (!started.ok()) return started.status();
+        if (!*started) break;
+      }
+      if (pool_.Empty()) continue;
+      const FinishedProcess f = pool_.WaitOne();
+      if (f.id < 0) {
+        TS_RETURN_IF_ERROR(SurveyEnded(f));
+        continue;
+      }
+      const TrialPlan plan = plans_.at(f.id);
+      plans_.erase(f.id);
+      TS_RETURN_IF_ERROR(Finish(Record(plan, f, TrialDir(o_.out, f.id))));
+    }
+    TS_RETURN_IF_ERROR(WriteSummary());
+    return outcome_;
+  }
+
+ private:
+  enum class Survey { kNone, kRunning, kReady, kFailed };
+
+  void Report() const {
+    if (o_.progress)
+      o_.progress({static_cast<int>(done_.size()), outcome_.total, outcome_.failed,
+                   outcome_.resumed, NowS() - start_});
+  }
+
+  fs::path SurveyDir(int replicate) const {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d", replicate);
+    return o_.out / "simulated" / name;
+  }
+  fs::path SurveyDone(int replicate) const { return SurveyDir(replicate) / "simulated.ok"; }
+
+  Status Finish(TrialRecord record) {
+    std::error_code ec;
+    const int replicate = record.trial % o_.spec.trials;
+    if (!o_.keep_images) {
+      // What only a viewer of this trial would want: the images and the
+      // large files drawn from them (a trial is re-run with `trisense run`).
+      const fs::path trial = TrialDir(o_.out, record.trial);
+      if (!share_) fs::remove_all(trial / "dataset" / "camera" / "images", ec);
+      fs::remove(trial / "fused" / "frame_overlays.csv", ec);
+      fs::remove(trial / "fused" / "gpr_curtain.ply", ec);
+      // A shared survey's images go with its last trial.
+      if (share_ && --trials_left_[replicate] == 0)
+        fs::remove_all(SurveyDir(replicate) / "dataset" / "camera" / "images", ec);
+    }
+    TS_RETURN_IF_ERROR(AppendTrial(log_path_, record));
+    done_.insert(record.trial);
+    outcome_.failed += record.status != "ok";
+    ++outcome_.ran;
+    records_.push_back(std::move(record));
+    Report();
+    return Status::Ok();
+  }
+
+  // The trial's scenario, written into `dir` under its own name (which the
+  // run records); `bad` says the error is the scenario's (the trial is then
+  // recorded as failed), not the disk's.
+  Expected<fs::path> WriteScenario(const TrialPlan& plan, const fs::path& dir, bool* bad) const {
+    std::vector<sim::Override> overrides = plan.overrides;
+    overrides.push_back({"seed", std::to_string(plan.seed)});
+    const Expected<sim::Scenario> scenario = LoadFusionScenario(o_.spec.scenario, overrides);
+    if (!scenario.ok()) {
+      *bad = true;
+      return scenario.status();
+    }
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) return Status::Error(dir.string() + ": cannot create folder: " + ec.message());
+    const fs::path yaml = dir / (scenario->name + ".yaml");
+    TS_RETURN_IF_ERROR(core::WriteTextFile(yaml, sim::FormatScenario(*scenario)));
+    return yaml;
+  }
+
+  // Starts the next job that can run: a trial whose survey is ready, or the
+  // simulation a waiting trial needs. False when none can start now.
+  Expected<bool> StartNext() {
+    for (auto it = pending_.begin(); it != pending_.end(); ++it) {
+      const TrialPlan plan = PlanTrial(o_.spec, *it);
+      const Survey state = share_ ? survey_[plan.replicate] : Survey::kReady;
+      if (state == Survey::kRunning) continue;
+      if (state == Survey::kFailed) {
+        TrialRecord r = BadScenario(plan, "");
+        r.reason = survey_failure_[plan.replicate];
+        pending_.erase(it);
+        TS_RETURN_IF_ERROR(Finish(std::move(r)));
+        return true;
+      }
+      if (state == Survey::kNone) {
+        TS_RETURN_IF_ERROR(StartSurvey(plan));
+        return true;
+      }
+      const int trial = *it;
+      pending_.erase(it);
+      TS_RETURN_IF_ERROR(StartTrial(trial, plan));
+      return true;
+    }
+    return false;
+  }
+
+  Status StartSurvey(const TrialPlan& plan) {
+    const fs::path dir = SurveyDir(plan.replicate);
+    bool bad = false;
+    const Expected<fs::path> yaml = WriteScenario(plan, dir, &bad);
+    if (bad) {
+      survey_[plan.replicate] = Survey::kFailed;
+      survey_failure_[plan.replicate] = "scenario: " + yaml.status().message();
+      return Status::Ok();
+    }
+    if (!yaml.ok()) return yaml.status();
+    TS_RETURN_IF_ERROR(pool_.Start(-1 - plan.replicate,
+                                   {o_.trial_executable, "simulate", yaml->string(), "--out",
+                                    dir.string(), "--threads", "1", "--force"},
+                                   dir / "simulate.log", {"OMP_NUM_THREADS=1"}));
+    survey_[plan.replicate] = Survey::kRunning;
+    return Status::Ok();
+  }
+
+  Status StartTrial(int trial, const TrialPlan& plan) {
+    const fs::path dir = TrialDir(o_.out, trial);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    bool bad = false;
+    const Expected<fs::path> yaml = WriteScenario(plan, dir, &bad);
+    if (bad) return Finish(BadScenario(plan, yaml.status().message()));
+    if (!yaml.ok()) return yaml.status();
+    std::vector<std::string> argv = {o_.trial_executable, "run", yaml->string(), "--out",
+                                     dir.string(), "--threads", "1"};
+    argv.insert(argv.end(), o_.trial_args.begin(), o_.trial_args.end());
+    if (share_) {
+      argv.push_back("--simulated");
+      argv.push_back(SurveyDir(plan.replicate).string());
+    }
+    TS_RETURN_IF_ERROR(pool_.Start(trial, argv, dir / "trial.log", {"OMP_NUM_THREADS=1"}));
+    plans_[trial] = plan;
+    return Status::Ok();
+  }
+
+  // A shared survey's simulation ended (process id -1 - replicate).
+  Status SurveyEnded(const FinishedProcess& f) {
+    const int replicate = -1 - f.id;
+    if (f.signal == 0 && f.exit_code == 0) {
+      TS_RETURN_IF_ERROR(core::WriteTextFile(SurveyDone(replicate), ""));
+      survey_[replicate] = Survey::kReady;
+      return Status::Ok();
+    }
+    survey_[replicate] = Survey::kFailed;
+    const std::string last = LastLine(SurveyDir(replicate) / "simulate.log");
+    survey_failure_[replicate] =
+        "simulation failed: " +
+        (f.signal != 0 ? "signal " + std::to_string(f.signal)
+                       : "exit code " + std::to_string(f.exit_code)) +
+        (last.empty() ? "" : ": " + last);
+    return Status::Ok();
+  }
+
+  Status WriteSummary() {
+    std::vector<std::string> labels;
+    for (int c = 0; c < o_.spec.Cells(); ++c) labels.push_back(o_.spec.CellLabel(c));
+    std::sort(records_.begin(), records_.end(),
+              [](const TrialRecord& a, const TrialRecord& b) { return a.trial < b.trial; });
+    const json summary = BuildSummary(records_, labels, outcome_.total);
+    TS_RETURN_IF_ERROR(core::WriteTextFile(o_.out / "summary.json", summary.dump(2) + "\n"));
+    return core::WriteTextFile(o_.out / "summary.md", SummaryMarkdown(summary));
+  }
+
+  const MonteCarloOptions& o_;
+  const fs::path log_path_;
+  std::vector<TrialRecord> records_;
+  const bool share_;
+  ProcessPool pool_;
+  std::set<int> done_;
+  StudyOutcome outcome_;
+  double start_ = 0.0;
+  std::deque<int> pending_;
+  std::map<int, TrialPlan> plans_;  // the running trials'
+  std::map<int, Survey> survey_;    // per replicate, with share_
+  std::map<int, std::string> survey_failure_;
+  std::map<int, int> trials_left_;  // per replicate, not finished yet
+};
+
+}  // namespace
+
 Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
   TS_RETURN_IF_ERROR(CheckSpec(o.spec));
   if (o.trial_executable.empty()) return Status::Error("no trial executable");
@@ -227,196 +466,9 @@ Expected<StudyOutcome> RunMonteCarlo(const MonteCarloOptions& o) {
     fs::resize_file(log_path, log->whole_bytes, ec);
     if (ec) return Status::Error(log_path.string() + ": cannot truncate: " + ec.message());
   }
-  const int total_all = o.spec.TotalTrials();
-  std::vector<TrialRecord> records = log->records;
-  std::set<int> done;
-  StudyOutcome outcome;
-  for (const TrialRecord& r : records) {
-    if (r.trial < 0 || r.trial >= total_all || !o.shard.Has(r.trial) || done.count(r.trial))
-      return Status::Error(log_path.string() + ": trial " + std::to_string(r.trial) +
-                           " does not belong here or appears twice");
-    done.insert(r.trial);
-    outcome.failed += r.status != "ok";
-  }
-  std::vector<int> todo;
-  for (int t = 0; t < total_all; ++t) {
-    if (o.shard.Has(t)) {
-      ++outcome.total;
-      if (!done.count(t)) todo.push_back(t);
-    }
-  }
-  outcome.resumed = static_cast<int>(done.size());
-
-  const int threads =
-      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  ProcessPool pool(threads);
-  const double start = NowS();
-  const auto report = [&] {
-    if (o.progress)
-      o.progress({static_cast<int>(done.size()), outcome.total, outcome.failed, outcome.resumed,
-                  NowS() - start});
-  };
-  report();
-
-  // A sweep over fusion keys alone fuses one survey per replicate in every
-  // cell: it is simulated once (OUT/simulated/NNNNNN, the replicate's
-  // number), and each of its trials is `run --simulated` on it.
-  const bool share = SweepsFusionKeysOnly(o.spec);
-  if (share) {
-    std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
-      return a % o.spec.trials < b % o.spec.trials;
-    });
-  }
-  enum class Survey { kNone, kRunning, kReady, kFailed };
-  std::map<int, Survey> survey;
-  std::map<int, std::string> survey_failure;
-  std::map<int, int> trials_left;  // per replicate, not finished yet
-  for (const int t : todo) ++trials_left[t % o.spec.trials];
-  const auto survey_dir = [&](int replicate) {
-    char name[16];
-    std::snprintf(name, sizeof(name), "%06d", replicate);
-    return o.out / "simulated" / name;
-  };
-  const auto survey_done = [&](int replicate) { return survey_dir(replicate) / "simulated.ok"; };
-  if (share) {
-    for (const auto& [replicate, left] : trials_left) {
-      if (fs::exists(survey_done(replicate))) survey[replicate] = Survey::kReady;
-    }
-  }
-
-  const auto finish = [&](TrialRecord record) -> Status {
-    const int replicate = record.trial % o.spec.trials;
-    if (!o.keep_images) {
-      // What only a viewer of this trial would want: the images and the
-      // large files drawn from them (a trial is re-run with `trisense run`).
-      const fs::path trial = TrialDir(o.out, record.trial);
-      if (!share) fs::remove_all(trial / "dataset" / "camera" / "images", ec);
-      fs::remove(trial / "fused" / "frame_overlays.csv", ec);
-      fs::remove(trial / "fused" / "gpr_curtain.ply", ec);
-      // A shared survey's images go with its last trial.
-      if (share && --trials_left[replicate] == 0)
-        fs::remove_all(survey_dir(replicate) / "dataset" / "camera" / "images", ec);
-    }
-    TS_RETURN_IF_ERROR(AppendTrial(log_path, record));
-    done.insert(record.trial);
-    outcome.failed += record.status != "ok";
-    ++outcome.ran;
-    records.push_back(std::move(record));
-    report();
-    return Status::Ok();
-  };
-  // The trial's scenario, written into `dir` under its own name (which the
-  // run records); `bad` says the error is the scenario's (the trial is then
-  // recorded as failed), not the disk's.
-  const auto write_scenario = [&](const TrialPlan& plan, const fs::path& dir,
-                                  bool* bad) -> Expected<fs::path> {
-    std::vector<sim::Override> overrides = plan.overrides;
-    overrides.push_back({"seed", std::to_string(plan.seed)});
-    const Expected<sim::Scenario> scenario = LoadFusionScenario(o.spec.scenario, overrides);
-    if (!scenario.ok()) {
-      *bad = true;
-      return scenario.status();
-    }
-    fs::create_directories(dir, ec);
-    if (ec) return Status::Error(dir.string() + ": cannot create folder: " + ec.message());
-    const fs::path yaml = dir / (scenario->name + ".yaml");
-    TS_RETURN_IF_ERROR(core::WriteTextFile(yaml, sim::FormatScenario(*scenario)));
-    return yaml;
-  };
-  // Starts the next job that can run: a trial whose survey is ready, or the
-  // simulation a waiting trial needs. False when none can start now.
-  std::deque<int> pending(todo.begin(), todo.end());
-  std::map<int, TrialPlan> plans;
-  const auto start_next = [&]() -> Expected<bool> {
-    for (auto it = pending.begin(); it != pending.end(); ++it) {
-      const TrialPlan plan = PlanTrial(o.spec, *it);
-      const Survey state = share ? survey[plan.replicate] : Survey::kReady;
-      if (state == Survey::kRunning) continue;
-      if (state == Survey::kFailed) {
-        TrialRecord r = BadScenario(plan, "");
-        r.reason = survey_failure[plan.replicate];
-        pending.erase(it);
-        TS_RETURN_IF_ERROR(finish(std::move(r)));
-        return true;
-      }
-      bool bad = false;
-      if (state == Survey::kNone) {
-        const fs::path dir = survey_dir(plan.replicate);
-        const Expected<fs::path> yaml = write_scenario(plan, dir, &bad);
-        if (bad) {
-          survey[plan.replicate] = Survey::kFailed;
-          survey_failure[plan.replicate] = "scenario: " + yaml.status().message();
-          return true;
-        }
-        if (!yaml.ok()) return yaml.status();
-        TS_RETURN_IF_ERROR(pool.Start(-1 - plan.replicate,
-                                      {o.trial_executable, "simulate", yaml->string(), "--out",
-                                       dir.string(), "--threads", "1", "--force"},
-                                      dir / "simulate.log", {"OMP_NUM_THREADS=1"}));
-        survey[plan.replicate] = Survey::kRunning;
-        return true;
-      }
-      const int trial = *it;
-      pending.erase(it);
-      const fs::path dir = TrialDir(o.out, trial);
-      fs::remove_all(dir, ec);
-      const Expected<fs::path> yaml = write_scenario(plan, dir, &bad);
-      if (bad) {
-        TS_RETURN_IF_ERROR(finish(BadScenario(plan, yaml.status().message())));
-        return true;
-      }
-      if (!yaml.ok()) return yaml.status();
-      std::vector<std::string> argv = {o.trial_executable, "run", yaml->string(), "--out",
-                                       dir.string(), "--threads", "1"};
-      argv.insert(argv.end(), o.trial_args.begin(), o.trial_args.end());
-      if (share) {
-        argv.push_back("--simulated");
-        argv.push_back(survey_dir(plan.replicate).string());
-      }
-      TS_RETURN_IF_ERROR(pool.Start(trial, argv, dir / "trial.log", {"OMP_NUM_THREADS=1"}));
-      plans[trial] = plan;
-      return true;
-    }
-    return false;
-  };
-  while (!pending.empty() || !pool.Empty()) {
-    while (!pool.Full()) {
-      Expected<bool> started = start_next();
-      if (!started.ok()) return started.status();
-      if (!*started) break;
-    }
-    if (pool.Empty()) continue;
-    const FinishedProcess f = pool.WaitOne();
-    if (f.id < 0) {
-      // A shared survey's simulation ended.
-      const int replicate = -1 - f.id;
-      if (f.signal == 0 && f.exit_code == 0) {
-        TS_RETURN_IF_ERROR(core::WriteTextFile(survey_done(replicate), ""));
-        survey[replicate] = Survey::kReady;
-      } else {
-        survey[replicate] = Survey::kFailed;
-        const std::string last = LastLine(survey_dir(replicate) / "simulate.log");
-        survey_failure[replicate] =
-            "simulation failed: " +
-            (f.signal != 0 ? "signal " + std::to_string(f.signal)
-                           : "exit code " + std::to_string(f.exit_code)) +
-            (last.empty() ? "" : ": " + last);
-      }
-      continue;
-    }
-    const TrialPlan plan = plans.at(f.id);
-    plans.erase(f.id);
-    TS_RETURN_IF_ERROR(finish(Record(plan, f, TrialDir(o.out, f.id))));
-  }
-
-  std::vector<std::string> labels;
-  for (int c = 0; c < o.spec.Cells(); ++c) labels.push_back(o.spec.CellLabel(c));
-  std::sort(records.begin(), records.end(),
-            [](const TrialRecord& a, const TrialRecord& b) { return a.trial < b.trial; });
-  const json summary = BuildSummary(records, labels, outcome.total);
-  TS_RETURN_IF_ERROR(core::WriteTextFile(o.out / "summary.json", summary.dump(2) + "\n"));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(o.out / "summary.md", SummaryMarkdown(summary)));
-  return outcome;
+  StudyRun run(o, log_path, log->records);
+  TS_RETURN_IF_ERROR(run.Resume());
+  return run.Run();
 }
 
 }  // namespace trisense::eval
