@@ -194,7 +194,8 @@ struct SolveTally {
 }  // namespace
 
 // sync, then eq. (10)'s continuation, re-synced after each step until G
-// holds and the association settles. Each step is a round of fusion.json
+// holds (or, weighed by the encoder's noise, at once) and the association
+// settles. Each step is a round of fusion.json
 // (its solve, the scans the re-sync moved, the TSSMs after it); `optimized`
 // is the first step's TSSMs, before any re-sync.
 Expected<std::string> OptimizeStage(FusionRun& r) {
