@@ -130,6 +130,14 @@ PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
   return p;
 }
 
+// The plate size in eq. (10): the plates' pattern points and their spacing.
+void WithPlateSize(Survey& s, PenalisedFusionProblem* p) {
+  p->use_plate_size = true;
+  p->pattern_points = &s.pattern;
+  p->pattern_observations = &s.pattern_observations;
+  p->pattern_distances = &s.pattern_distances;
+}
+
 double WorstCentreError(const CameraTrack& a, const CameraTrack& b) {
   double worst = 0.0;
   for (int k = 0; k < kFrames; ++k)
@@ -241,10 +249,7 @@ TEST(SolvePenalisedFusion, PlateSizeMakesTheEncoderScaleObservable) {
   Survey s = MakeSurvey(1.03);
   CameraTrack track = s.start;
   PenalisedFusionProblem problem = ProblemOf(s, track);
-  problem.use_plate_size = true;
-  problem.pattern_points = &s.pattern;
-  problem.pattern_observations = &s.pattern_observations;
-  problem.pattern_distances = &s.pattern_distances;
+  WithPlateSize(s, &problem);
   SolvePenalisedFusion(problem, PenalisedFusionOptions{});
   std::printf("kappa %.5f, worst centre error %.3f mm\n", problem.kappa,
               1e3 * WorstCentreError(track, s.truth));
@@ -272,10 +277,7 @@ TEST(SolvePenalisedFusion, WithThePlateSizeASlipStaysInTheEncoder) {
     }
     CameraTrack track = s.start;
     PenalisedFusionProblem problem = ProblemOf(s, track);
-    problem.use_plate_size = true;
-    problem.pattern_points = &s.pattern;
-    problem.pattern_observations = &s.pattern_observations;
-    problem.pattern_distances = &s.pattern_distances;
+    WithPlateSize(s, &problem);
     problem.edge_sigma_m = 0.001;
     problem.encoder_walk_sigma_m_per_sqrt_m = 0.003;
     PenalisedFusionOptions options;
