@@ -17,6 +17,7 @@ CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck
             Box{-0.70f, 0.0f, -0.02f, 0.02f, h + 0.03f, h + 0.07f},
             Box{-0.72f, -0.68f, -0.02f, 0.02f, 0.35f, h + 0.07f},
             Box{-1.60f, -0.70f, -0.30f, 0.30f, 0.10f, 0.35f}};
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   // A caster point at height z shadows the deck point z cot(elevation) away
   // from the sun.
   const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
@@ -26,14 +27,32 @@ CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck
   const Eigen::Vector2f left(-forward_.y(), forward_.x());
   step_ = Eigen::Vector2f(away.dot(forward_), away.dot(left)) *
           static_cast<float>(std::cos(elevation) / std::sin(elevation));
-  min_x_ = min_y_ = std::numeric_limits<float>::infinity();
-  max_x_ = max_y_ = -std::numeric_limits<float>::infinity();
-  for (const Box& b : boxes_) {
+  for (int i = 0; i < 2; ++i) inv_step_[i] = std::abs(step_[i]) < 1e-9f ? 0.0f : 1.0f / step_[i];
+  min_x_ = min_y_ = kInf;
+  max_x_ = max_y_ = -kInf;
+  for (Box& b : boxes_) {
+    b.shadow_min_x = b.shadow_min_y = kInf;
+    b.shadow_max_x = b.shadow_max_y = -kInf;
     for (float z : {b.min_z, b.max_z}) {
-      min_x_ = std::min(min_x_, b.min_x + z * step_.x());
-      max_x_ = std::max(max_x_, b.max_x + z * step_.x());
-      min_y_ = std::min(min_y_, b.min_y + z * step_.y());
-      max_y_ = std::max(max_y_, b.max_y + z * step_.y());
+      b.shadow_min_x = std::min(b.shadow_min_x, b.min_x + z * step_.x());
+      b.shadow_max_x = std::max(b.shadow_max_x, b.max_x + z * step_.x());
+      b.shadow_min_y = std::min(b.shadow_min_y, b.min_y + z * step_.y());
+      b.shadow_max_y = std::max(b.shadow_max_y, b.max_y + z * step_.y());
+    }
+    min_x_ = std::min(min_x_, b.shadow_min_x);
+    max_x_ = std::max(max_x_, b.shadow_max_x);
+    min_y_ = std::min(min_y_, b.shadow_min_y);
+    max_y_ = std::max(max_y_, b.shadow_max_y);
+  }
+  deck_min_x_ = deck_min_y_ = kInf;
+  deck_max_x_ = deck_max_y_ = -kInf;
+  for (float px : {min_x_, max_x_}) {
+    for (float py : {min_y_, max_y_}) {
+      const Eigen::Vector2f p = origin_ + px * forward_ + py * left;
+      deck_min_x_ = std::min(deck_min_x_, p.x());
+      deck_max_x_ = std::max(deck_max_x_, p.x());
+      deck_min_y_ = std::min(deck_min_y_, p.y());
+      deck_max_y_ = std::max(deck_max_y_, p.y());
     }
   }
 }
@@ -44,18 +63,21 @@ bool CartShadow::Contains(float x, float y) const {
   const float py = forward_.x() * d.y() - forward_.y() * d.x();
   if (px < min_x_ || px > max_x_ || py < min_y_ || py > max_y_) return false;
   for (const Box& b : boxes_) {
+    if (px < b.shadow_min_x || px > b.shadow_max_x || py < b.shadow_min_y ||
+        py > b.shadow_max_y)
+      continue;
     // The caster points above (px, py): p - z step for z in [min_z, max_z];
     // clip that segment to the box's footprint (Liang-Barsky).
     float lo = b.min_z, hi = b.max_z;
-    const auto clip = [&](float p, float s, float min, float max) {
-      if (std::abs(s) < 1e-9f) return p >= min && p <= max;
-      float a = (p - max) / s, c = (p - min) / s;  // p - z s = max, = min
+    const auto clip = [&](float p, float inv_s, float min, float max) {
+      if (inv_s == 0.0f) return p >= min && p <= max;
+      float a = (p - max) * inv_s, c = (p - min) * inv_s;  // p - z s = max, = min
       if (a > c) std::swap(a, c);
       lo = std::max(lo, a);
       hi = std::min(hi, c);
       return lo <= hi;
     };
-    if (clip(px, step_.x(), b.min_x, b.max_x) && clip(py, step_.y(), b.min_y, b.max_y))
+    if (clip(px, inv_step_.x(), b.min_x, b.max_x) && clip(py, inv_step_.y(), b.min_y, b.max_y))
       return true;
   }
   return false;

@@ -58,12 +58,17 @@ struct RowBuffers {
   }
 };
 
-// The glossy paint's lobe: (reflected view ray . sun)^n.
-constexpr int kGlareExponent = 8;
+// The glossy paint's lobe: (reflected view ray . sun)^8.
+inline float GlareLobe(float cosine) {
+  const float c2 = cosine * cosine;
+  const float c4 = c2 * c2;
+  return c4 * c4;
+}
 
 // Sample s of pixel (u, v) is taken at exposure pose (s + u + v) mod P: each
 // pixel's samples spread over the exposure, in a different order in each.
 inline size_t PoseOfSample(size_t s, int u, int v, size_t poses) {
+  if (poses == 1) return 0;
   return (s + static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
 }
 
@@ -192,33 +197,55 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
     thread_local RowBuffers row;
     const size_t n = hits.size();
     row.Resize(n);
+    // Local pointers: a store through the uint8 `kind` may alias anything, so
+    // the vectors' own pointers would be reloaded after each one.
+    float* const x = row.x.data();
+    float* const y = row.y.data();
+    float* const grey = row.grey.data();
+    float* const light = row.light.data();
+    float* const glint = row.glare.data();
+    std::uint8_t* const kinds = row.kind.data();
+    std::int16_t* const plate_of = row.plate.data();
+    float min_x = std::numeric_limits<float>::infinity(), max_x = -min_x;
+    float min_y = min_x, max_y = -min_x;
     for (size_t k = 0; k < n; ++k) {
       const RTCRayHit& h = hits[k];
       int plate = -1;
-      row.kind[k] = static_cast<std::uint8_t>(scene_.Classify(h.hit.geomID, h.hit.primID, &plate));
-      row.plate[k] = static_cast<std::int16_t>(plate);
+      const Surface kind = scene_.Classify(h.hit.geomID, h.hit.primID, &plate);
+      kinds[k] = static_cast<std::uint8_t>(kind);
+      plate_of[k] = static_cast<std::int16_t>(plate);
       // A miss leaves tfar at infinity; its x, y are never used.
-      const float t = row.kind[k] == static_cast<std::uint8_t>(Surface::kNone) ? 0.0f : h.ray.tfar;
-      row.x[k] = h.ray.org_x + t * h.ray.dir_x;
-      row.y[k] = h.ray.org_y + t * h.ray.dir_y;
+      const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
+      x[k] = h.ray.org_x + t * h.ray.dir_x;
+      y[k] = h.ray.org_y + t * h.ray.dir_y;
+      if (kind != Surface::kNone) {
+        min_x = std::min(min_x, x[k]);
+        max_x = std::max(max_x, x[k]);
+        min_y = std::min(min_y, y[k]);
+        max_y = std::max(max_y, y[k]);
+      }
     }
-    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(n), samples,
-                                row.grey.data());
+    world_.texture().GreyLevels(x, y, static_cast<int>(n), samples, grey);
     // The cart's shadow takes its share of the light; the sun glints off
     // the plates' paint where it is not shadowed.
+    bool row_shaded = false;
+    for (const CartShadow& shadow : shadows)
+      row_shaded = row_shaded || shadow.Overlaps(min_x, max_x, min_y, max_y);
     for (size_t k = 0; lit && k < n; ++k) {
-      const auto kind = static_cast<Surface>(row.kind[k]);
-      const size_t pose = PoseOfSample(k % samples, static_cast<int>(k / samples), v,
-                                       exposure.size());
-      const bool shaded =
-          kind != Surface::kNone && !shadows.empty() && shadows[pose].Contains(row.x[k], row.y[k]);
-      row.light[k] = shaded ? shadow_light : 1.0f;
-      row.grey[k] *= row.light[k];
-      row.glare[k] = 0.0f;
+      const auto kind = static_cast<Surface>(kinds[k]);
+      bool shaded = false;
+      if (row_shaded && kind != Surface::kNone) {
+        const size_t pose = PoseOfSample(k % samples, static_cast<int>(k / samples), v,
+                                         exposure.size());
+        shaded = shadows[pose].Contains(x[k], y[k]);
+      }
+      light[k] = shaded ? shadow_light : 1.0f;
+      grey[k] *= light[k];
+      glint[k] = 0.0f;
       if (kind == Surface::kPlateTop && glare > 0.0f && !shaded) {
         const RTCRayHit& h = hits[k];
         const float cosine = h.ray.dir_x * sun.x() + h.ray.dir_y * sun.y() - h.ray.dir_z * sun.z();
-        if (cosine > 0.0f) row.glare[k] = glare * std::pow(cosine, kGlareExponent);
+        if (cosine > 0.0f) glint[k] = glare * GlareLobe(cosine);
       }
     }
     for (int u = 0; u < camera_.width; ++u) {
@@ -228,26 +255,26 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
       float acc[3] = {0.0f, 0.0f, 0.0f};
       bool all_deck = true;
       for (int s = 0; s < samples; ++s) {
-        deck_grey += row.grey[first + s];
-        all_deck = all_deck && row.kind[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
+        deck_grey += grey[first + s];
+        all_deck = all_deck && kinds[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
       }
       for (int s = 0; !all_deck && s < samples; ++s) {
         const size_t k = first + s;
-        const auto kind = static_cast<Surface>(row.kind[k]);
-        if (kind != Surface::kDeck) deck_grey -= row.grey[k];
-        const float light = lit ? row.light[k] : 1.0f;
+        const auto kind = static_cast<Surface>(kinds[k]);
+        if (kind != Surface::kDeck) deck_grey -= grey[k];
+        const float share = lit ? light[k] : 1.0f;
         if (kind == Surface::kPlateTop) {
-          const Plate& p = plates[row.plate[k]];
-          const Eigen::Vector2d uv = p.ToPlate({row.x[k], row.y[k]});
+          const Plate& p = plates[plate_of[k]];
+          const Eigen::Vector2d uv = p.ToPlate({x[k], y[k]});
           const Rgb c = world_.PlateTopAlbedo(p, uv.x(), uv.y());
-          const float spec = lit ? row.glare[k] : 0.0f;
-          acc[0] += light * c.r + spec;
-          acc[1] += light * c.g + spec;
-          acc[2] += light * c.b + spec;
+          const float spec = lit ? glint[k] : 0.0f;
+          acc[0] += share * c.r + spec;
+          acc[1] += share * c.g + spec;
+          acc[2] += share * c.b + spec;
         } else if (kind == Surface::kPlateSide) {
-          acc[0] += light * side.r;
-          acc[1] += light * side.g;
-          acc[2] += light * side.b;
+          acc[0] += share * side.r;
+          acc[1] += share * side.g;
+          acc[2] += share * side.b;
         }
       }
       acc[0] += deck_grey * kConcreteTint.r;

@@ -25,18 +25,17 @@ struct Octaves {
 
 // Fine octaves (aggregate, grit) at every point; the smooth ones (mortar,
 // stains) once per group of `group` consecutive points (the samples of one
-// pixel), since they do not vary within a pixel and need no supersampling.
+// pixel, the group's first point at (gx[g], gy[g])), since they do not vary
+// within a pixel and need no supersampling.
 __attribute__((target_clones("avx2", "default"))) void NoiseRow(
     const float* __restrict x, const float* __restrict y, int n, int group,
-    const std::uint32_t* keys, float stain_gain, float fine_gain, float* __restrict smooth,
-    float* __restrict grey) {
+    const float* __restrict gx, const float* __restrict gy, const std::uint32_t* keys,
+    float stain_gain, float fine_gain, float* __restrict smooth, float* __restrict grey) {
   const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3];
   const int groups = n / group;
   for (int g = 0; g < groups; ++g) {
-    const float gx = x[g * group];
-    const float gy = y[g * group];
-    const float mortar = ValueNoise(gx, gy, Octaves::kMortar, k2) - 0.5f;
-    const float stain = ValueNoise(gx, gy, Octaves::kStain, k3) - 0.5f;
+    const float mortar = ValueNoise(gx[g], gy[g], Octaves::kMortar, k2) - 0.5f;
+    const float stain = ValueNoise(gx[g], gy[g], Octaves::kStain, k3) - 0.5f;
     smooth[g] = 0.58f + 0.10f * mortar + stain_gain * stain;
   }
   for (int i = 0; i < n; ++i) {
@@ -77,14 +76,31 @@ constexpr float kWetEdge = 0.03f;  // soft border, in noise units
 // Linear grey of a patch's fresh mortar.
 constexpr float kPatchGrey = 0.40f;
 
-float WetNoise(float x, float y, std::uint32_t key) {
+inline float WetNoise(float x, float y, std::uint32_t key) {
   return 0.7f * ValueNoise(x, y, kWetInvCell, key) +
          0.3f * ValueNoise(x, y, 3.0f * kWetInvCell, key ^ 0x5bd1e995u);
 }
 
-float SmoothStep(float a, float b, float x) {
-  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
+inline float SmoothStep(float a, float b, float x) {
+  const float r = (x - a) / (b - a);
+  // Clamped to [0, 1] with fabs, so the loops over it stay branch-free and vectorise.
+  const float t = 0.5f * (std::fabs(r) - std::fabs(r - 1.0f) + 1.0f);
   return t * t * (3.0f - 2.0f * t);
+}
+
+// The wet spots' darkening once per group of `group` points (the samples of
+// one pixel): their 2 cm soft border does not vary within a pixel.
+__attribute__((target_clones("avx2", "default"))) void WetRow(
+    const float* __restrict gx, const float* __restrict gy, int n, int group, std::uint32_t key,
+    float threshold, float* __restrict dry, float* __restrict grey) {
+  const int groups = n / group;
+  for (int g = 0; g < groups; ++g) {
+    const float m = SmoothStep(threshold, threshold + kWetEdge, WetNoise(gx[g], gy[g], key));
+    dry[g] = 1.0f - kWetDarkening * m;
+  }
+  for (int g = 0; g < groups; ++g) {
+    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= dry[g];
+  }
 }
 
 float FineGain(const DeckConfig& deck) {
@@ -153,20 +169,28 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
 
 void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, float* grey) const {
   TS_CHECK(group >= 1 && n % group == 0) << "points must come in whole groups";
-  thread_local std::vector<float> smooth;
-  smooth.resize(static_cast<size_t>(n / group));
+  const auto groups = static_cast<size_t>(n / group);
+  thread_local std::vector<float> gx, gy, smooth;
+  gx.resize(groups);
+  gy.resize(groups);
+  smooth.resize(groups);
+  for (size_t g = 0; g < groups; ++g) {
+    gx[g] = x[g * group];
+    gy[g] = y[g * group];
+  }
   const float stain_gain = static_cast<float>(deck_.texture.stain_contrast);
-  NoiseRow(x, y, n, group, keys_, stain_gain, fine_gain_, smooth.data(), grey);
-  Finish(x, y, n, grey);
+  NoiseRow(x, y, n, group, gx.data(), gy.data(), keys_, stain_gain, fine_gain_, smooth.data(),
+           grey);
+  Finish(x, gx.data(), gy.data(), n, group, grey);
   Details(x, y, n, grey);
 }
 
-// Grooves of a tined finish and wet spots: everywhere, point by point.
-void DeckTexture::Finish(const float* x, const float* y, int n, float* grey) const {
-  const bool wet = deck_.texture.wet_fraction > 0.0;
-  if (!tined_ && !wet) return;
-  for (int i = 0; i < n; ++i) {
-    if (tined_) {
+// Grooves of a tined finish, point by point; wet spots, pixel by pixel (at
+// each group's first point, gx, gy).
+void DeckTexture::Finish(const float* x, const float* gx, const float* gy, int n, int group,
+                         float* grey) const {
+  if (tined_) {
+    for (int i = 0; i < n; ++i) {
       const float cell = std::floor(x[i] / kTineCellM);
       const float jitter =
           Lattice(static_cast<std::uint32_t>(static_cast<std::int32_t>(cell)) * kHashX, 0u, keys_[5]);
@@ -174,11 +198,11 @@ void DeckTexture::Finish(const float* x, const float* y, int n, float* grey) con
       const float d = std::abs(x[i] - centre) / kTineHalfWidthM;
       if (d < 1.0f) grey[i] *= 1.0f - kTineDarkening * (1.0f - d * d);
     }
-    if (wet) {
-      const float m = SmoothStep(wet_threshold_, wet_threshold_ + kWetEdge, WetNoise(x[i], y[i], keys_[4]));
-      grey[i] *= 1.0f - kWetDarkening * m;
-    }
   }
+  if (deck_.texture.wet_fraction <= 0.0) return;
+  thread_local std::vector<float> dry;
+  dry.resize(static_cast<size_t>(n / group));
+  WetRow(gx, gy, n, group, keys_[4], wet_threshold_, dry.data(), grey);
 }
 
 float DeckTexture::WetShare(float x, float y) const {

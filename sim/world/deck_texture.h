@@ -42,7 +42,8 @@ class DeckTexture {
   struct Patch {
     float min_x, min_y, max_x, max_y;
   };
-  void Finish(const float* x, const float* y, int n, float* grey) const;
+  void Finish(const float* x, const float* gx, const float* gy, int n, int group,
+              float* grey) const;
   void Details(const float* x, const float* y, int n, float* grey) const;
 
   DeckConfig deck_;
