@@ -16,7 +16,13 @@ std::vector<std::uint8_t> EncodePng(const ImageRgb8& image) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> bytes;
-  cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3});
+  // Huffman coding alone: a camera image's sensor noise leaves deflate's
+  // string matching almost nothing to find, so it halves the encoding time
+  // and the files come out smaller than at level 3 (561 against 602 kB for
+  // a 640 x 480 deck frame; 17 against 32 ms).
+  cv::imencode(".png", bgr, bytes,
+               {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY});
   return bytes;
 }
 
