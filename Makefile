@@ -9,6 +9,7 @@
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= runs/demo
 FUZZ_SECONDS ?= 60
+BENCH_REPETITIONS ?= 3
 
 .PHONY: all setup configure build demo check check-all bench clean
 
@@ -42,8 +43,17 @@ check: build
 check-all: build
 	@ctest --preset release -j $(JOBS)
 
+# Each benchmark BENCH_REPETITIONS times (medians), its JSON (the format
+# github-action-benchmark reads) in build/bench/results/, then the ratios of
+# the speed targets from that one run.
 bench: build
-	@for b in build/bench/bench_*; do $$b; done
+	@mkdir -p build/bench/results
+	@for b in build/bench/bench_*; do \
+	  $$b --benchmark_repetitions=$(BENCH_REPETITIONS) --benchmark_report_aggregates_only=true \
+	    --benchmark_out=build/bench/results/$$(basename $$b).json --benchmark_out_format=json \
+	    || exit 1; \
+	done
+	@build/bench/ratios build/bench/results/*.json
 
 clean:
 	@rm -rf build build-debug build-asan build-fuzz
