@@ -64,6 +64,12 @@ struct FusionRun {
   // Passed on.
   State s;
   GprEvents events;
+  // The plates in each frame's image (by frames.csv position), detected
+  // while the VO stage had it read (`detected`); image_edges keeps those of
+  // the posed frames. `detect_s`: the detection's time, image_edges' share.
+  std::vector<std::vector<PlateSighting>> sightings;
+  bool detected = false;
+  double detect_s = 0.0;
   std::vector<Crossing> crossings;
   FrameSync sync;
   std::vector<Eigen::Vector3d> pattern_xyz;

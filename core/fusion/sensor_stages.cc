@@ -57,13 +57,24 @@ Expected<std::string> VoStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
   const FusionOptions& options = r.options;
+  // Each image is read once: the plates are detected in it while the VO
+  // has it, and that time is image_edges'.
+  r.sightings.assign(r.frames.size(), {});
+  const FrameImageFn detect = [&](size_t f, const cv::Mat& bgr) {
+    const auto start = std::chrono::steady_clock::now();
+    r.sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges);
+    r.detect_s += Since(start);
+  };
   Expected<VoResult> vo = options.vo_import.empty()
-                              ? RunVisualOdometry(r.dataset, options.vo,
-                                                  [&](size_t d, size_t n) {
-                                                    if (r.progress) r.progress("vo", d, n);
-                                                  })
+                              ? RunVisualOdometry(
+                                    r.dataset, options.vo,
+                                    [&](size_t d, size_t n) {
+                                      if (r.progress) r.progress("vo", d, n);
+                                    },
+                                    detect)
                               : ImportVisualOdometry(options.vo_import, s.camera, r.frames);
   if (!vo.ok()) return vo.status();
+  r.detected = options.vo_import.empty();
   s.vo = std::move(*vo);
   r.summary.vo = s.vo.stats;
   r.report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
@@ -81,7 +92,7 @@ Expected<std::string> VoStage(FusionRun& r) {
                   " posed frames (keyframes only?): the others are held by their "
                   "imported relative poses");
   }
-  r.stages["vo"] = {{"wall_s", Since(t0)}};
+  r.stages["vo"] = {{"wall_s", Since(t0) - r.detect_s}};
   TS_RETURN_IF_ERROR(WriteVoTrajectory(r.fused / "vo_trajectory.tum", s.vo));
   TS_RETURN_IF_ERROR(WriteVoFrames(r.fused / "vo_frames.csv", s.vo));
   s.track_of_frame.assign(s.vo.frames.size(), -1);
@@ -136,16 +147,22 @@ Expected<std::string> GprEventsStage(FusionRun& r) {
 Expected<std::string> ImageEdgesStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
-  std::vector<std::vector<PlateSighting>> sightings(r.frames.size());
+  std::vector<std::vector<PlateSighting>>& sightings = r.sightings;
+  sightings.resize(r.frames.size());
   int sighted = 0;
   for (size_t f = 0; f < r.frames.size(); ++f) {
-    if (s.track_of_frame[f] < 0) continue;
-    const fs::path image = r.dataset / "camera" / r.frames[f].file;
-    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
-    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
-    sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, r.options.image_edges);
+    if (s.track_of_frame[f] < 0) {
+      sightings[f].clear();
+      continue;
+    }
+    if (!r.detected) {  // an imported VO read no image
+      const fs::path image = r.dataset / "camera" / r.frames[f].file;
+      const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
+      if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+      sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, r.options.image_edges);
+      if (r.progress) r.progress("edges", f + 1, r.frames.size());
+    }
     sighted += static_cast<int>(sightings[f].size());
-    if (r.progress) r.progress("edges", f + 1, r.frames.size());
   }
   std::vector<char> has;
   const std::vector<Rigid3d> poses = FramePoses(s, &has);
@@ -172,7 +189,7 @@ Expected<std::string> ImageEdgesStage(FusionRun& r) {
     for (const EdgeLine& e : p.edges) edges += e.valid;
   }
   for (const DeckPlane& d : s.plates.frame_deck) local_planes += d.local;
-  r.stages["image_edges"] = {{"wall_s", Since(t0)},
+  r.stages["image_edges"] = {{"wall_s", Since(t0) + r.detect_s},
                              {"sightings", sighted},
                              {"plates", s.plates.plates.size()},
                              {"edge_lines", edges},

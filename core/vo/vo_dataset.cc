@@ -11,8 +11,30 @@ namespace trisense::core {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The grey that reading the PNG in grey gives (libpng's RGB-to-grey at
+// Rec. 601's weights 0.299, 0.587 in 15-bit fixed point, each truncated, blue
+// the rest; the sum truncated; cv::cvtColor rounds and differs by 1 in half
+// the pixels): the file is read once, in colour, and the VO sees the same
+// grey as when it read it in grey (checked equal on every frame of a
+// paper_bridge and a straight_line survey).
+cv::Mat GreyOf(const cv::Mat& bgr) {
+  cv::Mat grey(bgr.rows, bgr.cols, CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* in = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* out = grey.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x, in += 3)
+      out[x] = static_cast<std::uint8_t>((3737 * in[0] + 19234 * in[1] + 9797 * in[2]) >> 15);
+  }
+  return grey;
+}
+
+}  // namespace
+
 Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options,
-                                     const FrameProgressFn& progress) {
+                                     const FrameProgressFn& progress,
+                                     const FrameImageFn& on_image) {
   Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
   Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
@@ -23,14 +45,15 @@ Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& o
   for (size_t i = 0; i < frames->size(); ++i) {
     const FrameRecord& f = (*frames)[i];
     const fs::path image = dataset / "camera" / f.file;
-    const cv::Mat gray = cv::imread(image.string(), cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) return Status::Error(image.string() + ": cannot read image");
-    if (gray.cols != camera->width || gray.rows != camera->height) {
-      return Status::Error(image.string() + ": image is " + std::to_string(gray.cols) + "x" +
-                           std::to_string(gray.rows) + ", calib.yaml says " +
+    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+    if (bgr.cols != camera->width || bgr.rows != camera->height) {
+      return Status::Error(image.string() + ": image is " + std::to_string(bgr.cols) + "x" +
+                           std::to_string(bgr.rows) + ", calib.yaml says " +
                            std::to_string(camera->width) + "x" + std::to_string(camera->height));
     }
-    vo.AddFrame(f.index, f.t_s, gray);
+    if (on_image) on_image(i, bgr);
+    vo.AddFrame(f.index, f.t_s, GreyOf(bgr));
     if (progress) progress(i + 1, frames->size());
   }
   return vo.Finish();

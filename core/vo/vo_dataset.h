@@ -6,15 +6,21 @@
 #include <filesystem>
 #include <functional>
 
+#include <opencv2/core/mat.hpp>
+
 #include "core/io/status.h"
 #include "core/vo/visual_odometry.h"
 
 namespace trisense::core {
 
 using FrameProgressFn = std::function<void(size_t done, size_t total)>;
+// Called with each frame's colour image (BGR) as it is read, by its position
+// in frames.csv: a caller that needs the images too reads each file once.
+using FrameImageFn = std::function<void(size_t frame, const cv::Mat& bgr)>;
 
 Expected<VoResult> RunVisualOdometry(const std::filesystem::path& dataset, const VoOptions& options,
-                                     const FrameProgressFn& progress = {});
+                                     const FrameProgressFn& progress = {},
+                                     const FrameImageFn& on_image = {});
 
 // The frames with a pose, as world_from_camera.
 Status WriteVoTrajectory(const std::filesystem::path& path, const VoResult& result);
