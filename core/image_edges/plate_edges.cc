@@ -160,39 +160,40 @@ std::vector<DeckPlane> LocalDeckPlanes(const PlateMap& map, const std::vector<Ri
 
 }  // namespace
 
-PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
-                         const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
-                         const std::vector<Eigen::Vector3d>& deck_points) {
-  PlateMap map;
-  Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < poses.size(); ++k) {
-    if (has_pose[k]) {
-      viewer = poses[k].Inverse().translation;
-      break;
-    }
-  }
-  if (!FitPlane(deck_points, viewer, &map.deck_normal, &map.deck_offset)) return map;
-  map.frame_deck = LocalDeckPlanes(map, poses, has_pose, deck_points);
-  const std::vector<DeckPlane>& planes = map.frame_deck;
+namespace {
 
-  // Canonical corners: running means of the corners' footprints on the deck.
-  struct Corner {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
-    std::vector<int> frames;
-    std::vector<Eigen::Vector2d> normalized;
-    Eigen::Vector3d Mean() const { return sum / count; }
-  };
+// Canonical corners: running means of the corners' footprints on the deck,
+// grouped (union-find) by the sightings that saw them together.
+struct Corner {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  std::vector<int> frames;
+  std::vector<Eigen::Vector2d> normalized;
+  Eigen::Vector3d Mean() const { return sum / count; }
+};
+struct CornerClusters {
   std::vector<Corner> corners;
   UnionFind groups;
-  // Per sighting, the canonical corner of each of its corners (or -1).
-  std::vector<std::vector<std::vector<int>>> assigned(sightings.size());
+  // Per frame, sighting and corner: its canonical corner (or -1).
+  std::vector<std::vector<std::vector<int>>> assigned;
+  // Per canonical corner: its plate and its index in the plate (or -1).
+  std::vector<int> plate_of_corner, index_in_plate;
+};
+
+CornerClusters ClusterCorners(const std::vector<std::vector<PlateSighting>>& sightings,
+                              const std::vector<Rigid3d>& poses,
+                              const std::vector<char>& has_pose,
+                              const std::vector<DeckPlane>& planes) {
+  CornerClusters out;
+  std::vector<Corner>& corners = out.corners;
+  out.assigned.resize(sightings.size());
   for (size_t k = 0; k < sightings.size(); ++k) {
-    assigned[k].resize(sightings[k].size());
+    out.assigned[k].resize(sightings[k].size());
     if (!has_pose[k]) continue;
     for (size_t s = 0; s < sightings[k].size(); ++s) {
       const PlateSighting& sight = sightings[k][s];
-      assigned[k][s].assign(sight.corners.size(), -1);
+      std::vector<int>& assigned = out.assigned[k][s];
+      assigned.assign(sight.corners.size(), -1);
       int first = -1;
       for (size_t c = 0; c < sight.corners.size(); ++c) {
         if (!sight.corner_valid[c]) continue;
@@ -210,32 +211,38 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
         }
         if (best < 0) {
           corners.emplace_back();
-          groups.parent.push_back(static_cast<int>(groups.parent.size()));
+          out.groups.parent.push_back(static_cast<int>(out.groups.parent.size()));
           best = static_cast<int>(corners.size()) - 1;
         }
         corners[best].sum += *x;
         ++corners[best].count;
         corners[best].frames.push_back(static_cast<int>(k));
         corners[best].normalized.push_back(sight.corners[c]);
-        assigned[k][s][c] = best;
-        if (first >= 0) groups.Join(first, best);
+        assigned[c] = best;
+        if (first >= 0) out.groups.Join(first, best);
         first = best;
       }
     }
   }
-  // Plates: groups of corners seen together; keep the four seen most often.
+  out.plate_of_corner.assign(corners.size(), -1);
+  out.index_in_plate.assign(corners.size(), -1);
+  return out;
+}
+
+// Plates: groups of corners seen together; each keeps the four seen most
+// often, counter-clockwise seen from above (from the cameras' side).
+void AddPlates(CornerClusters& c, PlateMap& map) {
+  const std::vector<Corner>& corners = c.corners;
   std::map<int, std::vector<int>> by_group;
   for (size_t i = 0; i < corners.size(); ++i) {
     if (corners[i].count >= 2)
-      by_group[groups.Find(static_cast<int>(i))].push_back(static_cast<int>(i));
+      by_group[c.groups.Find(static_cast<int>(i))].push_back(static_cast<int>(i));
   }
-  std::vector<int> plate_of_corner(corners.size(), -1), index_in_plate(corners.size(), -1);
   for (auto& [root, members] : by_group) {
     if (members.size() < 4) continue;
     std::sort(members.begin(), members.end(),
               [&](int a, int b) { return corners[a].count > corners[b].count; });
     members.resize(4);
-    // Counter-clockwise seen from above (from the cameras' side of the deck).
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int m : members) centre += corners[m].Mean() / 4.0;
     const Eigen::Vector3d up = map.frame_deck[corners[members[0]].frames.front()].normal;
@@ -248,20 +255,25 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
     PlateEdges plate;
     plate.id = static_cast<int>(map.plates.size());
     plate.top_normal = up;
-    for (int c = 0; c < 4; ++c) {
+    for (int k = 0; k < 4; ++k) {
       EdgePoint p;
       p.plate = plate.id;
-      p.corner = c;
-      p.frames = corners[members[c]].frames;
-      p.normalized = corners[members[c]].normalized;
-      plate.corner_point[c] = static_cast<int>(map.points.size());
+      p.corner = k;
+      p.frames = corners[members[k]].frames;
+      p.normalized = corners[members[k]].normalized;
+      plate.corner_point[k] = static_cast<int>(map.points.size());
       map.points.push_back(std::move(p));
-      plate_of_corner[members[c]] = plate.id;
-      index_in_plate[members[c]] = c;
+      c.plate_of_corner[members[k]] = plate.id;
+      c.index_in_plate[members[k]] = k;
     }
     map.plates.push_back(plate);
   }
-  // Colour changes on each edge, matched by their fraction along it.
+}
+
+// The colour changes on each plate edge, matched across sightings by their
+// fraction along it: one edge point each.
+void AddJunctions(const std::vector<std::vector<PlateSighting>>& sightings,
+                  const std::vector<char>& has_pose, const CornerClusters& c, PlateMap& map) {
   struct Junction {
     double fraction_sum = 0.0;
     int count = 0;
@@ -272,13 +284,15 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
     if (!has_pose[k]) continue;
     for (size_t s = 0; s < sightings[k].size(); ++s) {
       const PlateSighting& sight = sightings[k][s];
+      const std::vector<int>& assigned = c.assigned[k][s];
       const size_t m = sight.corners.size();
       for (size_t i = 0; i < m; ++i) {
-        const int a = assigned[k][s][i], b = assigned[k][s][(i + 1) % m];
-        if (a < 0 || b < 0 || plate_of_corner[a] < 0 || plate_of_corner[a] != plate_of_corner[b])
+        const int a = assigned[i], b = assigned[(i + 1) % m];
+        if (a < 0 || b < 0 || c.plate_of_corner[a] < 0 ||
+            c.plate_of_corner[a] != c.plate_of_corner[b])
           continue;
-        const int plate = plate_of_corner[a];
-        const int ia = index_in_plate[a], ib = index_in_plate[b];
+        const int plate = c.plate_of_corner[a];
+        const int ia = c.index_in_plate[a], ib = c.index_in_plate[b];
         int side;
         bool reversed;
         if ((ia + 1) % 4 == ib) {
@@ -315,6 +329,26 @@ PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sighting
       }
     }
   }
+}
+
+}  // namespace
+
+PlateMap AssociatePlates(const std::vector<std::vector<PlateSighting>>& sightings,
+                         const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
+                         const std::vector<Eigen::Vector3d>& deck_points) {
+  PlateMap map;
+  Eigen::Vector3d viewer = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < poses.size(); ++k) {
+    if (has_pose[k]) {
+      viewer = poses[k].Inverse().translation;
+      break;
+    }
+  }
+  if (!FitPlane(deck_points, viewer, &map.deck_normal, &map.deck_offset)) return map;
+  map.frame_deck = LocalDeckPlanes(map, poses, has_pose, deck_points);
+  CornerClusters clusters = ClusterCorners(sightings, poses, has_pose, map.frame_deck);
+  AddPlates(clusters, map);
+  AddJunctions(sightings, has_pose, clusters, map);
   return map;
 }
 
