@@ -379,102 +379,51 @@ Status ReadVoPosed(const fs::path& fused_dir, std::vector<int>* frame_index,
 
 Expected<json> EvaluateRun(const fs::path& run) { return Evaluate(run / "truth", run / "fused"); }
 
-Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
-  Expected<json> truth = ReadJson(truth_dir / "truth.json");
-  if (!truth.ok()) return truth.status();
-  Expected<std::vector<TrueTssm>> read_tssms = ReadTrueTssms(truth_dir);
-  if (!read_tssms.ok()) return read_tssms.status();
-  const std::vector<TrueTssm>& true_tssms = *read_tssms;
+namespace {
+
+// The wheel's figures, from truth.json (null without a first-pass span).
+json WheelFigures(const json& truth) {
+  const bool has_span = truth["span"].is_object();
   json m;
-  const bool has_span = (*truth)["span"].is_object();
-  const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
-  m["d_gt_m"] = has_span ? json(d_gt) : json(nullptr);
-  m["e_wheel_m"] = has_span ? (*truth)["e_wheel_m"] : json(nullptr);
-  m["e_wheel_pct"] = has_span ? (*truth)["e_wheel_pct"] : json(nullptr);
-  m["e_max_m"] = has_span ? (*truth)["e_max_m"] : json(nullptr);
-  m["e_max_pct"] = has_span ? (*truth)["e_max_pct"] : json(nullptr);
-  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
-  if (!fusion.ok()) return fusion.status();
-  Expected<json> provenance = Provenance(*truth, *fusion, truth_dir, fused_dir);
-  if (!provenance.ok()) return provenance.status();
-  m["provenance"] = *provenance;
-  const auto fail = [&](const std::string& reason) {
-    m["e_tri_m"] = nullptr;
-    m["e_tri_pct"] = nullptr;
-    m["status"] = "failed";
-    m["reason"] = reason;
-    return m;
-  };
-  if (!has_span && (*fusion)["status"] == "ok")
-    return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
-  const int p_first = has_span ? (*truth)["span"]["p_first"].get<int>() : -1,
-            p_last = has_span ? (*truth)["span"]["p_last"].get<int>() : -1;
-  // A missing camera pose at either end of the span, named as the cause.
-  const auto no_pose_at_span = [&](const std::map<int, Eigen::Vector3d>& paired,
-                                   const std::vector<int>& frame_index,
-                                   const std::vector<double>& posed_t) {
-    return NoPoseAtSpan(true_tssms, p_first, p_last, paired, frame_index, posed_t);
-  };
-  if ((*fusion)["status"] != "ok") {
-    const std::string reason = (*fusion).value("reason", std::string("fusion failed"));
-    // The VO's frames (vo_frames.csv, written before any later stage) tell
-    // whether a span edge had no camera pose.
-    std::vector<int> frame_index;
-    std::vector<double> posed_t;
-    if (has_span) TS_RETURN_IF_ERROR(ReadVoPosed(fused_dir, &frame_index, &posed_t));
-    const std::string why = no_pose_at_span({}, frame_index, posed_t);
-    return fail(why.empty() ? reason : why + "; the fusion: " + reason);
-  }
-  const json& stages = (*fusion)["stages"];
-  const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
-  const auto e_tri_of = [&](const json& tssms, int a, int b, double reference) -> json {
-    const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, tssms);
-    if (!paired.count(a) || !paired.count(b)) return nullptr;
-    return std::abs((paired.at(b) - paired.at(a)).norm() - reference);
-  };
-  const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
-  if (!paired.count(p_first) || !paired.count(p_last)) {
-    // Name a missing camera pose when that is why.
-    std::vector<double> posed_t;
-    if (fs::exists(fused_dir / "camera_trajectory.tum")) {
-      Expected<std::vector<core::StampedPose>> cams =
-          core::ReadTum(fused_dir / "camera_trajectory.tum");
-      if (!cams.ok()) return cams.status();
-      for (const core::StampedPose& c : *cams) posed_t.push_back(c.t_s);
-    }
-    const std::string why =
-        no_pose_at_span(paired, (*fusion).value("frame_index", std::vector<int>()), posed_t);
-    return fail(why.empty() ? "the first pass's first or last TSSM was not found by the fusion"
-                            : why);
-  }
-  const double d_est = (paired.at(p_last) - paired.at(p_first)).norm();
-  const double e_tri = std::abs(d_est - d_gt);
-  m["e_tri_m"] = e_tri;
-  m["e_tri_pct"] = 100.0 * e_tri / d_gt;
-  m["status"] = "ok";
-  m["reason"] = "";
-  // The headline distance as the fusion says it, with the fusion's own 1 sigma.
-  m["d_est_m"] = d_est;
-  m.update(HeadlineSigma(*fusion, d_est, d_gt));
-  // The whole survey: first to last true TSSM.
-  const TrueTssm& first_all = true_tssms.front();
-  const TrueTssm& last_all = true_tssms.back();
-  m["e_tri_all_m"] =
-      e_tri_of(final_tssms, first_all.p, last_all.p, (last_all.xyz - first_all.xyz).norm());
-  m["tssm_true"] = true_tssms.size();
-  m["tssm_fused"] = final_tssms.size();
-  m["tssm_missed"] = true_tssms.size() - paired.size();
-  // The stages, for the ablation: e_tri after each.
+  m["d_gt_m"] = has_span ? truth["d_gt_m"] : json(nullptr);
+  for (const char* key : {"e_wheel_m", "e_wheel_pct", "e_max_m", "e_max_pct"})
+    m[key] = has_span ? truth[key] : json(nullptr);
+  return m;
+}
+
+// |distance between TSSMs a and b of `tssms` - reference|, or null when the
+// fusion has either.
+json DistanceError(const std::vector<TrueTssm>& true_tssms, const json& tssms, int a, int b,
+                   double reference) {
+  const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, tssms);
+  if (!paired.count(a) || !paired.count(b)) return nullptr;
+  return std::abs((paired.at(b) - paired.at(a)).norm() - reference);
+}
+
+// e_tri (%) after each stage, for the ablation.
+json StageAblation(const json& stages, const std::vector<TrueTssm>& true_tssms, int p_first,
+                   int p_last, double d_gt, double e_tri) {
   json ablation;
   for (const char* stage : {"global_scale", "scale", "optimized"}) {
-    const json e = stages.contains(stage) ? e_tri_of(stages[stage]["tssms"], p_first, p_last, d_gt)
-                                          : json(nullptr);
+    const json e = stages.contains(stage)
+                       ? DistanceError(true_tssms, stages[stage]["tssms"], p_first, p_last, d_gt)
+                       : json(nullptr);
     ablation[stage] = e.is_null() ? json(nullptr) : json(100.0 * e.get<double>() / d_gt);
   }
   ablation["resynced"] = 100.0 * e_tri / d_gt;
-  m["e_tri_pct_by_stage"] = ablation;
+  return ablation;
+}
 
-  // ATE of the georeferenced scans (SE(3) alignment of W onto the deck frame).
+// The positions against the truth: the georeferenced scans (ATE after the
+// SE(3) alignment of W onto the deck frame, posed and unposed apart), the
+// TSSMs and camera centres in it, the errors anchored on the first TSSM,
+// and the sync error.
+Expected<json> PositionErrors(const fs::path& truth_dir, const fs::path& fused_dir,
+                              const json& truth, const json& fusion,
+                              const std::vector<TrueTssm>& true_tssms,
+                              const std::map<int, Eigen::Vector3d>& paired,
+                              const json& final_tssms) {
+  json m;
   std::vector<Eigen::Vector3d> a, b, unposed_a, unposed_b;
   std::vector<double> scan_sigma;
   TS_RETURN_IF_ERROR(
@@ -519,21 +468,112 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     m["ate_camera_m"] = Summary(cam_err);
   }
   m.update(AnchoredErrors(final_tssms, *fcam, *tcam, true_tssms, paired, a, b, scan_sigma));
-  Expected<json> sync_error = SyncErrorMm(*truth, *fusion, *tscans, *tcam);
+  Expected<json> sync_error = SyncErrorMm(truth, fusion, *tscans, *tcam);
   if (!sync_error.ok()) return sync_error.status();
   m["sync_error_mm"] = *sync_error;
-  json walls;
-  for (const auto& [name, stage] : stages.items()) {
+  return m;
+}
+
+// What the run was: each stage's wall time, the VO's frames and source, kappa.
+json RunFacts(const json& fusion) {
+  json m, walls;
+  for (const auto& [name, stage] : fusion["stages"].items()) {
     if (stage.contains("wall_s")) walls[name] = stage["wall_s"];
   }
   m["stage_wall_s"] = walls;
-  m["fusion_wall_s"] = (*fusion)["wall_s"];
-  m["frames"] = (*fusion)["vo"]["frames"];
-  m["frames_tracked"] = (*fusion)["vo"]["frames_tracked"];
-  m["vo_source"] = (*fusion)["vo"].value("source", std::string("trisense"));
-  m["vo_lost_spans"] = (*fusion)["vo"].value("lost_spans", json::array());
-  if ((*fusion)["vo"].contains("import")) m["vo_import"] = (*fusion)["vo"]["import"];
-  m["encoder_scale"] = (*fusion)["encoder_scale"];
+  m["fusion_wall_s"] = fusion["wall_s"];
+  m["frames"] = fusion["vo"]["frames"];
+  m["frames_tracked"] = fusion["vo"]["frames_tracked"];
+  m["vo_source"] = fusion["vo"].value("source", std::string("trisense"));
+  m["vo_lost_spans"] = fusion["vo"].value("lost_spans", json::array());
+  if (fusion["vo"].contains("import")) m["vo_import"] = fusion["vo"]["import"];
+  m["encoder_scale"] = fusion["encoder_scale"];
+  return m;
+}
+
+}  // namespace
+
+Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
+  Expected<json> truth = ReadJson(truth_dir / "truth.json");
+  if (!truth.ok()) return truth.status();
+  Expected<std::vector<TrueTssm>> read_tssms = ReadTrueTssms(truth_dir);
+  if (!read_tssms.ok()) return read_tssms.status();
+  const std::vector<TrueTssm>& true_tssms = *read_tssms;
+  json m = WheelFigures(*truth);
+  const bool has_span = (*truth)["span"].is_object();
+  const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
+  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
+  if (!fusion.ok()) return fusion.status();
+  Expected<json> provenance = Provenance(*truth, *fusion, truth_dir, fused_dir);
+  if (!provenance.ok()) return provenance.status();
+  m["provenance"] = *provenance;
+  const auto fail = [&](const std::string& reason) {
+    m["e_tri_m"] = nullptr;
+    m["e_tri_pct"] = nullptr;
+    m["status"] = "failed";
+    m["reason"] = reason;
+    return m;
+  };
+  if (!has_span && (*fusion)["status"] == "ok")
+    return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
+  const int p_first = has_span ? (*truth)["span"]["p_first"].get<int>() : -1,
+            p_last = has_span ? (*truth)["span"]["p_last"].get<int>() : -1;
+  // A missing camera pose at either end of the span, named as the cause.
+  const auto no_pose_at_span = [&](const std::map<int, Eigen::Vector3d>& paired,
+                                   const std::vector<int>& frame_index,
+                                   const std::vector<double>& posed_t) {
+    return NoPoseAtSpan(true_tssms, p_first, p_last, paired, frame_index, posed_t);
+  };
+  if ((*fusion)["status"] != "ok") {
+    const std::string reason = (*fusion).value("reason", std::string("fusion failed"));
+    // The VO's frames (vo_frames.csv, written before any later stage) tell
+    // whether a span edge had no camera pose.
+    std::vector<int> frame_index;
+    std::vector<double> posed_t;
+    if (has_span) TS_RETURN_IF_ERROR(ReadVoPosed(fused_dir, &frame_index, &posed_t));
+    const std::string why = no_pose_at_span({}, frame_index, posed_t);
+    return fail(why.empty() ? reason : why + "; the fusion: " + reason);
+  }
+  const json& stages = (*fusion)["stages"];
+  const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
+  const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
+  if (!paired.count(p_first) || !paired.count(p_last)) {
+    // Name a missing camera pose when that is why.
+    std::vector<double> posed_t;
+    if (fs::exists(fused_dir / "camera_trajectory.tum")) {
+      Expected<std::vector<core::StampedPose>> cams =
+          core::ReadTum(fused_dir / "camera_trajectory.tum");
+      if (!cams.ok()) return cams.status();
+      for (const core::StampedPose& c : *cams) posed_t.push_back(c.t_s);
+    }
+    const std::string why =
+        no_pose_at_span(paired, (*fusion).value("frame_index", std::vector<int>()), posed_t);
+    return fail(why.empty() ? "the first pass's first or last TSSM was not found by the fusion"
+                            : why);
+  }
+  const double d_est = (paired.at(p_last) - paired.at(p_first)).norm();
+  const double e_tri = std::abs(d_est - d_gt);
+  m["e_tri_m"] = e_tri;
+  m["e_tri_pct"] = 100.0 * e_tri / d_gt;
+  m["status"] = "ok";
+  m["reason"] = "";
+  // The headline distance as the fusion says it, with the fusion's own 1 sigma.
+  m["d_est_m"] = d_est;
+  m.update(HeadlineSigma(*fusion, d_est, d_gt));
+  // The whole survey: first to last true TSSM.
+  const TrueTssm& first_all = true_tssms.front();
+  const TrueTssm& last_all = true_tssms.back();
+  m["e_tri_all_m"] = DistanceError(true_tssms, final_tssms, first_all.p, last_all.p,
+                                   (last_all.xyz - first_all.xyz).norm());
+  m["tssm_true"] = true_tssms.size();
+  m["tssm_fused"] = final_tssms.size();
+  m["tssm_missed"] = true_tssms.size() - paired.size();
+  m["e_tri_pct_by_stage"] = StageAblation(stages, true_tssms, p_first, p_last, d_gt, e_tri);
+  Expected<json> positions =
+      PositionErrors(truth_dir, fused_dir, *truth, *fusion, true_tssms, paired, final_tssms);
+  if (!positions.ok()) return positions.status();
+  m.update(*positions);
+  m.update(RunFacts(*fusion));
   return m;
 }
 
