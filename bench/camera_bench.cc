@@ -1,6 +1,7 @@
 // Camera simulation cost on one core: the bare Embree intersection of the
 // renderer's primary rays (the floor) against the full render of the same
-// rays (shading, averaging, noise). Same scene, same resolution, same pose.
+// rays (shading, averaging, noise). Same scene, same resolution, same pose;
+// the field-like paper_bridge and, for comparison, its idealised world.
 #include <benchmark/benchmark.h>
 
 #include "sim/camera/renderer.h"
@@ -22,14 +23,15 @@ struct Fixture {
   CameraRenderer renderer;
   trisense::core::Rigid3d pose;
 
-  static Scenario Load(int w, int h) {
-    Scenario s = trisense::sim::LoadScenario("", {{"camera.width_px", std::to_string(w)},
-                                                  {"camera.height_px", std::to_string(h)}})
+  // `file`: a scenario file; empty: the built-in paper_bridge (field-like).
+  static Scenario Load(const std::string& file, int w, int h) {
+    Scenario s = trisense::sim::LoadScenario(file, {{"camera.width_px", std::to_string(w)},
+                                                    {"camera.height_px", std::to_string(h)}})
                      .value();
     return s;
   }
-  Fixture(int w, int h)
-      : scenario(Load(w, h)),
+  Fixture(int w, int h, const std::string& file = "")
+      : scenario(Load(file, w, h)),
         world(scenario),
         motion(scenario),
         renderer(world, trisense::sim::ScenarioCamera(scenario), scenario.camera.supersampling),
@@ -57,6 +59,18 @@ void BM_RenderFrame(benchmark::State& state) {
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The same survey in the idealised world (scenarios/ideal.yaml: no shadow,
+// glare, wear, wet spots or vignetting): the shading the nuisances add.
+void BM_RenderFrameIdeal(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+            std::string(TRISENSE_SOURCE_DIR) + "/scenarios/ideal.yaml");
+  for (auto _ : state) {
+    trisense::core::ImageRgb8 image =
+        f.renderer.Render(f.pose, f.scenario.camera.noise_sigma, 7, 1);
+    benchmark::DoNotOptimize(image.data.data());
+  }
+}
+
 BENCHMARK(BM_EmbreePrimaryRays)
     ->Args({640, 480})
     ->Args({1280, 720})
@@ -67,6 +81,7 @@ BENCHMARK(BM_RenderFrame)
     ->Args({1280, 720})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_RenderFrameIdeal)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
