@@ -47,6 +47,7 @@ struct RowBuffers {
   std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
+  float min_x = 0, max_x = 0, min_y = 0, max_y = 0;  // the hits' bounds on the deck
   void Resize(size_t n) {
     x.resize(n);
     y.resize(n);
@@ -70,6 +71,167 @@ inline float GlareLobe(float cosine) {
 inline size_t PoseOfSample(size_t s, int u, int v, size_t poses) {
   if (poses == 1) return 0;
   return (s + static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
+}
+
+// Each sample's surface, plate and hit point on the deck (z = 0), and the
+// row's bounds.
+void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, RowBuffers& row) {
+  // Local pointers: a store through the uint8 `kind` may alias anything, so
+  // the vectors' own pointers would be reloaded after each one.
+  float* const x = row.x.data();
+  float* const y = row.y.data();
+  std::uint8_t* const kinds = row.kind.data();
+  std::int16_t* const plate_of = row.plate.data();
+  float min_x = std::numeric_limits<float>::infinity(), max_x = -min_x;
+  float min_y = min_x, max_y = -min_x;
+  for (size_t k = 0; k < hits.size(); ++k) {
+    const RTCRayHit& h = hits[k];
+    int plate = -1;
+    const Surface kind = scene.Classify(h.hit.geomID, h.hit.primID, &plate);
+    kinds[k] = static_cast<std::uint8_t>(kind);
+    plate_of[k] = static_cast<std::int16_t>(plate);
+    // A miss leaves tfar at infinity; its x, y are never used.
+    const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
+    x[k] = h.ray.org_x + t * h.ray.dir_x;
+    y[k] = h.ray.org_y + t * h.ray.dir_y;
+    if (kind != Surface::kNone) {
+      min_x = std::min(min_x, x[k]);
+      max_x = std::max(max_x, x[k]);
+      min_y = std::min(min_y, y[k]);
+      max_y = std::max(max_y, y[k]);
+    }
+  }
+  row.min_x = min_x;
+  row.max_x = max_x;
+  row.min_y = min_y;
+  row.max_y = max_y;
+}
+
+// The sun on one frame: the cart's shadow at each exposure pose and the
+// glint off the plates' paint.
+struct FrameLight {
+  FrameLight(const LightingConfig& lighting, double plate_glare,
+             const std::vector<core::Rigid3d>& exposure)
+      : shadow_light(static_cast<float>(1.0 - lighting.cart_shadow)),
+        glare(static_cast<float>(plate_glare)) {
+    if (lighting.cart_shadow > 0.0) {
+      for (const core::Rigid3d& pose : exposure) shadows.emplace_back(lighting, pose);
+    }
+    const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
+    const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0;
+    sun = Eigen::Vector3f(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
+                          static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+                          static_cast<float>(std::sin(elevation)));
+  }
+  bool lit() const { return !shadows.empty() || glare > 0.0f; }
+
+  std::vector<CartShadow> shadows;  // one per exposure pose; empty without a shadow
+  float shadow_light;               // share of the light left in the shadow
+  float glare;                      // the glint's strength
+  Eigen::Vector3f sun;              // towards the sun, deck frame
+};
+
+// The cart's shadow takes its share of each sample's light (its grey too);
+// the sun glints off the plates' paint where it is not shadowed.
+void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
+              RowBuffers& row) {
+  const float* const x = row.x.data();
+  const float* const y = row.y.data();
+  float* const grey = row.grey.data();
+  float* const light = row.light.data();
+  float* const glint = row.glare.data();
+  const std::uint8_t* const kinds = row.kind.data();
+  bool row_shaded = false;
+  for (const CartShadow& shadow : sun.shadows)
+    row_shaded = row_shaded || shadow.Overlaps(row.min_x, row.max_x, row.min_y, row.max_y);
+  for (size_t k = 0; k < hits.size(); ++k) {
+    const auto kind = static_cast<Surface>(kinds[k]);
+    bool shaded = false;
+    if (row_shaded && kind != Surface::kNone) {
+      const size_t pose =
+          PoseOfSample(k % samples, static_cast<int>(k / samples), v, sun.shadows.size());
+      shaded = sun.shadows[pose].Contains(x[k], y[k]);
+    }
+    light[k] = shaded ? sun.shadow_light : 1.0f;
+    grey[k] *= light[k];
+    glint[k] = 0.0f;
+    if (kind == Surface::kPlateTop && sun.glare > 0.0f && !shaded) {
+      const RTCRayHit& h = hits[k];
+      const float cosine =
+          h.ray.dir_x * sun.sun.x() + h.ray.dir_y * sun.sun.y() - h.ray.dir_z * sun.sun.z();
+      if (cosine > 0.0f) glint[k] = sun.glare * GlareLobe(cosine);
+    }
+  }
+}
+
+// How the sensor turns a pixel's light into digital numbers.
+struct Sensor {
+  float inv_samples;                  // gain / samples per pixel
+  const std::vector<float>& falloff;  // vignetting per pixel; empty without
+  std::uint64_t noise_key;
+  float sigma;  // noise, DN
+};
+
+// Row v of the image from its samples: averaged in linear light, to sRGB,
+// plus the sensor's noise.
+void ShadeRow(const World& world, const RowBuffers& row, bool lit, int v, int samples,
+              const Sensor& sensor, core::ImageRgb8& image) {
+  const float* const x = row.x.data();
+  const float* const y = row.y.data();
+  const float* const grey = row.grey.data();
+  const float* const light = row.light.data();
+  const float* const glint = row.glare.data();
+  const std::uint8_t* const kinds = row.kind.data();
+  const std::int16_t* const plate_of = row.plate.data();
+  const auto& plates = world.plates();
+  const Rgb side = world.PlateSideAlbedo();
+  const SrgbTable& srgb = Srgb();
+  const NormalTable& normal = NormalTable::Get();
+  for (int u = 0; u < image.width; ++u) {
+    // Deck samples add up as grey and take the concrete tint once.
+    const size_t first = static_cast<size_t>(u) * samples;
+    float deck_grey = 0.0f;
+    float acc[3] = {0.0f, 0.0f, 0.0f};
+    bool all_deck = true;
+    for (int s = 0; s < samples; ++s) {
+      deck_grey += grey[first + s];
+      all_deck = all_deck && kinds[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
+    }
+    for (int s = 0; !all_deck && s < samples; ++s) {
+      const size_t k = first + s;
+      const auto kind = static_cast<Surface>(kinds[k]);
+      if (kind != Surface::kDeck) deck_grey -= grey[k];
+      const float share = lit ? light[k] : 1.0f;
+      if (kind == Surface::kPlateTop) {
+        const Plate& p = plates[plate_of[k]];
+        const Eigen::Vector2d uv = p.ToPlate({x[k], y[k]});
+        const Rgb c = world.PlateTopAlbedo(p, uv.x(), uv.y());
+        const float spec = lit ? glint[k] : 0.0f;
+        acc[0] += share * c.r + spec;
+        acc[1] += share * c.g + spec;
+        acc[2] += share * c.b + spec;
+      } else if (kind == Surface::kPlateSide) {
+        acc[0] += share * side.r;
+        acc[1] += share * side.g;
+        acc[2] += share * side.b;
+      }
+    }
+    acc[0] += deck_grey * kConcreteTint.r;
+    acc[1] += deck_grey * kConcreteTint.g;
+    acc[2] += deck_grey * kConcreteTint.b;
+    std::uint8_t* out = image.Pixel(u, v);
+    const size_t pixel = static_cast<size_t>(v) * image.width + u;
+    const float exposure = sensor.falloff.empty() ? sensor.inv_samples
+                                                  : sensor.inv_samples * sensor.falloff[pixel];
+    // One keyed hash per pixel gives the noise of all three channels.
+    const std::uint64_t bits = Mix64(sensor.noise_key ^ static_cast<std::uint64_t>(pixel));
+    for (int ch = 0; ch < 3; ++ch) {
+      float value = srgb(acc[ch] * exposure);
+      if (sensor.sigma > 0.0f) value += sensor.sigma * normal[bits >> (12 * ch)];
+      value = std::clamp(value, 0.0f, 255.0f);
+      out[ch] = static_cast<std::uint8_t>(value + 0.5f);
+    }
+  }
 }
 
 }  // namespace
@@ -172,128 +334,19 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
                                        double noise_sigma, std::uint64_t noise_key, int threads,
                                        double gain) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
-  const LightingConfig& lighting = world_.lighting();
-  const auto shadow_light = static_cast<float>(1.0 - lighting.cart_shadow);
-  std::vector<CartShadow> shadows;
-  if (lighting.cart_shadow > 0.0) {
-    for (const core::Rigid3d& pose : exposure) shadows.emplace_back(lighting, pose);
-  }
-  const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
-  const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0;
-  const Eigen::Vector3f sun(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
-                            static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
-                            static_cast<float>(std::sin(elevation)));
-  const auto glare = static_cast<float>(world_.plate_finish().glare);
-  const bool lit = !shadows.empty() || glare > 0.0f;
-  noise_key = Mix64(noise_key);
+  const FrameLight sun(world_.lighting(), world_.plate_finish().glare, exposure);
+  const bool lit = sun.lit();
   const int samples = n_ * n_;
-  const float inv_samples = static_cast<float>(gain) / static_cast<float>(samples);
-  const auto& plates = world_.plates();
-  const Rgb side = world_.PlateSideAlbedo();
-  const SrgbTable& srgb = Srgb();
-  const NormalTable& normal = NormalTable::Get();
-  const float sigma = static_cast<float>(noise_sigma);
+  const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples), falloff_,
+                      Mix64(noise_key), static_cast<float>(noise_sigma)};
   ForEachRow(exposure, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
     thread_local RowBuffers row;
-    const size_t n = hits.size();
-    row.Resize(n);
-    // Local pointers: a store through the uint8 `kind` may alias anything, so
-    // the vectors' own pointers would be reloaded after each one.
-    float* const x = row.x.data();
-    float* const y = row.y.data();
-    float* const grey = row.grey.data();
-    float* const light = row.light.data();
-    float* const glint = row.glare.data();
-    std::uint8_t* const kinds = row.kind.data();
-    std::int16_t* const plate_of = row.plate.data();
-    float min_x = std::numeric_limits<float>::infinity(), max_x = -min_x;
-    float min_y = min_x, max_y = -min_x;
-    for (size_t k = 0; k < n; ++k) {
-      const RTCRayHit& h = hits[k];
-      int plate = -1;
-      const Surface kind = scene_.Classify(h.hit.geomID, h.hit.primID, &plate);
-      kinds[k] = static_cast<std::uint8_t>(kind);
-      plate_of[k] = static_cast<std::int16_t>(plate);
-      // A miss leaves tfar at infinity; its x, y are never used.
-      const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
-      x[k] = h.ray.org_x + t * h.ray.dir_x;
-      y[k] = h.ray.org_y + t * h.ray.dir_y;
-      if (kind != Surface::kNone) {
-        min_x = std::min(min_x, x[k]);
-        max_x = std::max(max_x, x[k]);
-        min_y = std::min(min_y, y[k]);
-        max_y = std::max(max_y, y[k]);
-      }
-    }
-    world_.texture().GreyLevels(x, y, static_cast<int>(n), samples, grey);
-    // The cart's shadow takes its share of the light; the sun glints off
-    // the plates' paint where it is not shadowed.
-    bool row_shaded = false;
-    for (const CartShadow& shadow : shadows)
-      row_shaded = row_shaded || shadow.Overlaps(min_x, max_x, min_y, max_y);
-    for (size_t k = 0; lit && k < n; ++k) {
-      const auto kind = static_cast<Surface>(kinds[k]);
-      bool shaded = false;
-      if (row_shaded && kind != Surface::kNone) {
-        const size_t pose = PoseOfSample(k % samples, static_cast<int>(k / samples), v,
-                                         exposure.size());
-        shaded = shadows[pose].Contains(x[k], y[k]);
-      }
-      light[k] = shaded ? shadow_light : 1.0f;
-      grey[k] *= light[k];
-      glint[k] = 0.0f;
-      if (kind == Surface::kPlateTop && glare > 0.0f && !shaded) {
-        const RTCRayHit& h = hits[k];
-        const float cosine = h.ray.dir_x * sun.x() + h.ray.dir_y * sun.y() - h.ray.dir_z * sun.z();
-        if (cosine > 0.0f) glint[k] = glare * GlareLobe(cosine);
-      }
-    }
-    for (int u = 0; u < camera_.width; ++u) {
-      // Deck samples add up as grey and take the concrete tint once.
-      const size_t first = static_cast<size_t>(u) * samples;
-      float deck_grey = 0.0f;
-      float acc[3] = {0.0f, 0.0f, 0.0f};
-      bool all_deck = true;
-      for (int s = 0; s < samples; ++s) {
-        deck_grey += grey[first + s];
-        all_deck = all_deck && kinds[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
-      }
-      for (int s = 0; !all_deck && s < samples; ++s) {
-        const size_t k = first + s;
-        const auto kind = static_cast<Surface>(kinds[k]);
-        if (kind != Surface::kDeck) deck_grey -= grey[k];
-        const float share = lit ? light[k] : 1.0f;
-        if (kind == Surface::kPlateTop) {
-          const Plate& p = plates[plate_of[k]];
-          const Eigen::Vector2d uv = p.ToPlate({x[k], y[k]});
-          const Rgb c = world_.PlateTopAlbedo(p, uv.x(), uv.y());
-          const float spec = lit ? glint[k] : 0.0f;
-          acc[0] += share * c.r + spec;
-          acc[1] += share * c.g + spec;
-          acc[2] += share * c.b + spec;
-        } else if (kind == Surface::kPlateSide) {
-          acc[0] += share * side.r;
-          acc[1] += share * side.g;
-          acc[2] += share * side.b;
-        }
-      }
-      acc[0] += deck_grey * kConcreteTint.r;
-      acc[1] += deck_grey * kConcreteTint.g;
-      acc[2] += deck_grey * kConcreteTint.b;
-      std::uint8_t* out = image.Pixel(u, v);
-      const float exposure =
-          falloff_.empty() ? inv_samples
-                           : inv_samples * falloff_[static_cast<size_t>(v) * camera_.width + u];
-      // One keyed hash per pixel gives the noise of all three channels.
-      const std::uint64_t bits =
-          Mix64(noise_key ^ (static_cast<std::uint64_t>(v) * camera_.width + u));
-      for (int ch = 0; ch < 3; ++ch) {
-        float value = srgb(acc[ch] * exposure);
-        if (sigma > 0.0f) value += sigma * normal[bits >> (12 * ch)];
-        value = std::clamp(value, 0.0f, 255.0f);
-        out[ch] = static_cast<std::uint8_t>(value + 0.5f);
-      }
-    }
+    row.Resize(hits.size());
+    ClassifyRow(scene_, hits, row);
+    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()),
+                                samples, row.grey.data());
+    if (lit) LightRow(sun, hits, v, samples, row);
+    ShadeRow(world_, row, lit, v, samples, sensor, image);
   });
   return image;
 }
