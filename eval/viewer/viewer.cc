@@ -183,6 +183,207 @@ sim::SnapshotVertex V(const Eigen::Vector3d& p, std::uint8_t r, std::uint8_t g, 
   return {p, {{r, g, b}}};
 }
 
+// Camera frames, referenced where they lie (loaded on demand by the page).
+json CameraSection(const fs::path& dataset, const core::CameraModel& camera,
+                   const std::vector<core::FrameRecord>& frames, bool* images) {
+  json files = json::array(), times = json::array();
+  for (const core::FrameRecord& f : frames) {
+    files.push_back("../dataset/camera/" + f.file);
+    times.push_back(f.t_s);
+  }
+  *images = !frames.empty() && fs::exists(dataset / "camera" / frames.front().file);
+  return {{"width", camera.width}, {"height", camera.height}, {"fps", camera.fps},
+          {"images", *images},     {"files", files},          {"t_s", times}};
+}
+
+// Synchronisation: each posed frame's scan (fusion.json frame_scans).
+json SyncSection(const json& fusion, size_t frames) {
+  std::vector<int> pose_of_frame(frames, -1);
+  json frame_scan = json::array();
+  const std::vector<int> frame_index = fusion.value("frame_index", std::vector<int>());
+  const std::vector<double> frame_scans = fusion.value("frame_scans", std::vector<double>());
+  for (size_t k = 0; k < frame_index.size(); ++k) {
+    if (frame_index[k] >= 0 && frame_index[k] < static_cast<int>(frames))
+      pose_of_frame[frame_index[k]] = static_cast<int>(k);
+  }
+  for (size_t f = 0; f < frames; ++f) {
+    const int k = pose_of_frame[f];
+    if (k >= 0 && k < static_cast<int>(frame_scans.size()))
+      frame_scan.push_back(frame_scans[k]);  // unrounded: the page rounds it once
+    else
+      frame_scan.push_back(nullptr);
+  }
+  return {{"pose_of_frame", pose_of_frame},
+          {"frame_of_pose", frame_index},
+          {"scan_of_frame", frame_scan}};
+}
+
+// The radargram, processed as everywhere else, one image column per scan up
+// to a width: out/radargram.png.
+Expected<json> RadargramSection(const core::Bscan& b, const core::DztHeader& h,
+                                const fs::path& out) {
+  const int rg_w = std::min(b.scans, kRadargramMaxWidth);
+  const int rg_h = std::min(b.samples, kRadargramMaxHeight);
+  const std::vector<std::uint8_t> grey = core::RadargramGreyLevels(b, 99.0, rg_w, rg_h);
+  core::ImageRgb8 radargram(rg_w, rg_h);
+  for (size_t i = 0; i < grey.size(); ++i) std::fill_n(&radargram.data[3 * i], 3, grey[i]);
+  TS_RETURN_IF_ERROR(core::WritePng(out / "radargram.png", radargram));
+  return json{{"png", "radargram.png"}, {"width", rg_w},
+              {"height", rg_h},         {"scans", b.scans},
+              {"samples", b.samples},   {"scans_per_m", h.rhf_spm},
+              {"dt_ns", b.dt_ns},       {"t_first_ns", b.t_first_ns},
+              {"eps_r", h.rhf_epsr},    {"antenna", h.rh_antname}};
+}
+
+// Events: the radargram's plate bars and the matched TSSMs.
+Status AddEvents(const fs::path& fused, json* data) {
+  json bars = json::array(), tssms = json::array();
+  if (fs::exists(fused / "gpr_bars.csv")) {
+    Expected<core::CsvTable> t =
+        core::CsvTable::Read(fused / "gpr_bars.csv", {"start_scan", "end_scan"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      bars.push_back({*t->Double(r, "start_scan"), *t->Double(r, "end_scan")});
+  }
+  if (fs::exists(fused / "tssm.csv")) {
+    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "tssm.csv", {"p", "scan", "frame"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      tssms.push_back({{"p", *t->Integer(r, "p")},
+                       {"scan", *t->Double(r, "scan")},
+                       {"frame", *t->Integer(r, "frame")}});
+  }
+  (*data)["bars"] = bars;
+  (*data)["tssms"] = tssms;
+  return Status::Ok();
+}
+
+// The fused world in frame W: camera centres, GPR origins, map and plate points.
+struct FusedWorld {
+  std::vector<Eigen::Vector3d> cams, gprs, map, plate_points;
+};
+Expected<FusedWorld> ReadFusedWorld(const fs::path& fused) {
+  FusedWorld w;
+  if (fs::exists(fused / "camera_trajectory.tum")) {
+    Expected<std::vector<core::StampedPose>> t = core::ReadTum(fused / "camera_trajectory.tum");
+    if (!t.ok()) return t.status();
+    for (const core::StampedPose& p : *t) w.cams.push_back(p.world_from_sensor.translation);
+  }
+  if (fs::exists(fused / "gpr_scans.csv")) {
+    Expected<core::CsvTable> t =
+        core::CsvTable::Read(fused / "gpr_scans.csv", {"x_m", "y_m", "z_m"});
+    if (!t.ok()) return t.status();
+    for (size_t r = 0; r < t->rows(); ++r)
+      w.gprs.emplace_back(*t->Double(r, "x_m"), *t->Double(r, "y_m"), *t->Double(r, "z_m"));
+  }
+  if (fs::exists(fused / "landmarks.ply")) {
+    Expected<core::PlyMesh> ply = core::ReadPly(fused / "landmarks.ply");
+    if (!ply.ok()) return ply.status();
+    for (size_t i = 0; i < ply->vertices.size(); ++i) {
+      const bool plate =
+          !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
+      (plate ? w.plate_points : w.map).push_back(ply->vertices[i]);
+    }
+  }
+  return w;
+}
+
+// The curtain: the radargram from time zero down, hung from the GPR track.
+struct Curtain {
+  core::ImageRgb8 texture;
+  std::vector<Eigen::Vector3d> top;  // GPR origins, one per column
+  json u = json::array();            // each column's place in the texture
+  double top_m = 0.0, depth_m = 0.0;
+};
+Curtain MakeCurtain(const core::Bscan& b, double v_m_per_ns,
+                    const std::vector<Eigen::Vector3d>& gprs) {
+  Curtain c;
+  const int first =
+      std::clamp(static_cast<int>(std::ceil(-b.t_first_ns / b.dt_ns)), 0, b.samples - 1);
+  c.top_m = 0.5 * v_m_per_ns * std::max(0.0, b.t_first_ns + first * b.dt_ns);
+  c.depth_m = 0.5 * v_m_per_ns * std::max(0.0, b.t_first_ns + (b.samples - 1) * b.dt_ns);
+  const int tex_w = std::min(b.scans, kCurtainTextureWidth);
+  const int tex_h = std::min(b.samples - first, kCurtainTextureHeight);
+  const std::vector<std::uint8_t> full = core::RadargramGreyLevels(b, 99.0, tex_w, b.samples);
+  c.texture = core::ImageRgb8(tex_w, tex_h);
+  for (int y = 0; y < tex_h; ++y) {
+    const int k = first + (tex_h > 1 ? y * (b.samples - 1 - first) / (tex_h - 1) : 0);
+    for (int x = 0; x < tex_w; ++x)
+      std::fill_n(c.texture.Pixel(x, y), 3, full[static_cast<size_t>(k) * tex_w + x]);
+  }
+  const int columns = std::min<int>(kCurtainColumns, static_cast<int>(gprs.size()));
+  for (int col = 0; col < columns && columns >= 2; ++col) {
+    const size_t j = static_cast<size_t>(
+        std::lround(static_cast<double>(col) * (gprs.size() - 1) / (columns - 1)));
+    c.top.push_back(gprs[j]);
+    c.u.push_back(std::round(1e5 * (j + 0.5) / b.scans) / 1e5);
+  }
+  return c;
+}
+
+// The fusion's per-stage figures (the numbers of each stage's report).
+json StagesSection(const json& fusion) {
+  json stages = json::object();
+  for (const auto& [name, stage] : fusion["stages"].items()) {
+    json s = {{"wall_s", stage.value("wall_s", 0.0)}};
+    for (const auto& [k, v] : stage.items()) {
+      if (v.is_number() && k != "wall_s") s[k] = v;
+    }
+    stages[name] = s;
+  }
+  return stages;
+}
+
+// The world view as a picture (world.png), in the display frame.
+sim::SnapshotScene WorldSnapshot(const FusedWorld& w, const std::vector<Eigen::Vector3d>& gpr_drawn,
+                                 const std::vector<Eigen::Vector3d>& truth_cams,
+                                 const std::vector<std::vector<Eigen::Vector3d>>& truth_plates,
+                                 const Curtain& curtain) {
+  sim::SnapshotScene scene;
+  for (const Eigen::Vector3d& p : w.map) scene.points.push_back(V(p, 150, 150, 150));
+  for (const Eigen::Vector3d& p : w.plate_points) scene.points.push_back(V(p, 220, 30, 30));
+  const auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, std::uint8_t r, std::uint8_t g,
+                            std::uint8_t bl) {
+    std::vector<sim::SnapshotVertex> line;
+    for (const Eigen::Vector3d& p : pts) line.push_back(V(p, r, g, bl));
+    if (line.size() >= 2) scene.polylines.push_back(line);
+  };
+  polyline(w.cams, 40, 90, 220);
+  polyline(gpr_drawn, 240, 140, 20);
+  polyline(truth_cams, 30, 160, 60);
+  for (auto corners : truth_plates) {
+    corners.push_back(corners.front());
+    polyline(corners, 200, 20, 20);
+  }
+  const Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
+  constexpr int kSnapshotRows = 24;
+  const int tex_w = curtain.texture.width, tex_h = curtain.texture.height;
+  for (size_t c = 0; c + 1 < curtain.top.size(); ++c) {
+    const auto vertex = [&](size_t column, int row) {
+      const int x = std::min(tex_w - 1, static_cast<int>(curtain.u[column].get<double>() * tex_w));
+      const int y = row * (tex_h - 1) / kSnapshotRows;
+      const std::uint8_t g = curtain.texture.Pixel(x, y)[0];
+      const double depth = curtain.top_m + (curtain.depth_m - curtain.top_m) * row / kSnapshotRows;
+      return V(curtain.top[column] + depth * down, g, g, g);
+    };
+    for (int r = 0; r < kSnapshotRows; ++r) {
+      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r), vertex(c + 1, r + 1)});
+      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r + 1), vertex(c, r + 1)});
+    }
+  }
+  return scene;
+}
+
+// data.js and the page's own files.
+Status WritePage(const fs::path& out, const json& data) {
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "data.js", "window.TRISENSE = " + data.dump() + ";\n"));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "index.html", std::string(ViewerHtml())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "viewer.js", std::string(ViewerJs())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "viewer.css", std::string(ViewerCss())));
+  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "three.min.js", std::string(ThreeJs())));
+  return core::WriteTextFile(out / "OrbitControls.js", std::string(OrbitControlsJs()));
+}
+
 }  // namespace
 
 Expected<ViewerSummary> WriteViewer(const fs::path& run) {
@@ -201,7 +402,6 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   if (!dzt.ok()) return dzt.status();
   Expected<json> fusion = ReadJson(fused / "fusion.json");
   if (!fusion.ok()) return fusion.status();
-  const bool fused_ok = fusion->value("status", "") == "ok";
 
   Expected<core::StagedDir> out = core::StagedDir::Create(run / "viewer");
   if (!out.ok()) return out.status();
@@ -214,151 +414,49 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   data["reason"] = fusion->value("reason", "");
   data["failed_stage"] = fusion->value("failed_stage", "");
   data["warnings"] = (*fusion)["warnings"].is_array() ? (*fusion)["warnings"] : json::array();
-
-  // Camera frames, referenced where they lie (loaded on demand by the page).
-  json files = json::array(), times = json::array();
-  for (const core::FrameRecord& f : *frames) {
-    files.push_back("../dataset/camera/" + f.file);
-    times.push_back(f.t_s);
-  }
-  summary.images = !frames->empty() && fs::exists(dataset / "camera" / frames->front().file);
-  data["camera"] = {{"width", camera->width},   {"height", camera->height}, {"fps", camera->fps},
-                    {"images", summary.images}, {"files", files},           {"t_s", times}};
-
-  // Synchronisation: each posed frame's scan (fusion.json frame_scans).
-  std::vector<int> pose_of_frame(frames->size(), -1);
-  json frame_scan = json::array();
-  const std::vector<int> frame_index = fusion->value("frame_index", std::vector<int>());
-  const std::vector<double> frame_scans = fusion->value("frame_scans", std::vector<double>());
-  for (size_t k = 0; k < frame_index.size(); ++k) {
-    if (frame_index[k] >= 0 && frame_index[k] < static_cast<int>(frames->size()))
-      pose_of_frame[frame_index[k]] = static_cast<int>(k);
-  }
-  for (size_t f = 0; f < frames->size(); ++f) {
-    const int k = pose_of_frame[f];
-    if (k >= 0 && k < static_cast<int>(frame_scans.size()))
-      frame_scan.push_back(frame_scans[k]);  // unrounded: the page rounds it once
-    else
-      frame_scan.push_back(nullptr);
-  }
-  data["sync"] = {{"pose_of_frame", pose_of_frame},
-                  {"frame_of_pose", frame_index},
-                  {"scan_of_frame", frame_scan}};
-
-  // The radargram, processed as everywhere else, one image column per scan up to a width.
+  data["camera"] = CameraSection(dataset, *camera, *frames, &summary.images);
+  data["sync"] = SyncSection(*fusion, frames->size());
   Expected<core::Bscan> b = core::ProcessForDisplay(*dzt, 0, core::DisplayChain());
   if (!b.ok()) return b.status();
-  const int rg_w = std::min(b->scans, kRadargramMaxWidth);
-  const int rg_h = std::min(b->samples, kRadargramMaxHeight);
-  const std::vector<std::uint8_t> grey = core::RadargramGreyLevels(*b, 99.0, rg_w, rg_h);
-  core::ImageRgb8 radargram(rg_w, rg_h);
-  for (size_t i = 0; i < grey.size(); ++i) std::fill_n(&radargram.data[3 * i], 3, grey[i]);
-  TS_RETURN_IF_ERROR(core::WritePng(out->path() / "radargram.png", radargram));
   const core::DztHeader& h = dzt->headers[0];
-  const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
-  data["radargram"] = {{"png", "radargram.png"}, {"width", rg_w},
-                       {"height", rg_h},         {"scans", b->scans},
-                       {"samples", b->samples},  {"scans_per_m", h.rhf_spm},
-                       {"dt_ns", b->dt_ns},      {"t_first_ns", b->t_first_ns},
-                       {"eps_r", h.rhf_epsr},    {"antenna", h.rh_antname}};
-
-  // Events: the radargram's plate bars and the matched TSSMs.
-  json bars = json::array(), tssms = json::array();
-  if (fs::exists(fused / "gpr_bars.csv")) {
-    Expected<core::CsvTable> t =
-        core::CsvTable::Read(fused / "gpr_bars.csv", {"start_scan", "end_scan"});
-    if (!t.ok()) return t.status();
-    for (size_t r = 0; r < t->rows(); ++r)
-      bars.push_back({*t->Double(r, "start_scan"), *t->Double(r, "end_scan")});
-  }
-  if (fs::exists(fused / "tssm.csv")) {
-    Expected<core::CsvTable> t = core::CsvTable::Read(fused / "tssm.csv", {"p", "scan", "frame"});
-    if (!t.ok()) return t.status();
-    for (size_t r = 0; r < t->rows(); ++r)
-      tssms.push_back({{"p", *t->Integer(r, "p")},
-                       {"scan", *t->Double(r, "scan")},
-                       {"frame", *t->Integer(r, "frame")}});
-  }
-  data["bars"] = bars;
-  data["tssms"] = tssms;
+  Expected<json> radargram = RadargramSection(*b, h, out->path());
+  if (!radargram.ok()) return radargram.status();
+  data["radargram"] = *radargram;
+  TS_RETURN_IF_ERROR(AddEvents(fused, &data));
 
   // The world: fused poses, GPR origins, map, in the display frame.
-  std::vector<Eigen::Vector3d> cams, gprs, map, plate_points;
-  if (fs::exists(fused / "camera_trajectory.tum")) {
-    Expected<std::vector<core::StampedPose>> t = core::ReadTum(fused / "camera_trajectory.tum");
-    if (!t.ok()) return t.status();
-    for (const core::StampedPose& p : *t) cams.push_back(p.world_from_sensor.translation);
+  Expected<FusedWorld> world = ReadFusedWorld(fused);
+  if (!world.ok()) return world.status();
+  FusedWorld& w = *world;
+  const DisplayFrame display = ChooseDisplayFrame(run, w.map, w.cams);
+  for (std::vector<Eigen::Vector3d>* v : {&w.cams, &w.gprs, &w.map, &w.plate_points}) {
+    for (Eigen::Vector3d& p : *v) p = display.from_w * p;
   }
-  if (fs::exists(fused / "gpr_scans.csv")) {
-    Expected<core::CsvTable> t =
-        core::CsvTable::Read(fused / "gpr_scans.csv", {"x_m", "y_m", "z_m"});
-    if (!t.ok()) return t.status();
-    for (size_t r = 0; r < t->rows(); ++r)
-      gprs.emplace_back(*t->Double(r, "x_m"), *t->Double(r, "y_m"), *t->Double(r, "z_m"));
-  }
-  if (fs::exists(fused / "landmarks.ply")) {
-    Expected<core::PlyMesh> ply = core::ReadPly(fused / "landmarks.ply");
-    if (!ply.ok()) return ply.status();
-    for (size_t i = 0; i < ply->vertices.size(); ++i) {
-      const bool plate =
-          !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
-      (plate ? plate_points : map).push_back(ply->vertices[i]);
-    }
-  }
-  const DisplayFrame display = ChooseDisplayFrame(run, map, cams);
-  const auto to_display = [&](std::vector<Eigen::Vector3d> v) {
-    for (Eigen::Vector3d& p : v) p = display.from_w * p;
-    return v;
-  };
-  cams = to_display(cams);
-  gprs = to_display(gprs);
-  map = to_display(map);
-  plate_points = to_display(plate_points);
-  const int gpr_step = std::max<int>(1, static_cast<int>(gprs.size()) / kMaxTrackPoints);
+  const int gpr_step = std::max<int>(1, static_cast<int>(w.gprs.size()) / kMaxTrackPoints);
   std::vector<Eigen::Vector3d> gpr_drawn;
-  for (size_t j = 0; j < gprs.size(); j += gpr_step) gpr_drawn.push_back(gprs[j]);
-  // The curtain: the radargram from time zero down, hung from the GPR track
-  // (its texture inline: WebGL does not take images from file:// pages).
-  const int first =
-      std::clamp(static_cast<int>(std::ceil(-b->t_first_ns / b->dt_ns)), 0, b->samples - 1);
-  const double top_m = 0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + first * b->dt_ns);
-  const double depth_m =
-      0.5 * v_m_per_ns * std::max(0.0, b->t_first_ns + (b->samples - 1) * b->dt_ns);
-  const int tex_w = std::min(b->scans, kCurtainTextureWidth);
-  const int tex_h = std::min(b->samples - first, kCurtainTextureHeight);
-  const std::vector<std::uint8_t> full = core::RadargramGreyLevels(*b, 99.0, tex_w, b->samples);
-  core::ImageRgb8 texture(tex_w, tex_h);
-  for (int y = 0; y < tex_h; ++y) {
-    const int k = first + (tex_h > 1 ? y * (b->samples - 1 - first) / (tex_h - 1) : 0);
-    for (int x = 0; x < tex_w; ++x)
-      std::fill_n(texture.Pixel(x, y), 3, full[static_cast<size_t>(k) * tex_w + x]);
-  }
-  std::vector<Eigen::Vector3d> curtain;
-  json curtain_u = json::array();
-  const int columns = std::min<int>(kCurtainColumns, static_cast<int>(gprs.size()));
-  for (int c = 0; c < columns && columns >= 2; ++c) {
-    const size_t j = static_cast<size_t>(
-        std::lround(static_cast<double>(c) * (gprs.size() - 1) / (columns - 1)));
-    curtain.push_back(gprs[j]);
-    curtain_u.push_back(std::round(1e5 * (j + 0.5) / b->scans) / 1e5);
-  }
-  data["world"] = {{"frame", display.deck ? "deck (fused W aligned onto it by the GPR origins)"
-                                          : "W (first camera), deck normal up"},
-                   {"cameras", Flat(cams)},
-                   {"gpr", Flat(gpr_drawn)},
-                   {"gpr_step", gpr_step},
-                   {"map", Flat(map, 1e3)},
-                   {"plate_points", Flat(plate_points)},
-                   {"curtain",
-                    {{"top", Flat(curtain)},
-                     {"u", curtain_u},
-                     {"top_m", top_m},
-                     {"depth_m", depth_m},
-                     {"texture", "data:image/png;base64," + Base64(core::EncodePng(texture))}}}};
+  for (size_t j = 0; j < w.gprs.size(); j += gpr_step) gpr_drawn.push_back(w.gprs[j]);
+  const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
+  const Curtain curtain = MakeCurtain(*b, v_m_per_ns, w.gprs);
+  // The curtain's texture inline: WebGL does not take images from file:// pages.
+  data["world"] = {
+      {"frame", display.deck ? "deck (fused W aligned onto it by the GPR origins)"
+                             : "W (first camera), deck normal up"},
+      {"cameras", Flat(w.cams)},
+      {"gpr", Flat(gpr_drawn)},
+      {"gpr_step", gpr_step},
+      {"map", Flat(w.map, 1e3)},
+      {"plate_points", Flat(w.plate_points)},
+      {"curtain",
+       {{"top", Flat(curtain.top)},
+        {"u", curtain.u},
+        {"top_m", curtain.top_m},
+        {"depth_m", curtain.depth_m},
+        {"texture", "data:image/png;base64," + Base64(core::EncodePng(curtain.texture))}}}};
 
   // The truth, when present: camera centres and plates.
   std::vector<Eigen::Vector3d> truth_cams;
   std::vector<std::vector<Eigen::Vector3d>> truth_plates;
+  data["truth"] = nullptr;
   if (display.deck) {
     summary.truth = true;
     Expected<std::vector<core::StampedPose>> t = core::ReadTum(run / "truth" / "camera_poses.tum");
@@ -368,8 +466,6 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     json plates = json::array();
     for (const auto& corners : truth_plates) plates.push_back(Flat(corners));
     data["truth"] = {{"cameras", Flat(truth_cams)}, {"plates", plates}};
-  } else {
-    data["truth"] = nullptr;
   }
 
   // Metrics and the fusion's per-stage figures.
@@ -379,66 +475,17 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
     if (!m.ok()) return m.status();
     data["metrics"] = *m;
   }
-  json stages = json::object();
-  const json& fusion_stages = (*fusion)["stages"];
-  for (const auto& [name, stage] : fusion_stages.items()) {
-    json s = {{"wall_s", stage.value("wall_s", 0.0)}};
-    for (const auto& [k, v] : stage.items()) {
-      if (v.is_number() && k != "wall_s") s[k] = v;
-    }
-    stages[name] = s;
-  }
-  data["stages"] = stages;
-  data["fused_ok"] = fused_ok;
-
+  data["stages"] = StagesSection(*fusion);
+  data["fused_ok"] = fusion->value("status", "") == "ok";
   int chunks = 0;
   TS_RETURN_IF_ERROR(WriteOverlayChunks(fused, out->path(), summary.frames, &chunks));
   data["overlays"] = {{"chunk", kOverlayChunk}, {"chunks", chunks}};
 
-  // The world view as a picture.
-  sim::SnapshotScene scene;
-  for (const Eigen::Vector3d& p : map) scene.points.push_back(V(p, 150, 150, 150));
-  for (const Eigen::Vector3d& p : plate_points) scene.points.push_back(V(p, 220, 30, 30));
-  const auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, std::uint8_t r, std::uint8_t g,
-                            std::uint8_t bl) {
-    std::vector<sim::SnapshotVertex> line;
-    for (const Eigen::Vector3d& p : pts) line.push_back(V(p, r, g, bl));
-    if (line.size() >= 2) scene.polylines.push_back(line);
-  };
-  polyline(cams, 40, 90, 220);
-  polyline(gpr_drawn, 240, 140, 20);
-  polyline(truth_cams, 30, 160, 60);
-  for (auto corners : truth_plates) {
-    corners.push_back(corners.front());
-    polyline(corners, 200, 20, 20);
-  }
-  const Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
-  constexpr int kSnapshotRows = 24;
-  for (size_t c = 0; c + 1 < curtain.size(); ++c) {
-    const auto vertex = [&](size_t column, int row) {
-      const int x = std::min(tex_w - 1, static_cast<int>(curtain_u[column].get<double>() * tex_w));
-      const int y = row * (tex_h - 1) / kSnapshotRows;
-      const std::uint8_t g = texture.Pixel(x, y)[0];
-      const double depth = top_m + (depth_m - top_m) * row / kSnapshotRows;
-      return V(curtain[column] + depth * down, g, g, g);
-    };
-    for (int r = 0; r < kSnapshotRows; ++r) {
-      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r), vertex(c + 1, r + 1)});
-      scene.triangles.push_back({vertex(c, r), vertex(c + 1, r + 1), vertex(c, r + 1)});
-    }
-  }
+  const sim::SnapshotScene scene = WorldSnapshot(w, gpr_drawn, truth_cams, truth_plates, curtain);
   TS_RETURN_IF_ERROR(core::WritePng(
       out->path() / "world.png",
       sim::RenderSnapshot(scene, sim::FramingView(scene, Eigen::Vector3d::UnitZ(), 1280, 720))));
-
-  TS_RETURN_IF_ERROR(
-      core::WriteTextFile(out->path() / "data.js", "window.TRISENSE = " + data.dump() + ";\n"));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "index.html", std::string(ViewerHtml())));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.js", std::string(ViewerJs())));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "viewer.css", std::string(ViewerCss())));
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out->path() / "three.min.js", std::string(ThreeJs())));
-  TS_RETURN_IF_ERROR(
-      core::WriteTextFile(out->path() / "OrbitControls.js", std::string(OrbitControlsJs())));
+  TS_RETURN_IF_ERROR(WritePage(out->path(), data));
   TS_RETURN_IF_ERROR(out->Commit());
   return summary;
 }
