@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,8 @@
 
 namespace {
 
+using namespace trisense::eval;
+
 // The whole command line, for study.json.
 std::string CommandLine(int argc, char** argv) {
   std::string line = "trisense";
@@ -21,174 +25,201 @@ std::string CommandLine(int argc, char** argv) {
   return line;
 }
 
+// Each subcommand: its options, and what it runs once parsed (its exit code
+// into *code). The arguments live as long as the callback that reads them.
+
+void AddSimulate(CLI::App& app, int* code) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand("simulate", "simulate a survey: DIR/dataset and DIR/truth");
+  sub->add_option("scenario", a->scenario, "scenario YAML file")->required();
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--seed", a->seed, "seed (overrides the scenario's)");
+  sub->add_option("--set", a->sets, "override a scenario key: --set camera.fps=10");
+  sub->add_option("--threads", a->threads, "worker threads (0: all cores)");
+  sub->add_flag("--force", a->force, "replace a run already in the folder");
+  sub->callback([a, code] { *code = RunSimulate(*a); });
+}
+
+void AddRun(CLI::App& app, int* code) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* sub =
+      app.add_subcommand("run", "simulate + fuse + evaluate (default scenario: paper_bridge)");
+  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--seed", a->seed, "seed (overrides the scenario's)");
+  sub->add_option("--set", a->sets, "override a scenario key: --set encoder.scale_error=0.015");
+  sub->add_option("--threads", a->threads, "worker threads (0: all cores)");
+  sub->add_flag("--force", a->force, "replace a run already in the folder");
+  sub->add_option("--simulated", a->simulated,
+                  "fuse and score the survey simulated in this folder (same scenario up to its "
+                  "fusion keys) instead of simulating it again");
+  sub->add_flag("--global-scale-variant", a->global_scale_variant,
+                "also record the ablation's global-scale variant (fusion.json "
+                "stages.global_scale, metrics.json e_tri_pct_by_stage.global_scale)");
+  sub->callback([a, code] { *code = RunRun(*a); });
+}
+
+void AddFuse(CLI::App& app, int* code) {
+  auto a = std::make_shared<FuseArgs>();
+  CLI::App* sub = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");
+  sub->add_option("dataset", a->dataset, "dataset folder (camera/, gpr/, rig.yaml)")->required();
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--config", a->config, "fusion options YAML");
+  sub->add_option(
+      "--vo-import", a->vo_import,
+      "folder with an external SLAM result (trajectory.tum, points.csv, observations.csv)");
+  sub->callback([a, code] { *code = RunFuse(*a); });
+}
+
+// A subcommand of one required folder argument, run by `run(folder)`.
+void AddFolderCommand(CLI::App& app, const char* name, const char* what, const char* arg,
+                      const char* arg_what, int (*run)(const std::string&), int* code) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand(name, what);
+  sub->add_option(arg, *dir, arg_what)->required();
+  sub->callback([dir, run, code] { *code = run(*dir); });
+}
+
+void AddMonteCarlo(CLI::App& app, const std::string& command_line, int* code) {
+  auto a = std::make_shared<MonteCarloArgs>();
+  a->command_line = command_line;
+  CLI::App* sub = app.add_subcommand(
+      "montecarlo", "a Monte Carlo study: DIR/trials.jsonl, DIR/summary.json, DIR/summary.md");
+  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
+  sub->add_option("--trials", a->trials, "trials per cell")->required();
+  sub->add_option("--out", a->out, "study folder (run again to resume)")->required();
+  sub->add_option("--threads", a->threads, "trials at once (0: one per core)");
+  sub->add_option("--seed", a->seed, "base seed; trial seeds derive from it (default 1)");
+  sub->add_option("--shard", a->shard,
+                  "run shard I of N (I/N); default from SLURM_ARRAY_TASK_* when set");
+  sub->add_option("--set", a->sets, "override a scenario key in every trial");
+  sub->add_option("--sweep", a->sweeps, "key=v1,v2,...: a grid cell per value");
+  sub->add_option("--vary", a->varies,
+                  "key=uniform(a,b)|normal(m,s)|choice(v1,...): drawn per trial");
+  sub->add_flag("--keep-images", a->keep_images,
+                "keep every trial's images, frame overlays and radargram curtain");
+  sub->add_flag("--allow-failures", a->allow_failures,
+                "exit 0 even when trials failed (they are still counted)");
+  sub->callback([a, code] { *code = RunMonteCarloCommand(*a); });
+}
+
+void AddAblation(CLI::App& app, const std::string& command_line, int* code) {
+  auto a = std::make_shared<MonteCarloArgs>();
+  a->trials = 20;
+  a->command_line = command_line;
+  CLI::App* sub = app.add_subcommand(
+      "ablation", "the fusion stage by stage and with the plate size over seeds: DIR/ablation.md");
+  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
+  sub->add_option("--out", a->out, "study folder (run again to resume)")->required();
+  sub->add_option("--seeds", a->trials, "number of seeds (default 20)");
+  sub->add_option("--first-seed", a->seed, "first seed (default 1)");
+  sub->add_option("--set", a->sets, "override a scenario key");
+  sub->add_option("--threads", a->threads, "trials at once (0: one per core)");
+  sub->add_option("--shard", a->shard, "run shard I of N (I/N)");
+  sub->add_flag("--keep-images", a->keep_images,
+                "keep every trial's images, frame overlays and radargram curtain");
+  sub->add_flag("--allow-failures", a->allow_failures,
+                "exit 0 even when trials failed (they are still counted)");
+  sub->callback([a, code] { *code = RunAblationCommand(*a); });
+}
+
+void AddMerge(CLI::App& app, const std::string& command_line, int* code) {
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* sub =
+      app.add_subcommand("merge", "merge the shards of one study, every trial exactly once");
+  sub->add_option("dirs", *dirs, "study folders (shards)")->required();
+  sub->add_option("--out", *out, "merged study folder")->required();
+  sub->callback([dirs, out, command_line, code] {
+    *code = RunMergeCommand(*dirs, *out, command_line);
+  });
+}
+
+void AddGate(CLI::App& app, int* code) {
+  auto a = std::make_shared<GateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "gate", "check bounds on a study's summary: exit 1, DIR/gate-junit.xml, DIR/gate.md");
+  sub->add_option("dir", a->dir, "study folder")->required();
+  sub->add_option("--max", a->max, "metric.stat=value: fail above value");
+  sub->add_option("--min", a->min, "metric.stat=value: fail below value");
+  sub->callback([a, code] { *code = RunGateCommand(*a); });
+}
+
+void AddRadargram(CLI::App& app, int* code) {
+  auto a = std::make_shared<RadargramArgs>();
+  CLI::App* sub =
+      app.add_subcommand("radargram", "a PNG of any DZT file (simulated or field), processed");
+  sub->add_option("dzt", a->dzt, "GSSI DZT file")->required();
+  sub->add_option("--out", a->out, "output PNG")->required();
+  sub->add_option("--channel", a->channel, "channel to show (default 0)");
+  sub->add_option("--time-zero", a->time_zero,
+                  "auto, none, or the sample of time zero (default auto)");
+  sub->add_option("--dewow", a->dewow_ns,
+                  "dewow window, ns (0: off; default: 1.5 periods of the antenna)");
+  sub->add_flag("!--no-bgr", a->background,
+                "keep the background (do not subtract the mean trace)");
+  sub->add_option("--tpow", a->tpow, "power gain t^p (0: off; default 1)");
+  sub->add_option("--agc", a->agc_ns, "automatic gain window, ns (0: off)");
+  sub->add_option("--clip", a->clip_percentile,
+                  "clip amplitudes at this percentile (default 99)");
+  sub->callback([a, code] { *code = RunRadargram(*a); });
+}
+
+// An unknown first word: one line naming the commands (CLI11 would take it
+// for an extra positional); `help` prints the help.
+std::optional<int> CheckCommandWord(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  const std::string word = argv[1];
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known |= sub->get_name() == word;
+  }
+  if (word == "help") {
+    std::printf("%s", app.help().c_str());
+    return 0;
+  }
+  if (!known) {
+    std::fprintf(stderr, "trisense: unknown command '%s'; the commands are: %s\n", word.c_str(),
+                 names.c_str());
+    return 2;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace trisense::eval;
   CLI::App app{"trisense: encoder-camera-GPR tri-sensor mapping bench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", TRISENSE_VERSION_STRING);
-
-  SimulateArgs sim_args;
-  CLI::App* simulate =
-      app.add_subcommand("simulate", "simulate a survey: DIR/dataset and DIR/truth");
-  simulate->add_option("scenario", sim_args.scenario, "scenario YAML file")->required();
-  simulate->add_option("--out", sim_args.out, "output folder")->required();
-  simulate->add_option("--seed", sim_args.seed, "seed (overrides the scenario's)");
-  simulate->add_option("--set", sim_args.sets, "override a scenario key: --set camera.fps=10");
-  simulate->add_option("--threads", sim_args.threads, "worker threads (0: all cores)");
-  simulate->add_flag("--force", sim_args.force, "replace a run already in the folder");
-
-  SimulateArgs run_args;
-  CLI::App* run =
-      app.add_subcommand("run", "simulate + fuse + evaluate (default scenario: paper_bridge)");
-  run->add_option("scenario", run_args.scenario,
-                  "scenario YAML file (default: built-in paper_bridge)");
-  run->add_option("--out", run_args.out, "output folder")->required();
-  run->add_option("--seed", run_args.seed, "seed (overrides the scenario's)");
-  run->add_option("--set", run_args.sets,
-                  "override a scenario key: --set encoder.scale_error=0.015");
-  run->add_option("--threads", run_args.threads, "worker threads (0: all cores)");
-  run->add_flag("--force", run_args.force, "replace a run already in the folder");
-  run->add_option("--simulated", run_args.simulated,
-                  "fuse and score the survey simulated in this folder (same scenario up to its "
-                  "fusion keys) instead of simulating it again");
-  run->add_flag("--global-scale-variant", run_args.global_scale_variant,
-                "also record the ablation's global-scale variant (fusion.json "
-                "stages.global_scale, metrics.json e_tri_pct_by_stage.global_scale)");
-
-  FuseArgs fuse_args;
-  CLI::App* fuse = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");
-  fuse->add_option("dataset", fuse_args.dataset, "dataset folder (camera/, gpr/, rig.yaml)")
-      ->required();
-  fuse->add_option("--out", fuse_args.out, "output folder")->required();
-  fuse->add_option("--config", fuse_args.config, "fusion options YAML");
-  fuse->add_option(
-      "--vo-import", fuse_args.vo_import,
-      "folder with an external SLAM result (trajectory.tum, points.csv, observations.csv)");
-
-  std::string evaluate_dir;
-  CLI::App* evaluate = app.add_subcommand(
-      "evaluate", "score RUN_DIR/fused against RUN_DIR/truth: RUN_DIR/metrics.json");
-  evaluate->add_option("run_dir", evaluate_dir, "a run folder (dataset/, truth/, fused/)")
-      ->required();
-
-  MonteCarloArgs mc;
-  CLI::App* montecarlo = app.add_subcommand(
-      "montecarlo", "a Monte Carlo study: DIR/trials.jsonl, DIR/summary.json, DIR/summary.md");
-  montecarlo->add_option("scenario", mc.scenario,
-                         "scenario YAML file (default: built-in paper_bridge)");
-  montecarlo->add_option("--trials", mc.trials, "trials per cell")->required();
-  montecarlo->add_option("--out", mc.out, "study folder (run again to resume)")->required();
-  montecarlo->add_option("--threads", mc.threads, "trials at once (0: one per core)");
-  montecarlo->add_option("--seed", mc.seed, "base seed; trial seeds derive from it (default 1)");
-  montecarlo->add_option("--shard", mc.shard,
-                         "run shard I of N (I/N); default from SLURM_ARRAY_TASK_* when set");
-  montecarlo->add_option("--set", mc.sets, "override a scenario key in every trial");
-  montecarlo->add_option("--sweep", mc.sweeps, "key=v1,v2,...: a grid cell per value");
-  montecarlo->add_option("--vary", mc.varies,
-                         "key=uniform(a,b)|normal(m,s)|choice(v1,...): drawn per trial");
-  montecarlo->add_flag("--keep-images", mc.keep_images, "keep every trial's images, frame overlays and radargram curtain");
-  montecarlo->add_flag("--allow-failures", mc.allow_failures,
-                       "exit 0 even when trials failed (they are still counted)");
-
-  MonteCarloArgs ab;
-  ab.trials = 20;
-  CLI::App* ablation = app.add_subcommand(
-      "ablation", "the fusion stage by stage and with the plate size over seeds: DIR/ablation.md");
-  ablation->add_option("scenario", ab.scenario,
-                       "scenario YAML file (default: built-in paper_bridge)");
-  ablation->add_option("--out", ab.out, "study folder (run again to resume)")->required();
-  ablation->add_option("--seeds", ab.trials, "number of seeds (default 20)");
-  ablation->add_option("--first-seed", ab.seed, "first seed (default 1)");
-  ablation->add_option("--set", ab.sets, "override a scenario key");
-  ablation->add_option("--threads", ab.threads, "trials at once (0: one per core)");
-  ablation->add_option("--shard", ab.shard, "run shard I of N (I/N)");
-  ablation->add_flag("--keep-images", ab.keep_images, "keep every trial's images, frame overlays and radargram curtain");
-  ablation->add_flag("--allow-failures", ab.allow_failures,
-                     "exit 0 even when trials failed (they are still counted)");
-
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  CLI::App* merge =
-      app.add_subcommand("merge", "merge the shards of one study, every trial exactly once");
-  merge->add_option("dirs", merge_dirs, "study folders (shards)")->required();
-  merge->add_option("--out", merge_out, "merged study folder")->required();
-
-  GateArgs gate_args;
-  CLI::App* gate = app.add_subcommand(
-      "gate", "check bounds on a study's summary: exit 1, DIR/gate-junit.xml, DIR/gate.md");
-  gate->add_option("dir", gate_args.dir, "study folder")->required();
-  gate->add_option("--max", gate_args.max, "metric.stat=value: fail above value");
-  gate->add_option("--min", gate_args.min, "metric.stat=value: fail below value");
-
-  std::string report_dir;
-  CLI::App* report =
-      app.add_subcommand("report", "an offline HTML report with PNG figures: DIR/report/");
-  report->add_option("dir", report_dir, "study folder or run folder")->required();
-
-  std::string view_dir;
-  CLI::App* view = app.add_subcommand(
-      "view", "an offline viewer of a run, camera, GPR and 3D in step: RUN_DIR/viewer/");
-  view->add_option("run_dir", view_dir, "a run folder (dataset/, fused/; truth/ if any)")
-      ->required();
-
-  CLI::App* keys =
-      app.add_subcommand("keys", "list every scenario key with its type, default and unit");
-
-  RadargramArgs rg;
-  CLI::App* radargram =
-      app.add_subcommand("radargram", "a PNG of any DZT file (simulated or field), processed");
-  radargram->add_option("dzt", rg.dzt, "GSSI DZT file")->required();
-  radargram->add_option("--out", rg.out, "output PNG")->required();
-  radargram->add_option("--channel", rg.channel, "channel to show (default 0)");
-  radargram->add_option("--time-zero", rg.time_zero,
-                        "auto, none, or the sample of time zero (default auto)");
-  radargram->add_option("--dewow", rg.dewow_ns,
-                        "dewow window, ns (0: off; default: 1.5 periods of the antenna)");
-  radargram->add_flag("!--no-bgr", rg.background,
-                      "keep the background (do not subtract the mean trace)");
-  radargram->add_option("--tpow", rg.tpow, "power gain t^p (0: off; default 1)");
-  radargram->add_option("--agc", rg.agc_ns, "automatic gain window, ns (0: off)");
-  radargram->add_option("--clip", rg.clip_percentile,
-                        "clip amplitudes at this percentile (default 99)");
-
-  if (argc >= 2 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-      known |= sub->get_name() == word;
-    }
-    if (word == "help") {
-      std::printf("%s", app.help().c_str());
-      return 0;
-    }
-    if (!known) {
-      std::fprintf(stderr, "trisense: unknown command '%s'; the commands are: %s\n", word.c_str(),
-                   names.c_str());
-      return 2;
-    }
-  }
-  mc.command_line = ab.command_line = CommandLine(argc, argv);
+  const std::string command_line = CommandLine(argc, argv);
+  int code = 2;
+  AddSimulate(app, &code);
+  AddRun(app, &code);
+  AddFuse(app, &code);
+  AddFolderCommand(app, "evaluate",
+                   "score RUN_DIR/fused against RUN_DIR/truth: RUN_DIR/metrics.json", "run_dir",
+                   "a run folder (dataset/, truth/, fused/)", RunEvaluate, &code);
+  AddMonteCarlo(app, command_line, &code);
+  AddAblation(app, command_line, &code);
+  AddMerge(app, command_line, &code);
+  AddGate(app, &code);
+  AddFolderCommand(app, "report", "an offline HTML report with PNG figures: DIR/report/", "dir",
+                   "study folder or run folder", RunReportCommand, &code);
+  AddFolderCommand(app, "view",
+                   "an offline viewer of a run, camera, GPR and 3D in step: RUN_DIR/viewer/",
+                   "run_dir", "a run folder (dataset/, fused/; truth/ if any)", RunView, &code);
+  app.add_subcommand("keys", "list every scenario key with its type, default and unit")
+      ->callback([&code] { code = RunKeys(); });
+  AddRadargram(app, &code);
+  if (const std::optional<int> word = CheckCommandWord(app, argc, argv)) return *word;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    const int exit = app.exit(e);
+    return exit == 0 ? 0 : 2;
   }
-  if (simulate->parsed()) return RunSimulate(sim_args);
-  if (run->parsed()) return RunRun(run_args);
-  if (fuse->parsed()) return RunFuse(fuse_args);
-  if (evaluate->parsed()) return RunEvaluate(evaluate_dir);
-  if (ablation->parsed()) return RunAblationCommand(ab);
-  if (montecarlo->parsed()) return RunMonteCarloCommand(mc);
-  if (merge->parsed()) return RunMergeCommand(merge_dirs, merge_out, CommandLine(argc, argv));
-  if (gate->parsed()) return RunGateCommand(gate_args);
-  if (report->parsed()) return RunReportCommand(report_dir);
-  if (view->parsed()) return RunView(view_dir);
-  if (keys->parsed()) return RunKeys();
-  if (radargram->parsed()) return RunRadargram(rg);
-  return 2;
+  return code;
 }
