@@ -80,15 +80,25 @@ void AddFolderCommand(CLI::App& app, const char* name, const char* what, const c
   sub->callback([dir, run, code] { *code = run(*dir); });
 }
 
+// What montecarlo and ablation share: the scenario, the study folder, the
+// trials at once, and what is kept and how failures exit.
+void AddStudyOptions(CLI::App* sub, MonteCarloArgs& a) {
+  sub->add_option("scenario", a.scenario, "scenario YAML file (default: built-in paper_bridge)");
+  sub->add_option("--out", a.out, "study folder (run again to resume)")->required();
+  sub->add_option("--threads", a.threads, "trials at once (0: one per core)");
+  sub->add_flag("--keep-images", a.keep_images,
+                "keep every trial's images, frame overlays and radargram curtain");
+  sub->add_flag("--allow-failures", a.allow_failures,
+                "exit 0 even when trials failed (they are still counted)");
+}
+
 void AddMonteCarlo(CLI::App& app, const std::string& command_line, int* code) {
   auto a = std::make_shared<MonteCarloArgs>();
   a->command_line = command_line;
   CLI::App* sub = app.add_subcommand(
       "montecarlo", "a Monte Carlo study: DIR/trials.jsonl, DIR/summary.json, DIR/summary.md");
-  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
+  AddStudyOptions(sub, *a);
   sub->add_option("--trials", a->trials, "trials per cell")->required();
-  sub->add_option("--out", a->out, "study folder (run again to resume)")->required();
-  sub->add_option("--threads", a->threads, "trials at once (0: one per core)");
   sub->add_option("--seed", a->seed, "base seed; trial seeds derive from it (default 1)");
   sub->add_option("--shard", a->shard,
                   "run shard I of N (I/N); default from SLURM_ARRAY_TASK_* when set");
@@ -96,10 +106,6 @@ void AddMonteCarlo(CLI::App& app, const std::string& command_line, int* code) {
   sub->add_option("--sweep", a->sweeps, "key=v1,v2,...: a grid cell per value");
   sub->add_option("--vary", a->varies,
                   "key=uniform(a,b)|normal(m,s)|choice(v1,...): drawn per trial");
-  sub->add_flag("--keep-images", a->keep_images,
-                "keep every trial's images, frame overlays and radargram curtain");
-  sub->add_flag("--allow-failures", a->allow_failures,
-                "exit 0 even when trials failed (they are still counted)");
   sub->callback([a, code] { *code = RunMonteCarloCommand(*a); });
 }
 
@@ -109,17 +115,11 @@ void AddAblation(CLI::App& app, const std::string& command_line, int* code) {
   a->command_line = command_line;
   CLI::App* sub = app.add_subcommand(
       "ablation", "the fusion stage by stage and with the plate size over seeds: DIR/ablation.md");
-  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
-  sub->add_option("--out", a->out, "study folder (run again to resume)")->required();
+  AddStudyOptions(sub, *a);
   sub->add_option("--seeds", a->trials, "number of seeds (default 20)");
   sub->add_option("--first-seed", a->seed, "first seed (default 1)");
   sub->add_option("--set", a->sets, "override a scenario key");
-  sub->add_option("--threads", a->threads, "trials at once (0: one per core)");
   sub->add_option("--shard", a->shard, "run shard I of N (I/N)");
-  sub->add_flag("--keep-images", a->keep_images,
-                "keep every trial's images, frame overlays and radargram curtain");
-  sub->add_flag("--allow-failures", a->allow_failures,
-                "exit 0 even when trials failed (they are still counted)");
   sub->callback([a, code] { *code = RunAblationCommand(*a); });
 }
 
