@@ -11,15 +11,7 @@ namespace trisense::core {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// The grey that reading the PNG in grey gives (libpng's RGB-to-grey at
-// Rec. 601's weights 0.299, 0.587 in 15-bit fixed point, each truncated, blue
-// the rest; the sum truncated; cv::cvtColor rounds and differs by 1 in half
-// the pixels): the file is read once, in colour, and the VO sees the same
-// grey as when it read it in grey (checked equal on every frame of a
-// paper_bridge and a straight_line survey).
-cv::Mat GreyOf(const cv::Mat& bgr) {
+cv::Mat GreyOfBgr(const cv::Mat& bgr) {
   cv::Mat grey(bgr.rows, bgr.cols, CV_8UC1);
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* in = bgr.ptr<std::uint8_t>(y);
@@ -29,8 +21,6 @@ cv::Mat GreyOf(const cv::Mat& bgr) {
   }
   return grey;
 }
-
-}  // namespace
 
 Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options,
                                      const FrameProgressFn& progress,
@@ -53,7 +43,7 @@ Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& o
                            std::to_string(camera->width) + "x" + std::to_string(camera->height));
     }
     if (on_image) on_image(i, bgr);
-    vo.AddFrame(f.index, f.t_s, GreyOf(bgr));
+    vo.AddFrame(f.index, f.t_s, GreyOfBgr(bgr));
     if (progress) progress(i + 1, frames->size());
   }
   return vo.Finish();

@@ -22,6 +22,13 @@ Expected<VoResult> RunVisualOdometry(const std::filesystem::path& dataset, const
                                      const FrameProgressFn& progress = {},
                                      const FrameImageFn& on_image = {});
 
+// The grey that reading a PNG in grey gives, from its colour read (BGR):
+// libpng's RGB-to-grey at Rec. 601's weights 0.299, 0.587 in 15-bit fixed
+// point, each truncated, blue the rest, the sum truncated (cv::cvtColor
+// rounds and differs by 1 in half the pixels). The VO reads each file once,
+// in colour, and sees the same grey as when it read it in grey.
+cv::Mat GreyOfBgr(const cv::Mat& bgr);
+
 // The frames with a pose, as world_from_camera.
 Status WriteVoTrajectory(const std::filesystem::path& path, const VoResult& result);
 // Every frame: index,t_s,status,keyframe,observations.

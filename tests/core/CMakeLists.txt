@@ -16,6 +16,8 @@ trisense_test(NAME core/vo/two_view SOURCES vo/two_view_test.cc DEPS trisense_co
 trisense_test(NAME core/vo/pose SOURCES vo/pose_test.cc DEPS trisense_core_vo LABELS unit)
 trisense_test(NAME core/vo/reprojection_error SOURCES vo/reprojection_error_test.cc DEPS trisense_core_vo LABELS unit)
 trisense_test(NAME core/vo/features SOURCES vo/features_test.cc DEPS trisense_core_vo opencv_imgproc LABELS unit)
+trisense_test(NAME core/vo/vo_dataset SOURCES vo/vo_dataset_test.cc
+  DEPS trisense_core_vo opencv_imgcodecs opencv_imgproc LABELS unit)
 trisense_test(NAME core/vo/visual_odometry SOURCES vo/visual_odometry_test.cc
   DEPS trisense_core_vo trisense_sim_dataset LABELS integration)
 trisense_test(NAME core/vo/accuracy SOURCES vo/vo_accuracy_test.cc
