@@ -52,7 +52,8 @@ sim::Scenario Shipped(const std::string& name) {
       .value();
 }
 
-// One trial in `out` (replaced): simulate, fuse and evaluate on one core.
+// One trial in `out` (replaced): simulate, fuse and evaluate on one core,
+// the images held in memory (a study's trial without --keep-images).
 struct TrialTimes {
   double simulate_s = 0, fuse_s = 0, evaluate_s = 0, survey_s = 0, track_m = 0;
   bool ok = false;
@@ -63,6 +64,8 @@ TrialTimes RunTrial(const sim::Scenario& scenario, const fs::path& out) {
   auto start = std::chrono::steady_clock::now();
   sim::SimulateOptions simulate;
   simulate.threads = 1;
+  core::HeldImages held;
+  simulate.hold_images = &held;
   const sim::SimulateSummary simulated = sim::Simulate(scenario, out, simulate).value();
   t.simulate_s = Since(start);
   t.survey_s = simulated.duration_s;
@@ -70,7 +73,7 @@ TrialTimes RunTrial(const sim::Scenario& scenario, const fs::path& out) {
   start = std::chrono::steady_clock::now();
   cv::setNumThreads(1);
   const core::FusionOptions options = eval::FusionOptionsOf(scenario).value();
-  const core::FusionSummary fused = core::Fuse(out / "dataset", out, options, {}, {}).value();
+  const core::FusionSummary fused = core::Fuse(out / "dataset", out, options, {}, {}, &held).value();
   t.fuse_s = Since(start);
   start = std::chrono::steady_clock::now();
   const nlohmann::ordered_json metrics = eval::EvaluateRun(out).value();

@@ -58,6 +58,7 @@ struct FusionRun {
   const FusionOptions& options;
   const StageProgressFn& progress;
   std::filesystem::path fused;  // the staged fused/ folder
+  const HeldImages* held_images = nullptr;  // images read from memory, not from their files
   std::vector<FrameRecord> frames;
   DztFile dzt;
   double scans_per_m = 0.0;

@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
                              const FusionOptions& options, const StageProgressFn& progress,
-                             const AfterStageFn& after_stage) {
+                             const AfterStageFn& after_stage, const HeldImages* held) {
   const auto start = std::chrono::steady_clock::now();
   TS_RETURN_IF_ERROR(options.Check());
   Expected<StagedDir> fused = StagedDir::Create(out_dir / "fused");
@@ -20,6 +20,7 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   TS_RETURN_IF_ERROR(
       WriteTextFile(fused->path() / "fusion_config.yaml", FormatFusionOptions(options)));
   FusionRun r(dataset, options, progress, fused->path());
+  r.held_images = held;
   TS_RETURN_IF_ERROR(ReadInputs(r));
   // The stages in turn, until one cannot go on: that stage and its reason
   // are the result (a failed fusion still writes what it has).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/fusion/fusion_options.h"
+#include "core/io/held_images.h"
 #include "core/io/status.h"
 #include "core/vo/visual_odometry.h"
 
@@ -38,10 +39,12 @@ struct FusionSummary {
 
 // Runs the fusion on `dataset` and writes `out_dir`/fused. Bad input (a
 // missing or malformed file) is an error; a fusion that cannot reach a
-// result returns ok = false with the reason, and writes what it has.
+// result returns ok = false with the reason, and writes what it has. The
+// camera images in `held` are taken from memory instead of their files.
 Expected<FusionSummary> Fuse(const std::filesystem::path& dataset,
                              const std::filesystem::path& out_dir, const FusionOptions& options,
                              const StageProgressFn& progress = {},
-                             const AfterStageFn& after_stage = {});
+                             const AfterStageFn& after_stage = {},
+                             const HeldImages* held = nullptr);
 
 }  // namespace trisense::core

@@ -71,7 +71,7 @@ Expected<std::string> VoStage(FusionRun& r) {
                                     [&](size_t d, size_t n) {
                                       if (r.progress) r.progress("vo", d, n);
                                     },
-                                    detect)
+                                    detect, r.held_images)
                               : ImportVisualOdometry(options.vo_import, s.camera, r.frames);
   if (!vo.ok()) return vo.status();
   r.detected = options.vo_import.empty();
@@ -156,10 +156,10 @@ Expected<std::string> ImageEdgesStage(FusionRun& r) {
       continue;
     }
     if (!r.detected) {  // an imported VO read no image
-      const fs::path image = r.dataset / "camera" / r.frames[f].file;
-      const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
-      if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
-      sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, r.options.image_edges);
+      const Expected<cv::Mat> bgr =
+          ReadFrameBgr(r.dataset / "camera", r.frames[f].file, r.held_images);
+      if (!bgr.ok()) return bgr.status();
+      sightings[f] = DetectPlates(*bgr, s.camera, s.rig.landmarks, r.options.image_edges);
       if (r.progress) r.progress("edges", f + 1, r.frames.size());
     }
     sighted += static_cast<int>(sightings[f].size());

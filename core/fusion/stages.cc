@@ -36,7 +36,7 @@ Status ReadInputs(FusionRun& r) {
   r.dzt = std::move(*dzt);
   r.scans_per_m = r.dzt.headers[0].rhf_spm;
   // What this fusion came from: evaluate checks it against the truth.
-  Expected<std::string> dataset_hash = DatasetHash(r.dataset);
+  Expected<std::string> dataset_hash = DatasetHash(r.dataset, r.held_images);
   if (!dataset_hash.ok()) return dataset_hash.status();
   r.report["provenance"] = {{"dataset_hash", *dataset_hash},
                             {"vo_import", r.options.vo_import},

@@ -46,34 +46,50 @@ class Hasher {
   std::uint64_t h_ = 0x74726973656e7365ULL;  // "trisense"
 };
 
+// The file's name and bytes (and their count) into `h`.
+Status AddFile(Hasher& h, const fs::path& root, const std::string& name,
+               std::vector<char>& buffer) {
+  std::ifstream in(root / name, std::ios::binary);
+  if (!in) return Status::Error((root / name).string() + ": cannot open");
+  h.Add(name);
+  size_t size = 0;
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const size_t got = static_cast<size_t>(in.gcount());
+    h.Add(buffer.data(), got);
+    size += got;
+  }
+  h.Add(std::to_string(size));
+  return Status::Ok();
+}
+
 }  // namespace
 
 Expected<std::string> HashFiles(const fs::path& root, const std::vector<std::string>& files) {
   Hasher h;
   std::vector<char> buffer(1 << 20);
-  for (const std::string& name : files) {
-    std::ifstream in(root / name, std::ios::binary);
-    if (!in) return Status::Error((root / name).string() + ": cannot open");
-    h.Add(name);
-    size_t size = 0;
-    while (in) {
-      in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-      const size_t got = static_cast<size_t>(in.gcount());
-      h.Add(buffer.data(), got);
-      size += got;
-    }
-    h.Add(std::to_string(size));
-  }
+  for (const std::string& name : files) TS_RETURN_IF_ERROR(AddFile(h, root, name, buffer));
   return h.Hex();
 }
 
-Expected<std::string> DatasetHash(const fs::path& dataset) {
+Expected<std::string> DatasetHash(const fs::path& dataset, const HeldImages* held) {
   Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
   if (!frames.ok()) return frames.status();
-  std::vector<std::string> files = {"camera/calib.yaml", "camera/frames.csv", "gpr/line.dzt",
-                                    "rig.yaml"};
-  for (const FrameRecord& f : *frames) files.push_back("camera/" + f.file);
-  return HashFiles(dataset, files);
+  Hasher h;
+  std::vector<char> buffer(1 << 20);
+  for (const char* name : {"camera/calib.yaml", "camera/frames.csv", "gpr/line.dzt", "rig.yaml"})
+    TS_RETURN_IF_ERROR(AddFile(h, dataset, name, buffer));
+  for (const FrameRecord& f : *frames) {
+    const std::string name = "camera/" + f.file;
+    const ImageRgb8* image = held ? held->Find(f.file) : nullptr;
+    if (!image) {
+      TS_RETURN_IF_ERROR(AddFile(h, dataset, name, buffer));
+      continue;
+    }
+    h.Add(name + " held " + std::to_string(image->width) + "x" + std::to_string(image->height));
+    h.Add(reinterpret_cast<const char*>(image->data.data()), image->data.size());
+  }
+  return h.Hex();
 }
 
 Expected<std::string> FolderHash(const fs::path& folder) {

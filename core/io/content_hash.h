@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/held_images.h"
 #include "core/io/status.h"
 
 namespace trisense::core {
@@ -18,8 +19,11 @@ Expected<std::string> HashFiles(const std::filesystem::path& root,
                                 const std::vector<std::string>& files);
 
 // The identity of a dataset folder (DESIGN.md section 3): calib.yaml,
-// frames.csv, every image frames.csv names, the DZT and rig.yaml.
-Expected<std::string> DatasetHash(const std::filesystem::path& dataset);
+// frames.csv, every image frames.csv names, the DZT and rig.yaml. An image
+// in `held` counts by its pixels instead of its PNG file (which need not
+// exist): the same images give another hash held than written.
+Expected<std::string> DatasetHash(const std::filesystem::path& dataset,
+                                  const HeldImages* held = nullptr);
 
 // The identity of a truth folder: every regular file in it, by name.
 Expected<std::string> FolderHash(const std::filesystem::path& folder);

@@ -1,6 +1,7 @@
 #include "core/vo/vo_dataset.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/io/camera_dataset.h"
 #include "core/io/csv.h"
@@ -22,9 +23,24 @@ cv::Mat GreyOfBgr(const cv::Mat& bgr) {
   return grey;
 }
 
+Expected<cv::Mat> ReadFrameBgr(const fs::path& camera_dir, const std::string& file,
+                               const HeldImages* held) {
+  if (const ImageRgb8* image = held ? held->Find(file) : nullptr) {
+    const cv::Mat rgb(image->height, image->width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image->data.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    return bgr;
+  }
+  const fs::path path = camera_dir / file;
+  cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (bgr.empty()) return Status::Error(path.string() + ": cannot read image");
+  return bgr;
+}
+
 Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options,
                                      const FrameProgressFn& progress,
-                                     const FrameImageFn& on_image) {
+                                     const FrameImageFn& on_image, const HeldImages* held) {
   Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
   Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");
@@ -34,10 +50,11 @@ Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& o
   VisualOdometry vo(*camera, options);
   for (size_t i = 0; i < frames->size(); ++i) {
     const FrameRecord& f = (*frames)[i];
-    const fs::path image = dataset / "camera" / f.file;
-    const cv::Mat bgr = cv::imread(image.string(), cv::IMREAD_COLOR);
-    if (bgr.empty()) return Status::Error(image.string() + ": cannot read image");
+    const Expected<cv::Mat> read = ReadFrameBgr(dataset / "camera", f.file, held);
+    if (!read.ok()) return read.status();
+    const cv::Mat& bgr = *read;
     if (bgr.cols != camera->width || bgr.rows != camera->height) {
+      const fs::path image = dataset / "camera" / f.file;
       return Status::Error(image.string() + ": image is " + std::to_string(bgr.cols) + "x" +
                            std::to_string(bgr.rows) + ", calib.yaml says " +
                            std::to_string(camera->width) + "x" + std::to_string(camera->height));

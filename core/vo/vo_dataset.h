@@ -8,6 +8,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/io/held_images.h"
 #include "core/io/status.h"
 #include "core/vo/visual_odometry.h"
 
@@ -18,9 +19,17 @@ using FrameProgressFn = std::function<void(size_t done, size_t total)>;
 // in frames.csv: a caller that needs the images too reads each file once.
 using FrameImageFn = std::function<void(size_t frame, const cv::Mat& bgr)>;
 
+// `held`: images taken from memory instead of their PNG files (a file not
+// held is read).
 Expected<VoResult> RunVisualOdometry(const std::filesystem::path& dataset, const VoOptions& options,
                                      const FrameProgressFn& progress = {},
-                                     const FrameImageFn& on_image = {});
+                                     const FrameImageFn& on_image = {},
+                                     const HeldImages* held = nullptr);
+
+// Frame `file` (frames.csv's name) of `camera_dir` in colour (BGR), as
+// cv::imread reads its PNG: from `held` if it holds it, else from the file.
+Expected<cv::Mat> ReadFrameBgr(const std::filesystem::path& camera_dir, const std::string& file,
+                               const HeldImages* held = nullptr);
 
 // The grey that reading a PNG in grey gives, from its colour read (BGR):
 // libpng's RGB-to-grey at Rec. 601's weights 0.299, 0.587 in 15-bit fixed

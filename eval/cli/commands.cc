@@ -128,13 +128,14 @@ int LinkSimulated(const sim::Scenario& scenario, const fs::path& simulated, cons
 }
 
 int SimulateInto(const sim::Scenario& scenario, const fs::path& out, int threads, bool force,
-                 const std::string& command) {
+                 const std::string& command, core::HeldImages* hold_images = nullptr) {
   if (const int code = PrepareRunFolder(out, force); code != 0) return code;
   const core::Status info = WriteRunInfo(out, scenario, command);
   if (!info.ok()) return Fail(info.message(), kExitBadInput);
   Progress progress;
   sim::SimulateOptions options;
   options.threads = threads;
+  options.hold_images = hold_images;
   options.progress = [&](const std::string& stage, size_t done, size_t total) {
     progress.Update(stage, done, total);
   };
@@ -177,7 +178,8 @@ namespace {
 // at once), and its warnings printed.
 core::Expected<core::FusionSummary> FuseWithProgress(const fs::path& dataset, const fs::path& out,
                                                      const core::FusionOptions& options,
-                                                     const core::AfterStageFn& after_stage = {}) {
+                                                     const core::AfterStageFn& after_stage = {},
+                                                     const core::HeldImages* held = nullptr) {
   Progress progress;
   cv::setNumThreads(1);
   core::Expected<core::FusionSummary> summary = core::Fuse(
@@ -185,7 +187,7 @@ core::Expected<core::FusionSummary> FuseWithProgress(const fs::path& dataset, co
       [&](const std::string& stage, size_t done, size_t total) {
         progress.Update(stage, done, total);
       },
-      after_stage);
+      after_stage, held);
   progress.Finish();
   if (summary.ok()) {
     for (const std::string& w : summary->warnings)
@@ -317,16 +319,21 @@ void PrintTableI(const nlohmann::ordered_json& m) {
 int RunRun(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
+  if (args.discard_images && !args.simulated.empty())
+    return Fail("--discard-images: the survey of --simulated is on disk already", kExitBadInput);
+  // Discarded, the images go from the simulator to the fusion in memory.
+  core::HeldImages held;
+  core::HeldImages* hold = args.discard_images ? &held : nullptr;
   const int code =
       args.simulated.empty()
-          ? SimulateInto(*scenario, args.out, args.threads, args.force, "run")
+          ? SimulateInto(*scenario, args.out, args.threads, args.force, "run", hold)
           : LinkSimulated(*scenario, args.simulated, args.out, args.force);
   if (code != 0) return code;
   const core::Expected<core::FusionOptions> options = FusionOptionsOf(*scenario);
   if (!options.ok()) return Fail(options.status().message(), kExitBadInput);
-  const core::Expected<core::FusionSummary> fused =
-      FuseWithProgress(fs::path(args.out) / "dataset", args.out, *options,
-                       args.global_scale_variant ? RecordGlobalScaleVariant : core::AfterStageFn());
+  const core::Expected<core::FusionSummary> fused = FuseWithProgress(
+      fs::path(args.out) / "dataset", args.out, *options,
+      args.global_scale_variant ? RecordGlobalScaleVariant : core::AfterStageFn(), hold);
   if (!fused.ok()) return Fail(fused.status().message(), kExitFailed);
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(args.out);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitFailed);

@@ -25,6 +25,8 @@ struct SimulateArgs {
   std::string simulated;
   // run only: record the ablation's global-scale variant in fusion.json.
   bool global_scale_variant = false;
+  // run only: no camera images written; the fusion takes them from memory.
+  bool discard_images = false;
 };
 
 int RunSimulate(const SimulateArgs& args);

@@ -56,6 +56,9 @@ void AddRun(CLI::App& app, int* code) {
   sub->add_flag("--global-scale-variant", a->global_scale_variant,
                 "also record the ablation's global-scale variant (fusion.json "
                 "stages.global_scale, metrics.json e_tri_pct_by_stage.global_scale)");
+  sub->add_flag("--discard-images", a->discard_images,
+                "write no camera images: the fusion takes them from memory (a study's trials; "
+                "dataset/ then cannot be fused again)");
   sub->callback([a, code] { *code = RunRun(*a); });
 }
 

@@ -299,10 +299,10 @@ class StudyRun {
     std::error_code ec;
     const int replicate = record.trial % o_.spec.trials;
     if (!o_.keep_images) {
-      // What only a viewer of this trial would want: the images and the
-      // large files drawn from them (a trial is re-run with `trisense run`).
+      // What only a viewer of this trial would want: the large files drawn
+      // from its images, which were never written (a trial is re-run with
+      // `trisense run`).
       const fs::path trial = TrialDir(o_.out, record.trial);
-      if (!share_) fs::remove_all(trial / "dataset" / "camera" / "images", ec);
       fs::remove(trial / "fused" / "frame_overlays.csv", ec);
       fs::remove(trial / "fused" / "gpr_curtain.ply", ec);
       // A shared survey's images go with its last trial.
@@ -395,6 +395,8 @@ class StudyRun {
     if (share_) {
       argv.push_back("--simulated");
       argv.push_back(SurveyDir(plan.replicate).string());
+    } else if (!o_.keep_images) {
+      argv.push_back("--discard-images");  // never written, instead of deleted after
     }
     TS_RETURN_IF_ERROR(pool_.Start(trial, argv, dir / "trial.log", {"OMP_NUM_THREADS=1"}));
     plans_[trial] = plan;

@@ -264,7 +264,7 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   Expected<core::StagedDir> truth = core::StagedDir::Create(out_dir / "truth");
   if (!truth.ok()) return truth.status();
   const fs::path cam_dir = dataset->path() / "camera";
-  fs::create_directories(cam_dir / "images");
+  if (!options.hold_images) fs::create_directories(cam_dir / "images");
 
   // Camera: frames rendered in parallel, one thread per frame.
   const std::vector<FrameTiming> times = CameraTimes(scenario, motion.duration_s());
@@ -280,13 +280,17 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
     const core::Rigid3d deck_from_cam = motion.DeckFromCamera(times[k].exposure_s);
     const std::uint64_t noise_key =
         HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
-    const core::ImageRgb8 image =
+    core::ImageRgb8 image =
         renderer.Render(ExposurePoses(scenario, motion, times[k].exposure_s),
                         scenario.camera.noise_sigma, noise_key, 1, FrameGain(scenario, k));
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06zu.png", k);
-    const Status written = core::WritePng(cam_dir / name, image);
-    if (!written.ok()) errors[k] = written.message();
+    if (options.hold_images) {
+      options.hold_images->Hold(name, std::move(image));
+    } else {
+      const Status written = core::WritePng(cam_dir / name, image);
+      if (!written.ok()) errors[k] = written.message();
+    }
     frames[k] = {static_cast<int>(k), times[k].stamp_s, name};
     poses[k] = {times[k].stamp_s, deck_from_cam};
     const size_t n = ++done;
@@ -318,7 +322,7 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   nlohmann::ordered_json summary_json =
       TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());
   // The dataset this truth describes; evaluate refuses a fused/ made from another.
-  const Expected<std::string> dataset_hash = core::DatasetHash(dataset->path());
+  const Expected<std::string> dataset_hash = core::DatasetHash(dataset->path(), options.hold_images);
   if (!dataset_hash.ok()) return dataset_hash.status();
   summary_json["dataset_hash"] = *dataset_hash;
   summary_json["seed"] = scenario.seed;

@@ -12,6 +12,7 @@
 
 #include "core/geometry/camera_model.h"
 #include "core/geometry/rigid3.h"
+#include "core/io/held_images.h"
 #include "core/io/status.h"
 #include "sim/scenario/scenario.h"
 #include "sim/trajectory/cart_motion.h"
@@ -24,6 +25,10 @@ using ProgressFn = std::function<void(const std::string& stage, size_t done, siz
 struct SimulateOptions {
   int threads = 0;      // worker threads; 0: all cores. Results do not depend on it.
   ProgressFn progress;  // optional
+  // Where the camera images go instead of their PNG files (optional):
+  // frames.csv names them as ever, the folder camera/images is not made, and
+  // truth.json's dataset hash counts them held (core/io/content_hash.h).
+  core::HeldImages* hold_images = nullptr;
 };
 
 // Summary of what was written.

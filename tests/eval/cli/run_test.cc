@@ -280,6 +280,43 @@ TEST(Run, TheSameSeedGivesTheSameFilesForAnyThreadCount) {
   }
 }
 
+// `run --discard-images` (a study's trials) writes no image: the fusion takes
+// them from the simulator in memory and fuses exactly what it would have read
+// back from the PNGs; only the dataset's hash, which counts the images as
+// held, differs. With --simulated (a survey on disk) the flag is refused.
+TEST(Run, DiscardedImagesAreFusedFromMemoryAsFromTheirFiles) {
+  const fs::path root = testing::TempDir("run_discard");
+  Result r = RunCli("run " + kStraight + " --seed 3 --discard-images --out " +
+                    (root / "run").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(root / "run/dataset/camera/images"));
+  EXPECT_TRUE(fs::exists(root / "run/dataset/camera/frames.csv"));
+  for (const fs::directory_entry& e : fs::directory_iterator(StraightRun() / "fused")) {
+    const std::string name = e.path().filename().string();
+    if (name == "fusion.json") continue;
+    EXPECT_EQ(core::ReadTextFile(root / "run/fused" / name).value(),
+              core::ReadTextFile(e.path()).value())
+        << name;
+  }
+  json held = WithoutWallTimes(ReadJson(root / "run/fused/fusion.json"));
+  json read = WithoutWallTimes(ReadJson(StraightRun() / "fused/fusion.json"));
+  const json held_hash = held["provenance"]["dataset_hash"];
+  EXPECT_NE(held_hash, read["provenance"]["dataset_hash"]);
+  held["provenance"].erase("dataset_hash");
+  read["provenance"].erase("dataset_hash");
+  EXPECT_EQ(held, read);
+  json m = WithoutTimes(ReadJson(root / "run/metrics.json"));
+  json m_read = WithoutTimes(ReadJson(StraightRun() / "metrics.json"));
+  EXPECT_EQ(m["provenance"]["dataset_hash"], held_hash);
+  for (json* j : {&m, &m_read}) (*j).erase("provenance");
+  EXPECT_EQ(m, m_read);
+  r = RunCli("run " + kStraight + " --seed 3 --discard-images --simulated " +
+             StraightRun().parent_path().string() + "/run --out " + (root / "linked").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(root / "linked"));
+}
+
 // With the plate size the fusion estimates the encoder's scale kappa; every
 // output must use it. A 3 % scale error left in the sync would put the
 // georeferenced scans up to 3 % of the travel off the truth (2.8 cm rms here).

@@ -210,7 +210,8 @@ TEST(MonteCarlo, AFailedTrialIsAResultThatCounts) {
 // A sweep over fusion keys alone fuses the same surveys in every cell: each
 // replicate is simulated once (DIR/simulated/NNNNNN) and its trials link to
 // it, with the same results as a study that simulates every cell (here
-// forced by a one-value sweep of a simulation key).
+// forced by a one-value sweep of a simulation key; its trials hold their
+// images in memory, so their datasets' hashes are the held images').
 TEST(MonteCarlo, AFusionOnlySweepSimulatesEachSurveyOnce) {
   const fs::path root = testing::TempDir("mc_fusion_sweep");
   const std::string study = "montecarlo " + StraightWithoutGates() +
@@ -235,7 +236,13 @@ TEST(MonteCarlo, AFusionOnlySweepSimulatesEachSurveyOnce) {
   for (const auto& [trial, j] : shared) {
     EXPECT_EQ(j["status"], "ok") << j["reason"];
     EXPECT_EQ(j["seed"], per_cell.at(trial)["seed"]);
-    EXPECT_EQ(j["metrics"], per_cell.at(trial)["metrics"]) << "trial " << trial;
+    json a = j["metrics"], b = per_cell.at(trial)["metrics"];
+    EXPECT_NE(a["provenance"]["dataset_hash"], b["provenance"]["dataset_hash"]);
+    for (json* m : {&a, &b}) {
+      (*m)["provenance"].erase("dataset_hash");
+      (*m)["provenance"].erase("truth_hash");
+    }
+    EXPECT_EQ(a, b) << "trial " << trial;
   }
   // Trials 0 and 2 (replicate 0 of each cell) fused one survey.
   const fs::path t0 = root / "shared/trials/000000", t2 = root / "shared/trials/000002";
