@@ -62,6 +62,7 @@ struct Candidate {
   std::vector<int> good;  // indices into the matches
   std::vector<Eigen::Vector3d> points;
   double median_parallax_deg = 0.0;
+  double facing_cos = 0.0;  // homography: |cos| of its plane's normal to the first optical axis
 };
 
 // Triangulates the inlier matches for one motion; keeps the points in front
@@ -140,6 +141,7 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
   const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, std::max(1.0, camera.PixelScale()), o);
   if (static_cast<int>(matches.size()) < o.min_matches) {
     result.reason = "too few matches (" + std::to_string(matches.size()) + ")";
+    result.out_of_reach = true;
     return result;
   }
   std::vector<cv::Point2d> p1, p2;
@@ -167,6 +169,7 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
     for (size_t k = 0; k < rs.size(); ++k) {
       if (cv::norm(ts[k]) < 1e-9) continue;
       candidates.push_back(Check(FromCv(rs[k], ts[k]), matches, h_inlier, first, second, camera));
+      candidates.back().facing_cos = std::abs(ns[k].at<double>(2)) / std::max(1e-12, cv::norm(ns[k]));
     }
   } else {
     const cv::Matx33d e = K(camera).t() * f * K(camera);
@@ -180,12 +183,22 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
   }
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.good.size() > b.good.size(); });
+  // A plane's two motions often tie (a camera looking straight down while it
+  // moves along the plane fits a plane ahead of it moving forward nearly as
+  // well): the plane that faces the camera wins when only one of them does.
+  const double facing = std::cos(o.facing_plane_deg * M_PI / 180.0);
+  if (result.homography && o.facing_plane_deg > 0.0 && candidates.size() > 1 &&
+      candidates[1].facing_cos >= facing && candidates[0].facing_cos < facing)
+    std::swap(candidates[0], candidates[1]);
+  const bool faces = result.homography && o.facing_plane_deg > 0.0 && candidates.size() > 1 &&
+                     candidates[0].facing_cos >= facing && candidates[1].facing_cos < facing;
   if (candidates.empty() || static_cast<int>(candidates[0].good.size()) < o.min_points) {
     result.reason = "too few points triangulate (" +
                     std::to_string(candidates.empty() ? 0 : candidates[0].good.size()) + ")";
     return result;
   }
-  if (candidates.size() > 1 && candidates[1].good.size() > 0.75 * candidates[0].good.size()) {
+  if (!faces && candidates.size() > 1 &&
+      candidates[1].good.size() > 0.75 * candidates[0].good.size()) {
     result.reason = "ambiguous motion (" + std::to_string(candidates[0].good.size()) + " vs " +
                     std::to_string(candidates[1].good.size()) + " points)";
     return result;

@@ -27,6 +27,10 @@ struct TwoViewOptions {
   int min_points = 60;             // triangulated points the winner must have
   double min_parallax_deg = 1.0;   // median parallax of the triangulated points
   double homography_ratio = 0.45;  // R_H above this: homography
+  // Of a homography's two best motions, the one whose plane faces the first
+  // camera within this angle wins a tie (the deck under a downward camera;
+  // 0: a tie fails).
+  double facing_plane_deg = 30.0;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -40,6 +44,11 @@ struct TwoViewOptions {
     v({"min_parallax_deg", "deg", "median parallax of those points", 0.01, 30}, o.min_parallax_deg);
     v({"homography_ratio", "", "R_H above this: the homography wins", 0.0, 1.0},
       o.homography_ratio);
+    v({"facing_plane_deg", "deg",
+       "a homography's tie goes to the motion whose plane faces the camera within this angle "
+       "(0: a tie fails)",
+       0, 89},
+      o.facing_plane_deg);
   }
   Status Check() const { return CheckOptions(*this); }
 };
@@ -47,6 +56,7 @@ struct TwoViewOptions {
 struct TwoViewResult {
   bool ok = false;
   std::string reason;                        // why not, when !ok
+  bool out_of_reach = false;                 // too few matches: later views will have fewer
   bool homography = false;                   // which model won
   double score_ratio = 0.0;                  // R_H
   Rigid3d cam2_from_cam1;                    // translation of unit length

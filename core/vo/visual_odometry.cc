@@ -83,7 +83,14 @@ void VisualOdometry::TryInitialize(int current) {
   const int ref = init_reference_;
   const TwoViewResult r = InitializeTwoView(frames_[ref].features, frames_[current].features,
                                             camera_, options_.two_view);
-  if (!r.ok) return;
+  if (!r.ok) {
+    // The reference is out of this view's reach: later views see even less of it.
+    if (r.out_of_reach) {
+      init_reference_ = current;
+      ++stats_.initializations;
+    }
+    return;
+  }
   ++stats_.initializations;
   // Scale: median depth of the first view's points = 1.
   std::vector<double> depths;

@@ -33,6 +33,29 @@ TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
               0.0, 1e-9);
 }
 
+// At 4 frames a second, a camera looking straight down as it moves along the
+// deck can meet a plane's two-fold ambiguity in its first pair (this survey
+// does, frames 0 and 1: 493 against 428 points): the motion whose plane faces
+// the camera decides the tie, so the track starts at the first frame instead
+// of when some later pair is unambiguous (frame 12 here, after the first
+// plate edge, which failed the trial).
+TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
+  cv::setNumThreads(1);
+  const fs::path run = sim::SimulateOnce("straight_line", "vo_tie", 2,
+                                         {{"camera.fps", "4"}, {"seed", "1187371336479509895"}});
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->frames[0].has_pose());
+  const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
+  EXPECT_GE(s.tracked_fraction, 0.99);
+  EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
+  VoOptions no_rule;
+  no_rule.two_view.facing_plane_deg = 0.0;
+  const Expected<VoResult> tie = RunVisualOdometry(run / "dataset", no_rule);
+  ASSERT_TRUE(tie.ok()) << tie.status().message();
+  EXPECT_FALSE(tie->frames[0].has_pose()) << "the first pair no longer ties: test another survey";
+}
+
 // A return pass over the same deck matches the points of the first pass
 // (one map, one scale), rather than building a second map beside it.
 TEST(VisualOdometry, ReturnPassReusesTheFirstPassesPoints) {
