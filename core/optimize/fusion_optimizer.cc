@@ -253,14 +253,9 @@ class PenalisedProblem {
       const double dl = tssms[p].l_m - tssms[p - 1].l_m;
       ceres::LossFunction* loss = &g_loss_;
       if (measured_) {
-        // Robust: Huber's loss on the residual in units of its sigma, k wide
-        // (the outer weight scales the raw relative residual's threshold).
-        const double k = pr_.edge_sigma_m > 0.0 ? o_.g_huber_sigmas : 0.0;
-        const double walk = k > 0.0 ? 0.0 : pr_.encoder_walk_sigma_m_per_sqrt_m;
+        const double walk = pr_.encoder_walk_sigma_m_per_sqrt_m;
         const double variance = 2.0 * pr_.edge_sigma_m * pr_.edge_sigma_m + walk * walk * dl;
-        ceres::LossFunction* robust =
-            k > 0.0 ? new ceres::HuberLoss(k * std::sqrt(variance) / dl) : nullptr;
-        g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(robust, dl * dl / variance,
+        g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(nullptr, dl * dl / variance,
                                                                 ceres::TAKE_OWNERSHIP));
         loss = g_noise_.back().get();
       }

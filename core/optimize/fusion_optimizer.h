@@ -45,9 +45,7 @@
 // is (`measured_g`): residual p by 1 / sigma_p^2, sigma_p^2 = (2 e^2 + w^2
 // dl_p) / dl_p^2 with e a TSSM's edge sigma and w the wheel's random walk
 // (m / sqrt(m), rig.yaml), no continuation and no multipliers on it; the
-// steps re-sync until the association settles. A slip is not Gaussian, it is
-// a jump: with `g_huber_sigmas` G's loss is Huber's, sigma_p the edges'
-// alone, so a distance the wheel slipped on counts as an outlier.
+// steps re-sync until the association settles.
 
 #include <functional>
 #include <string>
@@ -117,11 +115,6 @@ struct PenalisedFusionOptions {
   // Without the plate size too (the encoder is then the only metre: its
   // noise against the reprojections' hold on the track's shape).
   bool measured_g_without_plate_size = false;
-  // Measured G with a robust (Huber) loss, this many sigmas wide (0: off):
-  // each residual's sigma is then the TSSM edges' alone, and a distance the
-  // wheel slipped on beyond that is down-weighted as an outlier instead of
-  // spread over the track as part of a Gaussian walk.
-  double g_huber_sigmas = 0.0;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
   bool multipliers = true;   // the method of multipliers on G (false: the plain penalty)
@@ -152,11 +145,6 @@ struct PenalisedFusionOptions {
     v({"measured_g_without_plate_size", "",
        "weigh G by the encoder's noise without the plate size too (kappa stays 1)"},
       o.measured_g_without_plate_size);
-    v({"g_huber_sigmas", "sigmas",
-       "measured G: a Huber loss this many edge sigmas wide, slips as outliers (0: Gaussian, "
-       "edges and rig.yaml's walk)",
-       0.0, 1e3},
-      o.g_huber_sigmas);
     v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
       o.growth);
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);

@@ -294,41 +294,6 @@ TEST(SolvePenalisedFusion, WithThePlateSizeASlipStaysInTheEncoder) {
   EXPECT_LT(measured, hard / 3.0);
 }
 
-// Without the plate size the encoder is the only metre, and a slip (a jump
-// in its reading, 6 cm here: 5x paper_bridge's largest) is not Gaussian: G
-// weighed as a walk spreads it over the track's scale, Huber's loss on the
-// edges' sigma bounds its pull and the other distances hold.
-TEST(SolvePenalisedFusion, ARobustGTakesASlipForAnOutlier) {
-  const auto solve = [](double huber_sigmas) {
-    Survey s = MakeSurvey(1.0);
-    constexpr double kSlip = 0.06;  // between the second and third TSSM (x 1.6 and 2.5 m)
-    for (size_t p = 2; p < s.tssms.size(); ++p) {
-      s.tssms[p].l_m += kSlip;
-      s.tssms[p].scan = 390.0 * s.tssms[p].l_m;
-    }
-    for (int k = 0; k < kFrames; ++k) {
-      if (Centre(s.truth.cam_from_world[k]).x() < 2.0) continue;
-      s.sync.l_m[k] += kSlip;
-      s.sync.scan[k] = 390.0 * s.sync.l_m[k];
-    }
-    CameraTrack track = s.start;
-    PenalisedFusionProblem problem = ProblemOf(s, track);
-    problem.edge_sigma_m = 0.001;
-    problem.encoder_walk_sigma_m_per_sqrt_m = 0.036;
-    PenalisedFusionOptions options;
-    options.measured_g_without_plate_size = true;
-    options.g_huber_sigmas = huber_sigmas;
-    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
-    EXPECT_EQ(steps.back().beta, 0.0);
-    return WorstCentreError(track, s.truth);
-  };
-  const double walk = solve(0.0), robust = solve(2.0);
-  std::printf("worst centre error: G as a walk %.2f mm, G robust %.2f mm\n", 1e3 * walk,
-              1e3 * robust);
-  EXPECT_GT(walk, 0.02);  // a good part of the slip went into the track's scale
-  EXPECT_LT(robust, walk / 2.0);  // Huber's tail still pulls, by k sigmas at most
-}
-
 TEST(SolvePenalisedFusion, WithoutThePlateSizeAWrongEncoderScaleStays) {
   // The same encoder, no plate size: the map follows the encoder, 3 % long.
   Survey s = MakeSurvey(1.03);
