@@ -82,8 +82,9 @@ void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, R
   float* const y = row.y.data();
   std::uint8_t* const kinds = row.kind.data();
   std::int16_t* const plate_of = row.plate.data();
-  const size_t n = hits.size();
-  for (size_t k = 0; k < n; ++k) {
+  float min_x = std::numeric_limits<float>::infinity(), max_x = -min_x;
+  float min_y = min_x, max_y = -min_x;
+  for (size_t k = 0; k < hits.size(); ++k) {
     const RTCRayHit& h = hits[k];
     int plate = -1;
     const Surface kind = scene.Classify(h.hit.geomID, h.hit.primID, &plate);
@@ -93,32 +94,17 @@ void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, R
     const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
     x[k] = h.ray.org_x + t * h.ray.dir_x;
     y[k] = h.ray.org_y + t * h.ray.dir_y;
+    if (kind != Surface::kNone) {
+      min_x = std::min(min_x, x[k]);
+      max_x = std::max(max_x, x[k]);
+      min_y = std::min(min_y, y[k]);
+      max_y = std::max(max_y, y[k]);
+    }
   }
-  // The hits' bounds, in a loop of its own over kLanes running bounds, so
-  // that it vectorises (one running min and max would chain every sample).
-  constexpr size_t kLanes = 8;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  float lo_x[kLanes], hi_x[kLanes], lo_y[kLanes], hi_y[kLanes];
-  std::fill_n(lo_x, kLanes, kInf);
-  std::fill_n(hi_x, kLanes, -kInf);
-  std::fill_n(lo_y, kLanes, kInf);
-  std::fill_n(hi_y, kLanes, -kInf);
-  const auto bound = [&](size_t k, size_t lane) {
-    const bool hit = kinds[k] != static_cast<std::uint8_t>(Surface::kNone);
-    lo_x[lane] = std::min(lo_x[lane], hit ? x[k] : kInf);
-    hi_x[lane] = std::max(hi_x[lane], hit ? x[k] : -kInf);
-    lo_y[lane] = std::min(lo_y[lane], hit ? y[k] : kInf);
-    hi_y[lane] = std::max(hi_y[lane], hit ? y[k] : -kInf);
-  };
-  size_t k = 0;
-  for (; k + kLanes <= n; k += kLanes) {
-    for (size_t lane = 0; lane < kLanes; ++lane) bound(k + lane, lane);
-  }
-  for (; k < n; ++k) bound(k, 0);
-  row.min_x = *std::min_element(lo_x, lo_x + kLanes);
-  row.max_x = *std::max_element(hi_x, hi_x + kLanes);
-  row.min_y = *std::min_element(lo_y, lo_y + kLanes);
-  row.max_y = *std::max_element(hi_y, hi_y + kLanes);
+  row.min_x = min_x;
+  row.max_x = max_x;
+  row.min_y = min_y;
+  row.max_y = max_y;
 }
 
 // The sun on one frame: the cart's shadow at each exposure pose and the
