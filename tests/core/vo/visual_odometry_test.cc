@@ -54,6 +54,13 @@ TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
   const Expected<VoResult> tie = RunVisualOdometry(run / "dataset", no_rule);
   ASSERT_TRUE(tie.ok()) << tie.status().message();
   EXPECT_FALSE(tie->frames[0].has_pose()) << "the first pair no longer ties: test another survey";
+  // Without the rule, a reference the views no longer reach is replaced at
+  // once: the track starts before frame 12, where it started when the
+  // reference was kept for init_max_gap frames.
+  size_t first = 0;
+  while (first < tie->frames.size() && !tie->frames[first].has_pose()) ++first;
+  std::printf("without the tie rule the track starts at frame %zu\n", first);
+  EXPECT_LT(first, 12u);
 }
 
 // A return pass over the same deck matches the points of the first pass
