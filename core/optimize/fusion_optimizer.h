@@ -123,7 +123,11 @@ struct PenalisedFusionOptions {
   int max_resync_rounds = 12;  // re-sync after each of the first this many steps (0: never)
   double resync_tolerance_scans = 0.5;  // settled when no frame's scan moves more
   int iterations = 60;       // trust-region iterations per step at most
-  double function_tolerance = 1e-4;  // a step has converged when the cost changes less (relative)
+  // A step has converged when the cost changes by less (relative). On
+  // paper_bridge the cost ends near 1600, so 1e-3 stops at a change of
+  // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
+  // against 372) for the same e_tri (median 0.360 against 0.353 %).
+  double function_tolerance = 1e-3;
   bool dogleg = true;  // Powell's dogleg trust region (false: Levenberg-Marquardt)
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
   // The between-frame term, for frames with fewer reprojections than this.
