@@ -52,39 +52,6 @@ int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b) {
   return d;
 }
 
-// Cells of the grid that the detection left short of their share: a
-// low-contrast part of the view (a trowelled deck, a repair patch) loses its
-// corners to the strong ones elsewhere, since ORB keeps the best responses
-// of the whole image. Where `weak_cells_share` of the cells or more are
-// short, those cells are detected again on their own, with the lower
-// threshold, and their keypoints replaced by what that finds.
-template <class CellOf>
-void RefillWeakCells(const cv::Mat& gray, const ExtractorOptions& o, int share,
-                     const CellOf& cell_of, cv::ORB& orb, std::vector<cv::KeyPoint>& detected) {
-  const int cells = o.grid_cols * o.grid_rows;
-  std::vector<int> count(cells, 0);
-  for (const cv::KeyPoint& kp : detected) ++count[cell_of(kp)];
-  std::vector<char> weak(cells, 0);
-  int n_weak = 0;
-  for (int c = 0; c < cells; ++c) n_weak += weak[c] = count[c] < share;
-  if (n_weak == 0 || n_weak < o.weak_cells_share * cells) return;
-  cv::Mat mask(gray.size(), CV_8U, cv::Scalar(0));
-  for (int c = 0; c < cells; ++c) {
-    if (!weak[c]) continue;
-    const int cx = c % o.grid_cols, cy = c / o.grid_cols;
-    const cv::Point from(cx * gray.cols / o.grid_cols, cy * gray.rows / o.grid_rows);
-    const cv::Point to((cx + 1) * gray.cols / o.grid_cols, (cy + 1) * gray.rows / o.grid_rows);
-    mask(cv::Rect(from, to)).setTo(255);
-  }
-  std::vector<cv::KeyPoint> again;
-  orb.setFastThreshold(o.min_fast_threshold);
-  orb.detect(gray, again, mask);
-  std::erase_if(detected, [&](const cv::KeyPoint& kp) { return weak[cell_of(kp)] != 0; });
-  for (const cv::KeyPoint& kp : again) {
-    if (weak[cell_of(kp)]) detected.push_back(kp);
-  }
-}
-
 Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
                          const ExtractorOptions& o) {
   // Detect twice the features wanted, then keep the strongest of each grid
@@ -98,25 +65,26 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
   orb->setFastThreshold(o.fast_threshold);
   std::vector<cv::KeyPoint> detected;
   orb->detect(gray, detected);
-  const int cells = o.grid_cols * o.grid_rows;
-  const int share = std::max(1, o.features / cells);
-  const auto cell_of = [&](const cv::KeyPoint& kp) {
-    const int cx =
-        std::clamp(static_cast<int>(kp.pt.x * o.grid_cols / gray.cols), 0, o.grid_cols - 1);
-    const int cy =
-        std::clamp(static_cast<int>(kp.pt.y * o.grid_rows / gray.rows), 0, o.grid_rows - 1);
-    return cy * o.grid_cols + cx;
-  };
-  RefillWeakCells(gray, o, share, cell_of, *orb, detected);
+  // A low-texture image (a trowelled deck, little contrast) does not fill
+  // the detector's budget: detect again with the lower threshold.
+  if (static_cast<int>(detected.size()) < 2 * o.features && o.min_fast_threshold < o.fast_threshold) {
+    orb->setFastThreshold(o.min_fast_threshold);
+    orb->detect(gray, detected);
+  }
   std::sort(detected.begin(), detected.end(),
             [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+  const int cells = o.grid_cols * o.grid_rows;
+  const int share = std::max(1, o.features / cells);
   std::vector<int> in_cell(cells, 0);
   std::vector<cv::KeyPoint> kept;
   std::vector<char> taken(detected.size(), 0);
   for (size_t i = 0; i < detected.size(); ++i) {
-    const int cell = cell_of(detected[i]);
-    if (in_cell[cell] < share) {
-      ++in_cell[cell];
+    const int cx = std::clamp(static_cast<int>(detected[i].pt.x * o.grid_cols / gray.cols), 0,
+                              o.grid_cols - 1);
+    const int cy = std::clamp(static_cast<int>(detected[i].pt.y * o.grid_rows / gray.rows), 0,
+                              o.grid_rows - 1);
+    if (in_cell[cy * o.grid_cols + cx] < share) {
+      ++in_cell[cy * o.grid_cols + cx];
       kept.push_back(detected[i]);
       taken[i] = 1;
     }

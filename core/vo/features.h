@@ -21,8 +21,7 @@ struct ExtractorOptions {
   int levels = 8;             // pyramid levels
   double scale_factor = 1.2;  // pyramid scale step
   int fast_threshold = 20;    // FAST threshold (ORB's default)
-  int min_fast_threshold = 7;  // a second detection's, in low-texture cells (ORB-SLAM's)
-  double weak_cells_share = 0.25;  // of the grid's cells short of keypoints, that detect again
+  int min_fast_threshold = 7;  // a second detection's, on a low-texture image (ORB-SLAM's)
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -33,16 +32,10 @@ struct ExtractorOptions {
     v({"scale_factor", "", "pyramid scale step", 1.05, 2.0}, o.scale_factor);
     v({"fast_threshold", "", "FAST corner threshold (grey levels)", 1, 100}, o.fast_threshold);
     v({"min_fast_threshold", "",
-       "FAST threshold of a second detection, in the grid cells the first left short of "
-       "their share, where `weak_cells_share` of the cells or more are (low texture in part of "
-       "the view)",
+       "FAST threshold of a second detection when the first finds fewer than twice "
+       "`features` keypoints (a low-texture image)",
        1, 100},
       o.min_fast_threshold);
-    v({"weak_cells_share", "",
-       "the share of the grid's cells short of their share of keypoints from which those cells "
-       "are detected again (1: only when every cell is)",
-       0.0, 1.0},
-      o.weak_cells_share);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));

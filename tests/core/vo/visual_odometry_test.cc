@@ -38,24 +38,18 @@ TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
 // does, frames 0 and 1: 493 against 428 points): the motion whose plane faces
 // the camera decides the tie, so the track starts at the first frame instead
 // of when some later pair is unambiguous (frame 12 here, after the first
-// plate edge, which failed the trial). The survey's keypoints are those the
-// extractor found when the tie was met: the whole image at FAST threshold 7
-// (the first detection did not fill its budget), no cell detected again;
-// with today's extractor its first pair no longer ties.
+// plate edge, which failed the trial).
 TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
   cv::setNumThreads(1);
   const fs::path run = sim::SimulateOnce("straight_line", "vo_tie", 2,
                                          {{"camera.fps", "4"}, {"seed", "1187371336479509895"}});
-  VoOptions options;
-  options.extractor.fast_threshold = 7;
-  options.extractor.weak_cells_share = 1.0;
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", options);
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->frames[0].has_pose());
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
-  VoOptions no_rule = options;
+  VoOptions no_rule;
   no_rule.two_view.facing_plane_deg = 0.0;
   const Expected<VoResult> tie = RunVisualOdometry(run / "dataset", no_rule);
   ASSERT_TRUE(tie.ok()) << tie.status().message();
