@@ -39,6 +39,13 @@ struct Rigid3d {
 // linear interpolation of the translation.
 Rigid3d Interpolate(const Rigid3d& a, const Rigid3d& b, double alpha);
 
+// The pose at time t by constant velocity from two earlier poses (times
+// t0 < t1): the motion from the first to the second, scaled to the time
+// since the second. Time, not frame count: a dropped frame leaves twice the
+// motion between consecutive frames. t0 >= t1 returns the second pose.
+Rigid3d ExtrapolateConstantVelocity(const Rigid3d& cam_from_world0, double t0,
+                                    const Rigid3d& cam_from_world1, double t1, double t);
+
 // Angle of the rotation between two orientations, in radians.
 double RotationAngleRad(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 

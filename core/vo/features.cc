@@ -54,12 +54,13 @@ int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b) {
 
 Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
                          const ExtractorOptions& o) {
-  // Detect twice the features wanted, then keep the strongest of each grid
+  // Detect detect_ratio times the features wanted, then keep the strongest of each grid
   // cell up to its share, and fill the rest with the strongest left anywhere.
   thread_local cv::Ptr<cv::ORB> orb;
-  if (!orb || orb->getMaxFeatures() != 2 * o.features || orb->getNLevels() != o.levels ||
+  const int budget = o.detect_ratio * o.features;
+  if (!orb || orb->getMaxFeatures() != budget || orb->getNLevels() != o.levels ||
       orb->getScaleFactor() != static_cast<float>(o.scale_factor)) {
-    orb = cv::ORB::create(2 * o.features, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
+    orb = cv::ORB::create(budget, static_cast<float>(o.scale_factor), o.levels, 31, 0, 2,
                           cv::ORB::HARRIS_SCORE, 31, o.fast_threshold);
   }
   orb->setFastThreshold(o.fast_threshold);
@@ -67,7 +68,7 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
   orb->detect(gray, detected);
   // A low-texture image (a trowelled deck, little contrast) does not fill
   // the detector's budget: detect again with the lower threshold.
-  if (static_cast<int>(detected.size()) < 2 * o.features && o.min_fast_threshold < o.fast_threshold) {
+  if (static_cast<int>(detected.size()) < budget && o.min_fast_threshold < o.fast_threshold) {
     orb->setFastThreshold(o.min_fast_threshold);
     orb->detect(gray, detected);
   }

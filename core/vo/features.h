@@ -22,6 +22,12 @@ struct ExtractorOptions {
   double scale_factor = 1.2;  // pyramid scale step
   int fast_threshold = 20;    // FAST threshold (ORB's default)
   int min_fast_threshold = 7;  // a second detection's, on a low-texture image (ORB-SLAM's)
+  // Keypoints detected per keypoint kept. ORB keeps each pyramid level's
+  // strongest corners of the whole image, so a low-contrast region beside
+  // a textured one (a repair patch) gets none when this budget is tight;
+  // at 4 it gets its share (straight_line at 0.9 m camera height, 100
+  // seeds from 9700: 96 tracked surveys at 2, 100 at 4).
+  int detect_ratio = 4;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -32,10 +38,12 @@ struct ExtractorOptions {
     v({"scale_factor", "", "pyramid scale step", 1.05, 2.0}, o.scale_factor);
     v({"fast_threshold", "", "FAST corner threshold (grey levels)", 1, 100}, o.fast_threshold);
     v({"min_fast_threshold", "",
-       "FAST threshold of a second detection when the first finds fewer than twice "
-       "`features` keypoints (a low-texture image)",
+       "FAST threshold of a second detection when the first finds fewer than "
+       "`detect_ratio` x `features` keypoints (a low-texture image)",
        1, 100},
       o.min_fast_threshold);
+    v({"detect_ratio", "",
+       "keypoints detected per keypoint kept (the grid then picks the kept ones)", 1, 16}, o.detect_ratio);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));

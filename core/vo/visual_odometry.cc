@@ -138,9 +138,9 @@ bool VisualOdometry::Track(int current) {
   const Rigid3d& last = frames_[last_tracked_].cam_from_world;
   Rigid3d guess = last;
   if (prev_tracked_ >= 0 && last_tracked_ == current - 1) {
-    // Constant velocity over the frames between the last two poses.
-    const Rigid3d motion = last * frames_[prev_tracked_].cam_from_world.Inverse();
-    guess = Interpolate(Rigid3d(), motion, 1.0 / (last_tracked_ - prev_tracked_)) * last;
+    guess = ExtrapolateConstantVelocity(frames_[prev_tracked_].cam_from_world,
+                                        frames_[prev_tracked_].t_s, last,
+                                        frames_[last_tracked_].t_s, frames_[current].t_s);
   }
   return TrackFrom(current, guess, false);
 }

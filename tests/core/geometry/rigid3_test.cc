@@ -31,5 +31,27 @@ TEST(Rigid3d, InterpolateHitsEndsAndMidpoint) {
               RotationAngleRad(mid.rotation, b.rotation), 1e-9);
 }
 
+// A camera moving at constant velocity (a screw about its direction of
+// travel, so that k steps are exactly k times the translation) with the
+// frame at t = 0.4 s dropped: the pose at 0.6 s follows from those at 0.0 and
+// 0.2 s by the time elapsed, not by one frame's motion.
+TEST(Rigid3d, ConstantVelocityExtrapolatesByTimeAcrossADroppedFrame) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 1.0, 0.1).normalized();
+  const auto pose_at = [&](double t) {
+    const double steps = t / 0.2;
+    const Rigid3d step(Eigen::Quaterniond(Eigen::AngleAxisd(steps * 0.03, axis)),
+                       steps * 0.1 * axis);
+    return step * Sample(0.3);
+  };
+  const Rigid3d predicted = ExtrapolateConstantVelocity(pose_at(0.0), 0.0, pose_at(0.2), 0.2, 0.6);
+  EXPECT_NEAR((predicted.translation - pose_at(0.6).translation).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(RotationAngleRad(predicted.rotation, pose_at(0.6).rotation), 0.0, 1e-9);
+  // The next frame's pose, for comparison, is a whole frame's motion (0.1 m) away.
+  EXPECT_GT((pose_at(0.4).translation - pose_at(0.6).translation).norm(), 0.09);
+  // No time between the two poses: no velocity, the second pose.
+  const Rigid3d still = ExtrapolateConstantVelocity(pose_at(0.0), 0.2, pose_at(0.2), 0.2, 0.6);
+  EXPECT_NEAR((still.translation - pose_at(0.2).translation).norm(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace trisense::core

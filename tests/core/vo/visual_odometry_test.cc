@@ -38,18 +38,22 @@ TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
 // does, frames 0 and 1: 493 against 428 points): the motion whose plane faces
 // the camera decides the tie, so the track starts at the first frame instead
 // of when some later pair is unambiguous (frame 12 here, after the first
-// plate edge, which failed the trial).
+// plate edge, which failed the trial). The tie was found with the extractor
+// detecting twice the features it keeps; with the default 4 the first pair's
+// points differ and no longer tie, so both runs use 2.
 TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
   cv::setNumThreads(1);
   const fs::path run = sim::SimulateOnce("straight_line", "vo_tie", 2,
                                          {{"camera.fps", "4"}, {"seed", "1187371336479509895"}});
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  VoOptions rule;
+  rule.extractor.detect_ratio = 2;
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", rule);
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->frames[0].has_pose());
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
-  VoOptions no_rule;
+  VoOptions no_rule = rule;
   no_rule.two_view.facing_plane_deg = 0.0;
   const Expected<VoResult> tie = RunVisualOdometry(run / "dataset", no_rule);
   ASSERT_TRUE(tie.ok()) << tie.status().message();
@@ -61,6 +65,54 @@ TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
   while (first < tie->frames.size() && !tie->frames[first].has_pose()) ++first;
   std::printf("without the tie rule the track starts at frame %zu\n", first);
   EXPECT_LT(first, 12u);
+}
+
+// At 0.9 m camera height a repair patch (half the aggregate's contrast) can
+// fill most of the view beside a textured strip (this survey: frames 1-6).
+// ORB keeps each pyramid level's strongest corners of the whole image; with
+// a budget of twice the kept features the strip takes them all, the patch's
+// grid cells get none, and the track thins to nothing (frame 6 here). Four
+// times the budget leaves the patch its share.
+TEST(VisualOdometry, KeepsTheTrackOverALowContrastPatchBesideTexture) {
+  cv::setNumThreads(1);
+  const fs::path run =
+      sim::SimulateOnce("straight_line", "vo_patch", 2,
+                        {{"camera.height_m", "0.9"}, {"seed", "8666030251003280322"}});
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
+  std::printf("tracked %.1f %%, ATE %.3f %% of the path\n", 100 * s.tracked_fraction,
+              100 * s.ate_rmse_m / s.path_m);
+  EXPECT_GE(s.tracked_fraction, 0.99);
+  EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
+  VoOptions tight;
+  tight.extractor.detect_ratio = 2;
+  const Expected<VoResult> lost = RunVisualOdometry(run / "dataset", tight);
+  ASSERT_TRUE(lost.ok()) << lost.status().message();
+  const testing::VoScore l =
+      testing::Score(*lost, ReadTum(run / "truth/camera_poses.tum").value());
+  EXPECT_LT(l.tracked_fraction, 0.5) << "the patch no longer starves the tight budget: test "
+                                        "another survey";
+}
+
+// At 0.9 m camera height the deck moves fast through the view; this survey
+// drops its frame at t = 6.0 s. A motion model that counted frames, not
+// time, predicted the next pose a whole frame's motion short, and the track
+// thinned to nothing within five frames (35 of 45 tracked).
+TEST(VisualOdometry, KeepsTheTrackAcrossADroppedFrame) {
+  cv::setNumThreads(1);
+  const fs::path run =
+      sim::SimulateOnce("straight_line", "vo_dropped", 2,
+                        {{"camera.height_m", "0.9"}, {"seed", "6495298420611866428"}});
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
+  bool dropped = false;
+  for (size_t i = 1; i < r->frames.size(); ++i)
+    dropped = dropped || r->frames[i].t_s - r->frames[i - 1].t_s > 0.3;
+  EXPECT_TRUE(dropped) << "the survey no longer drops a frame: test another";
+  EXPECT_GE(s.tracked_fraction, 0.99);
+  EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
 }
 
 // A return pass over the same deck matches the points of the first pass
