@@ -48,8 +48,8 @@ class ExportsTest : public ::testing::Test {
   // (beyond 5 cm). Not the rms: over a few thousand points it is set by the
   // handful that a low-parallax triangulation puts far off (on this survey
   // the worst five, up to 0.5 m off, make an rms of 0.018 m that is 0.011 m
-  // without them, and the rms wanders from 0.010 to 0.014 m over seeds 57-59
-  // with the same VO).
+  // without them; with the former extractor, detecting twice the features it
+  // kept, the rms was 0.010, 0.014 and 0.011 m on seeds 57, 58 and 59).
   struct Flatness {
     double robust_sigma_m = 0.0;
     double share_beyond_5cm = 0.0;
