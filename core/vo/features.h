@@ -18,9 +18,9 @@ struct ExtractorOptions {
   int features = 1000;  // keypoints kept per image
   int grid_cols = 8;    // spreading grid (features are balanced over its cells)
   int grid_rows = 6;
-  int levels = 8;             // pyramid levels
-  double scale_factor = 1.2;  // pyramid scale step
-  int fast_threshold = 20;    // FAST threshold (ORB's default)
+  int levels = 8;              // pyramid levels
+  double scale_factor = 1.2;   // pyramid scale step
+  int fast_threshold = 20;     // FAST threshold (ORB's default)
   int min_fast_threshold = 7;  // a second detection's, on a low-texture image (ORB-SLAM's)
   // Keypoints detected per keypoint kept. ORB keeps each pyramid level's
   // strongest corners of the whole image, so a low-contrast region beside
@@ -43,7 +43,8 @@ struct ExtractorOptions {
        1, 100},
       o.min_fast_threshold);
     v({"detect_ratio", "",
-       "keypoints detected per keypoint kept (the grid then picks the kept ones)", 1, 16}, o.detect_ratio);
+       "keypoints detected per keypoint kept (the grid then picks the kept ones)", 1, 16},
+      o.detect_ratio);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/io/tum.h"
 #include "core/vo/vo_dataset.h"
 #include "tests/core/vo/vo_scoring.h"
 #include "tests/sim/dataset/simulated.h"
@@ -14,6 +15,18 @@ namespace trisense::core {
 namespace {
 
 namespace fs = std::filesystem;
+
+// straight_line at camera height 0.9 m with this seed, simulated once per
+// tag; its dataset and its true camera poses.
+struct LowCameraSurvey {
+  fs::path dataset;
+  std::vector<StampedPose> truth;
+};
+LowCameraSurvey SimulateLowCamera(const std::string& tag, const std::string& seed) {
+  const fs::path run =
+      sim::SimulateOnce("straight_line", tag, 2, {{"camera.height_m", "0.9"}, {"seed", seed}});
+  return {run / "dataset", ReadTum(run / "truth/camera_poses.tum").value()};
+}
 
 TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
   cv::setNumThreads(1);
@@ -75,22 +88,19 @@ TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
 // times the budget leaves the patch its share.
 TEST(VisualOdometry, KeepsTheTrackOverALowContrastPatchBesideTexture) {
   cv::setNumThreads(1);
-  const fs::path run =
-      sim::SimulateOnce("straight_line", "vo_patch", 2,
-                        {{"camera.height_m", "0.9"}, {"seed", "8666030251003280322"}});
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  const LowCameraSurvey survey = SimulateLowCamera("vo_patch", "8666030251003280322");
+  const Expected<VoResult> r = RunVisualOdometry(survey.dataset, VoOptions());
   ASSERT_TRUE(r.ok()) << r.status().message();
-  const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
+  const testing::VoScore s = testing::Score(*r, survey.truth);
   std::printf("tracked %.1f %%, ATE %.3f %% of the path\n", 100 * s.tracked_fraction,
               100 * s.ate_rmse_m / s.path_m);
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
   VoOptions tight;
   tight.extractor.detect_ratio = 2;
-  const Expected<VoResult> lost = RunVisualOdometry(run / "dataset", tight);
+  const Expected<VoResult> lost = RunVisualOdometry(survey.dataset, tight);
   ASSERT_TRUE(lost.ok()) << lost.status().message();
-  const testing::VoScore l =
-      testing::Score(*lost, ReadTum(run / "truth/camera_poses.tum").value());
+  const testing::VoScore l = testing::Score(*lost, survey.truth);
   EXPECT_LT(l.tracked_fraction, 0.5) << "the patch no longer starves the tight budget: test "
                                         "another survey";
 }
@@ -101,13 +111,11 @@ TEST(VisualOdometry, KeepsTheTrackOverALowContrastPatchBesideTexture) {
 // thinned to nothing within five frames (35 of 45 tracked).
 TEST(VisualOdometry, KeepsTheTrackAcrossADroppedFrame) {
   cv::setNumThreads(1);
-  const fs::path run =
-      sim::SimulateOnce("straight_line", "vo_dropped", 2,
-                        {{"camera.height_m", "0.9"}, {"seed", "6495298420611866428"}});
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  const LowCameraSurvey survey = SimulateLowCamera("vo_dropped", "6495298420611866428");
+  const Expected<VoResult> r = RunVisualOdometry(survey.dataset, VoOptions());
   ASSERT_TRUE(r.ok()) << r.status().message();
-  const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
-  bool dropped = false;
+  const testing::VoScore s = testing::Score(*r, survey.truth);
+  bool dropped = false;  // a gap of more than 1.5 frames at 5 fps
   for (size_t i = 1; i < r->frames.size(); ++i)
     dropped = dropped || r->frames[i].t_s - r->frames[i - 1].t_s > 0.3;
   EXPECT_TRUE(dropped) << "the survey no longer drops a frame: test another";

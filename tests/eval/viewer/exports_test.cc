@@ -71,8 +71,8 @@ class ExportsTest : public ::testing::Test {
     std::nth_element(distance.begin(), distance.begin() + distance.size() / 2, distance.end());
     flatness->robust_sigma_m = 1.4826 * distance[distance.size() / 2];
     flatness->share_beyond_5cm =
-        static_cast<double>(std::count_if(distance.begin(), distance.end(),
-                                          [](double d) { return d > 0.05; })) /
+        static_cast<double>(
+            std::count_if(distance.begin(), distance.end(), [](double d) { return d > 0.05; })) /
         static_cast<double>(distance.size());
   }
 
