@@ -1,5 +1,7 @@
 #include "core/fusion/fusion_run.h"
 
+#include <map>
+
 #include <cmath>
 
 namespace trisense::core {
@@ -70,11 +72,41 @@ void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
       for (size_t a = 0; a < on_edge.size(); ++a) {
         for (size_t b = a + 1; b < on_edge.size(); ++b) {
           const int cells = std::abs(on_edge[a].first - on_edge[b].first);
-          if (cells > 0) distances->push_back({on_edge[a].second, on_edge[b].second, cells * cell});
+          if (cells > 0)
+            distances->push_back(
+                {on_edge[a].second, on_edge[b].second, cells * cell, 4 * plate.id + side});
         }
       }
     }
   }
+}
+
+PlateScaleSpread PlateSizeScaleSigma(const std::vector<Eigen::Vector3d>& xyz,
+                                     const std::vector<PatternDistance>& distances) {
+  std::map<int, std::pair<double, double>> edges;  // edge -> (map length, nominal length)
+  for (const PatternDistance& d : distances) {
+    auto& [measured, nominal] = edges[d.edge];
+    measured += (xyz[d.a] - xyz[d.b]).norm();
+    nominal += d.distance_m;
+  }
+  PlateScaleSpread spread;
+  spread.edges = static_cast<int>(edges.size());
+  if (spread.edges < 2) return spread;
+  double sum_w = 0.0, sum_w_sq = 0.0, measured = 0.0;
+  for (const auto& [edge, e] : edges) {
+    sum_w += e.second;
+    sum_w_sq += e.second * e.second;
+    measured += e.first;
+  }
+  const double mean = measured / sum_w;  // map units per metre
+  double scatter = 0.0;                  // weighted, relative
+  for (const auto& [edge, e] : edges)
+    scatter += e.second * std::pow(e.first / e.second / mean - 1.0, 2);
+  spread.effective_edges = sum_w * sum_w / sum_w_sq;
+  // The weighted variance, unbiased for the effective number of edges.
+  const double variance = scatter / sum_w * spread.effective_edges / (spread.effective_edges - 1.0);
+  spread.sigma = std::sqrt(variance / spread.effective_edges);
+  return spread;
 }
 
 // What an external SLAM import brought: the fusion's inputs from it.

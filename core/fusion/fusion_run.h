@@ -43,12 +43,19 @@ struct State {
   double metres_per_unit = 1.0;
 };
 
+// The plate edges' scale scatter (PlateSizeScaleSigma).
+struct PlateScaleSpread {
+  int edges = 0;
+  double effective_edges = 0.0;
+  double sigma = -1.0;  // relative; negative with fewer than two edges
+};
+
 // One fusion run: its inputs, the state the stages pass on, and what it
 // reports. Each stage reads and writes its fields as DESIGN.md section 4's
 // table names them.
 struct FusionRun {
-  FusionRun(std::filesystem::path dataset_dir, const FusionOptions& fusion_options, const StageProgressFn& progress_fn,
-      std::filesystem::path fused_dir)
+  FusionRun(std::filesystem::path dataset_dir, const FusionOptions& fusion_options,
+            const StageProgressFn& progress_fn, std::filesystem::path fused_dir)
       : dataset(std::move(dataset_dir)),
         options(fusion_options),
         progress(progress_fn),
@@ -57,7 +64,7 @@ struct FusionRun {
   std::filesystem::path dataset;
   const FusionOptions& options;
   const StageProgressFn& progress;
-  std::filesystem::path fused;  // the staged fused/ folder
+  std::filesystem::path fused;              // the staged fused/ folder
   const HeldImages* held_images = nullptr;  // images read from memory, not from their files
   std::vector<FrameRecord> frames;
   DztFile dzt;
@@ -76,6 +83,7 @@ struct FusionRun {
   std::vector<Eigen::Vector3d> pattern_xyz;
   std::vector<TrackObservation> pattern_obs;
   std::vector<PatternDistance> pattern_distances;
+  PlateScaleSpread plate_scale;  // how well the plate edges fix the metre
   double kappa = 1.0;
   bool g_measured = false;  // eq. (10) weighed G by the encoder's noise
   // Reported (fusion.json).
@@ -93,6 +101,17 @@ void Refresh(State& s);
 void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,
                         std::vector<TrackObservation>* obs,
                         std::vector<PatternDistance>* distances);
+
+// With the plate size, how well the camera's plate distances fix the metre,
+// from the VO map before eq. (10) fits the points to them: each plate edge's
+// own scale (its summed point distances over its summed nominal distances;
+// the distances on one edge share its points, so an edge is one measurement),
+// their scatter weighted by the edges' nominal lengths, over the square root
+// of the edges' effective number (Kish). The scatter holds the points'
+// localisation and the VO's scale drift between the plates, not a bias
+// common to every edge.
+PlateScaleSpread PlateSizeScaleSigma(const std::vector<Eigen::Vector3d>& xyz,
+                                     const std::vector<PatternDistance>& distances);
 
 // A warning for fusion.json and the summary.
 void Warn(FusionRun& r, const std::string& warning);

@@ -24,12 +24,10 @@ constexpr double kMinScaleSigma = 1e-4;
 // TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
 // a pixel of the camera's edge at the GPR origin's depth), the encoder's
 // scale, whose error scales every distance (the crew's wheel calibration, or
-// with the plate size the scatter of the fitted plate distances over their
-// number), and the wheel's random walk (its slips, rig.yaml; none once the
-// plate size measures the distances and G is weighed by the encoder's
-// noise). A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR
-// origin, at distance d from it: sqrt(2 edge^2 + (scale d)^2 + walk^2 d);
-// the first TSSM's own, edge.
+// with the plate size the plate edges' scatter, PlateSizeScaleSigma), and the wheel's random walk
+// (its slips, rig.yaml; none once the plate size measures the distances and G is weighed by the
+// encoder's noise). A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR origin, at
+// distance d from it: sqrt(2 edge^2 + (scale d)^2 + walk^2 d); the first TSSM's own, edge.
 struct UncertaintyModel {
   double edge_sigma_m = 0.0;
   double scale_sigma = 0.0;
@@ -56,19 +54,20 @@ UncertaintyModel Uncertainty(FusionRun& r) {
   double scale_sigma = s.rig.encoder_scale_sigma;
   double walk_sigma = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   std::string scale_source = "rig.yaml encoder.scale_sigma";
-  if (r.options.use_plate_size && !r.pattern_distances.empty()) {
+  // With the plate size on a single edge, no scatter: the wheel's calibration stays the scale's.
+  if (r.options.use_plate_size && r.plate_scale.sigma >= 0.0) {
     if (r.g_measured) walk_sigma = 0.0;  // the camera measures the distances
-    double sum_sq = 0.0;
-    for (const PatternDistance& d : r.pattern_distances)
-      sum_sq += std::pow((r.pattern_xyz[d.a] - r.pattern_xyz[d.b]).norm() / d.distance_m - 1.0, 2);
-    const double n = static_cast<double>(r.pattern_distances.size());
-    scale_sigma = std::max(kMinScaleSigma, std::sqrt(sum_sq / n) / std::sqrt(n));
+    scale_sigma = std::max(kMinScaleSigma, r.plate_scale.sigma);
     scale_source = "plate size";
   }
   r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
                              {"encoder_scale_sigma", scale_sigma},
                              {"encoder_scale_sigma_from", scale_source},
                              {"encoder_walk_sigma_m_per_sqrt_m", walk_sigma}};
+  if (r.options.use_plate_size) {
+    r.report["uncertainty"]["plate_edges"] = r.plate_scale.edges;
+    r.report["uncertainty"]["plate_edges_effective"] = r.plate_scale.effective_edges;
+  }
   return {edge_sigma_m, scale_sigma, walk_sigma, s.tssms.front().crossing.gpr};
 }
 
@@ -204,8 +203,10 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   auto t0 = std::chrono::steady_clock::now();
   r.sync = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), r.scans_per_m);
   r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
-  if (options.use_plate_size)
+  if (options.use_plate_size) {
     PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
+    r.plate_scale = PlateSizeScaleSigma(r.pattern_xyz, r.pattern_distances);
+  }
   PenalisedFusionProblem problem = PenalisedProblemOf(r);
   json rounds = json::array();
   SolveTally tally;
@@ -214,9 +215,8 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
       SolvePenalisedFusion(problem, options.optimize, [&](const ContinuationStep& step) {
         Refresh(s);
         rounds.push_back({{"solves", json::array({tally.Step(step, options.optimize.g_tolerance)})},
-                          {"max_scan_change", step.max_scan_change < 0
-                                                  ? json(nullptr)
-                                                  : json(step.max_scan_change)},
+                          {"max_scan_change",
+                           step.max_scan_change < 0 ? json(nullptr) : json(step.max_scan_change)},
                           {"tssms", TssmJson(s.tssms)}});
         if (rounds.size() == 1) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
       });
@@ -302,9 +302,9 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
     const double off = std::abs(fused_m - encoder_m);
     const double noise_m = std::sqrt(2.0 * edge_m * edge_m + walk * walk * encoder_m);
     worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
-    if (off <= std::max({o.plausibility_min_tolerance_m,
-                         o.plausibility_max_disagreement * encoder_m,
-                         o.plausibility_encoder_sigmas * noise_m}) ||
+    if (off <=
+            std::max({o.plausibility_min_tolerance_m, o.plausibility_max_disagreement * encoder_m,
+                      o.plausibility_encoder_sigmas * noise_m}) ||
         !reason.empty())
       return;
     char text[200];
@@ -321,8 +321,8 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
     const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
                                                  b.crossing.k, b.crossing.fraction);
     check(a, b, track_m, "of track");
-    json segment = {{"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m},
-                    {"encoder_m", b.l_m - a.l_m}};
+    json segment = {
+        {"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m}, {"encoder_m", b.l_m - a.l_m}};
     if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
       const double straight_m = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
       check(a, b, straight_m, "straight across the plate");

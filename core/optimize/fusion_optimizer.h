@@ -65,10 +65,12 @@ struct TrackObservation {
   double sigma_px = 1.0;
 };
 
-// A known distance between two pattern points (indices into pattern_points).
+// A known distance between two pattern points (indices into pattern_points),
+// both on plate edge `edge` (the distances on one edge share its points).
 struct PatternDistance {
   int a = 0, b = 0;
   double distance_m = 0.0;
+  int edge = 0;
 };
 
 // Eq. (10)'s unknowns (the track, the map points, kappa: in/out) and what
@@ -92,7 +94,7 @@ struct PenalisedFusionProblem {
   // The encoder's distance between two TSSMs errs by both TSSMs' edge
   // localisation and by the slips between them (a random walk): G's noise,
   // when G is weighed as a measurement (options.measured_g).
-  double edge_sigma_m = 0.0;                   // one TSSM's encoder reading, 1 sigma
+  double edge_sigma_m = 0.0;                     // one TSSM's encoder reading, 1 sigma
   double encoder_walk_sigma_m_per_sqrt_m = 0.0;  // rig.yaml's
   // In/out: the multipliers' shift of each G residual (index p: TSSMs p-1, p;
   // empty: none yet), so that a re-sync's solve starts from the last.
@@ -117,22 +119,22 @@ struct PenalisedFusionOptions {
   bool measured_g_without_plate_size = false;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
-  bool multipliers = true;   // the method of multipliers on G (false: the plain penalty)
-  double g_progress = 0.25;  // with multipliers, beta grows when max |r_G| fell less than this
-  int max_steps = 12;        // continuation steps at most
+  bool multipliers = true;     // the method of multipliers on G (false: the plain penalty)
+  double g_progress = 0.25;    // with multipliers, beta grows when max |r_G| fell less than this
+  int max_steps = 12;          // continuation steps at most
   int max_resync_rounds = 12;  // re-sync after each of the first this many steps (0: never)
   double resync_tolerance_scans = 0.5;  // settled when no frame's scan moves more
-  int iterations = 60;       // trust-region iterations per step at most
+  int iterations = 60;                  // trust-region iterations per step at most
   // A step has converged when the cost changes by less (relative). On
   // paper_bridge the cost ends near 1600, so 1e-3 stops at a change of
   // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
   // against 372) for the same e_tri (median 0.360 against 0.353 %).
   double function_tolerance = 1e-3;
-  bool dogleg = true;  // Powell's dogleg trust region (false: Levenberg-Marquardt)
+  bool dogleg = true;           // Powell's dogleg trust region (false: Levenberg-Marquardt)
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
   // The between-frame term, for frames with fewer reprojections than this.
   int min_observations = 20;
-  double relative_sigma_rad = 0.002;      // rotation, 1 sigma (0.11 degrees)
+  double relative_sigma_rad = 0.002;       // rotation, 1 sigma (0.11 degrees)
   double relative_sigma_direction = 0.02;  // direction of travel, 1 sigma (radians, about)
   double relative_sigma_length = 0.2;      // step length, 1 sigma, relative
 
@@ -154,7 +156,8 @@ struct PenalisedFusionOptions {
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
     v({"multipliers", "", "solve G by the method of multipliers (false: the plain penalty)"},
       o.multipliers);
-    v({"g_progress", "", "with multipliers, beta grows when a step leaves max |r_G| above this share of the last",
+    v({"g_progress", "",
+       "with multipliers, beta grows when a step leaves max |r_G| above this share of the last",
        1e-6, 1},
       o.g_progress);
     v({"max_steps", "", "continuation steps at most", 1, 1000}, o.max_steps);
@@ -177,7 +180,8 @@ struct PenalisedFusionOptions {
     v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
        10000},
       o.min_observations);
-    v({"relative_sigma_rad", "rad", "between-frame rotation, 1 sigma", 1e-6, 1}, o.relative_sigma_rad);
+    v({"relative_sigma_rad", "rad", "between-frame rotation, 1 sigma", 1e-6, 1},
+      o.relative_sigma_rad);
     v({"relative_sigma_direction", "rad", "between-frame direction of travel, 1 sigma", 1e-6, 1},
       o.relative_sigma_direction);
     v({"relative_sigma_length", "", "between-frame step length, 1 sigma, relative", 1e-6, 10},
@@ -188,7 +192,7 @@ struct PenalisedFusionOptions {
 
 // One continuation step: one solve at the weights (alpha, beta).
 struct ContinuationStep {
-  int relative_terms = 0;  // between-frame terms in the problem
+  int relative_terms = 0;          // between-frame terms in the problem
   double alpha = 0.0, beta = 0.0;  // beta 0: G weighed by its noise (measured_g)
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;

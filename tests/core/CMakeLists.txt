@@ -38,6 +38,7 @@ trisense_test(NAME core/image_edges/image_edges SOURCES image_edges/image_edges_
 trisense_test(NAME core/georef/georef SOURCES georef/georef_test.cc DEPS trisense_core_georef LABELS unit)
 trisense_test(NAME core/fusion/fusion_options SOURCES fusion/fusion_options_test.cc DEPS trisense_core_fusion LABELS unit)
 trisense_test(NAME core/fusion/plausibility SOURCES fusion/plausibility_test.cc DEPS trisense_core_fusion LABELS unit)
+trisense_test(NAME core/fusion/plate_scale SOURCES fusion/plate_scale_test.cc DEPS trisense_core_fusion LABELS unit)
 trisense_test(NAME core/fusion/stages SOURCES fusion/stages_test.cc
   DEPS trisense_core_fusion trisense_core_io trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME core/vo/vo_import SOURCES vo/vo_import_test.cc DEPS trisense_core_vo SQLite::SQLite3 LABELS unit)
