@@ -59,6 +59,21 @@ void BM_RenderFrame(benchmark::State& state) {
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The same frame as the survey takes it: exposed while the cart moves
+// (camera.exposure_s; each pixel's samples spread over the exposure's poses,
+// ExposurePoses), what a trial pays per frame.
+void BM_RenderFrameExposed(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const std::vector<trisense::core::Rigid3d> exposure =
+      trisense::sim::ExposurePoses(f.scenario, f.motion, f.motion.TimeAtPathLength(1.2));
+  for (auto _ : state) {
+    trisense::core::ImageRgb8 image =
+        f.renderer.Render(exposure, f.scenario.camera.noise_sigma, 7, 1);
+    benchmark::DoNotOptimize(image.data.data());
+  }
+  state.counters["poses"] = static_cast<double>(exposure.size());
+}
+
 // The same survey in the idealised world (scenarios/ideal.yaml: no shadow,
 // glare, wear, wet spots or vignetting): the shading the nuisances add.
 void BM_RenderFrameIdeal(benchmark::State& state) {
@@ -81,6 +96,7 @@ BENCHMARK(BM_RenderFrame)
     ->Args({1280, 720})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_RenderFrameExposed)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderFrameIdeal)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -68,14 +68,15 @@ inline float GlareLobe(float cosine) {
 
 // Sample s of pixel (u, v) is taken at exposure pose (s + u + v) mod P: each
 // pixel's samples spread over the exposure, in a different order in each.
-inline size_t PoseOfSample(size_t s, int u, int v, size_t poses) {
-  if (poses == 1) return 0;
-  return (s + static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
+// A row's loops step through it sample by sample: one division a pixel.
+inline size_t FirstPose(int u, int v, size_t poses) {
+  return (static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
 }
+inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
 // Each sample's surface, plate and hit point on the deck (z = 0), and the
 // row's bounds.
-void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, RowBuffers& row) {
+__attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, RowBuffers& row) {
   // Local pointers: a store through the uint8 `kind` may alias anything, so
   // the vectors' own pointers would be reloaded after each one.
   float* const x = row.x.data();
@@ -133,7 +134,7 @@ struct FrameLight {
 
 // The cart's shadow takes its share of each sample's light (its grey too);
 // the sun glints off the plates' paint where it is not shadowed.
-void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
+__attribute__((target_clones("avx2", "default"))) void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
               RowBuffers& row) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
@@ -144,22 +145,24 @@ void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, 
   bool row_shaded = false;
   for (const CartShadow& shadow : sun.shadows)
     row_shaded = row_shaded || shadow.Overlaps(row.min_x, row.max_x, row.min_y, row.max_y);
-  for (size_t k = 0; k < hits.size(); ++k) {
-    const auto kind = static_cast<Surface>(kinds[k]);
-    bool shaded = false;
-    if (row_shaded && kind != Surface::kNone) {
-      const size_t pose =
-          PoseOfSample(k % samples, static_cast<int>(k / samples), v, sun.shadows.size());
-      shaded = sun.shadows[pose].Contains(x[k], y[k]);
-    }
-    light[k] = shaded ? sun.shadow_light : 1.0f;
-    grey[k] *= light[k];
-    glint[k] = 0.0f;
-    if (kind == Surface::kPlateTop && sun.glare > 0.0f && !shaded) {
-      const RTCRayHit& h = hits[k];
-      const float cosine =
-          h.ray.dir_x * sun.sun.x() + h.ray.dir_y * sun.sun.y() - h.ray.dir_z * sun.sun.z();
-      if (cosine > 0.0f) glint[k] = sun.glare * GlareLobe(cosine);
+  const size_t poses = std::max<size_t>(sun.shadows.size(), 1);
+  const int width = static_cast<int>(hits.size()) / samples;
+  size_t k = 0;
+  for (int u = 0; u < width; ++u) {
+    size_t pose = FirstPose(u, v, poses);
+    for (int i = 0; i < samples; ++i, ++k, pose = NextPose(pose, poses)) {
+      const auto kind = static_cast<Surface>(kinds[k]);
+      const bool shaded =
+          row_shaded && kind != Surface::kNone && sun.shadows[pose].Contains(x[k], y[k]);
+      light[k] = shaded ? sun.shadow_light : 1.0f;
+      grey[k] *= light[k];
+      glint[k] = 0.0f;
+      if (kind == Surface::kPlateTop && sun.glare > 0.0f && !shaded) {
+        const RTCRayHit& h = hits[k];
+        const float cosine =
+            h.ray.dir_x * sun.sun.x() + h.ray.dir_y * sun.sun.y() - h.ray.dir_z * sun.sun.z();
+        if (cosine > 0.0f) glint[k] = sun.glare * GlareLobe(cosine);
+      }
     }
   }
 }
@@ -174,7 +177,7 @@ struct Sensor {
 
 // Row v of the image from its samples: averaged in linear light, to sRGB,
 // plus the sensor's noise.
-void ShadeRow(const World& world, const RowBuffers& row, bool lit, int v, int samples,
+__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world, const RowBuffers& row, bool lit, int v, int samples,
               const Sensor& sensor, core::ImageRgb8& image) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
@@ -221,8 +224,8 @@ void ShadeRow(const World& world, const RowBuffers& row, bool lit, int v, int sa
     acc[2] += deck_grey * kConcreteTint.b;
     std::uint8_t* out = image.Pixel(u, v);
     const size_t pixel = static_cast<size_t>(v) * image.width + u;
-    const float exposure = sensor.falloff.empty() ? sensor.inv_samples
-                                                  : sensor.inv_samples * sensor.falloff[pixel];
+    const float exposure =
+        sensor.falloff.empty() ? sensor.inv_samples : sensor.inv_samples * sensor.falloff[pixel];
     // One keyed hash per pixel gives the noise of all three channels.
     const std::uint64_t bits = Mix64(sensor.noise_key ^ static_cast<std::uint64_t>(pixel));
     for (int ch = 0; ch < 3; ++ch) {
@@ -240,11 +243,11 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
                                int supersampling, double vignetting)
     : world_(world), camera_(camera), n_(supersampling), scene_(device_, world) {
   if (vignetting > 0.0) {
-    const double corner_sq = std::max(
-        {camera.cx * camera.cx + camera.cy * camera.cy,
-         std::pow(camera.width - camera.cx, 2) + camera.cy * camera.cy,
-         camera.cx * camera.cx + std::pow(camera.height - camera.cy, 2),
-         std::pow(camera.width - camera.cx, 2) + std::pow(camera.height - camera.cy, 2)});
+    const double corner_sq =
+        std::max({camera.cx * camera.cx + camera.cy * camera.cy,
+                  std::pow(camera.width - camera.cx, 2) + camera.cy * camera.cy,
+                  camera.cx * camera.cx + std::pow(camera.height - camera.cy, 2),
+                  std::pow(camera.width - camera.cx, 2) + std::pow(camera.height - camera.cy, 2)});
     falloff_.resize(static_cast<size_t>(camera.width) * camera.height);
     for (int v = 0; v < camera.height; ++v) {
       for (int u = 0; u < camera.width; ++u) {
@@ -296,27 +299,29 @@ void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int 
 #pragma omp for schedule(dynamic, 4)
     for (int v = 0; v < camera_.height; ++v) {
       const float* dir = &directions_[static_cast<size_t>(v) * per_row_samples * 3];
-      for (size_t k = 0; k < per_row_samples; ++k) {
-        const size_t pose =
-            PoseOfSample(k % samples, static_cast<int>(k / samples), v, exposure.size());
-        const Eigen::Vector3f& o = origins[pose];
-        const Eigen::Vector3f d =
-            rotations[pose] * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
-        RTCRayHit& h = hits[k];
-        h.ray.org_x = o.x();
-        h.ray.org_y = o.y();
-        h.ray.org_z = o.z();
-        h.ray.dir_x = d.x();
-        h.ray.dir_y = d.y();
-        h.ray.dir_z = d.z();
-        h.ray.tnear = 0.0f;
-        h.ray.tfar = std::numeric_limits<float>::infinity();
-        h.ray.time = 0.0f;
-        h.ray.mask = 0xFFFFFFFFu;
-        h.ray.id = static_cast<unsigned>(k);
-        h.ray.flags = 0;
-        h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        h.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      size_t k = 0;
+      for (int u = 0; u < camera_.width; ++u) {
+        size_t pose = FirstPose(u, v, exposure.size());
+        for (size_t i = 0; i < samples; ++i, ++k, pose = NextPose(pose, exposure.size())) {
+          const Eigen::Vector3f& o = origins[pose];
+          const Eigen::Vector3f d =
+              rotations[pose] * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
+          RTCRayHit& h = hits[k];
+          h.ray.org_x = o.x();
+          h.ray.org_y = o.y();
+          h.ray.org_z = o.z();
+          h.ray.dir_x = d.x();
+          h.ray.dir_y = d.y();
+          h.ray.dir_z = d.z();
+          h.ray.tnear = 0.0f;
+          h.ray.tfar = std::numeric_limits<float>::infinity();
+          h.ray.time = 0.0f;
+          h.ray.mask = 0xFFFFFFFFu;
+          h.ray.id = static_cast<unsigned>(k);
+          h.ray.flags = 0;
+          h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          h.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        }
       }
       rtcIntersect1M(scene_.get(), &context, hits.data(), static_cast<unsigned>(per_row_samples),
                      sizeof(RTCRayHit));
@@ -343,8 +348,8 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
     thread_local RowBuffers row;
     row.Resize(hits.size());
     ClassifyRow(scene_, hits, row);
-    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()),
-                                samples, row.grey.data());
+    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()), samples,
+                                row.grey.data());
     if (lit) LightRow(sun, hits, v, samples, row);
     ShadeRow(world_, row, lit, v, samples, sensor, image);
   });
