@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace trisense::core {
@@ -19,8 +20,8 @@ constexpr double kSideEndPx = 3.0;
 // A side of the outline as a line in ideal pixels (undistorted, pinhole).
 struct Side {
   Eigen::Vector2d point, direction;
-  bool real = true;        // a line fitted to the plate's edge
-  bool on_border = false;  // the outline runs along the image border here
+  bool real = true;                     // a line fitted to the plate's edge
+  bool on_border = false;               // the outline runs along the image border here
   std::array<Eigen::Vector2d, 2> ends;  // the polygon's vertices, image pixels
   std::vector<cv::Point2f> points;      // the outline's points on it, ideal pixels
 
@@ -70,10 +71,90 @@ std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera,
          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
 }
 
+// The green channel in linear light at an ideal pixel, bilinear from the
+// distorted image: both paints have little green, the concrete much, so it
+// separates plate from deck whichever cell borders the edge. In linear
+// light a pixel's value is the share of the plate in it, so the half-way
+// point is the edge (in sRGB numbers a dark share weighs less).
+std::optional<double> LinearGreen(const cv::Mat& bgr, const CameraModel& camera,
+                                  const Eigen::Vector2d& ideal) {
+  static const std::array<double, 256> linear = [] {
+    std::array<double, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      t[i] = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    }
+    return t;
+  }();
+  const Eigen::Vector2d px = camera.NormalizedToPixel(ToNormalized(camera, ideal));
+  const int x0 = static_cast<int>(std::floor(px.x())), y0 = static_cast<int>(std::floor(px.y()));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return std::nullopt;
+  const double fx = px.x() - x0, fy = px.y() - y0;
+  const auto at = [&](int x, int y) { return linear[bgr.at<cv::Vec3b>(y, x)[1]]; };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+}
+
+// A profile across a side: from kProfileReachPx inside to as far outside,
+// every kProfileStepPx; the plate's and the deck's levels are the means of
+// its outer thirds (clear of the blur and of a plate side face), and the
+// edge must stand out of the deck's texture by kMinEdgeContrast (linear).
+constexpr double kProfileReachPx = 3.0;
+constexpr double kProfileStepPx = 0.25;
+constexpr double kMinEdgeContrast = 0.05;
+
+// The side moved along its normal to the edge: at every pixel along it
+// (clear of its ends), where the light across it crosses half-way between
+// the plate's level and the deck's, first from inside; the median of those
+// offsets, if at least 8 profiles found one.
+void RefineSide(Side& side, const cv::Mat& bgr, const CameraModel& camera,
+                const Eigen::Vector2d& centroid) {
+  const double px = std::max(1.0, camera.PixelScale());
+  Eigen::Vector2d outward(-side.direction.y(), side.direction.x());
+  if (outward.dot(centroid - side.point) > 0) outward = -outward;
+  double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+  for (const cv::Point2f& p : side.points) {
+    const double t = side.direction.dot(Eigen::Vector2d(p.x, p.y) - side.point);
+    t_min = std::min(t_min, t);
+    t_max = std::max(t_max, t);
+  }
+  const int n = 2 * static_cast<int>(kProfileReachPx / kProfileStepPx) + 1;
+  std::vector<double> profile(n), offsets;
+  for (double t = t_min; t <= t_max; t += px) {
+    const Eigen::Vector2d base = side.point + t * side.direction;
+    bool inside = true;
+    for (int i = 0; i < n && inside; ++i) {
+      const double s = (i * kProfileStepPx - kProfileReachPx) * px;
+      const std::optional<double> g = LinearGreen(bgr, camera, base + s * outward);
+      inside = g.has_value();
+      if (g) profile[i] = *g;
+    }
+    if (!inside) continue;
+    const int third = n / 3;
+    double plate = 0.0, deck = 0.0;
+    for (int i = 0; i < third; ++i) {
+      plate += profile[i] / third;
+      deck += profile[n - 1 - i] / third;
+    }
+    if (deck - plate < kMinEdgeContrast) continue;
+    const double half = 0.5 * (plate + deck);
+    for (int i = third; i + 1 < n; ++i) {
+      if (profile[i] < half && profile[i + 1] >= half) {
+        const double f = (half - profile[i]) / (profile[i + 1] - profile[i]);
+        offsets.push_back(((i + f) * kProfileStepPx - kProfileReachPx) * px);
+        break;
+      }
+    }
+  }
+  if (offsets.size() < 8) return;
+  std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+  side.point += offsets[offsets.size() / 2] * outward;
+}
+
 // Where the checker's colour changes along the side from ideal pixel a to b,
 // as fractions of the side: a strip 3 to 6 px inside the edge (at 640 px
-// wide, CameraModel::PixelScale; clear of the cells' dots) is sampled every half pixel, and each change is where the
-// strip's redness crosses half-way between its black and red levels,
+// wide, CameraModel::PixelScale; clear of the cells' dots) is sampled every half pixel, and each
+// change is where the strip's redness crosses half-way between its black and red levels,
 // interpolated between samples; a change counts once the signal has gone
 // most of the way to the other level, so noise does not make changes.
 std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
@@ -90,8 +171,8 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
     double sum = 0.0;
     int n = 0;
     for (double depth : {3.0, 4.0, 5.0, 6.0}) {
-      if (const std::optional<double> r = Redness(
-              bgr, camera, a + fk * along + depth * camera.PixelScale() * inward)) {
+      if (const std::optional<double> r =
+              Redness(bgr, camera, a + fk * along + depth * camera.PixelScale() * inward)) {
         sum += *r;
         ++n;
       }
@@ -136,8 +217,7 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
                          const PlateDetectorOptions& o, const cv::Mat& kernel) {
   PaintMasks out;
   const auto& c = catalogue.top_colors_rgb;
-  const double red_chroma =
-      o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
+  const double red_chroma = o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
   // The frame's median brightness, from its histogram.
   std::array<int, 256> histogram{};
   for (int y = 0; y < bgr.rows; ++y) {
@@ -175,7 +255,8 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
   const int components = cv::connectedComponentsWithStats(red_cells, labels, stats, centroids, 4);
   std::vector<int> areas;
   int largest = 0;
-  for (int i = 1; i < components; ++i) largest = std::max(largest, stats.at<int>(i, cv::CC_STAT_AREA));
+  for (int i = 1; i < components; ++i)
+    largest = std::max(largest, stats.at<int>(i, cv::CC_STAT_AREA));
   for (int i = 1; i < components; ++i) {
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
     if (area >= kernel.rows * kernel.cols && area >= kCellShareOfLargest * largest)
@@ -232,9 +313,9 @@ cv::Mat PlateBodies(const cv::Mat& mask, double cell_px, double px) {
 // Each side of the outline's polygon: a line fitted to the (undistorted)
 // outline points on it, clear of its ends; a side along the image border,
 // or too short to fit, is not real.
-std::vector<Side> FitSides(const std::vector<cv::Point>& poly, const std::vector<cv::Point>& outline,
-                           const CameraModel& camera, const Eigen::Vector2d& centroid,
-                           const cv::Size& image) {
+std::vector<Side> FitSides(const std::vector<cv::Point>& poly,
+                           const std::vector<cv::Point>& outline, const CameraModel& camera,
+                           const Eigen::Vector2d& centroid, const cv::Size& image) {
   const double px = std::max(1.0, camera.PixelScale());
   const auto on_border = [&](const cv::Point& p) {
     return p.x <= 2 || p.y <= 2 || p.x >= image.width - 3 || p.y >= image.height - 3;
@@ -320,8 +401,7 @@ void JoinSides(std::vector<Side>& sides, const Eigen::Vector2d& centroid, double
       if (run == 0 || !after.real || m - run < 3 || AngleDeg(sides[i], after) < kMinCornerDeg)
         continue;
       const std::optional<Eigen::Vector2d> x = Intersect(sides[i], after);
-      const Eigen::Vector2d mid =
-          0.5 * (sides[(i + 1) % m].ends[0] + sides[(i + run) % m].ends[1]);
+      const Eigen::Vector2d mid = 0.5 * (sides[(i + 1) % m].ends[0] + sides[(i + run) % m].ends[1]);
       if (!x || (*x - mid).norm() > cut + 2.0 * px) continue;
       for (size_t r = 0; r < run; ++r) {
         const size_t at = (i + 1) % sides.size();
@@ -376,6 +456,11 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     centroid /= static_cast<double>(poly.size());
     std::vector<Side> sides = FitSides(poly, outline, camera, centroid, bgr.size());
     JoinSides(sides, centroid, px);
+    if (o.refine_edges) {
+      for (Side& side : sides) {
+        if (side.real) RefineSide(side, bgr, camera, centroid);
+      }
+    }
     PlateSighting s;
     const size_t m = sides.size();
     s.corners.resize(m);
@@ -386,10 +471,10 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     for (size_t i = 0; i < m; ++i) {
       const Side& before = sides[(i + m - 1) % m];
       const Side& after = sides[i];
-      const std::optional<Eigen::Vector2d> x = before.real && after.real &&
-                                                       AngleDeg(before, after) >= kMinCornerDeg
-                                                   ? Intersect(before, after)
-                                                   : std::nullopt;
+      const std::optional<Eigen::Vector2d> x =
+          before.real && after.real && AngleDeg(before, after) >= kMinCornerDeg
+              ? Intersect(before, after)
+              : std::nullopt;
       s.corner_valid[i] = x.has_value();
       if (x) s.corners[i] = ToNormalized(camera, *x);
     }

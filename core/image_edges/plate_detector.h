@@ -1,11 +1,10 @@
 #pragma once
 // The plates' black/red tops in one image (paper IV-B.2): pixels of either
-// catalogue colour (by chroma and relative brightness), cleaned of thin dark lines (cracks) and small blobs,
-// grouped into regions with both colours. For each region: its outline's
-// straight sides (lines fitted to the undistorted boundary, so sub-pixel),
-// the corners where two real sides meet (not the image border), and on each
-// side with both corners in view, the points where the checker's colour
-// changes along it (points that can be found again in other images).
+// catalogue colour (by chroma and relative brightness), cleaned of thin dark lines (cracks) and
+// small blobs, grouped into regions with both colours. For each region: its outline's straight
+// sides (lines fitted to the undistorted boundary, so sub-pixel), the corners where two real sides
+// meet (not the image border), and on each side with both corners in view, the points where the
+// checker's colour changes along it (points that can be found again in other images).
 
 #include <vector>
 
@@ -39,20 +38,27 @@ struct PlateDetectorOptions {
   double black_level_share = 0.45;
   double min_area_px = 1500.0;
   double min_colour_share = 0.2;  // each colour covers at least this share of a region
+  // Each side moved to where the light across it is half-way between the
+  // plate's and the deck's (false: the paint masks' outline, which the
+  // thresholds place inside the plate).
+  bool refine_edges = true;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
     v({"red_chroma_share", "", "red: chroma (R - max(G, B)) over the catalogue red's, at least",
        0.01, 1.0},
       o.red_chroma_share);
-    v({"black_level_share", "",
-       "black: brightness (max(R, G, B)) over the frame's median, at most", 0.01, 1.0},
+    v({"black_level_share", "", "black: brightness (max(R, G, B)) over the frame's median, at most",
+       0.01, 1.0},
       o.black_level_share);
     v({"min_area_px", "px^2", "smallest plate region (at 640 px wide; scales with its square)", 10,
        1e7},
       o.min_area_px);
     v({"min_colour_share", "", "share of a region each top colour covers at least", 0.0, 0.5},
       o.min_colour_share);
+    v({"refine_edges", "",
+       "each side where the linear light across it is half-way between plate and deck"},
+      o.refine_edges);
   }
   Status Check() const { return CheckOptions(*this); }
 };

@@ -1,8 +1,8 @@
 // The plates' tops found in rendered frames of straight_line in the
 // idealised world (calib.yaml is the rendering camera, so the truth projects
 // exactly), against the truth: every detected corner within 1 px of the true corner projected with
-// the true pose; every colour change on a side at a checker cell boundary;
-// and from all frames with the true poses, each plate corner triangulated
+// the true pose, and none pulled inside the plate on average; every colour change on a side at a
+// checker cell boundary; and from all frames with the true poses, each plate corner triangulated
 // within 2 mm and each edge line within 2 mm of the true edge's ends.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -32,6 +32,7 @@ struct Survey {
   std::vector<Rigid3d> cam_from_deck;
   std::vector<std::array<Vector3d, 4>> plates;
   std::vector<std::vector<PlateSighting>> sightings;
+  std::vector<std::vector<PlateSighting>> outlines;  // refine_edges false: the masks' outlines
 };
 
 const Survey& Straight() {
@@ -53,6 +54,9 @@ const Survey& Straight() {
     for (const FrameRecord& f : r.frames) {
       const cv::Mat bgr = cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_COLOR);
       r.sightings.push_back(DetectPlates(bgr, r.camera, r.rig.landmarks));
+      PlateDetectorOptions outline;
+      outline.refine_edges = false;
+      r.outlines.push_back(DetectPlates(bgr, r.camera, r.rig.landmarks, outline));
     }
     return r;
   }();
@@ -88,6 +92,53 @@ TEST(DetectPlates, CornersFallOnTheTrueCorners) {
   std::printf("%d corners in %d frames, worst %.3f px from the truth\n", checked,
               frames_with_plates, worst);
   EXPECT_GT(checked, 40);
+}
+
+// The mean offset of the detected corners from the true ones, along the
+// plate's diagonal (outward positive), in pixels.
+double MeanOutwardOffsetPx(const Survey& r, const std::vector<std::vector<PlateSighting>>& seen,
+                           int* corners) {
+  double sum = 0.0;
+  *corners = 0;
+  for (size_t k = 0; k < r.frames.size(); ++k) {
+    for (const PlateSighting& s : seen[k]) {
+      for (size_t c = 0; c < s.corners.size(); ++c) {
+        if (!s.corner_valid[c]) continue;
+        double best = 1e9, offset = 0.0;
+        for (const auto& plate : r.plates) {
+          const Vector3d centre = 0.25 * (plate[0] + plate[1] + plate[2] + plate[3]);
+          for (const Vector3d& corner : plate) {
+            const Eigen::Vector2d truth = r.camera.fx * Normalized(r, k, corner);
+            const Eigen::Vector2d out = truth - r.camera.fx * Normalized(r, k, centre);
+            const Eigen::Vector2d error = r.camera.fx * s.corners[c] - truth;
+            if (error.norm() < best) {
+              best = error.norm();
+              offset = error.dot(out.normalized());
+            }
+          }
+        }
+        sum += offset;
+        ++*corners;
+      }
+    }
+  }
+  return sum / std::max(1, *corners);
+}
+
+// In sRGB numbers a pixel the plate half covers is brighter than half-way
+// (the dark share weighs less), so the paint masks' outline lies inside the
+// plate; each side found half-way in linear light does not.
+TEST(DetectPlates, SidesFoundInLinearLightSitOnTheEdgeNotInsideIt) {
+  const Survey& r = Straight();
+  int refined = 0, outlined = 0;
+  const double refined_px = MeanOutwardOffsetPx(r, r.sightings, &refined);
+  const double outlined_px = MeanOutwardOffsetPx(r, r.outlines, &outlined);
+  std::printf("mean corner offset outward: %.3f px refined (%d), %.3f px the masks' outline (%d)\n",
+              refined_px, refined, outlined_px, outlined);
+  EXPECT_GT(refined, 40);
+  EXPECT_GT(outlined, 40);
+  EXPECT_LT(std::abs(refined_px), 0.1);
+  EXPECT_LT(outlined_px, -0.2);
 }
 
 TEST(DetectPlates, ColourChangesSitOnCheckerCellBoundaries) {
@@ -157,8 +208,8 @@ std::vector<Eigen::Vector2d> ValidCorners(const std::vector<PlateSighting>& sigh
   for (const PlateSighting& s : sightings) {
     for (size_t c = 0; c < s.corners.size(); ++c) {
       if (s.corner_valid[c])
-        out.push_back({camera.fx * s.corners[c].x() + camera.cx,
-                       camera.fy * s.corners[c].y() + camera.cy});
+        out.push_back(
+            {camera.fx * s.corners[c].x() + camera.cx, camera.fy * s.corners[c].y() + camera.cy});
     }
   }
   return out;
@@ -175,8 +226,10 @@ TEST(DetectPlates, AWornCornerAndAShadowBesideThePlateLeaveItsFourCorners) {
   cv::Mat spoilt = clean.clone();
   cv::circle(spoilt, {319, 319}, 9, cv::Scalar(150, 150, 150), cv::FILLED);
   cv::line(spoilt, {320, 200}, {639, 330}, cv::Scalar(30, 30, 30), 16);
-  const std::vector<Eigen::Vector2d> want = ValidCorners(DetectPlates(clean, camera, catalogue), camera);
-  const std::vector<Eigen::Vector2d> got = ValidCorners(DetectPlates(spoilt, camera, catalogue), camera);
+  const std::vector<Eigen::Vector2d> want =
+      ValidCorners(DetectPlates(clean, camera, catalogue), camera);
+  const std::vector<Eigen::Vector2d> got =
+      ValidCorners(DetectPlates(spoilt, camera, catalogue), camera);
   ASSERT_EQ(want.size(), 4u);
   ASSERT_EQ(got.size(), 4u);
   for (const Eigen::Vector2d& w : want) {
@@ -246,7 +299,8 @@ TEST(PlateEdges, AMapBentAlongTheDeckStillMapsEachPlateOnce) {
   constexpr double kRadius = 6.0;
   const auto bend = [&](const Vector3d& p) {
     const double a = p.x() / kRadius;
-    return Vector3d((kRadius + p.z()) * std::sin(a), p.y(), (kRadius + p.z()) * std::cos(a) - kRadius);
+    return Vector3d((kRadius + p.z()) * std::sin(a), p.y(),
+                    (kRadius + p.z()) * std::cos(a) - kRadius);
   };
   // The bend near deck point x: rigid, tangent to it there.
   const auto bend_at = [&](double x) {
