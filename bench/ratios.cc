@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
   Row("render / primary rays, 640x480 (BM_RenderFrame)",
       Ratio(r.Seconds("BM_RenderFrame/640/480"), r.Seconds("BM_EmbreePrimaryRays/640/480")),
       "<= 1.5");
+  Row("exposed render / primary rays (BM_RenderFrameExposed)",
+      Ratio(r.Seconds("BM_RenderFrameExposed/640/480"),
+            r.Seconds("BM_EmbreePrimaryRays/640/480")),
+      "");
   Row("whole VO / ORB extraction, per frame (BM_VoSequence)",
       Ratio(r.Seconds("BM_VoSequence/640/480"), r.Seconds("BM_OrbExtract/640/480")), "<= 2");
   Row("optimise / VO stage, paper_bridge (BM_FusionStage)",

@@ -71,12 +71,23 @@ std::optional<double> Redness(const cv::Mat& bgr, const CameraModel& camera,
          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
 }
 
-// The green channel in linear light at an ideal pixel, bilinear from the
-// distorted image: both paints have little green, the concrete much, so it
-// separates plate from deck whichever cell borders the edge. In linear
-// light a pixel's value is the share of the plate in it, so the half-way
-// point is the edge (in sRGB numbers a dark share weighs less).
-std::optional<double> LinearGreen(const cv::Mat& bgr, const CameraModel& camera,
+// The image channel (BGR index) in which both of the catalogue's paints are
+// darkest (green for black and red): against the grey concrete it separates
+// plate from deck whichever cell borders the edge.
+int PlateDarkChannel(const LandmarkCatalogue& catalogue) {
+  const auto& c = catalogue.top_colors_rgb;
+  int best = 1;
+  for (int rgb = 0; rgb < 3; ++rgb) {
+    if (std::max(c[0][rgb], c[1][rgb]) < std::max(c[0][2 - best], c[1][2 - best])) best = 2 - rgb;
+  }
+  return best;
+}
+
+// That channel in linear light at an ideal pixel, bilinear from the
+// distorted image. In linear light a pixel's value is the share of the
+// plate in it, so the half-way point is the edge (in sRGB numbers a dark
+// share weighs less).
+std::optional<double> LinearLight(const cv::Mat& bgr, int channel, const CameraModel& camera,
                                   const Eigen::Vector2d& ideal) {
   static const std::array<double, 256> linear = [] {
     std::array<double, 256> t{};
@@ -90,7 +101,7 @@ std::optional<double> LinearGreen(const cv::Mat& bgr, const CameraModel& camera,
   const int x0 = static_cast<int>(std::floor(px.x())), y0 = static_cast<int>(std::floor(px.y()));
   if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return std::nullopt;
   const double fx = px.x() - x0, fy = px.y() - y0;
-  const auto at = [&](int x, int y) { return linear[bgr.at<cv::Vec3b>(y, x)[1]]; };
+  const auto at = [&](int x, int y) { return linear[bgr.at<cv::Vec3b>(y, x)[channel]]; };
   return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
 }
@@ -107,7 +118,7 @@ constexpr double kMinEdgeContrast = 0.05;
 // (clear of its ends), where the light across it crosses half-way between
 // the plate's level and the deck's, first from inside; the median of those
 // offsets, if at least 8 profiles found one.
-void RefineSide(Side& side, const cv::Mat& bgr, const CameraModel& camera,
+void RefineSide(Side& side, const cv::Mat& bgr, int channel, const CameraModel& camera,
                 const Eigen::Vector2d& centroid) {
   const double px = std::max(1.0, camera.PixelScale());
   Eigen::Vector2d outward(-side.direction.y(), side.direction.x());
@@ -125,7 +136,7 @@ void RefineSide(Side& side, const cv::Mat& bgr, const CameraModel& camera,
     bool inside = true;
     for (int i = 0; i < n && inside; ++i) {
       const double s = (i * kProfileStepPx - kProfileReachPx) * px;
-      const std::optional<double> g = LinearGreen(bgr, camera, base + s * outward);
+      const std::optional<double> g = LinearLight(bgr, channel, camera, base + s * outward);
       inside = g.has_value();
       if (g) profile[i] = *g;
     }
@@ -458,7 +469,7 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     JoinSides(sides, centroid, px);
     if (o.refine_edges) {
       for (Side& side : sides) {
-        if (side.real) RefineSide(side, bgr, camera, centroid);
+        if (side.real) RefineSide(side, bgr, PlateDarkChannel(catalogue), camera, centroid);
       }
     }
     PlateSighting s;
