@@ -123,6 +123,16 @@ TEST(VisualOdometry, KeepsTheTrackAcrossADroppedFrame) {
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
 }
 
+// long_deck: two 31 m passes, 62 m of track, the longest shipped map (seed 1
+// measured 100 % tracked, ATE 0.485 % of the path, last pass scale -0.004 %).
+TEST(VisualOdometry, TracksTheLongDeckWithinAPercentOfItsPath) {
+  const testing::VoAccuracy a = testing::CheckVoAccuracy("long_deck", 1, 0.98, 0.01);
+  std::printf(
+      "long_deck: %.1f %% tracked, ATE %.3f m (%.3f %% of %.1f m), last pass scale %+.3f %%\n",
+      100 * a.score.tracked_fraction, a.score.ate_rmse_m, 100 * a.score.ate_rmse_m / a.score.path_m,
+      a.score.path_m, a.last_vs_first_pct);
+}
+
 // A return pass over the same deck matches the points of the first pass
 // (one map, one scale), rather than building a second map beside it.
 TEST(VisualOdometry, ReturnPassReusesTheFirstPassesPoints) {

@@ -3,11 +3,18 @@
 // after a Sim(3) alignment, and the straight passes (frames moving along the
 // deck's x) for per-pass scale and map reuse.
 
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "core/geometry/alignment.h"
 #include "core/io/tum.h"
 #include "core/vo/visual_odometry.h"
+#include "core/vo/vo_dataset.h"
+#include "tests/sim/dataset/simulated.h"
 
 namespace trisense::core::testing {
 
@@ -60,6 +67,38 @@ inline VoScore Score(const VoResult& r, const std::vector<StampedPose>& truth) {
     if (pa.size() >= 5) s.pass_scale.push_back(AlignUmeyama(pa, pb, true).scale);
   }
   return s;
+}
+
+// The shipped `scenario` at `seed`, simulated, tracked by the VO with its
+// defaults on one thread and scored: expects at least `min_tracked` of the
+// frames tracked, an ATE of at most `max_ate_fraction` of the path, and the
+// last pass's scale within 2 % of the first's. The simulation is removed.
+struct VoAccuracy {
+  VoScore score;
+  double last_vs_first_pct = 0.0;  // the last pass's scale against the first's
+  int keyframes = 0;
+  double frames_per_s = 0.0;
+};
+inline VoAccuracy CheckVoAccuracy(const std::string& scenario, int seed, double min_tracked,
+                                  double max_ate_fraction) {
+  cv::setNumThreads(1);
+  const std::string tag = scenario + "_" + std::to_string(seed);
+  const auto run = sim::SimulateOnce(scenario, tag, 0, {{"seed", std::to_string(seed)}});
+  VoAccuracy a;
+  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  EXPECT_TRUE(r.ok()) << r.status().message();
+  if (!r.ok()) return a;
+  a.score = Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
+  const VoScore& s = a.score;
+  a.last_vs_first_pct =
+      s.pass_scale.size() > 1 ? 100 * (s.pass_scale.back() / s.pass_scale.front() - 1) : 0.0;
+  a.keyframes = r->stats.keyframes;
+  a.frames_per_s = r->stats.frames / r->stats.wall_s;
+  EXPECT_GE(s.tracked_fraction, min_tracked) << scenario << " seed " << seed;
+  EXPECT_LE(s.ate_rmse_m, max_ate_fraction * s.path_m) << scenario << " seed " << seed;
+  EXPECT_LT(std::abs(a.last_vs_first_pct), 2.0) << scenario << " seed " << seed;
+  sim::RemoveSimulated(tag);
+  return a;
 }
 
 }  // namespace trisense::core::testing
