@@ -128,15 +128,17 @@ class PenalisedProblem {
 
   // One solve at the weights (alpha, beta; beta unused when G is measured),
   // its report, and the track written back.
-  ContinuationStep Solve(double alpha, double beta) {
-    f_loss_.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
+  ContinuationStep Solve(double alpha, double beta, double function_tolerance) {
+    ceres::LossFunction* robust = o_.f_huber > 0.0 ? new ceres::HuberLoss(o_.f_huber) : nullptr;
+    f_loss_.Reset(new ceres::ScaledLoss(robust, alpha, ceres::TAKE_OWNERSHIP),
                   ceres::TAKE_OWNERSHIP);
     if (!measured_)
       g_loss_.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
                     ceres::TAKE_OWNERSHIP);
     ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(), &problem_, &summary);
+    ceres::Solve(SolverOptions(function_tolerance), &problem_, &summary);
     ContinuationStep step;
+    step.function_tolerance = function_tolerance;
     step.alpha = alpha;
     step.beta = measured_ ? 0.0 : beta;
     step.iterations = static_cast<int>(summary.iterations.size());
@@ -280,7 +282,7 @@ class PenalisedProblem {
     }
   }
 
-  ceres::Solver::Options SolverOptions() {
+  ceres::Solver::Options SolverOptions(double function_tolerance) {
     ceres::Solver::Options so;
     // Eliminate only the map points (their residuals are all 2-dimensional
     // reprojections of one pose and one point, Ceres's fast Schur case);
@@ -302,7 +304,7 @@ class PenalisedProblem {
     so.linear_solver_ordering = ordering;
     so.linear_solver_type = ceres::SPARSE_SCHUR;
     so.max_num_iterations = o_.iterations;
-    so.function_tolerance = o_.function_tolerance;
+    so.function_tolerance = function_tolerance;
     so.trust_region_strategy_type = o_.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
@@ -352,9 +354,15 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
   PenalisedProblem problem(pr, o);
   double alpha = o.alpha0, beta = o.beta0;
   double last_g = problem.MaxG();
+  // Until the association settles, the next re-sync moves the optimum of a
+  // step anyway: such a step is solved to the looser tolerance (an inexact
+  // subproblem, as in Nocedal & Wright's algorithm 17.4), and the run ends
+  // only on a step solved to the tight one.
+  const double loose = std::max(o.function_tolerance, o.function_tolerance_unsettled);
+  bool tight = loose == o.function_tolerance || o.max_resync_rounds == 0;
   for (int step_index = 1;; ++step_index) {
     const auto start = std::chrono::steady_clock::now();
-    ContinuationStep step = problem.Solve(alpha, beta);
+    ContinuationStep step = problem.Solve(alpha, beta, tight ? o.function_tolerance : loose);
     bool settled = true;
     if (step_index <= o.max_resync_rounds) {
       step.max_scan_change = problem.ReSync();
@@ -364,7 +372,8 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     steps.push_back(step);
     if (on_step) on_step(step);
     const bool g_done = problem.measured() || step.max_g < o.g_tolerance;
-    if ((g_done && settled) || step_index >= o.max_steps) break;
+    if ((g_done && settled && tight) || step_index >= o.max_steps) break;
+    tight = tight || settled || step_index >= o.max_resync_rounds;
     // Measured, G keeps its weights; held hard, its shifts and weight grow.
     if (!problem.measured() && o.multipliers) {
       problem.ShiftG();

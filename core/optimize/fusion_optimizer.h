@@ -27,7 +27,10 @@
 // same Ceres problem: the shape F holds moves with the solution instead of
 // pulling against G for a whole continuation. It stops when G is within its
 // tolerance and no frame's scan moved by more than `resync_tolerance_scans`
-// (or after `max_steps`). The first frame's pose is held fixed: it is the
+// (or after `max_steps`). Until the sync first settles, a step is solved to
+// `function_tolerance_unsettled` only (its optimum moves with the next
+// re-sync anyway); from then on to `function_tolerance`, and the run ends
+// on such a step. The first frame's pose is held fixed: it is the
 // world frame W (the remaining gauge once F and G fix the scale).
 //
 // A frame with fewer than `min_observations` reprojections in C (an import
@@ -130,8 +133,15 @@ struct PenalisedFusionOptions {
   // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
   // against 372) for the same e_tri (median 0.360 against 0.353 %).
   double function_tolerance = 1e-3;
+  // The same while the association still moves (the last re-sync moved a
+  // frame by resync_tolerance_scans or more): such a step's optimum moves
+  // with the next re-sync, so it need not be solved as tightly.
+  double function_tolerance_unsettled = 1e-2;
   bool dogleg = true;           // Powell's dogleg trust region (false: Levenberg-Marquardt)
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
+  // F's loss: Huber at this relative increment error (0: the plain square).
+  // A slip is an impulse in one increment, an outlier to the track's shape.
+  double f_huber = 0.0;
   // The between-frame term, for frames with fewer reprojections than this.
   int min_observations = 20;
   double relative_sigma_rad = 0.002;       // rotation, 1 sigma (0.11 degrees)
@@ -172,11 +182,21 @@ struct PenalisedFusionOptions {
     v({"function_tolerance", "", "a step has converged when the cost changes by less (relative)",
        1e-16, 1},
       o.function_tolerance);
+    v({"function_tolerance_unsettled", "",
+       "the same for a step while the association still moves (the last re-sync moved a frame "
+       "by resync_tolerance_scans or more); the last step is solved to function_tolerance",
+       1e-16, 1},
+      o.function_tolerance_unsettled);
     v({"dogleg", "",
        "Powell's dogleg trust region: a rejected step shrinks it without a new factorisation "
        "(false: Levenberg-Marquardt)"},
       o.dogleg);
     v({"pattern_weight", "", "weight of the plate-size distances", 0.0, 1e14}, o.pattern_weight);
+    v({"f_huber", "",
+       "F's Huber loss at this relative increment error, so that a slip does not bend the track "
+       "(0: the plain square)",
+       0.0, 10.0},
+      o.f_huber);
     v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
        10000},
       o.min_observations);
@@ -201,6 +221,7 @@ struct ContinuationStep {
   double kappa = 1.0;
   double max_scan_change = -1.0;  // the re-sync after the step: largest scan moved (-1: none)
   double seconds = 0.0;
+  double function_tolerance = 0.0;  // the solve's (tight, or loose while unsettled)
   std::string termination;
 
   // Ended where it started while G, held hard, still asks for more: the

@@ -9,6 +9,13 @@
 
 namespace trisense::core {
 
+namespace {
+
+// Keyframes (free and fixed) up to which the reduced system is solved dense.
+constexpr size_t kDenseSchurMaxKeyframes = 64;
+
+}  // namespace
+
 BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const std::set<int>& free,
                                      const BundleAdjustmentOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -59,7 +66,11 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
     }
   }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  // A local window's reduced camera system is a few hundred unknowns: a dense
+  // Cholesky of it costs less than the sparse one's set-up. The whole map's
+  // (global BA) is banded and large: sparse.
+  so.linear_solver_type =
+      poses.size() <= kDenseSchurMaxKeyframes ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
   so.num_threads = 1;
   so.minimizer_progress_to_stdout = false;

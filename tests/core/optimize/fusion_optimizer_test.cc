@@ -226,6 +226,44 @@ TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta)
   for (const ContinuationStep& step : steps) EXPECT_FALSE(step.Stalled(options.g_tolerance));
 }
 
+// While the re-sync still moves the frames, a step is solved to the loose
+// tolerance; from the first step after the sync settles on, to the tight
+// one, and the run ends on a tight step. Each solve converges by its own.
+TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly) {
+  Survey s = MakeSurvey(1.0);
+  CameraTrack track = s.start;
+  PenalisedFusionProblem problem = ProblemOf(s, track);
+  std::vector<Vector3d> g;
+  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+  s.sync = SyncFrames(s.tssms, g, 390.0);  // 3-4 % short: the first re-syncs move it
+  PenalisedFusionOptions options;
+  options.function_tolerance_unsettled = 1e-2;
+  const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
+  ASSERT_GE(steps.size(), 2u);
+  EXPECT_EQ(steps.front().function_tolerance, options.function_tolerance_unsettled);
+  bool settled = false;
+  for (const ContinuationStep& step : steps) {
+    EXPECT_EQ(step.function_tolerance, settled ? options.function_tolerance
+                                               : options.function_tolerance_unsettled);
+    EXPECT_EQ(step.termination, "CONVERGENCE");
+    settled = settled || step.max_scan_change < options.resync_tolerance_scans;
+  }
+  EXPECT_EQ(steps.back().function_tolerance, options.function_tolerance);
+  EXPECT_LT(steps.back().max_scan_change, options.resync_tolerance_scans);
+  EXPECT_LT(WorstCentreError(track, s.truth), options.g_tolerance * SurveyLength(s));
+
+  // One tolerance for all: every step is solved to it.
+  Survey again = MakeSurvey(1.0);
+  CameraTrack track_again = again.start;
+  PenalisedFusionProblem problem_again = ProblemOf(again, track_again);
+  g.clear();
+  for (const Rigid3d& p : track_again.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+  again.sync = SyncFrames(again.tssms, g, 390.0);
+  options.function_tolerance_unsettled = options.function_tolerance;
+  for (const ContinuationStep& step : SolvePenalisedFusion(problem_again, options))
+    EXPECT_EQ(step.function_tolerance, options.function_tolerance);
+}
+
 // A solve that ends at its initial cost with G above its tolerance stalled
 // (fusion.json says so and warns); one that met the tolerance did not.
 TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
