@@ -129,8 +129,7 @@ class PenalisedProblem {
   // One solve at the weights (alpha, beta; beta unused when G is measured),
   // its report, and the track written back.
   ContinuationStep Solve(double alpha, double beta, double function_tolerance) {
-    ceres::LossFunction* robust = o_.f_huber > 0.0 ? new ceres::HuberLoss(o_.f_huber) : nullptr;
-    f_loss_.Reset(new ceres::ScaledLoss(robust, alpha, ceres::TAKE_OWNERSHIP),
+    f_loss_.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
                   ceres::TAKE_OWNERSHIP);
     if (!measured_)
       g_loss_.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),

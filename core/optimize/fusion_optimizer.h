@@ -139,9 +139,6 @@ struct PenalisedFusionOptions {
   double function_tolerance_unsettled = 1e-2;
   bool dogleg = true;           // Powell's dogleg trust region (false: Levenberg-Marquardt)
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
-  // F's loss: Huber at this relative increment error (0: the plain square).
-  // A slip is an impulse in one increment, an outlier to the track's shape.
-  double f_huber = 0.0;
   // The between-frame term, for frames with fewer reprojections than this.
   int min_observations = 20;
   double relative_sigma_rad = 0.002;       // rotation, 1 sigma (0.11 degrees)
@@ -192,11 +189,6 @@ struct PenalisedFusionOptions {
        "(false: Levenberg-Marquardt)"},
       o.dogleg);
     v({"pattern_weight", "", "weight of the plate-size distances", 0.0, 1e14}, o.pattern_weight);
-    v({"f_huber", "",
-       "F's Huber loss at this relative increment error, so that a slip does not bend the track "
-       "(0: the plain square)",
-       0.0, 10.0},
-      o.f_huber);
     v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
        10000},
       o.min_observations);
