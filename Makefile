@@ -3,7 +3,7 @@
 #                bridge deck end to end and prints the Table-I-style result
 #   make check   the same set-up, then the test suite through ctest, the unit
 #                tests again under AddressSanitizer + UBSan, and each libFuzzer
-#                target for FUZZ_SECONDS
+#                target for FUZZ_SECONDS (JOBS of them at once)
 # Both are idempotent. `make check-all` also runs the tests labelled slow.
 
 JOBS ?= $(shell nproc)
@@ -38,7 +38,7 @@ check: build
 	@ctest --preset asan -j $(JOBS)
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz -j $(JOBS)
-	@tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
+	@tests/fuzz/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(JOBS)
 
 check-all: build
 	@ctest --preset release -j $(JOBS)
