@@ -133,8 +133,8 @@ struct PenalisedFusionOptions {
   // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
   // against 372) for the same e_tri (median 0.360 against 0.353 %).
   double function_tolerance = 1e-3;
-  // The same while the association still moves (the last re-sync moved a
-  // frame by resync_tolerance_scans or more): such a step's optimum moves
+  // The same for the steps before the sync first settles (until a re-sync
+  // moves no frame by resync_tolerance_scans): such a step's optimum moves
   // with the next re-sync, so it need not be solved as tightly.
   double function_tolerance_unsettled = 1e-2;
   bool dogleg = true;           // Powell's dogleg trust region (false: Levenberg-Marquardt)
@@ -180,8 +180,8 @@ struct PenalisedFusionOptions {
        1e-16, 1},
       o.function_tolerance);
     v({"function_tolerance_unsettled", "",
-       "the same for a step while the association still moves (the last re-sync moved a frame "
-       "by resync_tolerance_scans or more); the last step is solved to function_tolerance",
+       "the same for the steps before the sync first settles (a re-sync moves no frame by "
+       "resync_tolerance_scans); those after, the last among them, use function_tolerance",
        1e-16, 1},
       o.function_tolerance_unsettled);
     v({"dogleg", "",
