@@ -117,6 +117,21 @@ TEST(Run, FusedOutputs) {
   EXPECT_GT(stages_s, 0.5 * f["wall_s"].get<double>());
   EXPECT_LE(f["stages"]["optimize"]["wall_s"].get<double>(),
             f["stages"]["vo"]["wall_s"].get<double>());
+  // Eq. (10) converged: every solve in Ceres' CONVERGENCE, none stalled, G
+  // within its tolerance, the sync settled, and the last solve to the tight
+  // tolerance (fusion.optimize.function_tolerance's default).
+  const json& optimize = f["stages"]["optimize"];
+  EXPECT_EQ(optimize["stalled_solves"], 0);
+  EXPECT_TRUE(optimize["g_converged"].get<bool>());
+  EXPECT_TRUE(optimize["resync_converged"].get<bool>());
+  double last_tolerance = 0.0;
+  for (const json& round : optimize["rounds"]) {
+    for (const json& solve : round["solves"]) {
+      EXPECT_EQ(solve["termination"], "CONVERGENCE") << solve.dump();
+      last_tolerance = solve["function_tolerance"].get<double>();
+    }
+  }
+  EXPECT_EQ(last_tolerance, 1e-3);
 }
 
 TEST(Run, TheGlobalScaleVariantIsTheAblationsAlone) {
