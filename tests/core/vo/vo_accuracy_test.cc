@@ -1,6 +1,8 @@
-// The VO accuracy of issue 4 over seeds (slow): straight_line and
-// paper_bridge on five seeds each; prints the table. long_deck's is checked
-// in CI (core/vo/visual_odometry, VisualOdometry.TracksTheLongDeck...).
+// The VO accuracy of issue 4 over seeds (slow): straight_line on seeds 1-5
+// and paper_bridge on 2-6; prints the table. Each seed's bounds (tracked,
+// ATE, pass scale) are asserted by CheckVoAccuracy. CI checks the same
+// bounds on straight_line, paper_bridge seed 1 and long_deck
+// (core/vo/visual_odometry).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -25,7 +27,7 @@ TEST(VoAccuracy, StraightLineAndPaperBridgeOverFiveSeeds) {
       "keyframes | VO fps |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (int seed = 1; seed <= 5; ++seed) Check("straight_line", seed, 0.99, 0.005);
-  for (int seed = 1; seed <= 5; ++seed) Check("paper_bridge", seed, 0.99, 0.005);
+  for (int seed = 2; seed <= 6; ++seed) Check("paper_bridge", seed, 0.99, 0.005);
 }
 
 }  // namespace
