@@ -170,6 +170,7 @@ json StepJson(const ContinuationStep& st, bool stalled) {
   return {{"alpha", st.alpha},
           {"beta", st.beta},
           {"iterations", st.iterations},
+          {"rejected_steps", st.rejected_steps},
           {"function_tolerance", st.function_tolerance},
           {"relative_terms", st.relative_terms},
           {"initial_cost", st.initial_cost},

@@ -141,6 +141,10 @@ class PenalisedProblem {
     step.alpha = alpha;
     step.beta = measured_ ? 0.0 : beta;
     step.iterations = static_cast<int>(summary.iterations.size());
+    // Iteration 0 is the start; a candidate that ends the solve on the
+    // function tolerance is not listed.
+    for (size_t i = 1; i < summary.iterations.size(); ++i)
+      step.rejected_steps += !summary.iterations[i].step_is_successful;
     step.relative_terms = relative_terms_;
     step.initial_cost = summary.initial_cost;
     step.final_cost = summary.final_cost;

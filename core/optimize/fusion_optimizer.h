@@ -110,7 +110,11 @@ struct PenalisedFusionOptions {
   double alpha0 = 1e2;     // first weight of F (it grows by sqrt(growth) per step: F stays soft)
   double alpha_max = 1e5;  // last weight of F
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
-  double growth = 100.0;   // factor per continuation step
+  // Factor per continuation step. Smaller steps start each solve nearer its
+  // optimum: on paper_bridge (20 seeds, resync_tolerance_scans 2) 10 took
+  // 719 iterations against 100's 775, for the same e_tri (median 0.491
+  // against 0.496 %).
+  double growth = 10.0;
   double beta_max = 1e8;   // last weight of G
   // With the plate size the camera measures metres and kappa is free: G is
   // then one more measurement, each distance weighed by its noise (1 /
@@ -126,7 +130,12 @@ struct PenalisedFusionOptions {
   double g_progress = 0.25;    // with multipliers, beta grows when max |r_G| fell less than this
   int max_steps = 12;          // continuation steps at most
   int max_resync_rounds = 12;  // re-sync after each of the first this many steps (0: never)
-  double resync_tolerance_scans = 0.5;  // settled when no frame's scan moves more
+  // Settled when no frame's scan moves more. Each re-sync recomputes every
+  // frame's reading as the track's length from the first TSSM, so the frames
+  // far from it swing by a scan or so from step to step; 2 scans (5 mm at
+  // 390 scans/m) ended every paper_bridge trial of 20 settled, 0.5 only 19,
+  // with 775 iterations against 956 and the same e_tri.
+  double resync_tolerance_scans = 2.0;
   int iterations = 60;                  // trust-region iterations per step at most
   // A step has converged when the cost changes by less (relative). On
   // paper_bridge the cost ends near 1600, so 1e-3 stops at a change of
@@ -207,6 +216,7 @@ struct ContinuationStep {
   int relative_terms = 0;          // between-frame terms in the problem
   double alpha = 0.0, beta = 0.0;  // beta 0: G weighed by its noise (measured_g)
   int iterations = 0;
+  int rejected_steps = 0;  // candidate steps the trust region turned down
   double initial_cost = 0.0, final_cost = 0.0;
   double max_g = 0.0;  // largest |r_G| after the step
   double rms_f = 0.0;  // rms r_F after the step
@@ -216,10 +226,14 @@ struct ContinuationStep {
   double function_tolerance = 0.0;  // the solve's (tight, or loose while unsettled)
   std::string termination;
 
-  // Ended where it started while G, held hard, still asks for more: the
-  // schedule stalled.
+  // Ended where it started, after the trust region turned its steps down,
+  // while G, held hard, still asks for more: the schedule stalled. A solve
+  // whose first candidate changes the cost by less than its function
+  // tolerance ends where it started too (Ceres does not take that step), but
+  // its cost has converged: no step was turned down.
   bool Stalled(double g_tolerance) const {
-    return beta > 0.0 && final_cost >= initial_cost && max_g > g_tolerance;
+    return beta > 0.0 && final_cost >= initial_cost && rejected_steps > 0 &&
+           max_g > g_tolerance;
   }
 };
 

@@ -186,15 +186,19 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
 
 // The defaults: G by the method of multipliers, the sync re-derived from the
 // track after every step (it starts from the shrunk track's, 3-4 % short).
-// The same answer as the plain continuation, with G met at a beta no larger
-// than its, and the sync settled on the encoder's.
+// G is met at a beta no larger than the plain penalty's from the same start
+// with the same re-syncs, and the sync settles on the encoder's.
 TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta) {
   Survey plain_survey = MakeSurvey(1.0);
   CameraTrack plain_track = plain_survey.start;
   PenalisedFusionProblem plain = ProblemOf(plain_survey, plain_track);
+  {
+    std::vector<Vector3d> g0;
+    for (const Rigid3d& p : plain_track.cam_from_world) g0.push_back(p.Inverse() * kOriginInCam);
+    plain_survey.sync = SyncFrames(plain_survey.tssms, g0, 390.0);
+  }
   PenalisedFusionOptions plain_options;
   plain_options.multipliers = false;
-  plain_options.max_resync_rounds = 0;
   const std::vector<ContinuationStep> plain_steps = SolvePenalisedFusion(plain, plain_options);
 
   Survey s = MakeSurvey(1.0);
@@ -264,6 +268,30 @@ TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly)
     EXPECT_EQ(step.function_tolerance, options.function_tolerance);
 }
 
+// Ceres ends a solve on the function tolerance before it takes the candidate
+// that met it: with a loose tolerance a step can end where it started without
+// any step turned down. That is convergence, not a stall.
+TEST(SolvePenalisedFusion, AFirstCandidateWithinTheToleranceIsNoStall) {
+  Survey s = MakeSurvey(1.0);
+  CameraTrack track = s.start;
+  PenalisedFusionProblem problem = ProblemOf(s, track);
+  std::vector<Vector3d> g;
+  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+  s.sync = SyncFrames(s.tssms, g, 390.0);
+  PenalisedFusionOptions options;
+  options.function_tolerance_unsettled = 0.9;
+  int unmoved = 0;
+  for (const ContinuationStep& step : SolvePenalisedFusion(problem, options)) {
+    EXPECT_EQ(step.termination, "CONVERGENCE");
+    // Unmoved while G, held hard, is still above its tolerance.
+    if (step.final_cost < step.initial_cost || step.max_g <= options.g_tolerance) continue;
+    ++unmoved;
+    EXPECT_EQ(step.rejected_steps, 0);
+    EXPECT_FALSE(step.Stalled(options.g_tolerance));
+  }
+  EXPECT_GT(unmoved, 0);
+}
+
 // A solve that ends at its initial cost with G above its tolerance stalled
 // (fusion.json says so and warns); one that met the tolerance did not.
 TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
@@ -271,7 +299,12 @@ TEST(SolvePenalisedFusion, AStepWithoutProgressWhileGIsOffIsAStall) {
   step.beta = 1e6;
   step.initial_cost = step.final_cost = 5.0;
   step.max_g = 0.12;
+  step.rejected_steps = 3;
   EXPECT_TRUE(step.Stalled(1e-3));
+  // No step turned down: the first candidate was within the function tolerance.
+  step.rejected_steps = 0;
+  EXPECT_FALSE(step.Stalled(1e-3));
+  step.rejected_steps = 3;
   step.max_g = 5e-4;
   EXPECT_FALSE(step.Stalled(1e-3));
   step.max_g = 0.12;
