@@ -117,6 +117,14 @@ Survey MakeSurvey(double encoder_scale) {
   return s;
 }
 
+// The sync the shrunk start track gives (3-4 % short of the encoder's), as
+// the fusion's first sync is: the re-syncs have to move it.
+void SyncFromStart(Survey& s) {
+  std::vector<Vector3d> g;
+  for (const Rigid3d& p : s.start.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+  s.sync = SyncFrames(s.tssms, g, 390.0);
+}
+
 PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
   PenalisedFusionProblem p;
   p.track = &track;
@@ -192,11 +200,7 @@ TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta)
   Survey plain_survey = MakeSurvey(1.0);
   CameraTrack plain_track = plain_survey.start;
   PenalisedFusionProblem plain = ProblemOf(plain_survey, plain_track);
-  {
-    std::vector<Vector3d> g0;
-    for (const Rigid3d& p : plain_track.cam_from_world) g0.push_back(p.Inverse() * kOriginInCam);
-    plain_survey.sync = SyncFrames(plain_survey.tssms, g0, 390.0);
-  }
+  SyncFromStart(plain_survey);
   PenalisedFusionOptions plain_options;
   plain_options.multipliers = false;
   const std::vector<ContinuationStep> plain_steps = SolvePenalisedFusion(plain, plain_options);
@@ -205,9 +209,7 @@ TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta)
   CameraTrack track = s.start;
   PenalisedFusionProblem problem = ProblemOf(s, track);
   const FrameSync encoder = s.sync;
-  std::vector<Vector3d> g;
-  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
-  s.sync = SyncFrames(s.tssms, g, 390.0);
+  SyncFromStart(s);
   int calls = 0;
   const PenalisedFusionOptions options;
   const std::vector<ContinuationStep> steps =
@@ -237,9 +239,7 @@ TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly)
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
   PenalisedFusionProblem problem = ProblemOf(s, track);
-  std::vector<Vector3d> g;
-  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
-  s.sync = SyncFrames(s.tssms, g, 390.0);  // 3-4 % short: the first re-syncs move it
+  SyncFromStart(s);  // 3-4 % short: the first re-syncs move it
   PenalisedFusionOptions options;
   options.function_tolerance_unsettled = 1e-2;
   const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
@@ -260,9 +260,7 @@ TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly)
   Survey again = MakeSurvey(1.0);
   CameraTrack track_again = again.start;
   PenalisedFusionProblem problem_again = ProblemOf(again, track_again);
-  g.clear();
-  for (const Rigid3d& p : track_again.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
-  again.sync = SyncFrames(again.tssms, g, 390.0);
+  SyncFromStart(again);
   options.function_tolerance_unsettled = options.function_tolerance;
   for (const ContinuationStep& step : SolvePenalisedFusion(problem_again, options))
     EXPECT_EQ(step.function_tolerance, options.function_tolerance);
@@ -275,9 +273,7 @@ TEST(SolvePenalisedFusion, AFirstCandidateWithinTheToleranceIsNoStall) {
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
   PenalisedFusionProblem problem = ProblemOf(s, track);
-  std::vector<Vector3d> g;
-  for (const Rigid3d& p : track.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
-  s.sync = SyncFrames(s.tssms, g, 390.0);
+  SyncFromStart(s);
   PenalisedFusionOptions options;
   options.function_tolerance_unsettled = 0.9;
   int unmoved = 0;
