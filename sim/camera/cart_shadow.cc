@@ -28,8 +28,7 @@ CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck
   step_ = Eigen::Vector2f(away.dot(forward_), away.dot(left)) *
           static_cast<float>(std::cos(elevation) / std::sin(elevation));
   for (int i = 0; i < 2; ++i) inv_step_[i] = std::abs(step_[i]) < 1e-9f ? 0.0f : 1.0f / step_[i];
-  min_x_ = min_y_ = kInf;
-  max_x_ = max_y_ = -kInf;
+  constexpr float kMarginM = 1e-3f;
   for (Box& b : boxes_) {
     b.shadow_min_x = b.shadow_min_y = kInf;
     b.shadow_max_x = b.shadow_max_y = -kInf;
@@ -39,30 +38,27 @@ CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck
       b.shadow_min_y = std::min(b.shadow_min_y, b.min_y + z * step_.y());
       b.shadow_max_y = std::max(b.shadow_max_y, b.max_y + z * step_.y());
     }
-    min_x_ = std::min(min_x_, b.shadow_min_x);
-    max_x_ = std::max(max_x_, b.shadow_max_x);
-    min_y_ = std::min(min_y_, b.shadow_min_y);
-    max_y_ = std::max(max_y_, b.shadow_max_y);
-  }
-  deck_min_x_ = deck_min_y_ = kInf;
-  deck_max_x_ = deck_max_y_ = -kInf;
-  for (float px : {min_x_, max_x_}) {
-    for (float py : {min_y_, max_y_}) {
-      const Eigen::Vector2f p = origin_ + px * forward_ + py * left;
-      deck_min_x_ = std::min(deck_min_x_, p.x());
-      deck_max_x_ = std::max(deck_max_x_, p.x());
-      deck_min_y_ = std::min(deck_min_y_, p.y());
-      deck_max_y_ = std::max(deck_max_y_, p.y());
+    b.deck_min_x = b.deck_min_y = kInf;
+    b.deck_max_x = b.deck_max_y = -kInf;
+    for (float px : {b.shadow_min_x, b.shadow_max_x}) {
+      for (float py : {b.shadow_min_y, b.shadow_max_y}) {
+        const Eigen::Vector2f p = origin_ + px * forward_ + py * left;
+        b.deck_min_x = std::min(b.deck_min_x, p.x() - kMarginM);
+        b.deck_max_x = std::max(b.deck_max_x, p.x() + kMarginM);
+        b.deck_min_y = std::min(b.deck_min_y, p.y() - kMarginM);
+        b.deck_max_y = std::max(b.deck_max_y, p.y() + kMarginM);
+      }
     }
   }
 }
 
-bool CartShadow::Contains(float x, float y) const {
+bool CartShadow::Contains(float x, float y, unsigned casters) const {
   const Eigen::Vector2f d(x - origin_.x(), y - origin_.y());
   const float px = d.dot(forward_);
   const float py = forward_.x() * d.y() - forward_.y() * d.x();
-  if (px < min_x_ || px > max_x_ || py < min_y_ || py > max_y_) return false;
-  for (const Box& b : boxes_) {
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    if ((casters >> i & 1u) == 0) continue;
+    const Box& b = boxes_[i];
     if (px < b.shadow_min_x || px > b.shadow_max_x || py < b.shadow_min_y ||
         py > b.shadow_max_y)
       continue;

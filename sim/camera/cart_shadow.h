@@ -30,27 +30,37 @@ class CartShadow {
   // The shadow for a camera at `deck_from_cam` (deck frame D, z up).
   CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam);
 
-  // Whether the deck point (x, y) lies in the shadow.
-  bool Contains(float x, float y) const;
-  // Whether the shadow may reach into the deck box [min_x, max_x] x [min_y, max_y]
-  // (false: no point of it is in the shadow).
-  bool Overlaps(float min_x, float max_x, float min_y, float max_y) const {
-    return min_x <= deck_max_x_ && max_x >= deck_min_x_ && min_y <= deck_max_y_ &&
-           max_y >= deck_min_y_;
+  // The casters whose shadow may reach into the deck box [min_x, max_x] x
+  // [min_y, max_y], one bit each (0: no point of the box is in the shadow).
+  unsigned Reaching(float min_x, float max_x, float min_y, float max_y) const {
+    unsigned casters = 0;
+    for (size_t i = 0; i < boxes_.size(); ++i) {
+      const Box& b = boxes_[i];
+      casters |= static_cast<unsigned>(min_x <= b.deck_max_x && max_x >= b.deck_min_x &&
+                                       min_y <= b.deck_max_y && max_y >= b.deck_min_y)
+                 << i;
+    }
+    return casters;
   }
+  // Whether the deck point (x, y) lies in the shadow of the casters in
+  // `casters` (from Reaching for a box that holds the point: the others'
+  // shadows do not reach it).
+  bool Contains(float x, float y, unsigned casters = kAllCasters) const;
+
+  static constexpr unsigned kAllCasters = 0xFu;
 
  private:
   struct Box {
     float min_x, max_x, min_y, max_y, min_z, max_z;
     float shadow_min_x = 0, shadow_max_x = 0, shadow_min_y = 0, shadow_max_y = 0;  // its shadow's bounds
+    // ... in the deck frame, grown by a millimetre against rounding
+    float deck_min_x = 0, deck_max_x = 0, deck_min_y = 0, deck_max_y = 0;
   };
   std::array<Box, 4> boxes_;
   Eigen::Vector2f origin_;   // the cart frame's origin in D
   Eigen::Vector2f forward_;  // its x axis in D
   Eigen::Vector2f step_;     // the shadow's shift per metre of caster height, cart frame
   Eigen::Vector2f inv_step_;  // 1 / step_ (0 where a component is 0)
-  float min_x_, max_x_, min_y_, max_y_;  // the whole shadow's bounds in the cart frame
-  float deck_min_x_, deck_max_x_, deck_min_y_, deck_max_y_;  // ... and in the deck frame
 };
 
 }  // namespace trisense::sim

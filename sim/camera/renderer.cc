@@ -47,7 +47,7 @@ struct RowBuffers {
   std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
-  float min_x = 0, max_x = 0, min_y = 0, max_y = 0;  // the hits' bounds on the deck
+  std::vector<unsigned> casters;  // LightRow's, per exposure pose
   void Resize(size_t n) {
     x.resize(n);
     y.resize(n);
@@ -74,8 +74,7 @@ inline size_t FirstPose(int u, int v, size_t poses) {
 }
 inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
-// Each sample's surface, plate and hit point on the deck (z = 0), and the
-// row's bounds.
+// Each sample's surface, plate and hit point on the deck (z = 0).
 __attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, RowBuffers& row) {
   // Local pointers: a store through the uint8 `kind` may alias anything, so
   // the vectors' own pointers would be reloaded after each one.
@@ -83,8 +82,6 @@ __attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeS
   float* const y = row.y.data();
   std::uint8_t* const kinds = row.kind.data();
   std::int16_t* const plate_of = row.plate.data();
-  float min_x = std::numeric_limits<float>::infinity(), max_x = -min_x;
-  float min_y = min_x, max_y = -min_x;
   for (size_t k = 0; k < hits.size(); ++k) {
     const RTCRayHit& h = hits[k];
     int plate = -1;
@@ -95,17 +92,7 @@ __attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeS
     const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
     x[k] = h.ray.org_x + t * h.ray.dir_x;
     y[k] = h.ray.org_y + t * h.ray.dir_y;
-    if (kind != Surface::kNone) {
-      min_x = std::min(min_x, x[k]);
-      max_x = std::max(max_x, x[k]);
-      min_y = std::min(min_y, y[k]);
-      max_y = std::max(max_y, y[k]);
-    }
   }
-  row.min_x = min_x;
-  row.max_x = max_x;
-  row.min_y = min_y;
-  row.max_y = max_y;
 }
 
 // The sun on one frame: the cart's shadow at each exposure pose and the
@@ -132,9 +119,33 @@ struct FrameLight {
   Eigen::Vector3f sun;              // towards the sun, deck frame
 };
 
+// Pixels per stretch of a row whose bounds on the deck pick the casters to
+// test: a few centimetres of deck, so most stretches have none.
+constexpr int kStretchPixels = 8;
+
+// The bounds of the hits among n samples on the deck.
+struct DeckBounds {
+  float min_x, max_x, min_y, max_y;
+};
+__attribute__((target_clones("avx2", "default"))) DeckBounds BoundsOf(
+    const float* __restrict x, const float* __restrict y, const std::uint8_t* __restrict kinds,
+    size_t n) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  DeckBounds b{kInf, -kInf, kInf, -kInf};
+  for (size_t k = 0; k < n; ++k) {
+    const bool hit = kinds[k] != static_cast<std::uint8_t>(Surface::kNone);
+    b.min_x = std::min(b.min_x, hit ? x[k] : kInf);
+    b.max_x = std::max(b.max_x, hit ? x[k] : -kInf);
+    b.min_y = std::min(b.min_y, hit ? y[k] : kInf);
+    b.max_y = std::max(b.max_y, hit ? y[k] : -kInf);
+  }
+  return b;
+}
+
 // The cart's shadow takes its share of each sample's light (its grey too);
-// the sun glints off the plates' paint where it is not shadowed.
-__attribute__((target_clones("avx2", "default"))) void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
+// the sun glints off the plates' paint where it is not shadowed. A sample is
+// tested only against the casters whose shadow reaches its stretch of the row.
+void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
               RowBuffers& row) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
@@ -142,22 +153,43 @@ __attribute__((target_clones("avx2", "default"))) void LightRow(const FrameLight
   float* const light = row.light.data();
   float* const glint = row.glare.data();
   const std::uint8_t* const kinds = row.kind.data();
-  bool row_shaded = false;
-  for (const CartShadow& shadow : sun.shadows)
-    row_shaded = row_shaded || shadow.Overlaps(row.min_x, row.max_x, row.min_y, row.max_y);
   const size_t poses = std::max<size_t>(sun.shadows.size(), 1);
+  std::vector<unsigned>& casters = row.casters;  // per exposure pose
+  casters.assign(poses, 0u);
   const int width = static_cast<int>(hits.size()) / samples;
   size_t k = 0;
-  for (int u = 0; u < width; ++u) {
-    size_t pose = FirstPose(u, v, poses);
-    for (int i = 0; i < samples; ++i, ++k, pose = NextPose(pose, poses)) {
-      const auto kind = static_cast<Surface>(kinds[k]);
-      const bool shaded =
-          row_shaded && kind != Surface::kNone && sun.shadows[pose].Contains(x[k], y[k]);
-      light[k] = shaded ? sun.shadow_light : 1.0f;
-      grey[k] *= light[k];
+  for (int u0 = 0; u0 < width; u0 += kStretchPixels) {
+    const int u1 = std::min(width, u0 + kStretchPixels);
+    bool shaded_stretch = false;
+    if (!sun.shadows.empty()) {
+      const size_t n = static_cast<size_t>(u1 - u0) * samples;
+      const DeckBounds b = BoundsOf(x + k, y + k, kinds + k, n);
+      for (size_t p = 0; p < sun.shadows.size(); ++p) {
+        casters[p] = sun.shadows[p].Reaching(b.min_x, b.max_x, b.min_y, b.max_y);
+        shaded_stretch = shaded_stretch || casters[p] != 0;
+      }
+    }
+    const size_t end = static_cast<size_t>(u1) * samples;
+    if (!shaded_stretch) {
+      std::fill(light + k, light + end, 1.0f);
+    } else {
+      for (int u = u0; u < u1; ++u) {
+        size_t pose = FirstPose(u, v, poses);
+        for (int i = 0; i < samples; ++i, pose = NextPose(pose, poses)) {
+          const size_t s = static_cast<size_t>(u) * samples + i;
+          const bool shaded = kinds[s] != static_cast<std::uint8_t>(Surface::kNone) &&
+                              casters[pose] != 0 &&
+                              sun.shadows[pose].Contains(x[s], y[s], casters[pose]);
+          light[s] = shaded ? sun.shadow_light : 1.0f;
+          grey[s] *= light[s];
+        }
+      }
+    }
+    // The glint where the sun reaches (a shadowed sample's light is below 1).
+    for (; k < end; ++k) {
       glint[k] = 0.0f;
-      if (kind == Surface::kPlateTop && sun.glare > 0.0f && !shaded) {
+      if (kinds[k] == static_cast<std::uint8_t>(Surface::kPlateTop) && sun.glare > 0.0f &&
+          light[k] == 1.0f) {
         const RTCRayHit& h = hits[k];
         const float cosine =
             h.ray.dir_x * sun.sun.x() + h.ray.dir_y * sun.sun.y() - h.ray.dir_z * sun.sun.z();
