@@ -24,11 +24,19 @@ class SrgbTable {
   SrgbTable() {
     for (int i = 0; i <= kSize; ++i) table_[i] = LinearToSrgb(static_cast<float>(i) / kSize);
   }
+  // `linear` below 5e5 (its table position must fit an int). Written with
+  // the integer position clamped and no float clamp before the conversion,
+  // so that loops over it vectorise (GCC keeps a branch otherwise).
   float operator()(float linear) const {
-    const float f = std::clamp(linear, 0.0f, 1.0f) * kSize;
-    const int i = std::min(static_cast<int>(f), kSize - 1);
+    const float f0 = linear * kSize;
+    int i = static_cast<int>(f0);
+    i = i < 0 ? 0 : i;
+    i = i < kSize - 1 ? i : kSize - 1;
+    float f = f0 < 0.0f ? 0.0f : f0;  // f0 clamped to [0, kSize]
+    f = kSize < f ? static_cast<float>(kSize) : f;
     const float a = f - static_cast<float>(i);
-    return table_[i] + a * (table_[i + 1] - table_[i]);
+    const float* const t = table_.data();
+    return t[i] + a * (t[i + 1] - t[i]);
   }
 
  private:
@@ -48,6 +56,8 @@ struct RowBuffers {
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
   std::vector<unsigned> casters;  // LightRow's, per exposure pose
+  std::vector<float> rgb;         // each pixel's light, summed over its samples
+  std::vector<std::int32_t> noise_index;  // ExposeRow's, per pixel and channel
   void Resize(size_t n) {
     x.resize(n);
     y.resize(n);
@@ -207,10 +217,10 @@ struct Sensor {
   float sigma;  // noise, DN
 };
 
-// Row v of the image from its samples: averaged in linear light, to sRGB,
-// plus the sensor's noise.
-__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world, const RowBuffers& row, bool lit, int v, int samples,
-              const Sensor& sensor, core::ImageRgb8& image) {
+// Each pixel's light from its samples, summed in linear light (`rgb`, three
+// floats a pixel).
+__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world, const RowBuffers& row, bool lit, int samples,
+              float* __restrict rgb) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
   const float* const grey = row.grey.data();
@@ -220,9 +230,8 @@ __attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& wor
   const std::int16_t* const plate_of = row.plate.data();
   const auto& plates = world.plates();
   const Rgb side = world.PlateSideAlbedo();
-  const SrgbTable& srgb = Srgb();
-  const NormalTable& normal = NormalTable::Get();
-  for (int u = 0; u < image.width; ++u) {
+  const int width = static_cast<int>(row.kind.size()) / samples;
+  for (int u = 0; u < width; ++u) {
     // Deck samples add up as grey and take the concrete tint once.
     const size_t first = static_cast<size_t>(u) * samples;
     float deck_grey = 0.0f;
@@ -251,22 +260,50 @@ __attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& wor
         acc[2] += share * side.b;
       }
     }
-    acc[0] += deck_grey * kConcreteTint.r;
-    acc[1] += deck_grey * kConcreteTint.g;
-    acc[2] += deck_grey * kConcreteTint.b;
-    std::uint8_t* out = image.Pixel(u, v);
-    const size_t pixel = static_cast<size_t>(v) * image.width + u;
-    const float exposure =
-        sensor.falloff.empty() ? sensor.inv_samples : sensor.inv_samples * sensor.falloff[pixel];
+    float* const out = &rgb[3 * static_cast<size_t>(u)];
+    out[0] = acc[0] + deck_grey * kConcreteTint.r;
+    out[1] = acc[1] + deck_grey * kConcreteTint.g;
+    out[2] = acc[2] + deck_grey * kConcreteTint.b;
+  }
+}
+
+// Linear light (`linear`, scaled to the sensor's full well) to digital
+// numbers: sRGB plus the sensor's noise (`sigma` DN times the table's
+// deviate `noise_index`), rounded and clamped. Branch-free over restrict
+// pointers, so it vectorises.
+__attribute__((target_clones("avx2", "default"))) void ToDigitalNumbers(
+    const float* __restrict linear, const std::int32_t* __restrict noise_index, int n, float sigma,
+    std::uint8_t* __restrict out) {
+  const SrgbTable& srgb = Srgb();
+  const float* const normal = NormalTable::Get().data();
+  for (int i = 0; i < n; ++i) {
+    // Rounded, then clamped to [0, 255] as an integer: the same bytes as
+    // clamping the value first.
+    int dn = static_cast<int>(srgb(linear[i]) + sigma * normal[noise_index[i]] + 0.5f);
+    dn = dn < 0 ? 0 : dn;
+    out[i] = static_cast<std::uint8_t>(dn < 255 ? dn : 255);
+  }
+}
+
+// Row v of the image from its pixels' light (`rgb`, summed over their
+// samples; scaled in place): the exposure and the noise's hash pixel by
+// pixel, then the conversion value by value.
+__attribute__((target_clones("avx2", "default"))) void ExposeRow(
+    float* __restrict rgb, std::int32_t* __restrict noise_index, int v, const Sensor& sensor,
+    core::ImageRgb8& image) {
+  const size_t first = static_cast<size_t>(v) * image.width;
+  const float* const falloff = sensor.falloff.empty() ? nullptr : sensor.falloff.data() + first;
+  for (int u = 0; u < image.width; ++u) {
+    const float exposure = falloff == nullptr ? sensor.inv_samples : sensor.inv_samples * falloff[u];
     // One keyed hash per pixel gives the noise of all three channels.
-    const std::uint64_t bits = Mix64(sensor.noise_key ^ static_cast<std::uint64_t>(pixel));
+    const std::uint64_t bits = Mix64(sensor.noise_key ^ static_cast<std::uint64_t>(first + u));
     for (int ch = 0; ch < 3; ++ch) {
-      float value = srgb(acc[ch] * exposure);
-      if (sensor.sigma > 0.0f) value += sensor.sigma * normal[bits >> (12 * ch)];
-      value = std::clamp(value, 0.0f, 255.0f);
-      out[ch] = static_cast<std::uint8_t>(value + 0.5f);
+      rgb[3 * u + ch] *= exposure;
+      noise_index[3 * u + ch] =
+          static_cast<std::int32_t>((bits >> (NormalTable::kBits * ch)) & (NormalTable::kSize - 1));
     }
   }
+  ToDigitalNumbers(rgb, noise_index, 3 * image.width, sensor.sigma, image.Pixel(0, v));
 }
 
 }  // namespace
@@ -379,11 +416,14 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
   ForEachRow(exposure, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
     thread_local RowBuffers row;
     row.Resize(hits.size());
+    row.rgb.resize(3 * static_cast<size_t>(camera_.width));
+    row.noise_index.resize(row.rgb.size());
     ClassifyRow(scene_, hits, row);
     world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()), samples,
                                 row.grey.data());
     if (lit) LightRow(sun, hits, v, samples, row);
-    ShadeRow(world_, row, lit, v, samples, sensor, image);
+    ShadeRow(world_, row, lit, samples, row.rgb.data());
+    ExposeRow(row.rgb.data(), row.noise_index.data(), v, sensor, image);
   });
   return image;
 }

@@ -28,6 +28,8 @@ class NormalTable {
   }
   // A deviate from the low kBits of `bits`.
   float operator[](std::uint64_t bits) const { return table_[bits & (kSize - 1)]; }
+  // The kSize deviates, for loops that index them directly.
+  const float* data() const { return table_.data(); }
 
   static const NormalTable& Get() {
     static const NormalTable table;
