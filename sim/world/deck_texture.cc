@@ -75,6 +75,9 @@ constexpr float kWetDarkening = 0.45f;
 constexpr float kWetEdge = 0.03f;  // soft border, in noise units
 // Linear grey of a patch's fresh mortar.
 constexpr float kPatchGrey = 0.40f;
+// Half widths of a joint and of a patch's saw-cut seam.
+constexpr float kJointHalfM = 0.006f;
+constexpr float kSeamM = 0.004f;
 
 inline float WetNoise(float x, float y, std::uint32_t key) {
   return 0.7f * ValueNoise(x, y, kWetInvCell, key) +
@@ -216,9 +219,10 @@ float DeckTexture::GreyLevel(float x, float y) const {
   return g;
 }
 
-// Joints and cracks: rare features, tested against the batch's bounding box
-// first. The approach slabs beyond the deck ends look like the deck; the end
-// joints mark the boundary.
+// Joints, patches and cracks: rare features, found for the batch's bounding
+// box first, then for each stretch of kStretch points, so that a point is
+// tested only against the features near its stretch. The approach slabs
+// beyond the deck ends look like the deck; the end joints mark the boundary.
 void DeckTexture::Details(const float* x, const float* y, int n, float* grey) const {
   // Bounding box from every 8th point and the last, grown by 5 cm: a batch is
   // a row of neighbouring samples a few millimetres apart.
@@ -230,51 +234,87 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
     max_y = std::max(max_y, y[i]);
   }
   constexpr float kMarginM = 0.05f;
-  min_x -= kMarginM;
-  min_y -= kMarginM;
-  max_x += kMarginM;
-  max_y += kMarginM;
+  const Features row =
+      Near(Box{min_x - kMarginM, max_x + kMarginM, min_y - kMarginM, max_y + kMarginM});
+  if (row.empty()) return;
+  // A stretch's box is exact, grown by a centimetre against rounding.
+  constexpr int kStretch = 32;
+  constexpr float kStretchMarginM = 0.01f;
+  for (int i0 = 0; i0 < n; i0 += kStretch) {
+    const int i1 = std::min(n, i0 + kStretch);
+    Box box{x[i0], x[i0], y[i0], y[i0]};
+    for (int i = i0 + 1; i < i1; ++i) {
+      box.min_x = std::min(box.min_x, x[i]);
+      box.max_x = std::max(box.max_x, x[i]);
+      box.min_y = std::min(box.min_y, y[i]);
+      box.max_y = std::max(box.max_y, y[i]);
+    }
+    box = {box.min_x - kStretchMarginM, box.max_x + kStretchMarginM, box.min_y - kStretchMarginM,
+           box.max_y + kStretchMarginM};
+    const Features near = Near(box, row);
+    if (!near.empty()) ApplyDetails(near, x + i0, y + i0, i1 - i0, grey + i0);
+  }
+}
+
+bool DeckTexture::JointNear(const Box& box) const {
+  const float spacing = static_cast<float>(deck_.texture.joint_spacing_m);
+  const float length = static_cast<float>(deck_.length_m);
+  bool near = box.min_x < kJointHalfM || box.max_x > length - kJointHalfM;
+  if (spacing > 0.0f) {
+    const float first = std::ceil((box.min_x - kJointHalfM) / spacing) * spacing;
+    near = near || first <= box.max_x + kJointHalfM;
+  }
+  return near;
+}
+
+bool DeckTexture::Reaches(const Patch& p, const Box& box) {
+  return p.max_x + kSeamM >= box.min_x && p.min_x - kSeamM <= box.max_x &&
+         p.max_y + kSeamM >= box.min_y && p.min_y - kSeamM <= box.max_y;
+}
+
+DeckTexture::Features DeckTexture::Near(const Box& box) const {
+  Features near;
+  near.joint = JointNear(box);
+  for (const Crack& c : cracks_) {
+    if (near.n_cracks < Features::kMax && Reaches(c, box)) near.cracks[near.n_cracks++] = &c;
+  }
+  for (const Patch& p : patches_) {
+    if (near.n_patches < Features::kMax && Reaches(p, box)) near.patches[near.n_patches++] = &p;
+  }
+  return near;
+}
+
+DeckTexture::Features DeckTexture::Near(const Box& box, const Features& among) const {
+  Features near;
+  near.joint = among.joint && JointNear(box);
+  for (int k = 0; k < among.n_cracks; ++k) {
+    if (Reaches(*among.cracks[k], box)) near.cracks[near.n_cracks++] = among.cracks[k];
+  }
+  for (int k = 0; k < among.n_patches; ++k) {
+    if (Reaches(*among.patches[k], box)) near.patches[near.n_patches++] = among.patches[k];
+  }
+  return near;
+}
+
+void DeckTexture::ApplyDetails(const Features& near, const float* x, const float* y, int n,
+                               float* grey) const {
   const float length = static_cast<float>(deck_.length_m);
   const float half_w = static_cast<float>(0.5 * deck_.width_m);
-  const float joint_half = 0.006f;
   const float spacing = static_cast<float>(deck_.texture.joint_spacing_m);
-  bool may_joint = min_x < joint_half || max_x > length - joint_half;
-  if (spacing > 0.0f) {
-    const float first = std::ceil((min_x - joint_half) / spacing) * spacing;
-    may_joint = may_joint || first <= max_x + joint_half;
-  }
-  constexpr int kMaxNear = 64;
-  const Crack* near[kMaxNear];
-  int n_near = 0;
-  for (const Crack& c : cracks_) {
-    if (n_near < kMaxNear && c.max_x >= min_x && c.min_x <= max_x && c.max_y >= min_y &&
-        c.min_y <= max_y) {
-      near[n_near++] = &c;
-    }
-  }
-  const Patch* patches[kMaxNear];
-  int n_patches = 0;
-  constexpr float kSeamM = 0.004f;
-  for (const Patch& p : patches_) {
-    if (n_patches < kMaxNear && p.max_x + kSeamM >= min_x && p.min_x - kSeamM <= max_x &&
-        p.max_y + kSeamM >= min_y && p.min_y - kSeamM <= max_y)
-      patches[n_patches++] = &p;
-  }
-  if (!may_joint && n_near == 0 && n_patches == 0) return;
   for (int i = 0; i < n; ++i) {
     float g = grey[i];
     const bool on_deck = x[i] >= 0.0f && x[i] <= length && std::abs(y[i]) <= half_w;
-    if (may_joint) {
-      bool in_joint = std::abs(x[i]) < joint_half || std::abs(x[i] - length) < joint_half;
+    if (near.joint) {
+      bool in_joint = std::abs(x[i]) < kJointHalfM || std::abs(x[i] - length) < kJointHalfM;
       if (spacing > 0.0f && on_deck) {
         const float r = std::fmod(x[i], spacing);
-        in_joint = in_joint || r < joint_half || spacing - r < joint_half;
+        in_joint = in_joint || r < kJointHalfM || spacing - r < kJointHalfM;
       }
       if (in_joint) g *= 0.6f;
     }
-    for (int k = 0; k < n_patches; ++k) {
+    for (int k = 0; k < near.n_patches; ++k) {
+      const Patch* p = near.patches[k];
       // A patch: fresh mortar, lighter and flatter, behind a saw-cut seam.
-      const Patch* p = patches[k];
       const float inside = std::min({x[i] - p->min_x, p->max_x - x[i], y[i] - p->min_y,
                                      p->max_y - y[i]});
       if (inside > kSeamM) {
@@ -283,8 +323,8 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
         g *= 0.55f;
       }
     }
-    for (int k = 0; k < n_near; ++k) {
-      const Crack* c = near[k];
+    for (int k = 0; k < near.n_cracks; ++k) {
+      const Crack* c = near.cracks[k];
       if (x[i] < c->min_x || x[i] > c->max_x || y[i] < c->min_y || y[i] > c->max_y) continue;
       const float dx = c->bx - c->ax;
       const float dy = c->by - c->ay;

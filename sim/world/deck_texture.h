@@ -42,9 +42,35 @@ class DeckTexture {
   struct Patch {
     float min_x, min_y, max_x, max_y;
   };
+  struct Box {
+    float min_x, max_x, min_y, max_y;
+  };
+  // The joints, cracks and patches that may reach a box (at most kMax of each).
+  struct Features {
+    static constexpr int kMax = 64;
+    bool joint = false;
+    int n_cracks = 0, n_patches = 0;
+    const Crack* cracks[kMax];
+    const Patch* patches[kMax];
+    bool empty() const { return !joint && n_cracks == 0 && n_patches == 0; }
+  };
   void Finish(const float* x, const float* gx, const float* gy, int n, int group,
               float* grey) const;
   void Details(const float* x, const float* y, int n, float* grey) const;
+  bool JointNear(const Box& box) const;
+  static bool Reaches(const Crack& c, const Box& box) {
+    return c.max_x >= box.min_x && c.min_x <= box.max_x && c.max_y >= box.min_y &&
+           c.min_y <= box.max_y;
+  }
+  // A patch with its seam.
+  static bool Reaches(const Patch& p, const Box& box);
+  // The deck's features near `box`; those of `among` near it.
+  Features Near(const Box& box) const;
+  Features Near(const Box& box, const Features& among) const;
+  // Darkens the n points by the features in `near` (the joints, the patches'
+  // seams and mortar, the cracks).
+  void ApplyDetails(const Features& near, const float* x, const float* y, int n,
+                    float* grey) const;
 
   DeckConfig deck_;
   float fine_gain_ = 1.0f;  // contrast of the aggregate and grit
