@@ -229,6 +229,23 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
   PaintMasks out;
   const auto& c = catalogue.top_colors_rgb;
   const double red_chroma = o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
+  out.red = cv::Mat(bgr.size(), CV_8U);
+  cv::Mat& red = out.red;
+  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
+  int n_red = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int b = row[x][0], g = row[x][1], r = row[x][2];
+      const bool is_red = r - std::max(g, b) >= red_chroma;
+      n_red += is_red;
+      red.at<std::uint8_t>(y, x) = is_red ? 255 : 0;
+      red_floor.at<float>(y, x) = is_red ? static_cast<float>(std::min(g, b)) : 0.0f;
+    }
+  }
+  // A red cell needs a kernel's area of red (below): in most frames there
+  // is no plate and so no red at all, and the rest would find none.
+  if (n_red < kernel.rows * kernel.cols) return {};
   // The frame's median brightness, from its histogram.
   std::array<int, 256> histogram{};
   for (int y = 0; y < bgr.rows; ++y) {
@@ -241,18 +258,6 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
     if (2 * seen >= static_cast<long>(bgr.total())) break;
   }
   const double black_level = o.black_level_share * median;
-  out.red = cv::Mat(bgr.size(), CV_8U);
-  cv::Mat& red = out.red;
-  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
-  for (int y = 0; y < bgr.rows; ++y) {
-    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < bgr.cols; ++x) {
-      const int b = row[x][0], g = row[x][1], r = row[x][2];
-      const bool is_red = r - std::max(g, b) >= red_chroma;
-      red.at<std::uint8_t>(y, x) = is_red ? 255 : 0;
-      red_floor.at<float>(y, x) = is_red ? static_cast<float>(std::min(g, b)) : 0.0f;
-    }
-  }
   // Black has no colour of its own, and the concrete's dark stones are as
   // dark as a worn black: the plates' black is the dark pixels within about
   // a checker cell of their red (every black cell borders a red one). The
