@@ -10,35 +10,21 @@ namespace trisense::core {
 void Features::BuildGrid(int width, int height) {
   cols_ = static_cast<int>(std::ceil(width / kCellPx));
   rows_ = static_cast<int>(std::ceil(height / kCellPx));
-  cells_.assign(static_cast<size_t>(cols_) * rows_, {});
+  std::vector<int> cell_of(keypoints.size());
+  cell_start_.assign(static_cast<size_t>(cols_) * rows_ + 1, 0);
   for (size_t i = 0; i < keypoints.size(); ++i) {
     const int cx = std::clamp(static_cast<int>(keypoints[i].pt.x / kCellPx), 0, cols_ - 1);
     const int cy = std::clamp(static_cast<int>(keypoints[i].pt.y / kCellPx), 0, rows_ - 1);
-    cells_[static_cast<size_t>(cy) * cols_ + cx].push_back(static_cast<int>(i));
+    cell_of[i] = cy * cols_ + cx;
+    ++cell_start_[cell_of[i] + 1];
   }
-}
-
-std::vector<int> Features::InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
-                                    int max_level) const {
-  std::vector<int> out;
-  const int x0 = std::max(0, static_cast<int>(std::floor((pixel.x() - radius_px) / kCellPx)));
-  const int x1 =
-      std::min(cols_ - 1, static_cast<int>(std::floor((pixel.x() + radius_px) / kCellPx)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((pixel.y() - radius_px) / kCellPx)));
-  const int y1 =
-      std::min(rows_ - 1, static_cast<int>(std::floor((pixel.y() + radius_px) / kCellPx)));
-  const double r2 = radius_px * radius_px;
-  for (int cy = y0; cy <= y1; ++cy) {
-    for (int cx = x0; cx <= x1; ++cx) {
-      for (int i : cells_[static_cast<size_t>(cy) * cols_ + cx]) {
-        const cv::KeyPoint& kp = keypoints[i];
-        if (kp.octave < min_level || kp.octave > max_level) continue;
-        const double dx = kp.pt.x - pixel.x(), dy = kp.pt.y - pixel.y();
-        if (dx * dx + dy * dy <= r2) out.push_back(i);
-      }
-    }
+  for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  grid_.resize(keypoints.size());
+  std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    const cv::KeyPoint& kp = keypoints[i];
+    grid_[next[cell_of[i]]++] = {kp.pt.x, kp.pt.y, kp.octave, static_cast<int>(i)};
   }
-  return out;
 }
 
 int DescriptorDistance(const std::uint8_t* a, const std::uint8_t* b) {

@@ -3,6 +3,8 @@
 // and the map see the whole view, not its most textured corner), with their
 // undistorted normalised coordinates and a grid index for radius searches.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -68,15 +70,48 @@ struct Features {
   // Pixel standard deviation of keypoint i's position (grows with its pyramid level).
   double SigmaPx(size_t i) const { return level_sigma_[keypoints[i].octave]; }
   std::vector<double> level_sigma_;  // scale_factor^level
-  // Keypoints within `radius_px` of `pixel` on pyramid levels [min_level, max_level].
-  std::vector<int> InRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
-                            int max_level) const;
+  // Calls visit(i) for each keypoint i within `radius_px` of `pixel` on
+  // pyramid levels [min_level, max_level], grid cell by grid cell (in each,
+  // by index).
+  template <typename Visit>
+  void ForEachInRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
+                       int max_level, Visit&& visit) const {
+    const int x0 = std::max(0, static_cast<int>(std::floor((pixel.x() - radius_px) / kCellPx)));
+    const int x1 =
+        std::min(cols_ - 1, static_cast<int>(std::floor((pixel.x() + radius_px) / kCellPx)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((pixel.y() - radius_px) / kCellPx)));
+    const int y1 =
+        std::min(rows_ - 1, static_cast<int>(std::floor((pixel.y() + radius_px) / kCellPx)));
+    if (x0 > x1) return;
+    const double r2 = radius_px * radius_px;
+    for (int cy = y0; cy <= y1; ++cy) {
+      // A row's cells x0..x1 are one run of the grid's entries.
+      const size_t row = static_cast<size_t>(cy) * cols_;
+      for (int e = cell_start_[row + x0]; e < cell_start_[row + x1 + 1]; ++e) {
+        const GridEntry& g = grid_[e];
+        if (g.octave < min_level || g.octave > max_level) continue;
+        const double dx = g.x - pixel.x(), dy = g.y - pixel.y();
+        if (dx * dx + dy * dy <= r2) visit(g.index);
+      }
+    }
+  }
 
   // Radius-search grid, built by Extract.
   void BuildGrid(int width, int height);
   static constexpr double kCellPx = 16.0;
   int cols_ = 0, rows_ = 0;
-  std::vector<std::vector<int>> cells_;
+
+ private:
+  // The keypoints by grid cell (row-major), each cell's by index: cell c's
+  // are grid_[cell_start_[c] .. cell_start_[c + 1]), with what the search
+  // reads of them side by side.
+  struct GridEntry {
+    float x, y;
+    int octave;
+    int index;
+  };
+  std::vector<int> cell_start_;
+  std::vector<GridEntry> grid_;
 };
 
 Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,

@@ -58,14 +58,14 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
       const Eigen::Vector3d line = e * ray;  // epipolar line in b's normalised plane
       const double line_norm = std::hypot(line.x(), line.y());
       NearestTwo nearest;
-      for (int j : b.features.InRadius(mid, radius, level - 1, level + 1)) {
-        if (b_used[j]) continue;
+      b.features.ForEachInRadius(mid, radius, level - 1, level + 1, [&](int j) {
+        if (b_used[j]) return;
         const Eigen::Vector2d& nb2 = b.features.normalized[j];
         const double dist_px =
             std::abs(line.dot(Eigen::Vector3d(nb2.x(), nb2.y(), 1.0))) / line_norm * camera.fx;
-        if (dist_px > 2.0 * b.features.SigmaPx(j)) continue;
+        if (dist_px > 2.0 * b.features.SigmaPx(j)) return;
         nearest.Offer(DescriptorDistance(a.features.Descriptor(i), b.features.Descriptor(j)), j);
-      }
+      });
       if (!nearest.Accept(kMaxTriangulationDistance, 0.9)) continue;
       const int best_j = nearest.index;
       const std::vector<ViewRay> views = {{a.cam_from_world, na},

@@ -26,10 +26,10 @@ std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector
     const double radius = o.radius_px * std::pow(features.scale_factor, level);
     const std::uint8_t* desc = map.Descriptor(id);
     NearestTwo nearest;
-    for (int kp : features.InRadius(*px, radius, level - 1, level + 1)) {
-      if (o.skip_keypoints && (*o.skip_keypoints)[kp]) continue;
-      nearest.Offer(DescriptorDistance(desc, features.Descriptor(kp)), kp);
-    }
+    features.ForEachInRadius(*px, radius, level - 1, level + 1, [&](int kp) {
+      if (!o.skip_keypoints || !(*o.skip_keypoints)[kp])
+        nearest.Offer(DescriptorDistance(desc, features.Descriptor(kp)), kp);
+    });
     if (!nearest.Accept(o.max_distance, o.ratio)) continue;
     if (nearest.best < best_dist[nearest.index]) {
       best_dist[nearest.index] = nearest.best;

@@ -119,9 +119,9 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
   for (size_t i = 0; i < a.size(); ++i) {
     const cv::KeyPoint& kp = a.keypoints[i];
     NearestTwo nearest;
-    for (int j : b.InRadius({kp.pt.x, kp.pt.y}, radius, kp.octave - 1, kp.octave + 1)) {
+    b.ForEachInRadius({kp.pt.x, kp.pt.y}, radius, kp.octave - 1, kp.octave + 1, [&](int j) {
       nearest.Offer(DescriptorDistance(a.Descriptor(i), b.Descriptor(j)), j);
-    }
+    });
     if (!nearest.Accept(o.max_descriptor_distance, o.ratio)) continue;
     if (nearest.best < dist_of_b[nearest.index]) {
       dist_of_b[nearest.index] = nearest.best;
