@@ -208,6 +208,7 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
     r.plate_scale = PlateSizeScaleSigma(r.pattern_xyz, r.pattern_distances);
   }
   PenalisedFusionProblem problem = PenalisedProblemOf(r);
+  const GChiSquare g_start = GNoiseChiSquare(problem);
   json rounds = json::array();
   SolveTally tally;
   t0 = std::chrono::steady_clock::now();
@@ -233,6 +234,8 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
                           {"resync_converged", resync_converged},
                           {"g_converged", last.max_g < options.optimize.g_tolerance},
                           {"g_measured", r.g_measured},
+                          {"g_chi2_start", g_start.chi2},
+                          {"g_pairs", g_start.pairs},
                           {"rounds", rounds},
                           {"kappa", problem.kappa},
                           {"pattern_distances", r.pattern_distances.size()}};

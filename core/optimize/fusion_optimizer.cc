@@ -70,7 +70,31 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
   return r;
 }
 
+// The variance of G's relative residual for TSSMs dl apart on the encoder:
+// both TSSMs' edge localisation and the wheel's random walk between them.
+double GRelativeVariance(const PenalisedFusionProblem& pr, double dl) {
+  const double walk = pr.encoder_walk_sigma_m_per_sqrt_m;
+  return (2.0 * pr.edge_sigma_m * pr.edge_sigma_m + walk * walk * dl) / (dl * dl);
+}
+
 }  // namespace
+
+GChiSquare GNoiseChiSquare(const PenalisedFusionProblem& problem) {
+  const PoseBlocks blocks(*problem.track, problem.kappa);
+  const std::vector<Tssm>& tssms = *problem.tssms;
+  GChiSquare out;
+  for (size_t p = 1; p < tssms.size(); ++p) {
+    int first = 0, count = 0;
+    if (!Span(tssms[p - 1], tssms[p], blocks.frames(), &first, &count)) continue;
+    const double variance = GRelativeVariance(problem, tssms[p].l_m - tssms[p - 1].l_m);
+    if (!(variance > 0.0)) continue;
+    const double r =
+        GResidual(blocks, problem.gpr_origin_in_cam, tssms[p - 1], tssms[p], problem.kappa);
+    out.chi2 += r * r / variance;
+    ++out.pairs;
+  }
+  return out;
+}
 
 std::vector<double> GResiduals(const PenalisedFusionProblem& problem) {
   const PoseBlocks blocks(*problem.track, problem.kappa);
@@ -105,7 +129,8 @@ class PenalisedProblem {
         increment_(n_, 0.0) {
     const bool kappa_free =
         pr.use_plate_size && pr.pattern_distances && !pr.pattern_distances->empty();
-    measured_ = (kappa_free ? o.measured_g : o.measured_g_without_plate_size) &&
+    measured_ = (kappa_free ? o.measured_g
+                            : pr.encoder_walk_sigma_m_per_sqrt_m > o.measured_g_walk_sigma) &&
                 (pr.edge_sigma_m > 0.0 || pr.encoder_walk_sigma_m_per_sqrt_m > 0.0);
     if (pr.g_shift.size() != pr.tssms->size()) pr.g_shift.assign(pr.tssms->size(), 0.0);
     AddReprojections();
@@ -258,10 +283,8 @@ class PenalisedProblem {
       const double dl = tssms[p].l_m - tssms[p - 1].l_m;
       ceres::LossFunction* loss = &g_loss_;
       if (measured_) {
-        const double walk = pr_.encoder_walk_sigma_m_per_sqrt_m;
-        const double variance = 2.0 * pr_.edge_sigma_m * pr_.edge_sigma_m + walk * walk * dl;
-        g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(nullptr, dl * dl / variance,
-                                                                ceres::TAKE_OWNERSHIP));
+        g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(
+            nullptr, 1.0 / GRelativeVariance(pr_, dl), ceres::TAKE_OWNERSHIP));
         loss = g_noise_.back().get();
       }
       problem_.AddResidualBlock(

@@ -48,7 +48,8 @@
 // is (`measured_g`): residual p by 1 / sigma_p^2, sigma_p^2 = (2 e^2 + w^2
 // dl_p) / dl_p^2 with e a TSSM's edge sigma and w the wheel's random walk
 // (m / sqrt(m), rig.yaml), no continuation and no multipliers on it; the
-// steps re-sync until the association settles.
+// steps re-sync until the association settles. Without the plate size G is
+// weighed so too when w is above `measured_g_walk_sigma` (a slipping wheel).
 
 #include <functional>
 #include <string>
@@ -121,9 +122,15 @@ struct PenalisedFusionOptions {
   // sigma^2 of the relative residual), not a constraint that would force the
   // slips between two TSSMs into the track.
   bool measured_g = true;
-  // Without the plate size too (the encoder is then the only metre: its
-  // noise against the reprojections' hold on the track's shape).
-  bool measured_g_without_plate_size = false;
+  // Without the plate size the encoder is the only metre. While its walk is
+  // small G is held hard (the reprojections, many and correlated, would
+  // outweigh a G weighed by its noise); above this walk sigma (rig.yaml's,
+  // m / sqrt(m)) G is weighed by its noise, as a hard G would force the
+  // slips into the track. On 8 paper_bridge seeds from 6101 with the
+  // shipped slips scaled k times (walk 3.05 k^1.5 mm/sqrt(m)), median e_tri
+  // held hard / weighed: k = 2 (8.6 mm) 0.078 / 0.533 %; k = 3 (15.8 mm)
+  // 0.551 % with one failure / 0.111 %; k = 5 (34 mm) 1.72 / 0.63 %.
+  double measured_g_walk_sigma = 0.012;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
   bool multipliers = true;     // the method of multipliers on G (false: the plain penalty)
@@ -164,9 +171,11 @@ struct PenalisedFusionOptions {
        "with the plate size, weigh G by the encoder's noise (TSSM edges, rig.yaml walk sigma) "
        "instead of holding it hard"},
       o.measured_g);
-    v({"measured_g_without_plate_size", "",
-       "weigh G by the encoder's noise without the plate size too (kappa stays 1)"},
-      o.measured_g_without_plate_size);
+    v({"measured_g_walk_sigma", "m/sqrt(m)",
+       "without the plate size, weigh G by the encoder's noise (kappa stays 1) when rig.yaml's "
+       "walk sigma is above this; hold it hard below",
+       0.0, 1e3},
+      o.measured_g_walk_sigma);
     v({"growth", "", "factor per continuation step (beta; alpha by its square root)", 1.0001, 1e6},
       o.growth);
     v({"g_tolerance", "", "stop when every relative |r_G| is below this", 1e-9, 1}, o.g_tolerance);
@@ -247,5 +256,14 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& probl
 
 // The unweighted relative G residuals of the current poses (one per TSSM pair).
 std::vector<double> GResiduals(const PenalisedFusionProblem& problem);
+
+// How well the current poses agree with G within the encoder's noise: the
+// sum over the TSSM pairs of r_G,p^2 / sigma_p^2 (sigma_p as measured_g
+// weighs them), and the pairs summed (those with noise and frames between).
+struct GChiSquare {
+  double chi2 = 0.0;
+  int pairs = 0;
+};
+GChiSquare GNoiseChiSquare(const PenalisedFusionProblem& problem);
 
 }  // namespace trisense::core

@@ -361,6 +361,24 @@ TEST(SolvePenalisedFusion, WithThePlateSizeASlipStaysInTheEncoder) {
   EXPECT_LT(measured, hard / 3.0);
 }
 
+// Without the plate size G is held hard while the encoder's walk is small,
+// and weighed by its noise once the walk is above measured_g_walk_sigma.
+TEST(SolvePenalisedFusion, WithoutThePlateSizeANoisyEncoderIsWeighedNotHeld) {
+  const auto measured = [](double walk) {
+    Survey s = MakeSurvey(1.0);
+    CameraTrack track = s.start;
+    PenalisedFusionProblem problem = ProblemOf(s, track);
+    problem.edge_sigma_m = 0.001;
+    problem.encoder_walk_sigma_m_per_sqrt_m = walk;
+    const PenalisedFusionOptions options;
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
+    return steps.back().beta == 0.0;
+  };
+  const double threshold = PenalisedFusionOptions{}.measured_g_walk_sigma;
+  EXPECT_FALSE(measured(0.5 * threshold));
+  EXPECT_TRUE(measured(2.0 * threshold));
+}
+
 TEST(SolvePenalisedFusion, WithoutThePlateSizeAWrongEncoderScaleStays) {
   // The same encoder, no plate size: the map follows the encoder, 3 % long.
   Survey s = MakeSurvey(1.03);
