@@ -45,9 +45,9 @@ class CartShadow {
   // Whether the deck point (x, y) lies in the shadow of the casters in
   // `casters` (from Reaching for a box that holds the point: the others'
   // shadows do not reach it).
-  bool Contains(float x, float y, unsigned casters = kAllCasters) const;
+  bool Contains(float x, float y, unsigned casters) const;
 
-  static constexpr unsigned kAllCasters = 0xFu;
+  static constexpr unsigned kAllCasters = 0xFu;  // every caster's bit
 
  private:
   struct Box {

@@ -251,7 +251,9 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
     }
     box = {box.min_x - kStretchMarginM, box.max_x + kStretchMarginM, box.min_y - kStretchMarginM,
            box.max_y + kStretchMarginM};
-    const Features near = Near(box, row);
+    // A long batch may reach more features than a list holds: then each
+    // stretch looks among all of them.
+    const Features near = row.capped ? Near(box) : Near(box, row);
     if (!near.empty()) ApplyDetails(near, x + i0, y + i0, i1 - i0, grey + i0);
   }
 }
@@ -276,10 +278,20 @@ DeckTexture::Features DeckTexture::Near(const Box& box) const {
   Features near;
   near.joint = JointNear(box);
   for (const Crack& c : cracks_) {
-    if (near.n_cracks < Features::kMax && Reaches(c, box)) near.cracks[near.n_cracks++] = &c;
+    if (!Reaches(c, box)) continue;
+    if (near.n_cracks == Features::kMax) {
+      near.capped = true;
+      break;
+    }
+    near.cracks[near.n_cracks++] = &c;
   }
   for (const Patch& p : patches_) {
-    if (near.n_patches < Features::kMax && Reaches(p, box)) near.patches[near.n_patches++] = &p;
+    if (!Reaches(p, box)) continue;
+    if (near.n_patches == Features::kMax) {
+      near.capped = true;
+      break;
+    }
+    near.patches[near.n_patches++] = &p;
   }
   return near;
 }

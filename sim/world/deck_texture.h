@@ -45,10 +45,12 @@ class DeckTexture {
   struct Box {
     float min_x, max_x, min_y, max_y;
   };
-  // The joints, cracks and patches that may reach a box (at most kMax of each).
+  // The joints, cracks and patches that may reach a box (at most kMax of
+  // each; `capped`: some were left out).
   struct Features {
     static constexpr int kMax = 64;
     bool joint = false;
+    bool capped = false;
     int n_cracks = 0, n_patches = 0;
     const Crack* cracks[kMax];
     const Patch* patches[kMax];

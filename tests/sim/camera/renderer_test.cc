@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/io/image.h"
+#include "sim/camera/cart_shadow.h"
 #include "sim/dataset/simulate.h"
 #include "sim/trajectory/cart_motion.h"
 
@@ -253,6 +254,27 @@ TEST(CameraRenderer, TheCartShadowMovesWithTheCart) {
   EXPECT_GT(same, masks[0].size() * 99 / 100) << "the shadow stays in the image";
   std::sort(ratios.begin(), ratios.end());
   EXPECT_NEAR(ratios[ratios.size() / 2], 0.5, 0.02);
+}
+
+// The renderer tests a sample only against the casters whose shadow reaches
+// its stretch of the row: that filter never drops a shadowed point.
+TEST(CartShadow, ACasterWhoseShadowHoldsAPointReachesIt) {
+  LightingConfig lighting;
+  lighting.sun_elevation_deg = 40.0;
+  lighting.sun_azimuth_deg = 150.0;
+  lighting.cart_shadow = 0.6;
+  const CartShadow shadow(lighting, LookingDownAt(2.0, 0.3, 1.2));
+  int shadowed = 0;
+  for (double x = -1.0; x <= 5.0; x += 0.004) {
+    for (double y = -2.5; y <= 3.0; y += 0.004) {
+      const auto px = static_cast<float>(x), py = static_cast<float>(y);
+      const bool in = shadow.Contains(px, py, CartShadow::kAllCasters);
+      shadowed += in;
+      const unsigned reaching = shadow.Reaching(px, px, py, py);
+      ASSERT_EQ(in, reaching != 0 && shadow.Contains(px, py, reaching)) << x << ", " << y;
+    }
+  }
+  EXPECT_GT(shadowed, 10000) << "the test's deck holds the shadow";
 }
 
 // landmarks.glare: the sun's lobe off the paint brightens a plate's top seen

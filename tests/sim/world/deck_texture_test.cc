@@ -102,5 +102,37 @@ TEST(DeckTexture, WetSpotsAndPatchesCoverTheirShare) {
   EXPECT_LT(changed, n * 0.12);
 }
 
+// A batch finds the joints, patches and cracks near each of its stretches
+// (DeckTexture::Details): a long row gives every point what the point alone
+// gets, and the features do reach the rows.
+TEST(DeckTexture, ARowGetsTheDetailsItsPointsGetAlone) {
+  DeckConfig deck;
+  deck.length_m = 12.0;
+  deck.texture.crack_count = 60;
+  deck.texture.patch_count = 6;
+  deck.texture.joint_spacing_m = 1.5;
+  const DeckTexture detailed(deck, 9);
+  deck.texture.crack_count = 0;
+  deck.texture.patch_count = 0;
+  deck.texture.joint_spacing_m = 0.0;
+  const DeckTexture plain(deck, 9);
+  constexpr int kRow = 2560;
+  std::vector<float> x(kRow), y(kRow), grey(kRow);
+  int marked = 0;
+  for (float y0 = -1.7f; y0 < 1.7f; y0 += 0.013f) {
+    // A row across the deck ends, slanted like a row of an image.
+    for (int i = 0; i < kRow; ++i) {
+      x[i] = -0.3f + 0.005f * static_cast<float>(i);
+      y[i] = y0 + 0.0004f * static_cast<float>(i);
+    }
+    detailed.GreyLevels(x.data(), y.data(), kRow, 1, grey.data());
+    for (int i = 0; i < kRow; ++i) {
+      ASSERT_EQ(grey[i], detailed.GreyLevel(x[i], y[i])) << x[i] << ", " << y[i];
+      marked += grey[i] != plain.GreyLevel(x[i], y[i]);
+    }
+  }
+  EXPECT_GT(marked, 2000) << "joints, patches and cracks on the rows";
+}
+
 }  // namespace
 }  // namespace trisense::sim
