@@ -117,14 +117,6 @@ Survey MakeSurvey(double encoder_scale) {
   return s;
 }
 
-// The sync the shrunk start track gives (3-4 % short of the encoder's), as
-// the fusion's first sync is: the re-syncs have to move it.
-void SyncFromStart(Survey& s) {
-  std::vector<Vector3d> g;
-  for (const Rigid3d& p : s.start.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
-  s.sync = SyncFrames(s.tssms, g, 390.0);
-}
-
 PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
   PenalisedFusionProblem p;
   p.track = &track;
@@ -137,6 +129,24 @@ PenalisedFusionProblem ProblemOf(Survey& s, CameraTrack& track) {
   p.fx = p.fy = 554.0;
   return p;
 }
+
+// Eq. (10) from the shrunk start track with the sync it gives (3-4 % short
+// of the encoder's, kept in `encoder`), as the fusion's first sync is: the
+// re-syncs have to move it. The problem points into the survey and the track.
+struct FromShortSync {
+  Survey s = MakeSurvey(1.0);
+  CameraTrack track = s.start;
+  PenalisedFusionProblem problem = ProblemOf(s, track);
+  FrameSync encoder = s.sync;
+
+  FromShortSync() {
+    std::vector<Vector3d> g;
+    for (const Rigid3d& p : s.start.cam_from_world) g.push_back(p.Inverse() * kOriginInCam);
+    s.sync = SyncFrames(s.tssms, g, 390.0);
+  }
+  FromShortSync(const FromShortSync&) = delete;
+  FromShortSync& operator=(const FromShortSync&) = delete;
+};
 
 // The plate size in eq. (10): the plates' pattern points and their spacing.
 void WithPlateSize(Survey& s, PenalisedFusionProblem* p) {
@@ -197,31 +207,27 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
 // G is met at a beta no larger than the plain penalty's from the same start
 // with the same re-syncs, and the sync settles on the encoder's.
 TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta) {
-  Survey plain_survey = MakeSurvey(1.0);
-  CameraTrack plain_track = plain_survey.start;
-  PenalisedFusionProblem plain = ProblemOf(plain_survey, plain_track);
-  SyncFromStart(plain_survey);
+  FromShortSync plain;
   PenalisedFusionOptions plain_options;
   plain_options.multipliers = false;
-  const std::vector<ContinuationStep> plain_steps = SolvePenalisedFusion(plain, plain_options);
+  const std::vector<ContinuationStep> plain_steps =
+      SolvePenalisedFusion(plain.problem, plain_options);
 
-  Survey s = MakeSurvey(1.0);
-  CameraTrack track = s.start;
-  PenalisedFusionProblem problem = ProblemOf(s, track);
-  const FrameSync encoder = s.sync;
-  SyncFromStart(s);
+  FromShortSync run;
+  const Survey& s = run.s;
   int calls = 0;
   const PenalisedFusionOptions options;
   const std::vector<ContinuationStep> steps =
-      SolvePenalisedFusion(problem, options, [&](const ContinuationStep&) { ++calls; });
-  const double after = WorstCentreError(track, s.truth);
+      SolvePenalisedFusion(run.problem, options, [&](const ContinuationStep&) { ++calls; });
+  const double after = WorstCentreError(run.track, s.truth);
   double sync_off = 0.0;
-  for (size_t k = 0; k < encoder.scan.size(); ++k)
-    sync_off = std::max(sync_off, std::abs(s.sync.scan[k] - encoder.scan[k]));
-  std::printf("multipliers: %zu steps, beta %.0e (plain: %zu steps, beta %.0e), worst centre "
-              "error %.3f mm, sync %.3f scans off the encoder's\n",
-              steps.size(), steps.back().beta, plain_steps.size(), plain_steps.back().beta,
-              1e3 * after, sync_off);
+  for (size_t k = 0; k < run.encoder.scan.size(); ++k)
+    sync_off = std::max(sync_off, std::abs(s.sync.scan[k] - run.encoder.scan[k]));
+  std::printf(
+      "multipliers: %zu steps, beta %.0e (plain: %zu steps, beta %.0e), worst centre "
+      "error %.3f mm, sync %.3f scans off the encoder's\n",
+      steps.size(), steps.back().beta, plain_steps.size(), plain_steps.back().beta, 1e3 * after,
+      sync_off);
   EXPECT_EQ(calls, static_cast<int>(steps.size()));
   EXPECT_LT(steps.back().max_g, options.g_tolerance);
   EXPECT_LT(after, options.g_tolerance * SurveyLength(s));
@@ -236,33 +242,27 @@ TEST(SolvePenalisedFusion, MultipliersAndReSyncReachTheSameTrackAtAModerateBeta)
 // tolerance; from the first step after the sync settles on, to the tight
 // one, and the run ends on a tight step. Each solve converges by its own.
 TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly) {
-  Survey s = MakeSurvey(1.0);
-  CameraTrack track = s.start;
-  PenalisedFusionProblem problem = ProblemOf(s, track);
-  SyncFromStart(s);  // 3-4 % short: the first re-syncs move it
+  FromShortSync run;  // 3-4 % short: the first re-syncs move it
   PenalisedFusionOptions options;
   options.function_tolerance_unsettled = 1e-2;
-  const std::vector<ContinuationStep> steps = SolvePenalisedFusion(problem, options);
+  const std::vector<ContinuationStep> steps = SolvePenalisedFusion(run.problem, options);
   ASSERT_GE(steps.size(), 2u);
   EXPECT_EQ(steps.front().function_tolerance, options.function_tolerance_unsettled);
   bool settled = false;
   for (const ContinuationStep& step : steps) {
-    EXPECT_EQ(step.function_tolerance, settled ? options.function_tolerance
-                                               : options.function_tolerance_unsettled);
+    EXPECT_EQ(step.function_tolerance,
+              settled ? options.function_tolerance : options.function_tolerance_unsettled);
     EXPECT_EQ(step.termination, "CONVERGENCE");
     settled = settled || step.max_scan_change < options.resync_tolerance_scans;
   }
   EXPECT_EQ(steps.back().function_tolerance, options.function_tolerance);
   EXPECT_LT(steps.back().max_scan_change, options.resync_tolerance_scans);
-  EXPECT_LT(WorstCentreError(track, s.truth), options.g_tolerance * SurveyLength(s));
+  EXPECT_LT(WorstCentreError(run.track, run.s.truth), options.g_tolerance * SurveyLength(run.s));
 
   // One tolerance for all: every step is solved to it.
-  Survey again = MakeSurvey(1.0);
-  CameraTrack track_again = again.start;
-  PenalisedFusionProblem problem_again = ProblemOf(again, track_again);
-  SyncFromStart(again);
+  FromShortSync again;
   options.function_tolerance_unsettled = options.function_tolerance;
-  for (const ContinuationStep& step : SolvePenalisedFusion(problem_again, options))
+  for (const ContinuationStep& step : SolvePenalisedFusion(again.problem, options))
     EXPECT_EQ(step.function_tolerance, options.function_tolerance);
 }
 
@@ -270,14 +270,11 @@ TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly)
 // that met it: with a loose tolerance a step can end where it started without
 // any step turned down. That is convergence, not a stall.
 TEST(SolvePenalisedFusion, AFirstCandidateWithinTheToleranceIsNoStall) {
-  Survey s = MakeSurvey(1.0);
-  CameraTrack track = s.start;
-  PenalisedFusionProblem problem = ProblemOf(s, track);
-  SyncFromStart(s);
+  FromShortSync run;
   PenalisedFusionOptions options;
   options.function_tolerance_unsettled = 0.9;
   int unmoved = 0;
-  for (const ContinuationStep& step : SolvePenalisedFusion(problem, options)) {
+  for (const ContinuationStep& step : SolvePenalisedFusion(run.problem, options)) {
     EXPECT_EQ(step.termination, "CONVERGENCE");
     // Unmoved while G, held hard, is still above its tolerance.
     if (step.final_cost < step.initial_cost || step.max_g <= options.g_tolerance) continue;
