@@ -48,6 +48,91 @@ const SrgbTable& Srgb() {
   return table;
 }
 
+// The rays of one image row's samples and their hits, in Embree's packets of
+// 16 (structure of arrays): sample k is lane k % 16 of packet k / 16.
+class RowHits {
+ public:
+  static constexpr size_t kLanes = 16;
+  void Resize(size_t samples) {
+    n_ = samples;
+    packets_.resize((samples + kLanes - 1) / kLanes);
+  }
+  size_t size() const { return n_; }
+  size_t packets() const { return packets_.size(); }
+  RTCRayHit16& packet(size_t i) { return packets_[i]; }
+  const RTCRayHit16& packet(size_t i) const { return packets_[i]; }
+  const RTCRay16& ray(size_t k) const { return packets_[k / kLanes].ray; }
+  unsigned geom(size_t k) const { return packets_[k / kLanes].hit.geomID[k % kLanes]; }
+  unsigned prim(size_t k) const { return packets_[k / kLanes].hit.primID[k % kLanes]; }
+
+ private:
+  size_t n_ = 0;
+  std::vector<RTCRayHit16> packets_;
+};
+
+// The rays' origins and rotations, lane by lane for each packet of 16 rays
+// that a row can hold. Sample k = u * S + i of row v is taken at exposure
+// pose (u + v + i) mod P, so a packet's lanes depend only on where its first
+// sample falls in its pixel (first mod S) and on (first / S + v) mod P: one
+// template for each, S * P in all.
+class ExposureRays {
+ public:
+  ExposureRays(const std::vector<core::Rigid3d>& exposure, size_t samples)
+      : samples_(samples), poses_(exposure.size()), templates_(samples * poses_) {
+    for (size_t r = 0; r < samples_; ++r) {
+      for (size_t c = 0; c < poses_; ++c) {
+        Template& t = templates_[r * poses_ + c];
+        for (size_t l = 0; l < RowHits::kLanes; ++l) {
+          const size_t p = (c + (r + l) / samples_ + (r + l) % samples_) % poses_;
+          const Eigen::Matrix3f rotation = exposure[p].RotationMatrix().cast<float>();
+          for (int e = 0; e < 9; ++e) t.e[e][l] = rotation(e / 3, e % 3);
+          for (int e = 0; e < 3; ++e)
+            t.e[9 + e][l] = static_cast<float>(exposure[p].translation[e]);
+        }
+      }
+    }
+  }
+  // The packet whose first sample is `first` of row v: its camera-frame
+  // directions (dx, dy, dz) turned into the deck frame.
+  void Set(size_t first, int v, const float* dx, const float* dy, const float* dz,
+           RTCRayHit16& h) const {
+    const size_t c = (first / samples_ + static_cast<size_t>(v)) % poses_;
+    SetRays(templates_[(first % samples_) * poses_ + c], dx, dy, dz, h);
+  }
+
+ private:
+  struct alignas(64) Template {
+    float e[12][RowHits::kLanes];  // rotation row-major, then the origin
+  };
+  // Lane by lane over restrict pointers, so that it vectorises. The products
+  // are summed in the order Eigen's 3x3 product sums them, x0 + (x1 + x2), so
+  // the rays are those it gives.
+  __attribute__((target_clones("avx2", "default"))) static void SetRays(
+      const Template& __restrict t, const float* __restrict dx, const float* __restrict dy,
+      const float* __restrict dz, RTCRayHit16& __restrict h) {
+    for (size_t l = 0; l < RowHits::kLanes; ++l) {
+      const float a = dx[l], b = dy[l], c = dz[l];
+      h.ray.dir_x[l] = t.e[0][l] * a + (t.e[1][l] * b + t.e[2][l] * c);
+      h.ray.dir_y[l] = t.e[3][l] * a + (t.e[4][l] * b + t.e[5][l] * c);
+      h.ray.dir_z[l] = t.e[6][l] * a + (t.e[7][l] * b + t.e[8][l] * c);
+      h.ray.org_x[l] = t.e[9][l];
+      h.ray.org_y[l] = t.e[10][l];
+      h.ray.org_z[l] = t.e[11][l];
+      h.ray.tnear[l] = 0.0f;
+      h.ray.tfar[l] = std::numeric_limits<float>::infinity();
+      h.ray.time[l] = 0.0f;
+      h.ray.mask[l] = 0xFFFFFFFFu;
+      h.ray.id[l] = 0;
+      h.ray.flags[l] = 0;
+      h.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      h.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    }
+  }
+
+  size_t samples_, poses_;
+  std::vector<Template> templates_;
+};
+
 // Per-thread buffers for one image row of samples.
 struct RowBuffers {
   std::vector<float> x, y, grey;
@@ -55,8 +140,8 @@ struct RowBuffers {
   std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
-  std::vector<unsigned> casters;  // LightRow's, per exposure pose
-  std::vector<float> rgb;         // each pixel's light, summed over its samples
+  std::vector<unsigned> casters;          // LightRow's, per exposure pose
+  std::vector<float> rgb;                 // each pixel's light, summed over its samples
   std::vector<std::int32_t> noise_index;  // ExposeRow's, per pixel and channel
   void Resize(size_t n) {
     x.resize(n);
@@ -85,23 +170,29 @@ inline size_t FirstPose(int u, int v, size_t poses) {
 inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
 // Each sample's surface, plate and hit point on the deck (z = 0).
-__attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeScene& scene, const std::vector<RTCRayHit>& hits, RowBuffers& row) {
+__attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeScene& scene,
+                                                                   const RowHits& hits,
+                                                                   RowBuffers& row) {
   // Local pointers: a store through the uint8 `kind` may alias anything, so
   // the vectors' own pointers would be reloaded after each one.
   float* const x = row.x.data();
   float* const y = row.y.data();
   std::uint8_t* const kinds = row.kind.data();
   std::int16_t* const plate_of = row.plate.data();
-  for (size_t k = 0; k < hits.size(); ++k) {
-    const RTCRayHit& h = hits[k];
-    int plate = -1;
-    const Surface kind = scene.Classify(h.hit.geomID, h.hit.primID, &plate);
-    kinds[k] = static_cast<std::uint8_t>(kind);
-    plate_of[k] = static_cast<std::int16_t>(plate);
-    // A miss leaves tfar at infinity; its x, y are never used.
-    const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar;
-    x[k] = h.ray.org_x + t * h.ray.dir_x;
-    y[k] = h.ray.org_y + t * h.ray.dir_y;
+  for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
+    const RTCRayHit16& h = hits.packet(first / RowHits::kLanes);
+    const size_t lanes = std::min(RowHits::kLanes, hits.size() - first);
+    for (size_t l = 0; l < lanes; ++l) {
+      const size_t k = first + l;
+      int plate = -1;
+      const Surface kind = scene.Classify(h.hit.geomID[l], h.hit.primID[l], &plate);
+      kinds[k] = static_cast<std::uint8_t>(kind);
+      plate_of[k] = static_cast<std::int16_t>(plate);
+      // A miss leaves tfar at infinity; its x, y are never used.
+      const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar[l];
+      x[k] = h.ray.org_x[l] + t * h.ray.dir_x[l];
+      y[k] = h.ray.org_y[l] + t * h.ray.dir_y[l];
+    }
   }
 }
 
@@ -155,8 +246,7 @@ __attribute__((target_clones("avx2", "default"))) DeckBounds BoundsOf(
 // The cart's shadow takes its share of each sample's light (its grey too);
 // the sun glints off the plates' paint where it is not shadowed. A sample is
 // tested only against the casters whose shadow reaches its stretch of the row.
-void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, int samples,
-              RowBuffers& row) {
+void LightRow(const FrameLight& sun, const RowHits& hits, int v, int samples, RowBuffers& row) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
   float* const grey = row.grey.data();
@@ -200,9 +290,10 @@ void LightRow(const FrameLight& sun, const std::vector<RTCRayHit>& hits, int v, 
       glint[k] = 0.0f;
       if (kinds[k] == static_cast<std::uint8_t>(Surface::kPlateTop) && sun.glare > 0.0f &&
           light[k] == 1.0f) {
-        const RTCRayHit& h = hits[k];
+        const RTCRay16& ray = hits.ray(k);
+        const size_t l = k % RowHits::kLanes;
         const float cosine =
-            h.ray.dir_x * sun.sun.x() + h.ray.dir_y * sun.sun.y() - h.ray.dir_z * sun.sun.z();
+            ray.dir_x[l] * sun.sun.x() + ray.dir_y[l] * sun.sun.y() - ray.dir_z[l] * sun.sun.z();
         if (cosine > 0.0f) glint[k] = sun.glare * GlareLobe(cosine);
       }
     }
@@ -219,8 +310,10 @@ struct Sensor {
 
 // Each pixel's light from its samples, summed in linear light (`rgb`, three
 // floats a pixel).
-__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world, const RowBuffers& row, bool lit, int samples,
-              float* __restrict rgb) {
+__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world,
+                                                                const RowBuffers& row, bool lit,
+                                                                int samples,
+                                                                float* __restrict rgb) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
   const float* const grey = row.grey.data();
@@ -294,7 +387,8 @@ __attribute__((target_clones("avx2", "default"))) void ExposeRow(
   const size_t first = static_cast<size_t>(v) * image.width;
   const float* const falloff = sensor.falloff.empty() ? nullptr : sensor.falloff.data() + first;
   for (int u = 0; u < image.width; ++u) {
-    const float exposure = falloff == nullptr ? sensor.inv_samples : sensor.inv_samples * falloff[u];
+    const float exposure =
+        falloff == nullptr ? sensor.inv_samples : sensor.inv_samples * falloff[u];
     // One keyed hash per pixel gives the noise of all three channels.
     const std::uint64_t bits = Mix64(sensor.noise_key ^ static_cast<std::uint64_t>(first + u));
     for (int ch = 0; ch < 3; ++ch) {
@@ -326,18 +420,21 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
       }
     }
   }
-  const size_t per_row = static_cast<size_t>(camera.width) * n_ * n_;
-  directions_.resize(per_row * camera.height * 3);
+  const size_t stride = RowStride();
+  directions_.assign(stride * camera.height * 3, 0.0f);
   for (int v = 0; v < camera.height; ++v) {
-    size_t k = static_cast<size_t>(v) * per_row * 3;
+    float* const dx = &directions_[static_cast<size_t>(v) * 3 * stride];
+    float* const dy = dx + stride;
+    float* const dz = dy + stride;
+    size_t k = 0;
     for (int u = 0; u < camera.width; ++u) {
       for (int j = 0; j < n_; ++j) {
-        for (int i = 0; i < n_; ++i) {
+        for (int i = 0; i < n_; ++i, ++k) {
           const Eigen::Vector2d pixel(u - 0.5 + (i + 0.5) / n_, v - 0.5 + (j + 0.5) / n_);
           const Eigen::Vector3d d = camera.Unproject(pixel).normalized();
-          directions_[k++] = static_cast<float>(d.x());
-          directions_[k++] = static_cast<float>(d.y());
-          directions_[k++] = static_cast<float>(d.z());
+          dx[k] = static_cast<float>(d.x());
+          dy[k] = static_cast<float>(d.y());
+          dz[k] = static_cast<float>(d.z());
         }
       }
     }
@@ -346,54 +443,38 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& came
   NormalTable::Get();
 }
 
-// Traces all samples of each image row as one Embree stream and hands the
-// hits to per_row(v, hits); each sample from its exposure pose.
+size_t CameraRenderer::RowStride() const {
+  const size_t samples = static_cast<size_t>(camera_.width) * n_ * n_;
+  return (samples + RowHits::kLanes - 1) / RowHits::kLanes * RowHits::kLanes;
+}
+
+// Traces the samples of each image row in packets of 16 and hands the hits
+// to per_row(v, hits); each sample from its exposure pose.
 template <typename PerRow>
 void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int threads,
                                 PerRow&& per_row) const {
-  std::vector<Eigen::Matrix3f> rotations;
-  std::vector<Eigen::Vector3f> origins;
-  for (const core::Rigid3d& pose : exposure) {
-    rotations.push_back(pose.RotationMatrix().cast<float>());
-    origins.push_back(pose.translation.cast<float>());
-  }
   const size_t samples = static_cast<size_t>(n_) * n_;
+  const ExposureRays rays(exposure, samples);
   const size_t per_row_samples = static_cast<size_t>(camera_.width) * samples;
+  const size_t stride = RowStride();
 #pragma omp parallel num_threads(ResolveThreads(threads))
   {
-    std::vector<RTCRayHit> hits(per_row_samples);
+    RowHits hits;
+    hits.Resize(per_row_samples);
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) int valid[RowHits::kLanes];
 #pragma omp for schedule(dynamic, 4)
     for (int v = 0; v < camera_.height; ++v) {
-      const float* dir = &directions_[static_cast<size_t>(v) * per_row_samples * 3];
-      size_t k = 0;
-      for (int u = 0; u < camera_.width; ++u) {
-        size_t pose = FirstPose(u, v, exposure.size());
-        for (size_t i = 0; i < samples; ++i, ++k, pose = NextPose(pose, exposure.size())) {
-          const Eigen::Vector3f& o = origins[pose];
-          const Eigen::Vector3f d =
-              rotations[pose] * Eigen::Vector3f(dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
-          RTCRayHit& h = hits[k];
-          h.ray.org_x = o.x();
-          h.ray.org_y = o.y();
-          h.ray.org_z = o.z();
-          h.ray.dir_x = d.x();
-          h.ray.dir_y = d.y();
-          h.ray.dir_z = d.z();
-          h.ray.tnear = 0.0f;
-          h.ray.tfar = std::numeric_limits<float>::infinity();
-          h.ray.time = 0.0f;
-          h.ray.mask = 0xFFFFFFFFu;
-          h.ray.id = static_cast<unsigned>(k);
-          h.ray.flags = 0;
-          h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-          h.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        }
+      const float* const dx = &directions_[static_cast<size_t>(v) * 3 * stride];
+      for (size_t first = 0; first < per_row_samples; first += RowHits::kLanes) {
+        RTCRayHit16& h = hits.packet(first / RowHits::kLanes);
+        rays.Set(first, v, dx + first, dx + stride + first, dx + 2 * stride + first, h);
+        for (size_t l = 0; l < RowHits::kLanes; ++l)
+          valid[l] = first + l < per_row_samples ? -1 : 0;
+        rtcIntersect16(valid, scene_.get(), &context, &h);
       }
-      rtcIntersect1M(scene_.get(), &context, hits.data(), static_cast<unsigned>(per_row_samples),
-                     sizeof(RTCRayHit));
       per_row(v, hits);
     }
   }
@@ -413,7 +494,7 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
   const int samples = n_ * n_;
   const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples), falloff_,
                       Mix64(noise_key), static_cast<float>(noise_sigma)};
-  ForEachRow(exposure, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow(exposure, threads, [&](int v, const RowHits& hits) {
     thread_local RowBuffers row;
     row.Resize(hits.size());
     row.rgb.resize(3 * static_cast<size_t>(camera_.width));
@@ -430,9 +511,13 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
 
 size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const {
   std::vector<size_t> hit_rows(camera_.height, 0);
-  ForEachRow({deck_from_cam}, threads, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow({deck_from_cam}, threads, [&](int v, const RowHits& hits) {
     size_t n = 0;
-    for (const RTCRayHit& h : hits) n += h.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    for (size_t j = 0; j < hits.packets(); ++j) {
+      const RTCRayHit16& h = hits.packet(j);
+      const size_t lanes = std::min(RowHits::kLanes, hits.size() - j * RowHits::kLanes);
+      for (size_t l = 0; l < lanes; ++l) n += h.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+    }
     hit_rows[v] = n;
   });
   size_t total = 0;
@@ -441,15 +526,20 @@ size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads
 }
 
 std::vector<float> CameraRenderer::PlateTopCoverage(const core::Rigid3d& deck_from_cam) const {
+  return PlateTopCoverage(std::vector<core::Rigid3d>{deck_from_cam});
+}
+
+std::vector<float> CameraRenderer::PlateTopCoverage(
+    const std::vector<core::Rigid3d>& exposure) const {
   std::vector<float> coverage(static_cast<size_t>(camera_.width) * camera_.height, 0.0f);
   const int samples = n_ * n_;
-  ForEachRow({deck_from_cam}, 0, [&](int v, const std::vector<RTCRayHit>& hits) {
+  ForEachRow(exposure, 0, [&](int v, const RowHits& hits) {
     for (int u = 0; u < camera_.width; ++u) {
       int top = 0;
       for (int s = 0; s < samples; ++s) {
-        const RTCRayHit& h = hits[static_cast<size_t>(u) * samples + s];
+        const size_t k = static_cast<size_t>(u) * samples + s;
         int plate = -1;
-        top += scene_.Classify(h.hit.geomID, h.hit.primID, &plate) == Surface::kPlateTop;
+        top += scene_.Classify(hits.geom(k), hits.prim(k), &plate) == Surface::kPlateTop;
       }
       coverage[static_cast<size_t>(v) * camera_.width + u] =
           static_cast<float>(top) / static_cast<float>(samples);

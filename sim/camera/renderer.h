@@ -39,8 +39,10 @@ class CameraRenderer {
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
-  // Per pixel: the fraction of its samples that hit a plate's top face.
+  // Per pixel: the fraction of its samples that hit a plate's top face; in
+  // an exposure, each sample from its pose as Render() takes it.
   std::vector<float> PlateTopCoverage(const core::Rigid3d& deck_from_cam) const;
+  std::vector<float> PlateTopCoverage(const std::vector<core::Rigid3d>& exposure) const;
 
   const core::CameraModel& camera() const { return camera_; }
 
@@ -53,8 +55,13 @@ class CameraRenderer {
   int n_;  // samples per pixel along each axis
   EmbreeDevice device_;
   EmbreeScene scene_;
-  std::vector<float> directions_;  // unit ray directions in the camera frame, per sample
-  std::vector<float> falloff_;     // vignetting per pixel; empty without
+  // Samples per row, rounded up to whole packets of rays.
+  size_t RowStride() const;
+
+  // Unit ray directions in the camera frame, per sample: for each row, the
+  // x, y and z planes, RowStride() each (the padding zero).
+  std::vector<float> directions_;
+  std::vector<float> falloff_;  // vignetting per pixel; empty without
 };
 
 }  // namespace trisense::sim

@@ -96,8 +96,9 @@ TEST(CameraRenderer, VignettingDarkensTheCornersAndGainScalesTheFrame) {
   const core::ImageRgb8 plain = CameraRenderer(world, camera, 2).Render(pose, 0.0, 1, 1);
   const core::ImageRgb8 vignetted = CameraRenderer(world, camera, 2, 0.3).Render(pose, 0.0, 1, 1);
   const int b = 6;
-  const double centre = BlockRadiance(vignetted, camera.width / 2 - b / 2, camera.height / 2 - b / 2, b) /
-                        BlockRadiance(plain, camera.width / 2 - b / 2, camera.height / 2 - b / 2, b);
+  const double centre =
+      BlockRadiance(vignetted, camera.width / 2 - b / 2, camera.height / 2 - b / 2, b) /
+      BlockRadiance(plain, camera.width / 2 - b / 2, camera.height / 2 - b / 2, b);
   const double corner = BlockRadiance(vignetted, 0, 0, b) / BlockRadiance(plain, 0, 0, b);
   EXPECT_NEAR(centre, 1.0, 0.02);
   // The block's centre is 3.5 px inside the corner: r / r_corner about 0.985.
@@ -188,8 +189,8 @@ TEST(CameraRenderer, MotionBlurWidensAPlateEdgeByTheMotion) {
   const double fx = camera.fx;
   const int u = camera.width / 2, v = camera.height / 2;
   const int half = static_cast<int>(0.012 * fx);  // 2.4 cm either side of the centre column
-  const double sharp = RiseWidthPx(renderer.Render(centre, 0.0, 1, 1), u - half, u + half, v - 14,
-                                   v + 14);
+  const double sharp =
+      RiseWidthPx(renderer.Render(centre, 0.0, 1, 1), u - half, u + half, v - 14, v + 14);
   EXPECT_LT(sharp, 2.0);
   for (double motion_m : {0.01, 0.02}) {
     std::vector<core::Rigid3d> exposure;
@@ -210,8 +211,10 @@ TEST(CameraRenderer, MotionBlurWidensAPlateEdgeByTheMotion) {
   const double t = motion.TimeAtPathLength(1.0);
   const std::vector<core::Rigid3d> poses = ExposurePoses(s, motion, t);
   ASSERT_EQ(poses.size(), 4u);
-  const double speed = (motion.DeckFromCamera(t + 0.01).translation -
-                        motion.DeckFromCamera(t - 0.01).translation).norm() / 0.02;
+  const double speed =
+      (motion.DeckFromCamera(t + 0.01).translation - motion.DeckFromCamera(t - 0.01).translation)
+          .norm() /
+      0.02;
   EXPECT_NEAR((poses.back().translation - poses.front().translation).norm(),
               0.75 * speed * s.camera.exposure_s, 0.05 * speed * s.camera.exposure_s);
 }
@@ -315,7 +318,8 @@ TEST(CameraRenderer, WornPlatesFadeAndGatherDirt) {
   const Rgb black0 = fresh.PlateTopAlbedo(plate, u_black, v0);
   const Rgb red0 = fresh.PlateTopAlbedo(plate, u_black + cell, v0);
   // The paint, where no dirt lies: the least dirty of a few points in the cell.
-  Rgb black1 = worn.PlateTopAlbedo(plate, u_black, v0), red1 = worn.PlateTopAlbedo(plate, u_black + cell, v0);
+  Rgb black1 = worn.PlateTopAlbedo(plate, u_black, v0),
+      red1 = worn.PlateTopAlbedo(plate, u_black + cell, v0);
   for (double d : {0.0, 0.005, 0.01, 0.015}) {
     const Rgb b = worn.PlateTopAlbedo(plate, u_black + d, v0 + 0.01);
     if (b.g < black1.g) black1 = b;
@@ -340,13 +344,53 @@ TEST(CameraRenderer, WornPlatesFadeAndGatherDirt) {
   EXPECT_LT(dirty, n * 2 / 5) << dirty << " of " << n;
 }
 
+// The rays are traced in packets of 16: a row of 37 pixels with 9 samples
+// each (333 rays) ends in a part-filled packet.
 TEST(CameraRenderer, TraceOnlyHitsEveryRayLookingAtTheDeck) {
-  const Scenario s = Straight();
+  for (const int width : {320, 37}) {
+    for (const int n : {2, 3}) {
+      Scenario s = Straight();
+      s.camera.width_px = width;
+      const World world(s);
+      const CartMotion motion(s);
+      const CameraRenderer renderer(world, ScenarioCamera(s), n);
+      const size_t rays = static_cast<size_t>(width) * s.camera.height_px * n * n;
+      EXPECT_EQ(renderer.TraceOnly(motion.DeckFromCamera(1.0), 2), rays)
+          << width << " px, " << n << "x" << n << " samples";
+    }
+  }
+}
+
+// With as many exposure poses as samples, each pixel takes one sample from
+// each pose: when three of nine look at nothing, a pixel that sees only the
+// plate's top in the still frame sees it with six samples of nine. 37 pixels
+// of 9 samples (333 rays a row) end each row in a part-filled packet of 16.
+TEST(CameraRenderer, EachPixelTakesOneSampleFromEachExposurePose) {
+  Scenario s = Straight();
+  s.camera.width_px = 37;
   const World world(s);
   const CartMotion motion(s);
-  const CameraRenderer renderer(world, ScenarioCamera(s), 2);
-  const size_t rays = static_cast<size_t>(s.camera.width_px) * s.camera.height_px * 4;
-  EXPECT_EQ(renderer.TraceOnly(motion.DeckFromCamera(1.0), 2), rays);
+  const CameraRenderer renderer(world, ScenarioCamera(s), 3);
+  const core::Rigid3d pose = motion.DeckFromCamera(motion.TimeAtPathLength(0.9));
+  // 10 km to the side: nothing there to hit.
+  const core::Rigid3d away(pose.rotation, pose.translation + Eigen::Vector3d(0.0, 1e4, 0.0));
+  const std::vector<float> still = renderer.PlateTopCoverage(pose);
+  for (const size_t first : {0, 4, 8}) {
+    std::vector<core::Rigid3d> exposure(9, pose);
+    for (size_t k = first; k < first + 3; ++k) exposure[k % 9] = away;
+    const std::vector<float> coverage = renderer.PlateTopCoverage(exposure);
+    int on_top = 0, wrong = 0;
+    for (size_t i = 0; i < still.size(); ++i) {
+      if (still[i] == 1.0f) {
+        ++on_top;
+        wrong += std::abs(coverage[i] - 6.0f / 9.0f) > 1e-6f;
+      } else if (still[i] == 0.0f) {
+        wrong += coverage[i] != 0.0f;
+      }
+    }
+    EXPECT_GT(on_top, 100);
+    EXPECT_EQ(wrong, 0) << "poses " << first << "-" << first + 2 << " away";
+  }
 }
 
 }  // namespace
