@@ -35,8 +35,10 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   RTCScene get() const { return scene_; }
-  // Classifies a hit; for plates also gives the plate index. Plates were
-  // attached after the deck, in order, so their ids follow the deck's.
+  // The deck's geometry id; plates were attached after it, in order, so
+  // their ids follow it.
+  unsigned deck_geom() const { return deck_geom_; }
+  // Classifies a hit; for plates also gives the plate index.
   Surface Classify(unsigned geom_id, unsigned prim_id, int* plate_index) const {
     if (geom_id == RTC_INVALID_GEOMETRY_ID) return Surface::kNone;
     if (geom_id == deck_geom_) return Surface::kDeck;

@@ -53,9 +53,20 @@ const SrgbTable& Srgb() {
 class RowHits {
  public:
   static constexpr size_t kLanes = 16;
+  // Room for `samples` rays, with the fields that tracing leaves as they
+  // are (tnear, time, mask, id, flags) set once.
   void Resize(size_t samples) {
     n_ = samples;
     packets_.resize((samples + kLanes - 1) / kLanes);
+    for (RTCRayHit16& h : packets_) {
+      for (size_t l = 0; l < kLanes; ++l) {
+        h.ray.tnear[l] = 0.0f;
+        h.ray.time[l] = 0.0f;
+        h.ray.mask[l] = 0xFFFFFFFFu;
+        h.ray.id[l] = 0;
+        h.ray.flags[l] = 0;
+      }
+    }
   }
   size_t size() const { return n_; }
   size_t packets() const { return packets_.size(); }
@@ -118,12 +129,7 @@ class ExposureRays {
       h.ray.org_x[l] = t.e[9][l];
       h.ray.org_y[l] = t.e[10][l];
       h.ray.org_z[l] = t.e[11][l];
-      h.ray.tnear[l] = 0.0f;
       h.ray.tfar[l] = std::numeric_limits<float>::infinity();
-      h.ray.time[l] = 0.0f;
-      h.ray.mask[l] = 0xFFFFFFFFu;
-      h.ray.id[l] = 0;
-      h.ray.flags[l] = 0;
       h.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
       h.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
     }
@@ -169,30 +175,42 @@ inline size_t FirstPose(int u, int v, size_t poses) {
 }
 inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
-// Each sample's surface, plate and hit point on the deck (z = 0).
-__attribute__((target_clones("avx2", "default"))) void ClassifyRow(const EmbreeScene& scene,
-                                                                   const RowHits& hits,
-                                                                   RowBuffers& row) {
-  // Local pointers: a store through the uint8 `kind` may alias anything, so
-  // the vectors' own pointers would be reloaded after each one.
-  float* const x = row.x.data();
-  float* const y = row.y.data();
-  std::uint8_t* const kinds = row.kind.data();
-  std::int16_t* const plate_of = row.plate.data();
+// One packet's surfaces, plates and hit points on the deck (z = 0), as
+// EmbreeScene::Classify gives them: branch-free over restrict pointers, so
+// that it vectorises.
+__attribute__((target_clones("avx2", "default"))) void ClassifyPacket(
+    const RTCRayHit16& __restrict h, size_t lanes, unsigned deck_geom, float* __restrict x,
+    float* __restrict y, std::uint8_t* __restrict kinds, std::int16_t* __restrict plate_of) {
+  constexpr auto kNone = static_cast<unsigned>(Surface::kNone);
+  constexpr auto kDeck = static_cast<unsigned>(Surface::kDeck);
+  constexpr auto kPlateTop = static_cast<unsigned>(Surface::kPlateTop);
+  static_assert(static_cast<unsigned>(Surface::kPlateSide) == kPlateTop + 1);
+  for (size_t l = 0; l < lanes; ++l) {
+    const unsigned geom = h.hit.geomID[l];
+    const bool none = geom == RTC_INVALID_GEOMETRY_ID;
+    const bool deck = geom == deck_geom;
+    // Primitives 0-1 are a plate's top, the rest its sides.
+    const unsigned face = kPlateTop + static_cast<unsigned>(h.hit.primID[l] >= 2);
+    unsigned kind = deck ? kDeck : face;
+    kind = none ? kNone : kind;
+    int plate = static_cast<int>(geom - deck_geom) - 1;
+    plate = (none | deck) ? -1 : plate;
+    kinds[l] = static_cast<std::uint8_t>(kind);
+    plate_of[l] = static_cast<std::int16_t>(plate);
+    // A miss leaves tfar at infinity; its x, y are never used.
+    const float tfar = h.ray.tfar[l];
+    const float t = none ? 0.0f : tfar;
+    x[l] = h.ray.org_x[l] + t * h.ray.dir_x[l];
+    y[l] = h.ray.org_y[l] + t * h.ray.dir_y[l];
+  }
+}
+
+void ClassifyRow(const EmbreeScene& scene, const RowHits& hits, RowBuffers& row) {
   for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
-    const RTCRayHit16& h = hits.packet(first / RowHits::kLanes);
-    const size_t lanes = std::min(RowHits::kLanes, hits.size() - first);
-    for (size_t l = 0; l < lanes; ++l) {
-      const size_t k = first + l;
-      int plate = -1;
-      const Surface kind = scene.Classify(h.hit.geomID[l], h.hit.primID[l], &plate);
-      kinds[k] = static_cast<std::uint8_t>(kind);
-      plate_of[k] = static_cast<std::int16_t>(plate);
-      // A miss leaves tfar at infinity; its x, y are never used.
-      const float t = kind == Surface::kNone ? 0.0f : h.ray.tfar[l];
-      x[k] = h.ray.org_x[l] + t * h.ray.dir_x[l];
-      y[k] = h.ray.org_y[l] + t * h.ray.dir_y[l];
-    }
+    ClassifyPacket(hits.packet(first / RowHits::kLanes),
+                   std::min(RowHits::kLanes, hits.size() - first), scene.deck_geom(),
+                   row.x.data() + first, row.y.data() + first, row.kind.data() + first,
+                   row.plate.data() + first);
   }
 }
 
