@@ -231,21 +231,31 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
   const double red_chroma = o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
   out.red = cv::Mat(bgr.size(), CV_8U);
   cv::Mat& red = out.red;
-  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
+  // R - max(G, B) is a whole number: at least red_chroma is at least its ceiling.
+  const int red_margin = static_cast<int>(std::ceil(red_chroma));
   int n_red = 0;
   for (int y = 0; y < bgr.rows; ++y) {
-    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    const std::uint8_t* const px = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* const is_red = red.ptr<std::uint8_t>(y);
     for (int x = 0; x < bgr.cols; ++x) {
-      const int b = row[x][0], g = row[x][1], r = row[x][2];
-      const bool is_red = r - std::max(g, b) >= red_chroma;
-      n_red += is_red;
-      red.at<std::uint8_t>(y, x) = is_red ? 255 : 0;
-      red_floor.at<float>(y, x) = is_red ? static_cast<float>(std::min(g, b)) : 0.0f;
+      const int b = px[3 * x], g = px[3 * x + 1], r = px[3 * x + 2];
+      const bool red_here = r - std::max(g, b) >= red_margin;
+      n_red += red_here;
+      is_red[x] = red_here ? 255 : 0;
     }
   }
   // A red cell needs a kernel's area of red (below): in most frames there
   // is no plate and so no red at all, and the rest would find none.
   if (n_red < kernel.rows * kernel.cols) return {};
+  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* const px = bgr.ptr<std::uint8_t>(y);
+    const std::uint8_t* const is_red = red.ptr<std::uint8_t>(y);
+    float* const floor = red_floor.ptr<float>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      floor[x] = is_red[x] ? static_cast<float>(std::min(px[3 * x], px[3 * x + 1])) : 0.0f;
+    }
+  }
   // The frame's median brightness, from its histogram.
   std::array<int, 256> histogram{};
   for (int y = 0; y < bgr.rows; ++y) {
