@@ -27,7 +27,7 @@ struct Octaves {
 // stains) once per group of `group` consecutive points (the samples of one
 // pixel, the group's first point at (gx[g], gy[g])), since they do not vary
 // within a pixel and need no supersampling.
-__attribute__((target_clones("avx2", "default"))) void NoiseRow(
+__attribute__((target_clones("avx512f", "avx2", "default"))) void NoiseRow(
     const float* __restrict x, const float* __restrict y, int n, int group,
     const float* __restrict gx, const float* __restrict gy, const std::uint32_t* keys,
     float stain_gain, float fine_gain, float* __restrict smooth, float* __restrict grey) {
@@ -93,7 +93,7 @@ inline float SmoothStep(float a, float b, float x) {
 
 // The wet spots' darkening once per group of `group` points (the samples of
 // one pixel): their 2 cm soft border does not vary within a pixel.
-__attribute__((target_clones("avx2", "default"))) void WetRow(
+__attribute__((target_clones("avx512f", "avx2", "default"))) void WetRow(
     const float* __restrict gx, const float* __restrict gy, int n, int group, std::uint32_t key,
     float threshold, float* __restrict dry, float* __restrict grey) {
   const int groups = n / group;
@@ -158,13 +158,12 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
     std::vector<float> samples;
     Rng wet_rng(seed, 2, Stream::kTexture);
     for (int i = 0; i < 20000; ++i) {
-      samples.push_back(WetNoise(static_cast<float>(wet_rng.Uniform(0.0, deck.length_m)),
-                                 static_cast<float>(wet_rng.Uniform(-0.5 * deck.width_m,
-                                                                    0.5 * deck.width_m)),
-                                 keys_[4]));
+      samples.push_back(WetNoise(
+          static_cast<float>(wet_rng.Uniform(0.0, deck.length_m)),
+          static_cast<float>(wet_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m)), keys_[4]));
     }
-    const auto at = samples.begin() + static_cast<long>((1.0 - deck.texture.wet_fraction) *
-                                                        (samples.size() - 1));
+    const auto at = samples.begin() +
+                    static_cast<long>((1.0 - deck.texture.wet_fraction) * (samples.size() - 1));
     std::nth_element(samples.begin(), at, samples.end());
     wet_threshold_ = *at - 0.5f * kWetEdge;
   }
@@ -195,8 +194,8 @@ void DeckTexture::Finish(const float* x, const float* gx, const float* gy, int n
   if (tined_) {
     for (int i = 0; i < n; ++i) {
       const float cell = std::floor(x[i] / kTineCellM);
-      const float jitter =
-          Lattice(static_cast<std::uint32_t>(static_cast<std::int32_t>(cell)) * kHashX, 0u, keys_[5]);
+      const float jitter = Lattice(
+          static_cast<std::uint32_t>(static_cast<std::int32_t>(cell)) * kHashX, 0u, keys_[5]);
       const float centre = (cell + 0.25f + 0.5f * jitter) * kTineCellM;
       const float d = std::abs(x[i] - centre) / kTineHalfWidthM;
       if (d < 1.0f) grey[i] *= 1.0f - kTineDarkening * (1.0f - d * d);
@@ -327,8 +326,8 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
     for (int k = 0; k < near.n_patches; ++k) {
       const Patch* p = near.patches[k];
       // A patch: fresh mortar, lighter and flatter, behind a saw-cut seam.
-      const float inside = std::min({x[i] - p->min_x, p->max_x - x[i], y[i] - p->min_y,
-                                     p->max_y - y[i]});
+      const float inside =
+          std::min({x[i] - p->min_x, p->max_x - x[i], y[i] - p->min_y, p->max_y - y[i]});
       if (inside > kSeamM) {
         g = 0.5f * g + 0.5f * kPatchGrey;
       } else if (inside > -kSeamM) {
