@@ -2,8 +2,10 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
-#include <map>
+#include <deque>
+#include <vector>
 
 #include "core/vo/reprojection_error.h"
 
@@ -20,47 +22,69 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
                                      const BundleAdjustmentOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BundleAdjustmentSummary summary;
+  // The window's good points, in id order, and the keyframes that see them.
+  std::vector<int> points;
+  for (int kf : free) {
+    for (int id : map.keyframes()[kf].point_of) {
+      if (id >= 0 && !map.points()[id].bad) points.push_back(id);
+    }
+  }
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.empty()) return summary;
+  std::vector<int> keyframes;
+  size_t observations = 0;
+  for (int id : points) {
+    for (const Observation& o : map.points()[id].observations) keyframes.push_back(o.keyframe);
+    observations += map.points()[id].observations.size();
+  }
+  std::sort(keyframes.begin(), keyframes.end());
+  keyframes.erase(std::unique(keyframes.begin(), keyframes.end()), keyframes.end());
+  const auto block_of = [&](int kf) {
+    return static_cast<size_t>(std::lower_bound(keyframes.begin(), keyframes.end(), kf) -
+                               keyframes.begin());
+  };
   // Poses as raw blocks: quaternion (x y z w) then translation, one block a keyframe.
   struct PoseBlock {
     double qt[7];
   };
-  std::map<int, PoseBlock> poses;
-  std::set<int> points;
-  for (int kf : free) {
-    for (int id : map.keyframes()[kf].point_of) {
-      if (id >= 0 && !map.points()[id].bad) points.insert(id);
-    }
+  std::vector<PoseBlock> poses(keyframes.size());
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    const Rigid3d& p = map.keyframes()[keyframes[i]].cam_from_world;
+    std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, poses[i].qt);
+    std::copy(p.translation.data(), p.translation.data() + 3, poses[i].qt + 4);
   }
-  if (points.empty()) return summary;
-  std::map<int, Eigen::Vector3d> xyz;
-  for (int id : points) xyz[id] = map.points()[id].xyz;
+  std::vector<Eigen::Vector3d> xyz;
+  xyz.reserve(points.size());
+  for (int id : points) xyz.push_back(map.points()[id].xyz);
 
-  ceres::Problem problem;
-  ceres::LossFunction* loss = new ceres::HuberLoss(std::sqrt(kChi2Of2Dof95));
+  // The costs, loss and manifold outlive the problem, which only borrows them.
+  std::deque<ReprojectionError> costs;  // not movable: a deque keeps them in place
+  ceres::HuberLoss loss(std::sqrt(kChi2Of2Dof95));
+  PoseManifold manifold;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
   struct Residual {
     int kf, kp, point;
   };
   std::vector<Residual> residuals;
-  for (int id : points) {
-    for (const Observation& o : map.points()[id].observations) {
+  residuals.reserve(observations);
+  for (size_t i = 0; i < points.size(); ++i) {
+    for (const Observation& o : map.points()[points[i]].observations) {
       // Keyframes outside the window that see its points enter fixed: they hold it in place.
-      auto [it, inserted] = poses.try_emplace(o.keyframe);
-      if (inserted) {
-        const Rigid3d& p = map.keyframes()[o.keyframe].cam_from_world;
-        std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, it->second.qt);
-        std::copy(p.translation.data(), p.translation.data() + 3, it->second.qt + 4);
-      }
       const Features& f = map.keyframes()[o.keyframe].features;
-      problem.AddResidualBlock(ReprojectionError::Create(f.normalized[o.keypoint], camera.fx,
-                                                         camera.fy, f.SigmaPx(o.keypoint)),
-                               loss, it->second.qt, xyz[id].data());
-      residuals.push_back({o.keyframe, o.keypoint, id});
+      costs.emplace_back(f.normalized[o.keypoint], camera.fx, camera.fy, f.SigmaPx(o.keypoint));
+      problem.AddResidualBlock(&costs.back(), &loss, poses[block_of(o.keyframe)].qt, xyz[i].data());
+      residuals.push_back({o.keyframe, o.keypoint, points[i]});
     }
   }
-  for (auto& [kf, block] : poses) {
-    problem.SetManifold(block.qt, new PoseManifold);
-    if (!free.count(kf)) {
-      problem.SetParameterBlockConstant(block.qt);
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    problem.SetManifold(poses[i].qt, &manifold);
+    if (!free.count(keyframes[i])) {
+      problem.SetParameterBlockConstant(poses[i].qt);
     } else {
       ++summary.keyframes;
     }
@@ -82,13 +106,13 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
   summary.initial_cost = s.initial_cost;
   summary.final_cost = s.final_cost;
 
-  for (auto& [kf, block] : poses) {
-    if (!free.count(kf)) continue;
-    map.keyframes()[kf].cam_from_world =
-        Rigid3d(Eigen::Quaterniond(block.qt[3], block.qt[0], block.qt[1], block.qt[2]),
-                Eigen::Vector3d(block.qt[4], block.qt[5], block.qt[6]));
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    if (!free.count(keyframes[i])) continue;
+    const double* qt = poses[i].qt;
+    map.keyframes()[keyframes[i]].cam_from_world = Rigid3d(
+        Eigen::Quaterniond(qt[3], qt[0], qt[1], qt[2]), Eigen::Vector3d(qt[4], qt[5], qt[6]));
   }
-  for (int id : points) map.points()[id].xyz = xyz[id];
+  for (size_t i = 0; i < points.size(); ++i) map.points()[points[i]].xyz = xyz[i];
   if (options.remove_outliers) {
     for (const Residual& r : residuals) {
       MapPoint& p = map.points()[r.point];
