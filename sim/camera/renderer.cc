@@ -261,6 +261,21 @@ __attribute__((target_clones("avx2", "default"))) DeckBounds BoundsOf(
   return b;
 }
 
+// The sun's glint off a plate's top where the sun reaches (a shadowed
+// sample's light is below 1), lane by lane: branch-free, so it vectorises.
+__attribute__((target_clones("avx2", "default"))) void GlintPacket(
+    const RTCRayHit16& __restrict h, size_t lanes, const Eigen::Vector3f& sun, float glare,
+    const std::uint8_t* __restrict kinds, const float* __restrict light, float* __restrict glint) {
+  const float sx = sun.x(), sy = sun.y(), sz = sun.z();
+  for (size_t l = 0; l < lanes; ++l) {
+    const float cosine = h.ray.dir_x[l] * sx + h.ray.dir_y[l] * sy - h.ray.dir_z[l] * sz;
+    const bool lit = (kinds[l] == static_cast<std::uint8_t>(Surface::kPlateTop)) &
+                     (light[l] == 1.0f) & (cosine > 0.0f);
+    const float lobe = glare * GlareLobe(cosine);
+    glint[l] = lit ? lobe : 0.0f;
+  }
+}
+
 // The cart's shadow takes its share of each sample's light (its grey too);
 // the sun glints off the plates' paint where it is not shadowed. A sample is
 // tested only against the casters whose shadow reaches its stretch of the row.
@@ -303,18 +318,16 @@ void LightRow(const FrameLight& sun, const RowHits& hits, int v, int samples, Ro
         }
       }
     }
-    // The glint where the sun reaches (a shadowed sample's light is below 1).
-    for (; k < end; ++k) {
-      glint[k] = 0.0f;
-      if (kinds[k] == static_cast<std::uint8_t>(Surface::kPlateTop) && sun.glare > 0.0f &&
-          light[k] == 1.0f) {
-        const RTCRay16& ray = hits.ray(k);
-        const size_t l = k % RowHits::kLanes;
-        const float cosine =
-            ray.dir_x[l] * sun.sun.x() + ray.dir_y[l] * sun.sun.y() - ray.dir_z[l] * sun.sun.z();
-        if (cosine > 0.0f) glint[k] = sun.glare * GlareLobe(cosine);
-      }
-    }
+    k = end;
+  }
+  if (sun.glare <= 0.0f) {
+    std::fill(glint, glint + hits.size(), 0.0f);
+    return;
+  }
+  for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
+    GlintPacket(hits.packet(first / RowHits::kLanes),
+                std::min(RowHits::kLanes, hits.size() - first), sun.sun, sun.glare, kinds + first,
+                light + first, glint + first);
   }
 }
 
