@@ -269,10 +269,11 @@ __attribute__((target_clones("avx2", "default"))) void GlintPacket(
   const float sx = sun.x(), sy = sun.y(), sz = sun.z();
   for (size_t l = 0; l < lanes; ++l) {
     const float cosine = h.ray.dir_x[l] * sx + h.ray.dir_y[l] * sy - h.ray.dir_z[l] * sz;
-    const bool lit = (kinds[l] == static_cast<std::uint8_t>(Surface::kPlateTop)) &
-                     (light[l] == 1.0f) & (cosine > 0.0f);
-    const float lobe = glare * GlareLobe(cosine);
-    glint[l] = lit ? lobe : 0.0f;
+    // The lobe is never negative: times 1 or 0 it is itself or +0, as a
+    // select would give (a select of mixed widths does not vectorise).
+    const int lit = (kinds[l] == static_cast<std::uint8_t>(Surface::kPlateTop)) &
+                    (light[l] == 1.0f) & (cosine > 0.0f);
+    glint[l] = glare * GlareLobe(cosine) * static_cast<float>(lit);
   }
 }
 
