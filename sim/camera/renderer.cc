@@ -72,7 +72,6 @@ class RowHits {
   size_t packets() const { return packets_.size(); }
   RTCRayHit16& packet(size_t i) { return packets_[i]; }
   const RTCRayHit16& packet(size_t i) const { return packets_[i]; }
-  const RTCRay16& ray(size_t k) const { return packets_[k / kLanes].ray; }
   unsigned geom(size_t k) const { return packets_[k / kLanes].hit.geomID[k % kLanes]; }
   unsigned prim(size_t k) const { return packets_[k / kLanes].hit.primID[k % kLanes]; }
 
