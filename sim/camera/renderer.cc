@@ -89,13 +89,15 @@ class ExposureRays {
  public:
   ExposureRays(const std::vector<core::Rigid3d>& exposure, size_t samples)
       : samples_(samples), poses_(exposure.size()), templates_(samples * poses_) {
+    std::vector<Eigen::Matrix3f> rotations;
+    for (const core::Rigid3d& pose : exposure)
+      rotations.push_back(pose.RotationMatrix().cast<float>());
     for (size_t r = 0; r < samples_; ++r) {
       for (size_t c = 0; c < poses_; ++c) {
         Template& t = templates_[r * poses_ + c];
         for (size_t l = 0; l < RowHits::kLanes; ++l) {
           const size_t p = (c + (r + l) / samples_ + (r + l) % samples_) % poses_;
-          const Eigen::Matrix3f rotation = exposure[p].RotationMatrix().cast<float>();
-          for (int e = 0; e < 9; ++e) t.e[e][l] = rotation(e / 3, e % 3);
+          for (int e = 0; e < 9; ++e) t.e[e][l] = rotations[p](e / 3, e % 3);
           for (int e = 0; e < 3; ++e)
             t.e[9 + e][l] = static_cast<float>(exposure[p].translation[e]);
         }
