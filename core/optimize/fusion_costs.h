@@ -21,7 +21,7 @@
 // loss, so the continuation can raise them without rebuilding the problem.
 
 #include <ceres/autodiff_cost_function.h>
-#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -72,52 +72,25 @@ class EncoderIncrementCost {
   const double* dl_;
 };
 
-// Parameter blocks: the poses of frames k_a .. k_b + 1, then kappa.
-class EdgeDistanceCost {
+// Parameter blocks: the poses of frames k_a .. k_b + 1, then kappa. The
+// Jacobians are by hand (fusion_costs.cc): the track length is a sum over up
+// to a hundred frames, and automatic differentiation of its 7 n + 1
+// parameters, a few at a time, re-evaluates the whole sum for each few
+// (5 ms a Jacobian of paper_bridge's G terms, against 0.05 ms).
+class EdgeDistanceCost final : public ceres::CostFunction {
  public:
-  // `shift` (may be null: none) is read at every evaluation.
+  // `frames` = k_b - k_a + 2 poses; `shift` (may be null: none) is read at
+  // every evaluation.
   EdgeDistanceCost(const Eigen::Vector3d& origin_in_cam, int frames, double fraction_a,
-                   double fraction_b, double dl_m, const double* shift = nullptr)
-      : origin_(origin_in_cam),
-        frames_(frames),
-        fraction_a_(fraction_a),
-        fraction_b_(fraction_b),
-        dl_(dl_m),
-        shift_(shift) {}
+                   double fraction_b, double dl_m, const double* shift = nullptr);
 
-  template <typename T>
-  bool operator()(T const* const* p, T* residual) const {
-    std::vector<Eigen::Matrix<T, 3, 1>> g;
-    for (int i = 0; i < frames_; ++i) g.push_back(GprOriginOf(p[i], origin_));
-    const T kappa = p[frames_][0];
-    // Frames k_a .. k_b + 1: the virtual pose p-1 lies between g[0] and g[1],
-    // the virtual pose p between g[n-2] and g[n-1].
-    const int n = frames_;
-    const Eigen::Matrix<T, 3, 1> va = g[0] + T(fraction_a_) * (g[1] - g[0]);
-    const Eigen::Matrix<T, 3, 1> vb = g[n - 2] + T(fraction_b_) * (g[n - 1] - g[n - 2]);
-    T length;
-    if (n == 2) {
-      length = SafeNorm<T>(vb - va);
-    } else {
-      length = SafeNorm<T>(g[1] - va);
-      for (int i = 1; i + 2 < n; ++i) length += SafeNorm<T>(g[i + 1] - g[i]);
-      length += SafeNorm<T>(vb - g[n - 2]);
-    }
-    const T dl = T(dl_) / kappa;
-    residual[0] = (length - dl) / dl + T(shift_ ? *shift_ : 0.0);
-    return true;
-  }
+  bool Evaluate(double const* const* parameters, double* residual,
+                double** jacobians) const override;
 
-  // `frames` = k_b - k_a + 2 poses.
-  static ceres::DynamicCostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames,
-                                            double fraction_a, double fraction_b, double dl_m,
-                                            const double* shift = nullptr) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<EdgeDistanceCost, 4>(
-        new EdgeDistanceCost(origin_in_cam, frames, fraction_a, fraction_b, dl_m, shift));
-    for (int i = 0; i < frames; ++i) cost->AddParameterBlock(7);
-    cost->AddParameterBlock(1);
-    cost->SetNumResiduals(1);
-    return cost;
+  static ceres::CostFunction* Create(const Eigen::Vector3d& origin_in_cam, int frames,
+                                     double fraction_a, double fraction_b, double dl_m,
+                                     const double* shift = nullptr) {
+    return new EdgeDistanceCost(origin_in_cam, frames, fraction_a, fraction_b, dl_m, shift);
   }
 
  private:

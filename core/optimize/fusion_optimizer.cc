@@ -66,7 +66,7 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
   for (int i = 0; i < count; ++i) p.push_back(blocks.pose(first + i));
   p.push_back(&kappa);
   double r = 0.0;
-  cost(p.data(), &r);
+  cost.Evaluate(p.data(), &r, nullptr);
   return r;
 }
 

@@ -114,8 +114,9 @@ TEST(PatternDistanceCost, HandComputed) {
   EXPECT_NEAR(Evaluate(*cost, {a, b}), (0.5 - 0.4) / 0.4, 1e-12);
 }
 
-// Autodiff is exact; the bound is the numeric side's: Ridders' extrapolation
-// comes within about 1e-6 (relative) of these curved norms.
+// F's Jacobians are automatic, G's by hand; the bound is the numeric side's:
+// Ridders' extrapolation comes within about 1e-6 (relative) of these curved
+// norms.
 TEST(FusionCosts, JacobiansMatchNumericDifferentiation) {
   const Eigen::Quaterniond qa = Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3).normalized();
   const Eigen::Quaterniond qb = Eigen::Quaterniond(0.8, -0.1, 0.25, 0.2).normalized();
@@ -134,13 +135,23 @@ TEST(FusionCosts, JacobiansMatchNumericDifferentiation) {
       ceres::GradientChecker(f.get(), &f_manifolds, numeric).Probe(f_blocks.data(), 1e-6, &result))
       << result.error_log;
 
-  const Pose c = MakePose(qb, {0.9, 0.3, 1.05});
-  std::unique_ptr<ceres::CostFunction> g(EdgeDistanceCost::Create(origin, 3, 0.3, 0.6, 0.9));
-  const std::vector<const ceres::Manifold*> g_manifolds = {&pose, &pose, &pose, nullptr};
-  const std::vector<const double*> g_blocks = {a.data(), b.data(), c.data(), &kappa};
-  EXPECT_TRUE(
-      ceres::GradientChecker(g.get(), &g_manifolds, numeric).Probe(g_blocks.data(), 1e-6, &result))
-      << result.error_log;
+  // G by hand: both virtual poses in one segment (2 frames), a first and a
+  // last segment (3), and whole segments between them (5).
+  const std::vector<Pose> track = {a, b, MakePose(qa, {0.9, 0.3, 1.05}),
+                                   MakePose(qb, {1.3, 0.2, 0.95}), MakePose(qa, {1.8, 0.4, 1.0})};
+  for (int frames : {2, 3, 5}) {
+    double shift = 0.01;
+    std::unique_ptr<ceres::CostFunction> g(
+        EdgeDistanceCost::Create(origin, frames, 0.3, 0.6, 0.9, &shift));
+    std::vector<const ceres::Manifold*> g_manifolds(frames, &pose);
+    g_manifolds.push_back(nullptr);
+    std::vector<const double*> g_blocks;
+    for (int i = 0; i < frames; ++i) g_blocks.push_back(track[i].data());
+    g_blocks.push_back(&kappa);
+    EXPECT_TRUE(ceres::GradientChecker(g.get(), &g_manifolds, numeric)
+                    .Probe(g_blocks.data(), 1e-6, &result))
+        << frames << " frames: " << result.error_log;
+  }
 }
 
 }  // namespace
