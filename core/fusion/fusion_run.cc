@@ -180,6 +180,7 @@ json StepJson(const ContinuationStep& st, bool stalled) {
           {"kappa", st.kappa},
           {"seconds", st.seconds},
           {"termination", st.termination},
+          {"finished_by", st.finished_by},
           {"stalled", stalled}};
 }
 

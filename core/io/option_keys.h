@@ -33,30 +33,28 @@ inline std::string DescribeRange(const KeySpec& k) {
 }
 
 // Checks every numeric key against its range; the first failure names the
-// key, its prefix included ("optimize.beta_max: must be in [...] (got 0)").
+// key, a nested struct's prefixed ("optimize.beta_max: must be in [...] (got 0)").
 class KeyChecker {
  public:
-  explicit KeyChecker(std::string prefix = "") : prefix_(std::move(prefix)) {}
-
   template <class T>
   void operator()(const KeySpec& k, const T& value) {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       const double v = static_cast<double>(value);
       if (status_.ok() && !(std::isfinite(v) && v >= k.lo && v <= k.hi))
-        status_ = Status::Error(prefix_ + k.name + ": must be " + DescribeRange(k) + " (got " +
-                                FormatDouble(v) + ")");
+        status_ = Status::Error(std::string(k.name) + ": must be " + DescribeRange(k) +
+                                " (got " + FormatDouble(v) + ")");
     }
   }
+  // A nested struct by its own Check() (its ranges, and any rule between its keys).
   template <class S>
   void Group(const char* name, const S& sub) {
-    KeyChecker inner(prefix_ + name + ".");
-    S::Keys(sub, inner);
-    if (status_.ok()) status_ = inner.status();
+    if (!status_.ok()) return;
+    const Status checked = sub.Check();
+    if (!checked.ok()) status_ = Status::Error(std::string(name) + "." + checked.message());
   }
   const Status& status() const { return status_; }
 
  private:
-  std::string prefix_;
   Status status_ = Status::Ok();
 };
 

@@ -159,19 +159,23 @@ class PenalisedProblem {
     if (!measured_)
       g_loss_.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
                     ceres::TAKE_OWNERSHIP);
-    ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(function_tolerance), &problem_, &summary);
     ContinuationStep step;
     step.function_tolerance = function_tolerance;
     step.alpha = alpha;
     step.beta = measured_ ? 0.0 : beta;
-    step.iterations = static_cast<int>(summary.iterations.size());
-    // Iteration 0 is the start; a candidate that ends the solve on the
-    // function tolerance is not listed.
-    for (size_t i = 1; i < summary.iterations.size(); ++i)
-      step.rejected_steps += !summary.iterations[i].step_is_successful;
-    step.relative_terms = relative_terms_;
+    ceres::Solver::Summary summary;
+    ceres::Solve(SolverOptions(function_tolerance, o_.solver), &problem_, &summary);
     step.initial_cost = summary.initial_cost;
+    Count(summary, &step);
+    // Levenberg-Marquardt can crawl where G is stiff (beta at its largest
+    // right after a re-sync moved the frames): the dogleg's direct steps
+    // finish such a solve from where it stopped.
+    if (o_.solver == "lm_cg" && summary.termination_type == ceres::NO_CONVERGENCE) {
+      step.finished_by = "dogleg_cholesky";
+      ceres::Solve(SolverOptions(function_tolerance, step.finished_by), &problem_, &summary);
+      Count(summary, &step);
+    }
+    step.relative_terms = relative_terms_;
     step.final_cost = summary.final_cost;
     step.kappa = *kappa();
     step.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -179,6 +183,15 @@ class PenalisedProblem {
     step.rms_f = RmsF();
     for (int k = 0; k < n_; ++k) pr_.track->cam_from_world[k] = blocks_.CamFromWorld(k);
     return step;
+  }
+
+  // A solve's iterations and rejected candidates, added to the step's.
+  static void Count(const ceres::Solver::Summary& summary, ContinuationStep* step) {
+    step->iterations += static_cast<int>(summary.iterations.size());
+    // Iteration 0 is the start; a candidate that ends the solve on the
+    // function tolerance is not listed.
+    for (size_t i = 1; i < summary.iterations.size(); ++i)
+      step->rejected_steps += !summary.iterations[i].step_is_successful;
   }
 
   // Re-sync: the frames' encoder readings from the track just solved (in
@@ -308,7 +321,7 @@ class PenalisedProblem {
     }
   }
 
-  ceres::Solver::Options SolverOptions(double function_tolerance) {
+  ceres::Solver::Options SolverOptions(double function_tolerance, const std::string& solver) {
     ceres::Solver::Options so;
     // Eliminate only the map points (their residuals are all 2-dimensional
     // reprojections of one pose and one point, Ceres's fast Schur case);
@@ -328,10 +341,17 @@ class PenalisedProblem {
         keep(blocks_.pattern(static_cast<int>(i)));
     }
     so.linear_solver_ordering = ordering;
-    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    if (solver == "lm_cg") {
+      so.linear_solver_type = ceres::ITERATIVE_SCHUR;
+      so.preconditioner_type = ceres::SCHUR_JACOBI;
+      so.eta = o_.cg_tolerance;
+    } else {
+      so.linear_solver_type = ceres::SPARSE_SCHUR;
+    }
     so.max_num_iterations = o_.iterations;
     so.function_tolerance = function_tolerance;
-    so.trust_region_strategy_type = o_.dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+    so.trust_region_strategy_type =
+        solver == "dogleg_cholesky" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     return so;

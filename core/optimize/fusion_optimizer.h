@@ -31,7 +31,9 @@
 // `function_tolerance_unsettled` only (its optimum moves with the next
 // re-sync anyway); from then on to `function_tolerance`, and the run ends
 // on such a step. The first frame's pose is held fixed: it is the
-// world frame W (the remaining gauge once F and G fix the scale).
+// world frame W (the remaining gauge once F and G fix the scale). Each solve
+// is Levenberg-Marquardt with conjugate gradients on the Schur complement by
+// default (`solver`, below).
 //
 // A frame with fewer than `min_observations` reprojections in C (an import
 // from keyframe SLAM has observations for its keyframes only) is held to its
@@ -143,7 +145,7 @@ struct PenalisedFusionOptions {
   // 390 scans/m) ended every paper_bridge trial of 20 settled, 0.5 only 19,
   // with 775 iterations against 956 and the same e_tri.
   double resync_tolerance_scans = 2.0;
-  int iterations = 60;                  // trust-region iterations per step at most
+  int iterations = 60;                  // trust-region iterations per solve at most
   // A step has converged when the cost changes by less (relative). On
   // paper_bridge the cost ends near 1600, so 1e-3 stops at a change of
   // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
@@ -153,7 +155,23 @@ struct PenalisedFusionOptions {
   // moves no frame by resync_tolerance_scans): such a step's optimum moves
   // with the next re-sync, so it need not be solved as tightly.
   double function_tolerance_unsettled = 1e-2;
-  bool dogleg = true;           // Powell's dogleg trust region (false: Levenberg-Marquardt)
+  // Each step's trust region and the solver of its linear systems (the
+  // reduced system over the poses, once Ceres has eliminated the map points):
+  //   lm_cg            Levenberg-Marquardt; conjugate gradients on the Schur
+  //                    complement (Ceres ITERATIVE_SCHUR, SCHUR_JACOBI), each
+  //                    system to `cg_tolerance` (relative residual);
+  //   dogleg_cholesky  Powell's dogleg; CHOLMOD's sparse Cholesky of the
+  //                    Schur complement (SPARSE_SCHUR): a rejected step
+  //                    shrinks the region without a new factorisation;
+  //   lm_cholesky      Levenberg-Marquardt; the sparse Cholesky.
+  // With lm_cg, a solve that reaches `iterations` (LM crawls where G is stiff)
+  // is finished by dogleg_cholesky from where it stopped.
+  // The G terms tie every frame between two TSSMs together, so the Schur
+  // complement is dense over each span: on paper_bridge seed 1 one Cholesky
+  // took about 80 ms (the triplet matrix's sort and the factorisation), one
+  // solve by conjugate gradients about 8.
+  std::string solver = "lm_cg";
+  double cg_tolerance = 0.01;
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
   // The between-frame term, for frames with fewer reprojections than this.
   int min_observations = 20;
@@ -192,7 +210,10 @@ struct PenalisedFusionOptions {
     v({"resync_tolerance_scans", "scans", "the sync has settled when no frame's scan moves more",
        0.0, 1e6},
       o.resync_tolerance_scans);
-    v({"iterations", "", "trust-region iterations per continuation step at most", 1, 1000},
+    v({"iterations", "",
+       "trust-region iterations per solve at most (lm_cg: the dogleg then finishes it, as "
+       "many again)",
+       1, 1000},
       o.iterations);
     v({"function_tolerance", "", "a step has converged when the cost changes by less (relative)",
        1e-16, 1},
@@ -202,10 +223,14 @@ struct PenalisedFusionOptions {
        "resync_tolerance_scans); those after, the last among them, use function_tolerance",
        1e-16, 1},
       o.function_tolerance_unsettled);
-    v({"dogleg", "",
-       "Powell's dogleg trust region: a rejected step shrinks it without a new factorisation "
-       "(false: Levenberg-Marquardt)"},
-      o.dogleg);
+    v({"solver", "",
+       "each step's trust region and linear solver: lm_cg (Levenberg-Marquardt, conjugate "
+       "gradients on the Schur complement), dogleg_cholesky (Powell's dogleg, sparse Cholesky) "
+       "or lm_cholesky"},
+      o.solver);
+    v({"cg_tolerance", "",
+       "lm_cg: each linear system solved to this relative residual (Ceres's eta)", 1e-10, 0.9},
+      o.cg_tolerance);
     v({"pattern_weight", "", "weight of the plate-size distances", 0.0, 1e14}, o.pattern_weight);
     v({"min_observations", "", "frames with fewer reprojections get the between-frame term", 0,
        10000},
@@ -217,7 +242,13 @@ struct PenalisedFusionOptions {
     v({"relative_sigma_length", "", "between-frame step length, 1 sigma, relative", 1e-6, 10},
       o.relative_sigma_length);
   }
-  Status Check() const { return CheckOptions(*this); }
+  Status Check() const {
+    TS_RETURN_IF_ERROR(CheckOptions(*this));
+    if (solver != "lm_cg" && solver != "dogleg_cholesky" && solver != "lm_cholesky")
+      return Status::Error("solver: must be lm_cg, dogleg_cholesky or lm_cholesky (got " +
+                           solver + ")");
+    return Status::Ok();
+  }
 };
 
 // One continuation step: one solve at the weights (alpha, beta).
@@ -234,6 +265,10 @@ struct ContinuationStep {
   double seconds = 0.0;
   double function_tolerance = 0.0;  // the solve's (tight, or loose while unsettled)
   std::string termination;
+  // lm_cg: "dogleg_cholesky" when Levenberg-Marquardt reached `iterations`
+  // and the dogleg finished the solve (iterations and rejected_steps count
+  // both; termination is the dogleg's); empty otherwise.
+  std::string finished_by;
 
   // Ended where it started, after the trust region turned its steps down,
   // while G, held hard, still asks for more: the schedule stalled. A solve

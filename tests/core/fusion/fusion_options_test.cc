@@ -120,6 +120,17 @@ TEST(FusionOptions, CheckRefusesEveryOutOfRangeValueNamingTheKey) {
   VoOptions vo;
   vo.two_view.ratio = 2;
   EXPECT_EQ(vo.Check().message().rfind("two_view.ratio: must be", 0), 0u);
+  // A text key's choices and a rule between two keys reach the fusion's
+  // Check() through the nested structs' own, prefixed.
+  FusionOptions choice;
+  choice.optimize.solver = "qr";
+  EXPECT_EQ(choice.Check().message(),
+            "optimize.solver: must be lm_cg, dogleg_cholesky or lm_cholesky (got qr)");
+  FusionOptions rule;
+  rule.vo.extractor.min_fast_threshold = rule.vo.extractor.fast_threshold + 1;
+  EXPECT_EQ(rule.Check().message().rfind("vo.extractor.min_fast_threshold: must be at most", 0),
+            0u)
+      << rule.Check().message();
 }
 
 TEST(FusionOptions, EveryKeyIsDocumentedWithItsDefault) {

@@ -167,7 +167,12 @@ double SurveyLength(const Survey& s) {
   return (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
 }
 
-// The paper's plain continuation, on the encoder's own sync.
+// The paper's plain continuation, on the encoder's own sync, solved with the
+// dogleg and sparse Cholesky. (Levenberg-Marquardt, lm_cg or lm_cholesky,
+// ends the steps at beta 1 to 100 of this schedule on their first candidate,
+// its cost change within the function tolerance, and leaves G where it was:
+// the 6-iteration cap below then does not bring it in. With the multipliers
+// and the re-syncs, the defaults, it does: the tests below.)
 TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
@@ -175,6 +180,7 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   const double before = WorstCentreError(track, s.truth);
   // Weights that start far too small, so the continuation has to raise them.
   PenalisedFusionOptions options;
+  options.solver = "dogleg_cholesky";
   options.alpha0 = 1e-2;
   options.beta0 = 1e-1;
   options.multipliers = false;
@@ -283,6 +289,55 @@ TEST(SolvePenalisedFusion, AFirstCandidateWithinTheToleranceIsNoStall) {
     EXPECT_FALSE(step.Stalled(options.g_tolerance));
   }
   EXPECT_GT(unmoved, 0);
+}
+
+// Every solver reaches the same track from the short sync, each solve in
+// CONVERGENCE, and the tracks agree within a tenth of G's tolerance.
+TEST(SolvePenalisedFusion, EachSolverReachesTheSameTrack) {
+  std::vector<CameraTrack> tracks;
+  for (const char* solver : {"lm_cg", "dogleg_cholesky", "lm_cholesky"}) {
+    FromShortSync run;
+    PenalisedFusionOptions options;
+    options.solver = solver;
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(run.problem, options);
+    int iterations = 0;
+    for (const ContinuationStep& step : steps) {
+      EXPECT_EQ(step.termination, "CONVERGENCE") << solver;
+      EXPECT_EQ(step.finished_by, "") << solver;
+      iterations += step.iterations;
+    }
+    const double error = WorstCentreError(run.track, run.s.truth);
+    std::printf("%s: %zu steps, %d iterations, worst centre error %.3f mm\n", solver,
+                steps.size(), iterations, 1e3 * error);
+    EXPECT_LT(steps.back().max_g, options.g_tolerance) << solver;
+    EXPECT_LT(error, options.g_tolerance * SurveyLength(run.s)) << solver;
+    tracks.push_back(run.track);
+  }
+  const double length = SurveyLength(FromShortSync().s);
+  for (size_t i = 1; i < tracks.size(); ++i)
+    EXPECT_LT(WorstCentreError(tracks[i], tracks[0]),
+              0.1 * PenalisedFusionOptions().g_tolerance * length)
+        << i;
+}
+
+// With lm_cg no solve is left at the iteration cap: the dogleg finishes it,
+// its iterations counted with Levenberg-Marquardt's.
+TEST(SolvePenalisedFusion, TheDoglegFinishesASolveThatReachedTheCap) {
+  FromShortSync run;
+  PenalisedFusionOptions options;
+  options.iterations = 2;
+  int finished = 0;
+  for (const ContinuationStep& step : SolvePenalisedFusion(run.problem, options)) {
+    if (step.finished_by.empty()) {
+      EXPECT_NE(step.termination, "NO_CONVERGENCE");
+      EXPECT_LE(step.iterations, options.iterations + 1);
+      continue;
+    }
+    ++finished;
+    EXPECT_EQ(step.finished_by, "dogleg_cholesky");
+    EXPECT_GT(step.iterations, options.iterations + 1);
+  }
+  EXPECT_GT(finished, 0);
 }
 
 // A solve that ends at its initial cost with G above its tolerance stalled
