@@ -172,6 +172,7 @@ json StepJson(const ContinuationStep& st, bool stalled) {
           {"iterations", st.iterations},
           {"rejected_steps", st.rejected_steps},
           {"function_tolerance", st.function_tolerance},
+          {"solver", st.solver},
           {"relative_terms", st.relative_terms},
           {"initial_cost", st.initial_cost},
           {"final_cost", st.final_cost},

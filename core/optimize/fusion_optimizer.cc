@@ -153,7 +153,8 @@ class PenalisedProblem {
 
   // One solve at the weights (alpha, beta; beta unused when G is measured),
   // its report, and the track written back.
-  ContinuationStep Solve(double alpha, double beta, double function_tolerance) {
+  ContinuationStep Solve(double alpha, double beta, double function_tolerance,
+                         const std::string& solver) {
     f_loss_.Reset(new ceres::ScaledLoss(nullptr, alpha, ceres::TAKE_OWNERSHIP),
                   ceres::TAKE_OWNERSHIP);
     if (!measured_)
@@ -161,16 +162,17 @@ class PenalisedProblem {
                     ceres::TAKE_OWNERSHIP);
     ContinuationStep step;
     step.function_tolerance = function_tolerance;
+    step.solver = solver;
     step.alpha = alpha;
     step.beta = measured_ ? 0.0 : beta;
     ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(function_tolerance, o_.solver), &problem_, &summary);
+    ceres::Solve(SolverOptions(function_tolerance, solver), &problem_, &summary);
     step.initial_cost = summary.initial_cost;
     Count(summary, &step);
     // Levenberg-Marquardt can crawl where G is stiff (beta at its largest
     // right after a re-sync moved the frames): the dogleg's direct steps
     // finish such a solve from where it stopped.
-    if (o_.solver == "lm_cg" && summary.termination_type == ceres::NO_CONVERGENCE) {
+    if (solver == "lm_cg" && summary.termination_type == ceres::NO_CONVERGENCE) {
       step.finished_by = "dogleg_cholesky";
       ceres::Solve(SolverOptions(function_tolerance, step.finished_by), &problem_, &summary);
       Count(summary, &step);
@@ -408,7 +410,8 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
   bool tight = loose == o.function_tolerance || o.max_resync_rounds == 0;
   for (int step_index = 1;; ++step_index) {
     const auto start = std::chrono::steady_clock::now();
-    ContinuationStep step = problem.Solve(alpha, beta, tight ? o.function_tolerance : loose);
+    ContinuationStep step = tight ? problem.Solve(alpha, beta, o.function_tolerance, o.solver)
+                                  : problem.Solve(alpha, beta, loose, o.solver_unsettled);
     bool settled = true;
     if (step_index <= o.max_resync_rounds) {
       step.max_scan_change = problem.ReSync();

@@ -32,8 +32,7 @@
 // re-sync anyway); from then on to `function_tolerance`, and the run ends
 // on such a step. The first frame's pose is held fixed: it is the
 // world frame W (the remaining gauge once F and G fix the scale). Each solve
-// is Levenberg-Marquardt with conjugate gradients on the Schur complement by
-// default (`solver`, below).
+// is Powell's dogleg with a sparse Cholesky by default (`solver`, below).
 //
 // A frame with fewer than `min_observations` reprojections in C (an import
 // from keyframe SLAM has observations for its keyframes only) is held to its
@@ -164,13 +163,22 @@ struct PenalisedFusionOptions {
   //                    Schur complement (SPARSE_SCHUR): a rejected step
   //                    shrinks the region without a new factorisation;
   //   lm_cholesky      Levenberg-Marquardt; the sparse Cholesky.
-  // With lm_cg, a solve that reaches `iterations` (LM crawls where G is stiff)
-  // is finished by dogleg_cholesky from where it stopped.
   // The G terms tie every frame between two TSSMs together, so the Schur
   // complement is dense over each span: on paper_bridge seed 1 one Cholesky
   // took about 80 ms (the triplet matrix's sort and the factorisation), one
-  // solve by conjugate gradients about 8.
-  std::string solver = "lm_cg";
+  // solve by conjugate gradients about 8. On the 20 paper_bridge seeds from
+  // 6001, lm_cg for every step was as accurate (median e_tri 0.481 against
+  // 0.491 %) in 58 % of the time (median). But Levenberg-Marquardt stops
+  // early where a direction is weakly held (the track's stretch between
+  // TSSMs when G is weighed by a slipping wheel's noise): on 8 seeds from
+  // 6101 with 5x the slips, lm_cg or lm_cholesky for every step gave a median
+  // e_tri of 1.98 or 2.06 %, lm_cg for the loose steps 1.94 %, against the
+  // dogleg's 0.63 %, each solve in CONVERGENCE. So the dogleg is the
+  // default for both. With lm_cg, a solve that reaches `iterations` (LM
+  // crawls where G is stiff) is finished by dogleg_cholesky from where it
+  // stopped.
+  std::string solver = "dogleg_cholesky";
+  std::string solver_unsettled = "dogleg_cholesky";
   double cg_tolerance = 0.01;
   double pattern_weight = 1e6;  // weight of the pattern distances (squared relative error)
   // The between-frame term, for frames with fewer reprojections than this.
@@ -224,10 +232,13 @@ struct PenalisedFusionOptions {
        1e-16, 1},
       o.function_tolerance_unsettled);
     v({"solver", "",
-       "each step's trust region and linear solver: lm_cg (Levenberg-Marquardt, conjugate "
-       "gradients on the Schur complement), dogleg_cholesky (Powell's dogleg, sparse Cholesky) "
-       "or lm_cholesky"},
+       "the tight steps' trust region and linear solver: dogleg_cholesky (Powell's dogleg, "
+       "sparse Cholesky), lm_cg (Levenberg-Marquardt, conjugate gradients on the Schur "
+       "complement) or lm_cholesky"},
       o.solver);
+    v({"solver_unsettled", "",
+       "the same for the loose steps, before the sync first settles (function_tolerance_unsettled)"},
+      o.solver_unsettled);
     v({"cg_tolerance", "",
        "lm_cg: each linear system solved to this relative residual (Ceres's eta)", 1e-10, 0.9},
       o.cg_tolerance);
@@ -244,9 +255,12 @@ struct PenalisedFusionOptions {
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));
-    if (solver != "lm_cg" && solver != "dogleg_cholesky" && solver != "lm_cholesky")
-      return Status::Error("solver: must be lm_cg, dogleg_cholesky or lm_cholesky (got " +
-                           solver + ")");
+    for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"solver", solver},
+                                     {"solver_unsettled", solver_unsettled}}) {
+      if (value != "lm_cg" && value != "dogleg_cholesky" && value != "lm_cholesky")
+        return Status::Error(std::string(key) +
+                             ": must be lm_cg, dogleg_cholesky or lm_cholesky (got " + value + ")");
+    }
     return Status::Ok();
   }
 };
@@ -264,6 +278,7 @@ struct ContinuationStep {
   double max_scan_change = -1.0;  // the re-sync after the step: largest scan moved (-1: none)
   double seconds = 0.0;
   double function_tolerance = 0.0;  // the solve's (tight, or loose while unsettled)
+  std::string solver;               // the solve's (solver, or solver_unsettled)
   std::string termination;
   // lm_cg: "dogleg_cholesky" when Levenberg-Marquardt reached `iterations`
   // and the dogleg finished the solve (iterations and rejected_steps count

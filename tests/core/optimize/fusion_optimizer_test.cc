@@ -167,12 +167,7 @@ double SurveyLength(const Survey& s) {
   return (Centre(s.truth.cam_from_world.back()) - Centre(s.truth.cam_from_world.front())).norm();
 }
 
-// The paper's plain continuation, on the encoder's own sync, solved with the
-// dogleg and sparse Cholesky. (Levenberg-Marquardt, lm_cg or lm_cholesky,
-// ends the steps at beta 1 to 100 of this schedule on their first candidate,
-// its cost change within the function tolerance, and leaves G where it was:
-// the 6-iteration cap below then does not bring it in. With the multipliers
-// and the re-syncs, the defaults, it does: the tests below.)
+// The paper's plain continuation, on the encoder's own sync.
 TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   Survey s = MakeSurvey(1.0);
   CameraTrack track = s.start;
@@ -180,7 +175,6 @@ TEST(SolvePenalisedFusion, ContinuationRecoversTheMetricTrajectory) {
   const double before = WorstCentreError(track, s.truth);
   // Weights that start far too small, so the continuation has to raise them.
   PenalisedFusionOptions options;
-  options.solver = "dogleg_cholesky";
   options.alpha0 = 1e-2;
   options.beta0 = 1e-1;
   options.multipliers = false;
@@ -258,6 +252,7 @@ TEST(SolvePenalisedFusion, StepsWhileTheSyncMovesAreSolvedLooselyTheLastTightly)
   for (const ContinuationStep& step : steps) {
     EXPECT_EQ(step.function_tolerance,
               settled ? options.function_tolerance : options.function_tolerance_unsettled);
+    EXPECT_EQ(step.solver, settled ? options.solver : options.solver_unsettled);
     EXPECT_EQ(step.termination, "CONVERGENCE");
     settled = settled || step.max_scan_change < options.resync_tolerance_scans;
   }
@@ -291,14 +286,15 @@ TEST(SolvePenalisedFusion, AFirstCandidateWithinTheToleranceIsNoStall) {
   EXPECT_GT(unmoved, 0);
 }
 
-// Every solver reaches the same track from the short sync, each solve in
-// CONVERGENCE, and the tracks agree within a tenth of G's tolerance.
+// Every solver, for every step, reaches the same track from the short sync,
+// each solve in CONVERGENCE, and the tracks agree within a tenth of G's
+// tolerance.
 TEST(SolvePenalisedFusion, EachSolverReachesTheSameTrack) {
   std::vector<CameraTrack> tracks;
   for (const char* solver : {"lm_cg", "dogleg_cholesky", "lm_cholesky"}) {
     FromShortSync run;
     PenalisedFusionOptions options;
-    options.solver = solver;
+    options.solver = options.solver_unsettled = solver;
     const std::vector<ContinuationStep> steps = SolvePenalisedFusion(run.problem, options);
     int iterations = 0;
     for (const ContinuationStep& step : steps) {
@@ -325,6 +321,7 @@ TEST(SolvePenalisedFusion, EachSolverReachesTheSameTrack) {
 TEST(SolvePenalisedFusion, TheDoglegFinishesASolveThatReachedTheCap) {
   FromShortSync run;
   PenalisedFusionOptions options;
+  options.solver = options.solver_unsettled = "lm_cg";
   options.iterations = 2;
   int finished = 0;
   for (const ContinuationStep& step : SolvePenalisedFusion(run.problem, options)) {
