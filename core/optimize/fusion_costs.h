@@ -76,7 +76,7 @@ class EncoderIncrementCost {
 // Jacobians are by hand (fusion_costs.cc): the track length is a sum over up
 // to a hundred frames, and automatic differentiation of its 7 n + 1
 // parameters, a few at a time, re-evaluates the whole sum for each few
-// (5 ms a Jacobian of paper_bridge's G terms, against 0.05 ms).
+// (5.3 ms for the Jacobians of seed 1's 11 G terms, against 0.02 ms).
 class EdgeDistanceCost final : public ceres::CostFunction {
  public:
   // `frames` = k_b - k_a + 2 poses; `shift` (may be null: none) is read at
