@@ -35,6 +35,13 @@ struct Rigid3d {
   }
 };
 
+// The cross-product matrix: Skew(v) * x = v.cross(x).
+inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
 // Pose at fraction `alpha` in [0, 1] between two poses: slerp of the rotation,
 // linear interpolation of the translation.
 Rigid3d Interpolate(const Rigid3d& a, const Rigid3d& b, double alpha);

@@ -1,14 +1,10 @@
 #include "core/optimize/fusion_costs.h"
 
+#include "core/geometry/rigid3.h"
+
 namespace trisense::core {
 
 namespace {
-
-Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
 
 // d g / d pose (3 x 7) of g = GprOriginOf(pose, o), differentiating the
 // formula Eigen rotates by (Quaternion::_transformVector, here for the
@@ -20,10 +16,10 @@ Eigen::Matrix<double, 3, 7> GprOriginJacobian(const double* pose, const Eigen::V
   const double w = pose[3];
   const Eigen::Vector3d v = o - Eigen::Map<const Eigen::Vector3d>(pose + 4);
   const Eigen::Vector3d a = c.cross(v);
-  const Eigen::Matrix3d hat_c = Hat(c), hat_v = Hat(v);
+  const Eigen::Matrix3d hat_c = Skew(c), hat_v = Skew(v);
   Eigen::Matrix<double, 3, 7> j;
   // d g / d q.vec = -d g / d c.
-  j.leftCols<3>() = 2.0 * (w * hat_v + Hat(a) + hat_c * hat_v);
+  j.leftCols<3>() = 2.0 * (w * hat_v + Skew(a) + hat_c * hat_v);
   j.col(3) = 2.0 * a;
   // d g / d t = -d g / d v.
   j.rightCols<3>() = -(Eigen::Matrix3d::Identity() + 2.0 * w * hat_c + 2.0 * hat_c * hat_c);

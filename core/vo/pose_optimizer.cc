@@ -3,17 +3,12 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "core/geometry/rigid3.h"
 #include "core/vo/reprojection_error.h"
 
 namespace trisense::core {
 
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 // exp of a twist (rotation vector, translation), applied on the left.
 Rigid3d ExpLeft(const Eigen::Matrix<double, 6, 1>& delta) {
