@@ -80,6 +80,7 @@ struct FusionRun {
   double detect_s = 0.0;
   std::vector<Crossing> crossings;
   FrameSync sync;
+  std::vector<double> turn_m;  // encoder travel in turns between TSSMs p-1, p (TravelInTurns)
   std::vector<Eigen::Vector3d> pattern_xyz;
   std::vector<TrackObservation> pattern_obs;
   std::vector<PatternDistance> pattern_distances;

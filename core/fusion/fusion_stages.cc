@@ -63,7 +63,9 @@ UncertaintyModel Uncertainty(FusionRun& r) {
   r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
                              {"encoder_scale_sigma", scale_sigma},
                              {"encoder_scale_sigma_from", scale_source},
-                             {"encoder_walk_sigma_m_per_sqrt_m", walk_sigma}};
+                             {"encoder_walk_sigma_m_per_sqrt_m", walk_sigma},
+                             {"encoder_turn_walk_sigma_m_per_sqrt_m",
+                              walk_sigma > 0.0 ? s.rig.encoder_turn_walk_sigma_m_per_sqrt_m : 0.0}};
   if (r.options.use_plate_size) {
     r.report["uncertainty"]["plate_edges"] = r.plate_scale.edges;
     r.report["uncertainty"]["plate_edges_effective"] = r.plate_scale.effective_edges;
@@ -153,6 +155,9 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   problem.pattern_distances = &r.pattern_distances;
   problem.edge_sigma_m = EdgeSigma(r);
   problem.encoder_walk_sigma_m_per_sqrt_m = s.rig.encoder_walk_sigma_m_per_sqrt_m;
+  problem.encoder_turn_walk_sigma_m_per_sqrt_m = s.rig.encoder_turn_walk_sigma_m_per_sqrt_m;
+  problem.turn_m = r.turn_m;
+  problem.refresh_tssms = [&s] { Refresh(s); };
   return problem;
 }
 
@@ -201,8 +206,11 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   State& s = r.s;
   const FusionOptions& options = r.options;
   auto t0 = std::chrono::steady_clock::now();
-  r.sync = SyncFrames(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, 1.0), r.scans_per_m);
+  const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
+  r.sync = SyncFrames(s.tssms, gpr, r.scans_per_m);
   r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
+  r.turn_m = TravelInTurns(s.tssms, gpr, r.sync.l_m, options.optimize.turn_window_m,
+                           options.optimize.turn_heading_rad);
   if (options.use_plate_size) {
     PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
     r.plate_scale = PlateSizeScaleSigma(r.pattern_xyz, r.pattern_distances);
@@ -214,14 +222,12 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   t0 = std::chrono::steady_clock::now();
   const std::vector<ContinuationStep> steps =
       SolvePenalisedFusion(problem, options.optimize, [&](const ContinuationStep& step) {
-        Refresh(s);
         rounds.push_back({{"solves", json::array({tally.Step(step, options.optimize.g_tolerance)})},
                           {"max_scan_change",
                            step.max_scan_change < 0 ? json(nullptr) : json(step.max_scan_change)},
                           {"tssms", TssmJson(s.tssms)}});
         if (rounds.size() == 1) r.stages["optimized"] = {{"tssms", TssmJson(s.tssms)}};
       });
-  Refresh(s);
   tally.Warnings(r);
   const ContinuationStep& last = steps.back();
   r.g_measured = last.beta == 0.0;
@@ -299,11 +305,14 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
   std::string reason;
   double worst = 0.0;
   const double edge_m = EdgeSigma(r);
-  const double walk = s.rig.encoder_walk_sigma_m_per_sqrt_m;
-  const auto check = [&](const Tssm& a, const Tssm& b, double fused_m, const char* what) {
+  const auto check = [&](const Tssm& a, const Tssm& b, double turn_m, double fused_m,
+                         const char* what) {
     const double encoder_m = b.l_m - a.l_m;
     const double off = std::abs(fused_m - encoder_m);
-    const double noise_m = std::sqrt(2.0 * edge_m * edge_m + walk * walk * encoder_m);
+    const double noise_m = std::sqrt(
+        2.0 * edge_m * edge_m + EncoderWalkVariance(s.rig.encoder_walk_sigma_m_per_sqrt_m,
+                                                    s.rig.encoder_turn_walk_sigma_m_per_sqrt_m,
+                                                    encoder_m, turn_m));
     worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
     if (off <=
             std::max({o.plausibility_min_tolerance_m, o.plausibility_max_disagreement * encoder_m,
@@ -323,12 +332,16 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
     // The encoder counts kappa of its metres for each metre of track.
     const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
                                                  b.crossing.k, b.crossing.fraction);
-    check(a, b, track_m, "of track");
-    json segment = {
-        {"p_from", a.p}, {"p_to", b.p}, {"track_m", track_m}, {"encoder_m", b.l_m - a.l_m}};
+    const double turn_m = i < r.turn_m.size() ? r.turn_m[i] : 0.0;
+    check(a, b, turn_m, track_m, "of track");
+    json segment = {{"p_from", a.p},
+                    {"p_to", b.p},
+                    {"track_m", track_m},
+                    {"encoder_m", b.l_m - a.l_m},
+                    {"encoder_in_turns_m", turn_m}};
     if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
       const double straight_m = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
-      check(a, b, straight_m, "straight across the plate");
+      check(a, b, turn_m, straight_m, "straight across the plate");
       segment["straight_m"] = straight_m;
     }
     segments.push_back(segment);

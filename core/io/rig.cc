@@ -65,9 +65,12 @@ std::string FormatRig(const Rig& rig) {
            ", width_m: " + FormatDouble(p.width_m) + "}\n";
   }
   out += "# the wheel's calibration: 1 sigma of its scale (relative) and of its random\n"
-         "# error, which grows with the square root of the travel (slips and skids)\n";
+         "# error, which grows with the square root of the travel (slips and skids),\n"
+         "# on the straights and in turns\n";
   out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) +
-         "\n  walk_sigma_m_per_sqrt_m: " + FormatDouble(rig.encoder_walk_sigma_m_per_sqrt_m) + "\n";
+         "\n  walk_sigma_m_per_sqrt_m: " + FormatDouble(rig.encoder_walk_sigma_m_per_sqrt_m) +
+         "\n  turn_walk_sigma_m_per_sqrt_m: " +
+         FormatDouble(rig.encoder_turn_walk_sigma_m_per_sqrt_m) + "\n";
   if (rig.gpr_antenna) {
     const GprAntenna& a = *rig.gpr_antenna;
     out += "# the GPR antenna: height above the deck, transmitter-receiver spacing\n";
@@ -94,10 +97,13 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   if (const YAML::Node enc = (*root)["encoder"]) {
     if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
     TS_RETURN_IF_ERROR(
-        CheckYamlKeys(file, enc, {"scale_sigma", "walk_sigma_m_per_sqrt_m"}, "encoder"));
+        CheckYamlKeys(file, enc,
+                      {"scale_sigma", "walk_sigma_m_per_sqrt_m", "turn_walk_sigma_m_per_sqrt_m"},
+                      "encoder"));
     const std::pair<const char*, double*> sigmas[] = {
         {"scale_sigma", &rig.encoder_scale_sigma},
-        {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m}};
+        {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m},
+        {"turn_walk_sigma_m_per_sqrt_m", &rig.encoder_turn_walk_sigma_m_per_sqrt_m}};
     for (const auto& [key, value] : sigmas) {
       if (!enc[key]) continue;
       Expected<double> sigma = YamlDouble(file, enc, key);

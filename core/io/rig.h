@@ -52,6 +52,10 @@ struct Rig {
   // optional; 0: unknown), metres per square-root metre, as repeated runs
   // over a known distance show it.
   double encoder_walk_sigma_m_per_sqrt_m = 0.0;
+  // The same where the cart turns (`encoder: {turn_walk_sigma_m_per_sqrt_m:
+  // ...}`, optional; 0: unknown, taken as the straights'): a wheel that
+  // scrubs round a tight turn slips more often there.
+  double encoder_turn_walk_sigma_m_per_sqrt_m = 0.0;
   std::optional<GprAntenna> gpr_antenna;
 };
 

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -70,14 +71,52 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
   return r;
 }
 
-// The variance of G's relative residual for TSSMs dl apart on the encoder:
-// both TSSMs' edge localisation and the wheel's random walk between them.
-double GRelativeVariance(const PenalisedFusionProblem& pr, double dl) {
-  const double walk = pr.encoder_walk_sigma_m_per_sqrt_m;
-  return (2.0 * pr.edge_sigma_m * pr.edge_sigma_m + walk * walk * dl) / (dl * dl);
+// The variance of G's relative residual p (TSSMs p-1 and p): both TSSMs'
+// edge localisation and the wheel's random walk between them.
+double GRelativeVariance(const PenalisedFusionProblem& pr, size_t p) {
+  const double dl = (*pr.tssms)[p].l_m - (*pr.tssms)[p - 1].l_m;
+  const double turn = p < pr.turn_m.size() ? pr.turn_m[p] : 0.0;
+  return (2.0 * pr.edge_sigma_m * pr.edge_sigma_m +
+          EncoderWalkVariance(pr.encoder_walk_sigma_m_per_sqrt_m,
+                              pr.encoder_turn_walk_sigma_m_per_sqrt_m, dl, turn)) /
+         (dl * dl);
 }
 
 }  // namespace
+
+double EncoderWalkVariance(double walk, double turn_walk, double travel_m, double turn_m) {
+  const double w_turn = turn_walk > 0.0 ? turn_walk : walk;
+  const double turn = std::clamp(turn_m, 0.0, std::max(0.0, travel_m));
+  return walk * walk * (travel_m - turn) + w_turn * w_turn * turn;
+}
+
+std::vector<double> TravelInTurns(const std::vector<Tssm>& tssms,
+                                  const std::vector<Eigen::Vector3d>& g,
+                                  const std::vector<double>& l_m, double window_m,
+                                  double heading_rad) {
+  const int n = static_cast<int>(std::min(g.size(), l_m.size()));
+  std::vector<char> turning(n, 0);
+  // a: the last frame at least window_m of travel before k; b: the first at
+  // least window_m after (both move forward with k: the readings never fall).
+  int a = -1, b = 0;
+  for (int k = 0; k < n; ++k) {
+    while (a + 1 < k && l_m[a + 1] <= l_m[k] - window_m) ++a;
+    b = std::max(b, k);
+    while (b < n && l_m[b] < l_m[k] + window_m) ++b;
+    if (a < 0 || b >= n) continue;
+    const Eigen::Vector3d u = g[k] - g[a], v = g[b] - g[k];
+    const double angle = std::atan2(u.cross(v).norm(), u.dot(v));
+    turning[k] = angle > heading_rad;
+  }
+  std::vector<double> out(tssms.size(), 0.0);
+  for (size_t p = 1; p < tssms.size(); ++p) {
+    const int first = tssms[p - 1].crossing.k, last = std::min(n - 1, tssms[p].crossing.k);
+    for (int k = std::max(1, first + 1); k <= last; ++k) {
+      if (turning[k]) out[p] += l_m[k] - l_m[k - 1];
+    }
+  }
+  return out;
+}
 
 GChiSquare GNoiseChiSquare(const PenalisedFusionProblem& problem) {
   const PoseBlocks blocks(*problem.track, problem.kappa);
@@ -86,7 +125,7 @@ GChiSquare GNoiseChiSquare(const PenalisedFusionProblem& problem) {
   for (size_t p = 1; p < tssms.size(); ++p) {
     int first = 0, count = 0;
     if (!Span(tssms[p - 1], tssms[p], blocks.frames(), &first, &count)) continue;
-    const double variance = GRelativeVariance(problem, tssms[p].l_m - tssms[p - 1].l_m);
+    const double variance = GRelativeVariance(problem, p);
     if (!(variance > 0.0)) continue;
     const double r =
         GResidual(blocks, problem.gpr_origin_in_cam, tssms[p - 1], tssms[p], problem.kappa);
@@ -161,12 +200,20 @@ class PenalisedProblem {
       g_loss_.Reset(new ceres::ScaledLoss(nullptr, beta, ceres::TAKE_OWNERSHIP),
                     ceres::TAKE_OWNERSHIP);
     ContinuationStep step;
-    step.function_tolerance = function_tolerance;
     step.solver = solver;
     step.alpha = alpha;
     step.beta = measured_ ? 0.0 : beta;
+    // C cannot see the map's scale, which only F and G (and the plate size)
+    // set. Weighed by its noise, G's share of the cost is small (on
+    // paper_bridge at 5x the slips about 7 of 1780, the rest C's), and a
+    // change relative to the whole cost would end the solve before the scale
+    // moved: measured, the tolerance is relative to the share of the terms
+    // other than C.
+    const double tolerance =
+        measured_ ? function_tolerance * ShareBesidesReprojections() : function_tolerance;
+    step.function_tolerance = tolerance;
     ceres::Solver::Summary summary;
-    ceres::Solve(SolverOptions(function_tolerance, solver), &problem_, &summary);
+    ceres::Solve(SolverOptions(tolerance, solver), &problem_, &summary);
     step.initial_cost = summary.initial_cost;
     Count(summary, &step);
     // Levenberg-Marquardt can crawl where G is stiff (beta at its largest
@@ -174,7 +221,7 @@ class PenalisedProblem {
     // finish such a solve from where it stopped.
     if (solver == "lm_cg" && summary.termination_type == ceres::NO_CONVERGENCE) {
       step.finished_by = "dogleg_cholesky";
-      ceres::Solve(SolverOptions(function_tolerance, step.finished_by), &problem_, &summary);
+      ceres::Solve(SolverOptions(tolerance, step.finished_by), &problem_, &summary);
       Count(summary, &step);
     }
     step.relative_terms = relative_terms_;
@@ -207,6 +254,32 @@ class PenalisedProblem {
     for (int k = 0; k < n_; ++k) moved = std::max(moved, std::abs(next.scan[k] - pr_.sync->scan[k]));
     *pr_.sync = std::move(next);
     TakeSync();
+    return moved;
+  }
+
+  // The share of the cost that is not C's, at the current parameters.
+  double ShareBesidesReprojections() {
+    double total = 0.0, c = 0.0;
+    problem_.Evaluate(ceres::Problem::EvaluateOptions(), &total, nullptr, nullptr, nullptr);
+    ceres::Problem::EvaluateOptions only_c;
+    only_c.residual_blocks = c_terms_;
+    problem_.Evaluate(only_c, &c, nullptr, nullptr, nullptr);
+    return total > 0.0 ? std::clamp((total - c) / total, 1e-6, 1.0) : 1.0;
+  }
+
+  // The TSSMs re-found on the track just solved (the caller's refresh): G's
+  // terms are rebuilt between their crossings. True when any crossing moved.
+  bool FollowTssms() {
+    if (!pr_.refresh_tssms) return false;
+    std::vector<std::pair<int, double>> before;
+    for (const Tssm& t : *pr_.tssms) before.emplace_back(t.crossing.k, t.crossing.fraction);
+    pr_.refresh_tssms();
+    bool moved = false;
+    for (size_t i = 0; i < before.size(); ++i) {
+      const Tssm& t = (*pr_.tssms)[i];
+      moved = moved || before[i] != std::make_pair(t.crossing.k, t.crossing.fraction);
+    }
+    if (moved) AddEdgeDistances();
     return moved;
   }
 
@@ -253,9 +326,9 @@ class PenalisedProblem {
     std::vector<int> reprojections(n_, 0);
     for (const TrackObservation& ob : *pr_.observations) {
       if (!Usable(ob)) continue;
-      problem_.AddResidualBlock(
+      c_terms_.push_back(problem_.AddResidualBlock(
           ReprojectionError::Create(ob.normalized, pr_.fx, pr_.fy, ob.sigma_px), &huber_,
-          blocks_.pose(ob.track), (*pr_.points)[ob.point].data());
+          blocks_.pose(ob.track), (*pr_.points)[ob.point].data()));
       ++reprojections[ob.track];
     }
     const CameraTrack& track = *pr_.track;
@@ -286,9 +359,13 @@ class PenalisedProblem {
   }
 
   // G: consecutive TSSMs, held hard (beta's continuation and the
-  // multipliers' shifts) or weighed by the encoder's noise.
+  // multipliers' shifts) or weighed by the encoder's noise, between the
+  // TSSMs' crossings as they are now.
   void AddEdgeDistances() {
     const std::vector<Tssm>& tssms = *pr_.tssms;
+    for (ceres::ResidualBlockId id : g_terms_) problem_.RemoveResidualBlock(id);
+    g_terms_.clear();
+    g_noise_.clear();
     for (size_t p = 1; p < tssms.size(); ++p) {
       int first = 0, count = 0;
       if (!Span(tssms[p - 1], tssms[p], n_, &first, &count)) continue;
@@ -299,14 +376,14 @@ class PenalisedProblem {
       ceres::LossFunction* loss = &g_loss_;
       if (measured_) {
         g_noise_.push_back(std::make_unique<ceres::ScaledLoss>(
-            nullptr, 1.0 / GRelativeVariance(pr_, dl), ceres::TAKE_OWNERSHIP));
+            nullptr, 1.0 / GRelativeVariance(pr_, p), ceres::TAKE_OWNERSHIP));
         loss = g_noise_.back().get();
       }
-      problem_.AddResidualBlock(
+      g_terms_.push_back(problem_.AddResidualBlock(
           EdgeDistanceCost::Create(pr_.gpr_origin_in_cam, count, tssms[p - 1].crossing.fraction,
                                    tssms[p].crossing.fraction, dl,
                                    measured_ ? nullptr : &pr_.g_shift[p]),
-          loss, blocks_of);
+          loss, blocks_of));
     }
   }
 
@@ -387,6 +464,7 @@ class PenalisedProblem {
   ceres::LossFunctionWrapper f_loss_, g_loss_;
   ceres::ScaledLoss pattern_loss_;
   std::vector<std::unique_ptr<ceres::LossFunction>> g_noise_;  // measured: one weight per G
+  std::vector<ceres::ResidualBlockId> c_terms_, g_terms_;
   std::vector<double> increment_;  // F's, from the sync
   std::vector<int> seen_;          // observations per map point
   int relative_terms_ = 0;
@@ -400,7 +478,8 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
                                                    const StepFn& on_step) {
   std::vector<ContinuationStep> steps;
   PenalisedProblem problem(pr, o);
-  double alpha = o.alpha0, beta = o.beta0;
+  // Weighed by its noise, G is no constraint to approach: F keeps one weight.
+  double alpha = problem.measured() ? o.alpha_measured : o.alpha0, beta = o.beta0;
   double last_g = problem.MaxG();
   // Until the association settles, the next re-sync moves the optimum of a
   // step anyway: such a step is solved to the looser tolerance (an inexact
@@ -412,6 +491,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     const auto start = std::chrono::steady_clock::now();
     ContinuationStep step = tight ? problem.Solve(alpha, beta, o.function_tolerance, o.solver)
                                   : problem.Solve(alpha, beta, loose, o.solver_unsettled);
+    if (problem.FollowTssms()) step.max_g = problem.MaxG();
     bool settled = true;
     if (step_index <= o.max_resync_rounds) {
       step.max_scan_change = problem.ReSync();
@@ -435,7 +515,7 @@ std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
     } else if (!problem.measured()) {
       beta = std::min(o.beta_max, beta * o.growth);
     }
-    alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
+    if (!problem.measured()) alpha = std::min(o.alpha_max, alpha * std::sqrt(o.growth));
     last_g = step.max_g;
   }
   problem.Finish();

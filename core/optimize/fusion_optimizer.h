@@ -48,9 +48,19 @@
 // camera then measures metres itself, and G is weighed as the measurement it
 // is (`measured_g`): residual p by 1 / sigma_p^2, sigma_p^2 = (2 e^2 + w^2
 // dl_p) / dl_p^2 with e a TSSM's edge sigma and w the wheel's random walk
-// (m / sqrt(m), rig.yaml), no continuation and no multipliers on it; the
+// (m / sqrt(m), rig.yaml; where the cart turns, the turns' walk over the
+// travel in turns, TravelInTurns), no continuation and no multipliers on it; the
 // steps re-sync until the association settles. Without the plate size G is
 // weighed so too when w is above `measured_g_walk_sigma` (a slipping wheel).
+// Weighed so, G and F are all that set the map's scale, to which C is
+// blind, and they are a small share of the cost: F then keeps the weight
+// `alpha_measured` at every step, and each solve's function tolerance is
+// relative to the share of the cost that is not C's.
+//
+// A TSSM is where the GPR origin passes a plate edge, and both move with
+// the poses: after each solve the caller's `refresh_tssms` re-finds the
+// crossings on the track just solved, and G's terms are rebuilt between
+// them before the re-sync.
 
 #include <functional>
 #include <string>
@@ -100,10 +110,19 @@ struct PenalisedFusionProblem {
   // localisation and by the slips between them (a random walk): G's noise,
   // when G is weighed as a measurement (options.measured_g).
   double edge_sigma_m = 0.0;                     // one TSSM's encoder reading, 1 sigma
-  double encoder_walk_sigma_m_per_sqrt_m = 0.0;  // rig.yaml's
+  double encoder_walk_sigma_m_per_sqrt_m = 0.0;       // rig.yaml's, on the straights
+  double encoder_turn_walk_sigma_m_per_sqrt_m = 0.0;  // rig.yaml's in turns (0: the straights')
+  // The encoder travel in turns between TSSMs p-1 and p (index p;
+  // TravelInTurns; empty: none).
+  std::vector<double> turn_m;
   // In/out: the multipliers' shift of each G residual (index p: TSSMs p-1, p;
   // empty: none yet), so that a re-sync's solve starts from the last.
   std::vector<double> g_shift;
+  // Re-finds the TSSMs' crossings (in *tssms) on the track as written back
+  // after each solve (optional): a TSSM is where the GPR origin passes a
+  // plate edge, and both move with the poses. G's terms are then rebuilt
+  // between the crossings found, before the re-sync.
+  std::function<void()> refresh_tssms;
 };
 
 // The continuation schedule of the penalty weights (alpha on F, beta on G)
@@ -111,6 +130,16 @@ struct PenalisedFusionProblem {
 struct PenalisedFusionOptions {
   double alpha0 = 1e2;     // first weight of F (it grows by sqrt(growth) per step: F stays soft)
   double alpha_max = 1e5;  // last weight of F
+  // F's weight, the same at every step, when G is weighed by its noise. Each
+  // re-sync recomputes F's increments from the track just solved (eqs. 3-5),
+  // so from the second step on F holds the track where it is; G, weighed by
+  // its noise, is no match for a growing alpha (on paper_bridge at 5x the
+  // slips, G's 11 terms weigh a uniform stretch of the track about 13000
+  // eps^2, F's 365 at alpha 100 about 18000 eps^2), and the stretch the
+  // encoder asks for never came. On 8 paper_bridge seeds from 6101 at 5x
+  // the slips, alpha 1 gave a median e_tri of 0.49 % against 1.6 % with the
+  // continuation.
+  double alpha_measured = 1.0;
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
   // Factor per continuation step. Smaller steps start each solve nearer its
   // optimum: on paper_bridge (20 seeds, resync_tolerance_scans 2) 10 took
@@ -186,11 +215,22 @@ struct PenalisedFusionOptions {
   double relative_sigma_rad = 0.002;       // rotation, 1 sigma (0.11 degrees)
   double relative_sigma_direction = 0.02;  // direction of travel, 1 sigma (radians, about)
   double relative_sigma_length = 0.2;      // step length, 1 sigma, relative
+  // Where the cart turns (TravelInTurns): its direction of travel over the
+  // turn_window_m before a frame and the turn_window_m after it differ by
+  // more than turn_heading_rad. A pass's wander (paper_bridge: 2.5 cm at
+  // 1.2 m wavelengths) turns the direction by at most about 0.2 rad over
+  // such windows, a U-turn of 0.5 m radius by 1.5 rad or more.
+  double turn_window_m = 0.75;
+  double turn_heading_rad = 0.3;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
     v({"alpha0", "", "first weight of F, the encoder increments", 1e-6, 1e12}, o.alpha0);
     v({"alpha_max", "", "last weight of F", 1e-6, 1e12}, o.alpha_max);
+    v({"alpha_measured", "",
+       "weight of F at every step when G is weighed by the encoder's noise (measured_g)", 1e-6,
+       1e12},
+      o.alpha_measured);
     v({"beta0", "", "first weight of G, the edge-to-edge encoder distances", 1e-6, 1e14}, o.beta0);
     v({"beta_max", "", "last weight of G", 1e-6, 1e14}, o.beta_max);
     v({"measured_g", "",
@@ -252,6 +292,13 @@ struct PenalisedFusionOptions {
       o.relative_sigma_direction);
     v({"relative_sigma_length", "", "between-frame step length, 1 sigma, relative", 1e-6, 10},
       o.relative_sigma_length);
+    v({"turn_window_m", "m",
+       "a frame is in a turn (G weighed by rig.yaml's turn walk there) where the direction of "
+       "travel over this much encoder travel before it and after it differ by more than "
+       "turn_heading_rad",
+       0.01, 100},
+      o.turn_window_m);
+    v({"turn_heading_rad", "rad", "see turn_window_m", 1e-3, 3.14159}, o.turn_heading_rad);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));
@@ -315,5 +362,22 @@ struct GChiSquare {
   int pairs = 0;
 };
 GChiSquare GNoiseChiSquare(const PenalisedFusionProblem& problem);
+
+// The encoder travel in turns between consecutive TSSMs (index p: TSSMs p-1
+// and p; index 0 is 0), from the GPR origin's track g and each track
+// index's encoder reading l_m (the sync's). A frame k is in a turn where the
+// chords g[k] - g[a] and g[b] - g[k], a and b the frames window_m of travel
+// before and after it, differ in direction by more than heading_rad (none
+// where a window runs past the track's ends); the step into frame k is
+// turn travel when frame k is.
+std::vector<double> TravelInTurns(const std::vector<Tssm>& tssms,
+                                  const std::vector<Eigen::Vector3d>& g,
+                                  const std::vector<double>& l_m, double window_m,
+                                  double heading_rad);
+
+// The variance of the wheel's random walk (its slips) over travel_m of
+// encoder travel, turn_m of it in turns: walk^2 (travel - turn) +
+// turn_walk^2 turn, m^2 (turn_walk 0: the straights' walk).
+double EncoderWalkVariance(double walk, double turn_walk, double travel_m, double turn_m);
 
 }  // namespace trisense::core

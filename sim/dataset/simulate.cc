@@ -132,6 +132,7 @@ core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World
   rig.landmarks = world.catalogue();
   rig.encoder_scale_sigma = s.encoder.scale_sigma;
   rig.encoder_walk_sigma_m_per_sqrt_m = EncoderModel::WalkSigma(s.encoder);
+  rig.encoder_turn_walk_sigma_m_per_sqrt_m = EncoderModel::TurnWalkSigma(s.encoder);
   rig.gpr_antenna = core::GprAntenna{s.gpr.antenna_height_m, s.gpr.tx_rx_offset_m, 0.0};
   return rig;
 }

@@ -72,6 +72,10 @@ double EncoderModel::WalkSigma(const EncoderConfig& config) {
   return config.slip_max_m * std::sqrt(std::max(0.0, config.slip_rate_per_m) * mean_square);
 }
 
+double EncoderModel::TurnWalkSigma(const EncoderConfig& config) {
+  return WalkSigma(config) * std::sqrt(std::max(0.0, config.turn_slip_factor));
+}
+
 double EncoderModel::SlipSum() const {
   double sum = 0.0;
   for (const SlipEvent& e : slips_) sum += e.magnitude_m;

@@ -38,6 +38,8 @@ class EncoderModel {
   // walk: events at slip_rate_per_m, each of either sign and a uniform share
   // of a fifth to all of slip_max_m), metres per square-root metre.
   static double WalkSigma(const EncoderConfig& config);
+  // The same in turns, where the slips come turn_slip_factor times as often.
+  static double TurnWalkSigma(const EncoderConfig& config);
 
   const std::vector<SlipEvent>& slips() const { return slips_; }
   double SlipSum() const;

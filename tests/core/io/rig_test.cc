@@ -26,6 +26,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   rig.landmarks.checker_cell_m = 0.04;
   rig.encoder_scale_sigma = 0.003;
   rig.encoder_walk_sigma_m_per_sqrt_m = 0.0031;
+  rig.encoder_turn_walk_sigma_m_per_sqrt_m = 0.0076;
   rig.gpr_antenna = GprAntenna{0.05, 0.04, 0.9};
   const fs::path path = fs::temp_directory_path() / "trisense_rig.yaml";
   ASSERT_TRUE(WriteTextFile(path, FormatRig(rig)).ok());
@@ -39,6 +40,7 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
   EXPECT_EQ(back->encoder_scale_sigma, 0.003);
   EXPECT_EQ(back->encoder_walk_sigma_m_per_sqrt_m, 0.0031);
+  EXPECT_EQ(back->encoder_turn_walk_sigma_m_per_sqrt_m, 0.0076);
   ASSERT_TRUE(back->gpr_antenna.has_value());
   EXPECT_EQ(back->gpr_antenna->height_m, 0.05);
   EXPECT_EQ(back->gpr_antenna->tx_rx_offset_m, 0.04);
@@ -52,12 +54,18 @@ TEST(Rig, EncoderSigmasAreOptionalAndChecked) {
   ASSERT_TRUE(WriteTextFile(path, base).ok());
   EXPECT_EQ(ReadRig(path).value().encoder_scale_sigma, 0.0);
   EXPECT_EQ(ReadRig(path).value().encoder_walk_sigma_m_per_sqrt_m, 0.0);
+  EXPECT_EQ(ReadRig(path).value().encoder_turn_walk_sigma_m_per_sqrt_m, 0.0);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigma: -1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("encoder.scale_sigma: must be in [0, 0.5]"),
             std::string::npos);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  walk_sigma_m_per_sqrt_m: 0.7\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find(
                 "encoder.walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
+            std::string::npos);
+  ASSERT_TRUE(
+      WriteTextFile(path, base + "encoder:\n  turn_walk_sigma_m_per_sqrt_m: -0.1\n").ok());
+  EXPECT_NE(ReadRig(path).status().message().find(
+                "encoder.turn_walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
             std::string::npos);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigmas: 0.1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("unknown key"), std::string::npos);

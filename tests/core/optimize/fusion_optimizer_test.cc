@@ -428,6 +428,90 @@ TEST(SolvePenalisedFusion, WithoutThePlateSizeANoisyEncoderIsWeighedNotHeld) {
   EXPECT_TRUE(measured(2.0 * threshold));
 }
 
+// Weighed by its noise, G alone sets the map's scale (C is blind to it), and
+// it is a small share of the cost. From the short sync, the re-syncs have to
+// stretch the track 3-4 % to the encoder's: a growing or large weight on F
+// (whose increments each re-sync takes from the track just solved) or a
+// tolerance relative to the whole cost would stop them short.
+TEST(SolvePenalisedFusion, WeighedByItsNoiseGStretchesTheTrackToTheEncoder) {
+  const auto worst = [](double alpha_measured) {
+    FromShortSync run;
+    run.problem.edge_sigma_m = 0.001;
+    run.problem.encoder_walk_sigma_m_per_sqrt_m = 0.05;  // far above measured_g_walk_sigma
+    PenalisedFusionOptions options;
+    options.alpha_measured = alpha_measured;
+    const std::vector<ContinuationStep> steps = SolvePenalisedFusion(run.problem, options);
+    EXPECT_EQ(steps.back().beta, 0.0);  // measured
+    for (const ContinuationStep& step : steps) EXPECT_EQ(step.alpha, alpha_measured);
+    return WorstCentreError(run.track, run.s.truth);
+  };
+  const double weak = worst(PenalisedFusionOptions{}.alpha_measured), stiff = worst(1e4);
+  std::printf("worst centre error: alpha_measured 1 %.2f mm, 1e4 %.2f mm\n", 1e3 * weak,
+              1e3 * stiff);
+  EXPECT_LT(weak, 0.002);
+  EXPECT_GT(stiff, 5.0 * weak);
+}
+
+// G's terms follow the TSSMs the refresh re-finds after each solve: from a
+// first TSSM placed a frame (10 cm) early, the refresh's true crossing gives
+// the true track; without a refresh G holds the track to the wrong span.
+TEST(SolvePenalisedFusion, GFollowsTheTssmsTheRefreshFinds) {
+  const auto worst = [](bool refresh) {
+    Survey s = MakeSurvey(1.0);
+    const std::vector<Tssm> truth = s.tssms;
+    s.tssms[0].crossing.k -= 1;
+    CameraTrack track = s.start;
+    PenalisedFusionProblem problem = ProblemOf(s, track);
+    int refreshes = 0;
+    if (refresh) problem.refresh_tssms = [&] { s.tssms = truth, ++refreshes; };
+    const std::vector<ContinuationStep> steps =
+        SolvePenalisedFusion(problem, PenalisedFusionOptions{});
+    EXPECT_EQ(refreshes, refresh ? static_cast<int>(steps.size()) : 0);
+    return WorstCentreError(track, s.truth);
+  };
+  const double followed = worst(true), stale = worst(false);
+  std::printf("worst centre error: G following the TSSMs %.2f mm, stale %.2f mm\n",
+              1e3 * followed, 1e3 * stale);
+  EXPECT_LT(followed, PenalisedFusionOptions{}.g_tolerance * 4.0);
+  EXPECT_GT(stale, 0.02);
+}
+
+// A U-turn's travel between two TSSMs is turn travel (within the windows
+// that reach into it), a pass's wander is not.
+TEST(TravelInTurns, FindsTheUTurnAndNotTheWander) {
+  // 4 m out with a 2.5 cm wander at 1.2 m, a U-turn of 0.5 m radius, 4 m back.
+  std::vector<Vector3d> g;
+  std::vector<double> l;
+  const double step = 0.01;
+  for (double x = 0.0; x < 4.0; x += step) g.push_back({x, 0.025 * std::sin(2 * M_PI * x / 1.2), 0});
+  const size_t turn_begin = g.size();
+  for (double a = 0.0; a < M_PI; a += step / 0.5)
+    g.push_back({4.0 + 0.5 * std::sin(a), 0.5 - 0.5 * std::cos(a), 0});
+  const size_t turn_end = g.size();
+  for (double x = 4.0; x > 0.0; x -= step) g.push_back({x, 1.0, 0});
+  l.push_back(0.0);
+  for (size_t k = 1; k < g.size(); ++k) l.push_back(l.back() + (g[k] - g[k - 1]).norm());
+  // TSSMs: two on the way out, one a metre before the turn and one a metre
+  // after it (beyond the windows' reach), one on the way back.
+  std::vector<Tssm> tssms(5);
+  const int at[5] = {50, 250, 300, static_cast<int>(turn_end) + 100,
+                     static_cast<int>(g.size()) - 60};
+  for (int i = 0; i < 5; ++i) tssms[i].crossing.k = at[i];
+  const PenalisedFusionOptions o;
+  const std::vector<double> turn = TravelInTurns(tssms, g, l, o.turn_window_m, o.turn_heading_rad);
+  ASSERT_EQ(turn.size(), 5u);
+  const double arc = l[turn_end - 1] - l[turn_begin];
+  EXPECT_EQ(turn[0], 0.0);
+  EXPECT_EQ(turn[1], 0.0);  // the wander
+  EXPECT_EQ(turn[2], 0.0);
+  EXPECT_GT(turn[3], arc);  // the arc and the windows' reach into the straights
+  EXPECT_LT(turn[3], arc + 2.0 * o.turn_window_m);
+  EXPECT_EQ(turn[4], 0.0);
+  // The turns' walk over the turn travel, the straights' over the rest.
+  EXPECT_DOUBLE_EQ(EncoderWalkVariance(0.01, 0.03, 5.0, 2.0), 0.01 * 0.01 * 3.0 + 0.03 * 0.03 * 2.0);
+  EXPECT_DOUBLE_EQ(EncoderWalkVariance(0.01, 0.0, 5.0, 2.0), 0.01 * 0.01 * 5.0);
+}
+
 TEST(SolvePenalisedFusion, WithoutThePlateSizeAWrongEncoderScaleStays) {
   // The same encoder, no plate size: the map follows the encoder, 3 % long.
   Survey s = MakeSurvey(1.03);

@@ -109,6 +109,29 @@ TEST(EncoderModel, WalkSigmaIsTheSpreadOfTheSlipsOnStraights) {
   EXPECT_EQ(EncoderModel::WalkSigma(c), 0.0);
 }
 
+// And rig.yaml's turn walk sigma is that of the slips in turns.
+TEST(EncoderModel, TurnWalkSigmaIsTheSpreadOfTheSlipsInTurns) {
+  const CartPath path = Path();
+  double straight_m = 0.0;
+  for (const auto& [a, b] : path.pass_intervals()) straight_m += b - a;
+  const double turn_m = path.length_m() - straight_m;
+  EncoderConfig c;
+  c.slip_rate_per_m = 0.1;
+  c.slip_max_m = 0.02;
+  c.turn_slip_factor = 5.0;
+  double sum_sq = 0.0;
+  const int surveys = 4000;
+  for (int seed = 0; seed < surveys; ++seed) {
+    const EncoderModel encoder(c, path, seed);
+    double sum = 0.0;
+    for (const SlipEvent& e : encoder.slips()) sum += e.in_turn ? e.magnitude_m : 0.0;
+    sum_sq += sum * sum;
+  }
+  const double measured = std::sqrt(sum_sq / surveys / turn_m);
+  EXPECT_NEAR(measured, EncoderModel::TurnWalkSigma(c), 0.05 * EncoderModel::TurnWalkSigma(c));
+  EXPECT_NEAR(EncoderModel::TurnWalkSigma(c), std::sqrt(5.0) * EncoderModel::WalkSigma(c), 1e-15);
+}
+
 TEST(EncoderModel, ScansFireWhenTheCountReachesEachStep) {
   const CartPath path = Path();
   EncoderConfig c;
