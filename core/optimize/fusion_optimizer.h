@@ -136,9 +136,9 @@ struct PenalisedFusionOptions {
   // its noise, is no match for a growing alpha (on paper_bridge at 5x the
   // slips, G's 11 terms weigh a uniform stretch of the track about 13000
   // eps^2, F's 365 at alpha 100 about 18000 eps^2), and the stretch the
-  // encoder asks for never came. On 8 paper_bridge seeds from 6101 at 5x
-  // the slips, alpha 1 gave a median e_tri of 0.49 % against 1.6 % with the
-  // continuation.
+  // encoder asks for never came. On that survey (README "optimize") alpha
+  // 1 gave e_tri 0.63 % against 1.60 % with the continuation, both with G
+  // following the TSSMs and the tolerance of SolvePenalisedFusion.
   double alpha_measured = 1.0;
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
   // Factor per continuation step. Smaller steps start each solve nearer its
@@ -218,8 +218,9 @@ struct PenalisedFusionOptions {
   // Where the cart turns (TravelInTurns): its direction of travel over the
   // turn_window_m before a frame and the turn_window_m after it differ by
   // more than turn_heading_rad. A pass's wander (paper_bridge: 2.5 cm at
-  // 1.2 m wavelengths) turns the direction by at most about 0.2 rad over
-  // such windows, a U-turn of 0.5 m radius by 1.5 rad or more.
+  // 1.2 m wavelengths) turned the direction by 0.20-0.23 rad at most over
+  // such windows (the true camera track of four surveys), a U-turn of
+  // 0.5 m radius turns it by up to 1.5 rad.
   double turn_window_m = 0.75;
   double turn_heading_rad = 0.3;
 
