@@ -138,7 +138,9 @@ struct PenalisedFusionOptions {
   // eps^2, F's 365 at alpha 100 about 18000 eps^2), and the stretch the
   // encoder asks for never came. On that survey (README "optimize") alpha
   // 1 gave e_tri 0.63 % against 1.60 % with the continuation, both with G
-  // following the TSSMs and the tolerance of SolvePenalisedFusion.
+  // following the TSSMs and the tolerance of SolvePenalisedFusion; on 8
+  // seeds from 6101 at 5x the slips, 0.1, 1 and 10 gave medians of 0.50,
+  // 0.49 and 0.48 %.
   double alpha_measured = 1.0;
   double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
   // Factor per continuation step. Smaller steps start each solve nearer its
