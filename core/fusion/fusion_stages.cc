@@ -65,7 +65,9 @@ UncertaintyModel Uncertainty(FusionRun& r) {
                              {"encoder_scale_sigma_from", scale_source},
                              {"encoder_walk_sigma_m_per_sqrt_m", walk_sigma},
                              {"encoder_turn_walk_sigma_m_per_sqrt_m",
-                              walk_sigma > 0.0 ? s.rig.encoder_turn_walk_sigma_m_per_sqrt_m : 0.0}};
+                              walk_sigma > 0.0 && s.rig.encoder_turn_walk_sigma_m_per_sqrt_m > 0.0
+                                  ? s.rig.encoder_turn_walk_sigma_m_per_sqrt_m
+                                  : walk_sigma}};
   if (r.options.use_plate_size) {
     r.report["uncertainty"]["plate_edges"] = r.plate_scale.edges;
     r.report["uncertainty"]["plate_edges_effective"] = r.plate_scale.effective_edges;
@@ -209,6 +211,8 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
   const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
   r.sync = SyncFrames(s.tssms, gpr, r.scans_per_m);
   r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
+  // Once, from this track: the plates lie on the straights, so the TSSMs'
+  // moves in eq. (10) (a few centimetres) leave each span's turns as they are.
   r.turn_m = TravelInTurns(s.tssms, gpr, r.sync.l_m, options.optimize.turn_window_m,
                            options.optimize.turn_heading_rad);
   if (options.use_plate_size) {
