@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace trisense::sim {
 
@@ -59,8 +60,7 @@ bool CartShadow::Contains(float x, float y, unsigned casters) const {
   for (size_t i = 0; i < boxes_.size(); ++i) {
     if ((casters >> i & 1u) == 0) continue;
     const Box& b = boxes_[i];
-    if (px < b.shadow_min_x || px > b.shadow_max_x || py < b.shadow_min_y ||
-        py > b.shadow_max_y)
+    if (px < b.shadow_min_x || px > b.shadow_max_x || py < b.shadow_min_y || py > b.shadow_max_y)
       continue;
     // The caster points above (px, py): p - z step for z in [min_z, max_z];
     // clip that segment to the box's footprint (Liang-Barsky).
@@ -77,6 +77,91 @@ bool CartShadow::Contains(float x, float y, unsigned casters) const {
       return true;
   }
   return false;
+}
+
+namespace {
+
+// One caster box against n points in the cart frame (px, py), as Contains
+// tests it: the Liang-Barsky clip with selects in place of its branches
+// (std::min and std::max are its swap; a clip in an axis whose step is 0
+// is the footprint's bounds).
+template <bool kClipX, bool kClipY>
+[[gnu::always_inline]] inline void MarkBox(const float* __restrict px, const float* __restrict py,
+                                           int n, float min_x, float max_x, float min_y,
+                                           float max_y, float min_z, float max_z,
+                                           const float (&shadow)[4], float inv_x, float inv_y,
+                                           std::uint8_t* __restrict inside) {
+  for (int k = 0; k < n; ++k) {
+    const float p = px[k], q = py[k];
+    const bool near = (p >= shadow[0]) & (p <= shadow[1]) & (q >= shadow[2]) & (q <= shadow[3]);
+    float lo = min_z, hi = max_z;
+    bool ok_x = true;
+    if (kClipX) {
+      const float a = (p - max_x) * inv_x, c = (p - min_x) * inv_x;
+      lo = std::max(lo, std::min(a, c));
+      hi = std::min(hi, std::max(c, a));
+      ok_x = lo <= hi;
+    } else {
+      ok_x = (p >= min_x) & (p <= max_x);
+    }
+    bool ok_y = true;
+    if (kClipY) {
+      const float a = (q - max_y) * inv_y, c = (q - min_y) * inv_y;
+      lo = std::max(lo, std::min(a, c));
+      hi = std::min(hi, std::max(c, a));
+      ok_y = lo <= hi;
+    } else {
+      ok_y = (q >= min_y) & (q <= max_y);
+    }
+    inside[k] |= static_cast<std::uint8_t>(near & ok_x & ok_y);
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void ToCart(
+    const float* __restrict x, const float* __restrict y, int n, float ox, float oy, float fx,
+    float fy, float* __restrict px, float* __restrict py) {
+  for (int k = 0; k < n; ++k) {
+    const float dx = x[k] - ox, dy = y[k] - oy;
+    px[k] = dx * fx + dy * fy;
+    py[k] = fx * dy - fy * dx;
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void MarkBoxes(
+    const float* px, const float* py, int n, float min_x, float max_x, float min_y, float max_y,
+    float min_z, float max_z, const float (&shadow)[4], float inv_x, float inv_y,
+    std::uint8_t* inside) {
+  const bool clip_x = inv_x != 0.0f, clip_y = inv_y != 0.0f;
+  if (clip_x && clip_y) {
+    MarkBox<true, true>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
+                        inside);
+  } else if (clip_x) {
+    MarkBox<true, false>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
+                         inside);
+  } else if (clip_y) {
+    MarkBox<false, true>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
+                         inside);
+  } else {
+    MarkBox<false, false>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
+                          inside);
+  }
+}
+
+}  // namespace
+
+void CartShadow::MarkInside(const float* x, const float* y, int n, unsigned casters,
+                            std::uint8_t* inside) const {
+  thread_local std::vector<float> px, py;
+  px.resize(static_cast<size_t>(n));
+  py.resize(static_cast<size_t>(n));
+  ToCart(x, y, n, origin_.x(), origin_.y(), forward_.x(), forward_.y(), px.data(), py.data());
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    if ((casters >> i & 1u) == 0) continue;
+    const Box& b = boxes_[i];
+    const float shadow[4] = {b.shadow_min_x, b.shadow_max_x, b.shadow_min_y, b.shadow_max_y};
+    MarkBoxes(px.data(), py.data(), n, b.min_x, b.max_x, b.min_y, b.max_y, b.min_z, b.max_z, shadow,
+              inv_step_.x(), inv_step_.y(), inside);
+  }
 }
 
 }  // namespace trisense::sim

@@ -16,6 +16,7 @@
 // a penumbra of a centimetre or less at these heights).
 
 #include <array>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
@@ -46,20 +47,25 @@ class CartShadow {
   // `casters` (from Reaching for a box that holds the point: the others'
   // shadows do not reach it).
   bool Contains(float x, float y, unsigned casters) const;
+  // Contains for n points at once, branch-free so that it vectorises:
+  // inside[k] |= 1 where (x[k], y[k]) is in the shadow.
+  void MarkInside(const float* x, const float* y, int n, unsigned casters,
+                  std::uint8_t* inside) const;
 
   static constexpr unsigned kAllCasters = 0xFu;  // every caster's bit
 
  private:
   struct Box {
     float min_x, max_x, min_y, max_y, min_z, max_z;
-    float shadow_min_x = 0, shadow_max_x = 0, shadow_min_y = 0, shadow_max_y = 0;  // its shadow's bounds
+    float shadow_min_x = 0, shadow_max_x = 0, shadow_min_y = 0,
+          shadow_max_y = 0;  // its shadow's bounds
     // ... in the deck frame, grown by a millimetre against rounding
     float deck_min_x = 0, deck_max_x = 0, deck_min_y = 0, deck_max_y = 0;
   };
   std::array<Box, 4> boxes_;
-  Eigen::Vector2f origin_;   // the cart frame's origin in D
-  Eigen::Vector2f forward_;  // its x axis in D
-  Eigen::Vector2f step_;     // the shadow's shift per metre of caster height, cart frame
+  Eigen::Vector2f origin_;    // the cart frame's origin in D
+  Eigen::Vector2f forward_;   // its x axis in D
+  Eigen::Vector2f step_;      // the shadow's shift per metre of caster height, cart frame
   Eigen::Vector2f inv_step_;  // 1 / step_ (0 where a component is 0)
 };
 

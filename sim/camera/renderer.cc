@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include "sim/camera/cart_shadow.h"
@@ -147,9 +148,14 @@ struct RowBuffers {
   std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
-  std::vector<unsigned> casters;          // LightRow's, per exposure pose
+  std::vector<unsigned> casters;                        // LightRow's, per exposure pose
+  std::vector<std::uint8_t> inside, inside_pose, pose;  // ShadeStretch's
   std::vector<float> rgb;                 // each pixel's light, summed over its samples
   std::vector<std::int32_t> noise_index;  // ExposeRow's, per pixel and channel
+  std::vector<int> tops;                  // per packet: how many samples hit a plate's top
+  // The samples on a plate's top, in order, with their deck points and albedos.
+  std::vector<std::int32_t> top;
+  std::vector<float> top_x, top_y, top_r, top_g, top_b;
   void Resize(size_t n) {
     x.resize(n);
     y.resize(n);
@@ -178,8 +184,8 @@ inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0
 
 // One packet's surfaces, plates and hit points on the deck (z = 0), as
 // EmbreeScene::Classify gives them: branch-free over restrict pointers, so
-// that it vectorises.
-__attribute__((target_clones("avx2", "default"))) void ClassifyPacket(
+// that it vectorises. Returns how many of its samples hit a plate's top.
+__attribute__((target_clones("avx2", "default"))) int ClassifyPacket(
     const RTCRayHit16& __restrict h, size_t lanes, unsigned deck_geom, float* __restrict x,
     float* __restrict y, std::uint8_t* __restrict kinds, std::int16_t* __restrict plate_of) {
   constexpr auto kNone = static_cast<unsigned>(Surface::kNone);
@@ -204,14 +210,48 @@ __attribute__((target_clones("avx2", "default"))) void ClassifyPacket(
     x[l] = h.ray.org_x[l] + t * h.ray.dir_x[l];
     y[l] = h.ray.org_y[l] + t * h.ray.dir_y[l];
   }
+  int tops = 0;
+  for (size_t l = 0; l < lanes; ++l) tops += static_cast<int>(kinds[l] == kPlateTop);
+  return tops;
 }
 
 void ClassifyRow(const EmbreeScene& scene, const RowHits& hits, RowBuffers& row) {
+  row.tops.resize(hits.packets());
   for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
-    ClassifyPacket(hits.packet(first / RowHits::kLanes),
-                   std::min(RowHits::kLanes, hits.size() - first), scene.deck_geom(),
-                   row.x.data() + first, row.y.data() + first, row.kind.data() + first,
-                   row.plate.data() + first);
+    row.tops[first / RowHits::kLanes] = ClassifyPacket(
+        hits.packet(first / RowHits::kLanes), std::min(RowHits::kLanes, hits.size() - first),
+        scene.deck_geom(), row.x.data() + first, row.y.data() + first, row.kind.data() + first,
+        row.plate.data() + first);
+  }
+}
+
+// The albedo of the row's samples on a plate's top (row.top_r/g/b, in the
+// order of the samples), evaluated plate by plate in batches.
+void PlateTopRow(const World& world, RowBuffers& row) {
+  row.top.clear();
+  for (size_t j = 0; j < row.tops.size(); ++j) {
+    if (row.tops[j] == 0) continue;
+    const size_t end = std::min(row.kind.size(), (j + 1) * RowHits::kLanes);
+    for (size_t k = j * RowHits::kLanes; k < end; ++k) {
+      if (row.kind[k] == static_cast<std::uint8_t>(Surface::kPlateTop))
+        row.top.push_back(static_cast<std::int32_t>(k));
+    }
+  }
+  const size_t n = row.top.size();
+  for (std::vector<float>* v : {&row.top_x, &row.top_y, &row.top_r, &row.top_g, &row.top_b})
+    v->resize(n);
+  for (size_t t = 0; t < n; ++t) {
+    row.top_x[t] = row.x[row.top[t]];
+    row.top_y[t] = row.y[row.top[t]];
+  }
+  for (size_t t0 = 0; t0 < n;) {
+    const std::int16_t plate = row.plate[row.top[t0]];
+    size_t t1 = t0 + 1;
+    while (t1 < n && row.plate[row.top[t1]] == plate) ++t1;
+    world.PlateTopAlbedos(world.plates()[plate], &row.top_x[t0], &row.top_y[t0],
+                          static_cast<int>(t1 - t0), &row.top_r[t0], &row.top_g[t0],
+                          &row.top_b[t0]);
+    t0 = t1;
   }
 }
 
@@ -243,23 +283,86 @@ struct FrameLight {
 // test: a few centimetres of deck, so most stretches have none.
 constexpr int kStretchPixels = 8;
 
-// The bounds of the hits among n samples on the deck.
+// Bounds that hold the hits among n samples on the deck: a miss's point is
+// the ray's origin, so the bounds may be larger than the hits' (the casters
+// they pick are then more than need testing, never fewer).
 struct DeckBounds {
   float min_x, max_x, min_y, max_y;
 };
-__attribute__((target_clones("avx2", "default"))) DeckBounds BoundsOf(
-    const float* __restrict x, const float* __restrict y, const std::uint8_t* __restrict kinds,
-    size_t n) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  DeckBounds b{kInf, -kInf, kInf, -kInf};
+// A float's bits as an int that orders as the float does (for all but NaN),
+// and back: a min or max over ints vectorises where one over floats does
+// not (without -ffast-math its order matters for NaN).
+inline std::int32_t OrderedBits(float f) {
+  const auto b = std::bit_cast<std::int32_t>(f);
+  return b ^ ((b >> 31) & 0x7FFFFFFF);
+}
+inline float FromOrderedBits(std::int32_t k) {
+  return std::bit_cast<float>(k ^ ((k >> 31) & 0x7FFFFFFF));
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) DeckBounds BoundsOf(
+    const float* __restrict x, const float* __restrict y, size_t n) {
+  std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x;
+  std::int32_t max_x = std::numeric_limits<std::int32_t>::min(), max_y = max_x;
   for (size_t k = 0; k < n; ++k) {
-    const bool hit = kinds[k] != static_cast<std::uint8_t>(Surface::kNone);
-    b.min_x = std::min(b.min_x, hit ? x[k] : kInf);
-    b.max_x = std::max(b.max_x, hit ? x[k] : -kInf);
-    b.min_y = std::min(b.min_y, hit ? y[k] : kInf);
-    b.max_y = std::max(b.max_y, hit ? y[k] : -kInf);
+    const std::int32_t bx = OrderedBits(x[k]), by = OrderedBits(y[k]);
+    min_x = std::min(min_x, bx);
+    max_x = std::max(max_x, bx);
+    min_y = std::min(min_y, by);
+    max_y = std::max(max_y, by);
   }
-  return b;
+  return {FromOrderedBits(min_x), FromOrderedBits(max_x), FromOrderedBits(min_y),
+          FromOrderedBits(max_y)};
+}
+
+// Each sample's light from whether it is in the shadow (`inside`, 0 or 1;
+// a miss never is): shadow_light or 1, the grey times it. A float mask in
+// place of a select, so that the loop vectorises: light * 1 + 0 and
+// light * 0 + 1 are exact.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void ShadowLight(
+    const std::uint8_t* __restrict inside, const std::uint8_t* __restrict kinds, size_t n,
+    float shadow_light, float* __restrict light, float* __restrict grey) {
+  for (size_t k = 0; k < n; ++k) {
+    const int shaded =
+        static_cast<int>(inside[k] != 0) & static_cast<int>(kinds[k] != 0);  // kNone is 0
+    const auto f = static_cast<float>(shaded);
+    light[k] = shadow_light * f + (1.0f - f);
+    grey[k] *= light[k];
+  }
+}
+
+// The shadow over samples [u0, u1) x samples of row v, for the casters
+// that reach them at each exposure pose.
+void ShadeStretch(const FrameLight& sun, const std::vector<unsigned>& casters, int u0, int u1,
+                  int v, int samples, RowBuffers& row) {
+  static_assert(static_cast<int>(Surface::kNone) == 0);
+  const size_t k0 = static_cast<size_t>(u0) * samples;
+  const size_t n = static_cast<size_t>(u1 - u0) * samples;
+  const float* const x = row.x.data() + k0;
+  const float* const y = row.y.data() + k0;
+  row.inside.assign(n, 0);
+  const size_t poses = sun.shadows.size();
+  if (poses == 1) {
+    sun.shadows[0].MarkInside(x, y, static_cast<int>(n), casters[0], row.inside.data());
+  } else {
+    // Sample i of pixel u is taken at pose (u + v + i) mod P.
+    row.pose.resize(n);
+    for (int u = u0; u < u1; ++u) {
+      size_t pose = FirstPose(u, v, poses);
+      for (int i = 0; i < samples; ++i, pose = NextPose(pose, poses))
+        row.pose[static_cast<size_t>(u - u0) * samples + i] = static_cast<std::uint8_t>(pose);
+    }
+    row.inside_pose.resize(n);
+    for (size_t p = 0; p < poses; ++p) {
+      if (casters[p] == 0) continue;
+      std::fill(row.inside_pose.begin(), row.inside_pose.end(), 0);
+      sun.shadows[p].MarkInside(x, y, static_cast<int>(n), casters[p], row.inside_pose.data());
+      for (size_t k = 0; k < n; ++k)
+        row.inside[k] |= row.inside_pose[k] & static_cast<std::uint8_t>(row.pose[k] == p);
+    }
+  }
+  ShadowLight(row.inside.data(), row.kind.data() + k0, n, sun.shadow_light, row.light.data() + k0,
+              row.grey.data() + k0);
 }
 
 // The sun's glint off a plate's top where the sun reaches (a shadowed
@@ -284,49 +387,42 @@ __attribute__((target_clones("avx2", "default"))) void GlintPacket(
 void LightRow(const FrameLight& sun, const RowHits& hits, int v, int samples, RowBuffers& row) {
   const float* const x = row.x.data();
   const float* const y = row.y.data();
-  float* const grey = row.grey.data();
   float* const light = row.light.data();
   float* const glint = row.glare.data();
   const std::uint8_t* const kinds = row.kind.data();
-  const size_t poses = std::max<size_t>(sun.shadows.size(), 1);
   std::vector<unsigned>& casters = row.casters;  // per exposure pose
-  casters.assign(poses, 0u);
+  casters.assign(std::max<size_t>(sun.shadows.size(), 1), 0u);
   const int width = static_cast<int>(hits.size()) / samples;
-  size_t k = 0;
-  for (int u0 = 0; u0 < width; u0 += kStretchPixels) {
+  // A row that no shadow reaches is lit throughout.
+  bool shaded_row = false;
+  if (!sun.shadows.empty()) {
+    const DeckBounds b = BoundsOf(x, y, hits.size());
+    for (const CartShadow& shadow : sun.shadows)
+      shaded_row = shaded_row || shadow.Reaching(b.min_x, b.max_x, b.min_y, b.max_y) != 0;
+  }
+  for (int u0 = 0; shaded_row && u0 < width; u0 += kStretchPixels) {
     const int u1 = std::min(width, u0 + kStretchPixels);
+    const size_t k = static_cast<size_t>(u0) * samples;
+    const size_t n = static_cast<size_t>(u1 - u0) * samples;
     bool shaded_stretch = false;
-    if (!sun.shadows.empty()) {
-      const size_t n = static_cast<size_t>(u1 - u0) * samples;
-      const DeckBounds b = BoundsOf(x + k, y + k, kinds + k, n);
+    {
+      const DeckBounds b = BoundsOf(x + k, y + k, n);
       for (size_t p = 0; p < sun.shadows.size(); ++p) {
         casters[p] = sun.shadows[p].Reaching(b.min_x, b.max_x, b.min_y, b.max_y);
         shaded_stretch = shaded_stretch || casters[p] != 0;
       }
     }
-    const size_t end = static_cast<size_t>(u1) * samples;
-    if (!shaded_stretch) {
-      std::fill(light + k, light + end, 1.0f);
+    if (shaded_stretch) {
+      ShadeStretch(sun, casters, u0, u1, v, samples, row);
     } else {
-      for (int u = u0; u < u1; ++u) {
-        size_t pose = FirstPose(u, v, poses);
-        for (int i = 0; i < samples; ++i, pose = NextPose(pose, poses)) {
-          const size_t s = static_cast<size_t>(u) * samples + i;
-          const bool shaded = kinds[s] != static_cast<std::uint8_t>(Surface::kNone) &&
-                              casters[pose] != 0 &&
-                              sun.shadows[pose].Contains(x[s], y[s], casters[pose]);
-          light[s] = shaded ? sun.shadow_light : 1.0f;
-          grey[s] *= light[s];
-        }
-      }
+      std::fill(light + k, light + k + n, 1.0f);
     }
-    k = end;
   }
-  if (sun.glare <= 0.0f) {
-    std::fill(glint, glint + hits.size(), 0.0f);
-    return;
-  }
+  if (!shaded_row) std::fill(light, light + hits.size(), 1.0f);
+  // Only the plates' tops glint: the other packets' glint is never read.
+  if (sun.glare <= 0.0f) return;
   for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
+    if (row.tops[first / RowHits::kLanes] == 0) continue;
     GlintPacket(hits.packet(first / RowHits::kLanes),
                 std::min(RowHits::kLanes, hits.size() - first), sun.sun, sun.glare, kinds + first,
                 light + first, glint + first);
@@ -347,15 +443,12 @@ __attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& wor
                                                                 const RowBuffers& row, bool lit,
                                                                 int samples,
                                                                 float* __restrict rgb) {
-  const float* const x = row.x.data();
-  const float* const y = row.y.data();
   const float* const grey = row.grey.data();
   const float* const light = row.light.data();
   const float* const glint = row.glare.data();
   const std::uint8_t* const kinds = row.kind.data();
-  const std::int16_t* const plate_of = row.plate.data();
-  const auto& plates = world.plates();
   const Rgb side = world.PlateSideAlbedo();
+  size_t t = 0;  // the next sample on a plate's top (PlateTopRow's order)
   const int width = static_cast<int>(row.kind.size()) / samples;
   for (int u = 0; u < width; ++u) {
     // Deck samples add up as grey and take the concrete tint once.
@@ -373,13 +466,11 @@ __attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& wor
       if (kind != Surface::kDeck) deck_grey -= grey[k];
       const float share = lit ? light[k] : 1.0f;
       if (kind == Surface::kPlateTop) {
-        const Plate& p = plates[plate_of[k]];
-        const Eigen::Vector2d uv = p.ToPlate({x[k], y[k]});
-        const Rgb c = world.PlateTopAlbedo(p, uv.x(), uv.y());
         const float spec = lit ? glint[k] : 0.0f;
-        acc[0] += share * c.r + spec;
-        acc[1] += share * c.g + spec;
-        acc[2] += share * c.b + spec;
+        acc[0] += share * row.top_r[t] + spec;
+        acc[1] += share * row.top_g[t] + spec;
+        acc[2] += share * row.top_b[t] + spec;
+        ++t;
       } else if (kind == Surface::kPlateSide) {
         acc[0] += share * side.r;
         acc[1] += share * side.g;
@@ -535,6 +626,7 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
     ClassifyRow(scene_, hits, row);
     world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()), samples,
                                 row.grey.data());
+    PlateTopRow(world_, row);
     if (lit) LightRow(sun, hits, v, samples, row);
     ShadeRow(world_, row, lit, samples, row.rgb.data());
     ExposeRow(row.rgb.data(), row.noise_index.data(), v, sensor, image);

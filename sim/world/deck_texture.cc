@@ -91,18 +91,61 @@ inline float SmoothStep(float a, float b, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-// The wet spots' darkening once per group of `group` points (the samples of
-// one pixel): their 2 cm soft border does not vary within a pixel.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void WetRow(
-    const float* __restrict gx, const float* __restrict gy, int n, int group, std::uint32_t key,
-    float threshold, float* __restrict dry, float* __restrict grey) {
-  const int groups = n / group;
-  for (int g = 0; g < groups; ++g) {
-    const float m = SmoothStep(threshold, threshold + kWetEdge, WetNoise(gx[g], gy[g], key));
-    dry[g] = 1.0f - kWetDarkening * m;
+// How fast the wet noise can change: at most this much per metre of
+// |dx| + |dy| (each value-noise octave 1.5 / cell: smoothstep's steepest
+// slope times lattice values in [0, 1)).
+constexpr float kWetSlope = (0.7f * 1.5f + 0.3f * 1.5f * 3.0f) * kWetInvCell;
+// Pixels per chunk that WetRow bounds at once; a chunk below the threshold
+// by more than the noise can change across it stays dry.
+constexpr int kWetChunk = 16;
+// Room for the float rounding of WetNoise against that bound.
+constexpr float kWetMargin = 1e-3f;
+
+// Each chunk's centre and half extent (|dx| + |dy|) of its pixels' points.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void WetChunks(
+    const float* __restrict gx, const float* __restrict gy, int groups, float* __restrict cx,
+    float* __restrict cy, float* __restrict reach) {
+  for (int c = 0; c * kWetChunk < groups; ++c) {
+    const int g0 = c * kWetChunk, g1 = std::min(groups, g0 + kWetChunk);
+    float min_x = gx[g0], max_x = gx[g0], min_y = gy[g0], max_y = gy[g0];
+    for (int g = g0 + 1; g < g1; ++g) {
+      min_x = std::min(min_x, gx[g]);
+      max_x = std::max(max_x, gx[g]);
+      min_y = std::min(min_y, gy[g]);
+      max_y = std::max(max_y, gy[g]);
+    }
+    cx[c] = 0.5f * (min_x + max_x);
+    cy[c] = 0.5f * (min_y + max_y);
+    reach[c] = 0.5f * ((max_x - min_x) + (max_y - min_y));
   }
-  for (int g = 0; g < groups; ++g) {
-    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= dry[g];
+}
+
+// The most the wet noise can reach in each chunk.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void WetBounds(
+    const float* __restrict cx, const float* __restrict cy, const float* __restrict reach,
+    int chunks, std::uint32_t key, float* __restrict most) {
+  for (int c = 0; c < chunks; ++c)
+    most[c] = WetNoise(cx[c], cy[c], key) + kWetSlope * reach[c] + kWetMargin;
+}
+
+// The wet spots' darkening once per group of `group` points (the samples of
+// one pixel): their 2 cm soft border does not vary within a pixel. Chunks
+// that no spot reaches are left as they are (their darkening would be 1
+// exactly: below the threshold the smoothstep is 0 to within rounding).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void WetRow(
+    const float* __restrict gx, const float* __restrict gy, const float* __restrict most, int n,
+    int group, std::uint32_t key, float threshold, float* __restrict dry, float* __restrict grey) {
+  const int groups = n / group;
+  for (int c = 0; c * kWetChunk < groups; ++c) {
+    if (most[c] < threshold) continue;
+    const int g0 = c * kWetChunk, g1 = std::min(groups, g0 + kWetChunk);
+    for (int g = g0; g < g1; ++g) {
+      const float m = SmoothStep(threshold, threshold + kWetEdge, WetNoise(gx[g], gy[g], key));
+      dry[g] = 1.0f - kWetDarkening * m;
+    }
+    for (int g = g0; g < g1; ++g) {
+      for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= dry[g];
+    }
   }
 }
 
@@ -202,9 +245,14 @@ void DeckTexture::Finish(const float* x, const float* gx, const float* gy, int n
     }
   }
   if (deck_.texture.wet_fraction <= 0.0) return;
-  thread_local std::vector<float> dry;
-  dry.resize(static_cast<size_t>(n / group));
-  WetRow(gx, gy, n, group, keys_[4], wet_threshold_, dry.data(), grey);
+  const int groups = n / group;
+  const int chunks = (groups + kWetChunk - 1) / kWetChunk;
+  thread_local std::vector<float> dry, cx, cy, reach, most;
+  dry.resize(static_cast<size_t>(groups));
+  for (std::vector<float>* v : {&cx, &cy, &reach, &most}) v->resize(static_cast<size_t>(chunks));
+  WetChunks(gx, gy, groups, cx.data(), cy.data(), reach.data());
+  WetBounds(cx.data(), cy.data(), reach.data(), chunks, keys_[4], most.data());
+  WetRow(gx, gy, most.data(), n, group, keys_[4], wet_threshold_, dry.data(), grey);
 }
 
 float DeckTexture::WetShare(float x, float y) const {

@@ -151,22 +151,97 @@ World::World(const Scenario& scenario, std::vector<RebarBar> rebar) : World(scen
   rebar_ = std::move(rebar);
 }
 
-Rgb World::PlateTopAlbedo(const Plate& plate, double u, double v) const {
-  const double cell = catalogue_.checker_cell_m;
-  const auto i = static_cast<long>(std::floor((u + 0.5 * plate.length_m) / cell));
-  const auto j = static_cast<long>(std::floor((v + 0.5 * plate.width_m) / cell));
-  const double du = u + 0.5 * plate.length_m - (static_cast<double>(i) + 0.5) * cell;
-  const double dv = v + 0.5 * plate.width_m - (static_cast<double>(j) + 0.5) * cell;
-  const double r = 0.5 * catalogue_.dot_diameter_m;
-  const bool dot = std::abs(du) < r && std::abs(dv) < r;
-  const Rgb& paint = top_linear_[((i + j) & 1) ^ (dot ? 1 : 0)];
-  if (plate_finish_.wear <= 0.0) return paint;
-  // Each plate its own dirt: the noise is offset by the plate's id.
-  const float noise = ValueNoise(static_cast<float>(u + 7.3 * plate.id),
-                                 static_cast<float>(v), kDirtInvCell, dirt_key_);
-  const float threshold = 1.0f - 0.35f * static_cast<float>(plate_finish_.wear);
-  const float dirt = std::clamp((noise - threshold) / 0.05f, 0.0f, 1.0f);
+namespace {
+
+// What a plate's top looks like: its checkerboard and dots, its paint as
+// worn, its dirt; in double for the pattern, as the plate's pose is.
+struct TopFinish {
+  double cell, dot_radius, half_length, half_width;
+  double dirt_shift_u;  // each plate its own dirt: the noise offset by the plate's id
+  Rgb dark, light;      // the catalogue's two colours as worn
+  std::uint32_t dirt_key;
+  float dirt_threshold;
+};
+
+TopFinish FinishOf(const core::LandmarkCatalogue& catalogue, const std::array<Rgb, 2>& paint,
+                   std::uint32_t dirt_key, double wear, const Plate& plate) {
+  return {catalogue.checker_cell_m,
+          0.5 * catalogue.dot_diameter_m,
+          0.5 * plate.length_m,
+          0.5 * plate.width_m,
+          7.3 * plate.id,
+          paint[0],
+          paint[1],
+          dirt_key,
+          1.0f - 0.35f * static_cast<float>(wear)};
+}
+
+// The albedo at plate coordinates (u, v); kWorn: with dirt. Branch-free,
+// with the floors by truncation and correction, so loops over it vectorise
+// (the cells are counted in 32 bits: a plate has far fewer).
+template <bool kWorn>
+inline Rgb TopAlbedoAt(const TopFinish& f, double u, double v) {
+  const double su = (u + f.half_length) / f.cell;
+  const double sv = (v + f.half_width) / f.cell;
+  auto i = static_cast<std::int32_t>(su);
+  auto j = static_cast<std::int32_t>(sv);
+  i -= su < static_cast<double>(i);
+  j -= sv < static_cast<double>(j);
+  const double du = u + f.half_length - (static_cast<double>(i) + 0.5) * f.cell;
+  const double dv = v + f.half_width - (static_cast<double>(j) + 0.5) * f.cell;
+  const std::int32_t dot = static_cast<std::int32_t>(std::abs(du) < f.dot_radius) &
+                           static_cast<std::int32_t>(std::abs(dv) < f.dot_radius);
+  const bool second = (((i + j) & 1) ^ dot) != 0;
+  const Rgb paint = {second ? f.light.r : f.dark.r, second ? f.light.g : f.dark.g,
+                     second ? f.light.b : f.dark.b};
+  if (!kWorn) return paint;
+  const float noise = ValueNoise(static_cast<float>(u + f.dirt_shift_u), static_cast<float>(v),
+                                 kDirtInvCell, f.dirt_key);
+  // std::clamp's value, in a form that GCC turns into selects.
+  // std::clamp's value, in a form that GCC turns into selects.
+  const float dirt = std::min(std::max((noise - f.dirt_threshold) / 0.05f, 0.0f), 1.0f);
   return Mix(paint, kDirt, 0.8f * dirt);
+}
+
+template <bool kWorn>
+[[gnu::always_inline]] inline void TopAlbedoBatch(const TopFinish& f, const Plate& p,
+                                                  const float* __restrict x,
+                                                  const float* __restrict y, int n,
+                                                  float* __restrict r, float* __restrict g,
+                                                  float* __restrict b) {
+  const double cx = p.center_m.x(), cy = p.center_m.y(), c = p.cos_yaw, s = p.sin_yaw;
+  for (int k = 0; k < n; ++k) {
+    // Plate::ToPlate, term by term.
+    const double dx = static_cast<double>(x[k]) - cx;
+    const double dy = static_cast<double>(y[k]) - cy;
+    const Rgb a = TopAlbedoAt<kWorn>(f, c * dx + s * dy, -s * dx + c * dy);
+    r[k] = a.r;
+    g[k] = a.g;
+    b[k] = a.b;
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void TopAlbedoRow(
+    const TopFinish& f, const Plate& p, const float* x, const float* y, int n, float* r, float* g,
+    float* b, bool worn) {
+  if (worn) {
+    TopAlbedoBatch<true>(f, p, x, y, n, r, g, b);
+  } else {
+    TopAlbedoBatch<false>(f, p, x, y, n, r, g, b);
+  }
+}
+
+}  // namespace
+
+Rgb World::PlateTopAlbedo(const Plate& plate, double u, double v) const {
+  const TopFinish f = FinishOf(catalogue_, top_linear_, dirt_key_, plate_finish_.wear, plate);
+  return plate_finish_.wear > 0.0 ? TopAlbedoAt<true>(f, u, v) : TopAlbedoAt<false>(f, u, v);
+}
+
+void World::PlateTopAlbedos(const Plate& plate, const float* x, const float* y, int n, float* r,
+                            float* g, float* b) const {
+  TopAlbedoRow(FinishOf(catalogue_, top_linear_, dirt_key_, plate_finish_.wear, plate), plate, x, y,
+               n, r, g, b, plate_finish_.wear > 0.0);
 }
 
 }  // namespace trisense::sim

@@ -77,6 +77,10 @@ class World {
   // Linear-light albedo of a plate's top at plate coordinates (u, v), worn
   // by landmarks.wear: the red fades, the black greys, dirt spots gather.
   Rgb PlateTopAlbedo(const Plate& plate, double u, double v) const;
+  // The same albedo at n deck points (x[k], y[k]) on `plate`'s top, in a
+  // batch whose loop vectorises: channels to r[k], g[k], b[k].
+  void PlateTopAlbedos(const Plate& plate, const float* x, const float* y, int n, float* r,
+                       float* g, float* b) const;
   // Linear-light albedo of the plates' bare metal sides.
   Rgb PlateSideAlbedo() const { return {0.30f, 0.31f, 0.33f}; }
 

@@ -280,6 +280,39 @@ TEST(CartShadow, ACasterWhoseShadowHoldsAPointReachesIt) {
   EXPECT_GT(shadowed, 10000) << "the test's deck holds the shadow";
 }
 
+// MarkInside, the renderer's batch form, marks exactly the points that
+// Contains finds in the shadow: for suns in general directions and for one
+// straight ahead of the cart (a step of 0 across it).
+TEST(CartShadow, MarkInsideMarksWhatContainsFinds) {
+  const core::Rigid3d pose = LookingDownAt(2.0, 0.3, 1.2);
+  const double ahead = std::atan2(-pose.RotationMatrix()(1, 1), -pose.RotationMatrix()(0, 1));
+  for (const double azimuth : {150.0, 20.0, 265.0, ahead * 180.0 / M_PI}) {
+    LightingConfig lighting;
+    lighting.sun_elevation_deg = 40.0;
+    lighting.sun_azimuth_deg = azimuth;
+    lighting.cart_shadow = 0.6;
+    const CartShadow shadow(lighting, pose);
+    std::vector<float> x, y;
+    for (double px = -1.0; px <= 5.0; px += 0.0037) {
+      for (double py = -2.5; py <= 3.0; py += 0.0041) {
+        x.push_back(static_cast<float>(px));
+        y.push_back(static_cast<float>(py));
+      }
+    }
+    for (const unsigned casters : {CartShadow::kAllCasters, 0x5u, 0x2u}) {
+      std::vector<std::uint8_t> inside(x.size(), 0);
+      shadow.MarkInside(x.data(), y.data(), static_cast<int>(x.size()), casters, inside.data());
+      int marked = 0;
+      for (size_t k = 0; k < x.size(); ++k) {
+        marked += inside[k];
+        ASSERT_EQ(inside[k] != 0, shadow.Contains(x[k], y[k], casters))
+            << "azimuth " << azimuth << ", casters " << casters << " at " << x[k] << ", " << y[k];
+      }
+      EXPECT_GT(marked, 1000) << "azimuth " << azimuth << ", casters " << casters;
+    }
+  }
+}
+
 // landmarks.glare: the sun's lobe off the paint brightens a plate's top seen
 // near the mirror direction, and leaves the concrete as it was.
 TEST(CameraRenderer, GlareBrightensThePlateTopOnly) {
@@ -342,6 +375,36 @@ TEST(CameraRenderer, WornPlatesFadeAndGatherDirt) {
   // Up to a third of the top at wear 1.
   EXPECT_GT(dirty, n / 5) << dirty << " of " << n;
   EXPECT_LT(dirty, n * 2 / 5) << dirty << " of " << n;
+}
+
+// PlateTopAlbedos, the renderer's batch form, gives PlateTopAlbedo's values
+// bit for bit: over a plate's top and its cell borders, fresh and worn, at
+// a yaw.
+TEST(CameraRenderer, BatchedPlateAlbedosAreTheScalarOnes) {
+  Scenario s = Straight();
+  s.landmarks[0].yaw_deg = 17.0;
+  for (const double wear : {0.0, 0.7}) {
+    s.plate_finish.wear = wear;
+    const World world(s);
+    const Plate& plate = world.plates()[0];
+    std::vector<float> x, y;
+    for (double u = -0.5 * plate.length_m; u <= 0.5 * plate.length_m; u += 0.00093) {
+      for (double v = -0.5 * plate.width_m; v <= 0.5 * plate.width_m; v += 0.00107) {
+        x.push_back(static_cast<float>(plate.center_m.x() + plate.cos_yaw * u - plate.sin_yaw * v));
+        y.push_back(static_cast<float>(plate.center_m.y() + plate.sin_yaw * u + plate.cos_yaw * v));
+      }
+    }
+    const auto n = static_cast<int>(x.size());
+    std::vector<float> r(n), g(n), b(n);
+    world.PlateTopAlbedos(plate, x.data(), y.data(), n, r.data(), g.data(), b.data());
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d uv = plate.ToPlate({x[k], y[k]});
+      const Rgb c = world.PlateTopAlbedo(plate, uv.x(), uv.y());
+      ASSERT_EQ(r[k], c.r) << "wear " << wear << " at " << uv.transpose();
+      ASSERT_EQ(g[k], c.g) << "wear " << wear << " at " << uv.transpose();
+      ASSERT_EQ(b[k], c.b) << "wear " << wear << " at " << uv.transpose();
+    }
+  }
 }
 
 // The rays are traced in packets of 16: a row of 37 pixels with 9 samples

@@ -134,5 +134,41 @@ TEST(DeckTexture, ARowGetsTheDetailsItsPointsGetAlone) {
   EXPECT_GT(marked, 2000) << "joints, patches and cracks on the rows";
 }
 
+// A row skips the wet noise where its bound keeps a chunk of pixels below
+// the spots' threshold (DeckTexture::Finish): every pixel is darkened by
+// exactly what its own wet share gives, in the spots, at their borders and
+// away from them.
+TEST(DeckTexture, ARowDarkensEachPixelByItsOwnWetShare) {
+  DeckConfig deck;
+  deck.length_m = 12.0;
+  deck.texture.crack_count = 0;
+  deck.texture.wet_fraction = 0.3;
+  const DeckTexture wet(deck, 4);
+  deck.texture.wet_fraction = 0.0;
+  const DeckTexture dry(deck, 4);
+  constexpr int kGroup = 4, kRow = 2560;
+  std::vector<float> x(kRow), y(kRow), grey_wet(kRow), grey_dry(kRow);
+  int in_spots = 0, at_borders = 0;
+  for (float y0 = -1.7f; y0 < 1.7f; y0 += 0.021f) {
+    // Pixels of four samples a millimetre apart, 2 mm from pixel to pixel.
+    for (int i = 0; i < kRow; ++i) {
+      const auto pixel = static_cast<float>(i / kGroup), sample = static_cast<float>(i % kGroup);
+      x[i] = 0.5f + 0.0021f * pixel + 0.001f * sample;
+      y[i] = y0 + 0.0003f * pixel + 0.001f * static_cast<float>(i % 2);
+    }
+    wet.GreyLevels(x.data(), y.data(), kRow, kGroup, grey_wet.data());
+    dry.GreyLevels(x.data(), y.data(), kRow, kGroup, grey_dry.data());
+    for (int i = 0; i < kRow; ++i) {
+      const int first = i / kGroup * kGroup;
+      const float share = wet.WetShare(x[first], y[first]);
+      ASSERT_EQ(grey_wet[i], grey_dry[i] * (1.0f - 0.45f * share)) << x[i] << ", " << y[i];
+      in_spots += share == 1.0f;
+      at_borders += share > 0.0f && share < 1.0f;
+    }
+  }
+  EXPECT_GT(in_spots, 10000) << "the rows cross wet spots";
+  EXPECT_GT(at_borders, 100) << "and their borders";
+}
+
 }  // namespace
 }  // namespace trisense::sim
