@@ -117,7 +117,7 @@ template <bool kClipX, bool kClipY>
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void ToCart(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ToCart(
     const float* __restrict x, const float* __restrict y, int n, float ox, float oy, float fx,
     float fy, float* __restrict px, float* __restrict py) {
   for (int k = 0; k < n; ++k) {
@@ -127,7 +127,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void ToCart(
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void MarkBoxes(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void MarkBoxes(
     const float* px, const float* py, int n, float min_x, float max_x, float min_y, float max_y,
     float min_z, float max_z, const float (&shadow)[4], float inv_x, float inv_y,
     std::uint8_t* inside) {

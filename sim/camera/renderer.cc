@@ -150,20 +150,25 @@ struct RowBuffers {
   std::vector<std::int16_t> plate;
   std::vector<unsigned> casters;                        // LightRow's, per exposure pose
   std::vector<std::uint8_t> inside, inside_pose, pose;  // ShadeStretch's
+  std::vector<std::uint8_t> mixed;                      // ShadeRow's, per pixel
   std::vector<float> rgb;                 // each pixel's light, summed over its samples
   std::vector<std::int32_t> noise_index;  // ExposeRow's, per pixel and channel
   std::vector<int> tops;                  // per packet: how many samples hit a plate's top
   // The samples on a plate's top, in order, with their deck points and albedos.
   std::vector<std::int32_t> top;
   std::vector<float> top_x, top_y, top_r, top_g, top_b;
-  void Resize(size_t n) {
-    x.resize(n);
-    y.resize(n);
-    grey.resize(n);
+  size_t n = 0;  // samples in the row
+  // Room for n samples, and for whole packets where ClassifyPackets writes.
+  void Resize(size_t samples) {
+    n = samples;
+    const size_t padded = (n + RowHits::kLanes - 1) / RowHits::kLanes * RowHits::kLanes;
+    x.resize(padded);
+    y.resize(padded);
+    grey.resize(padded);
     light.resize(n);
-    glare.resize(n);
-    kind.resize(n);
-    plate.resize(n);
+    glare.resize(padded);
+    kind.resize(padded);
+    plate.resize(padded);
   }
 };
 
@@ -182,47 +187,53 @@ inline size_t FirstPose(int u, int v, size_t poses) {
 }
 inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
-// One packet's surfaces, plates and hit points on the deck (z = 0), as
-// EmbreeScene::Classify gives them: branch-free over restrict pointers, so
-// that it vectorises. Returns how many of its samples hit a plate's top.
-__attribute__((target_clones("avx2", "default"))) int ClassifyPacket(
-    const RTCRayHit16& __restrict h, size_t lanes, unsigned deck_geom, float* __restrict x,
-    float* __restrict y, std::uint8_t* __restrict kinds, std::int16_t* __restrict plate_of) {
-  constexpr auto kNone = static_cast<unsigned>(Surface::kNone);
-  constexpr auto kDeck = static_cast<unsigned>(Surface::kDeck);
-  constexpr auto kPlateTop = static_cast<unsigned>(Surface::kPlateTop);
-  static_assert(static_cast<unsigned>(Surface::kPlateSide) == kPlateTop + 1);
-  for (size_t l = 0; l < lanes; ++l) {
-    const unsigned geom = h.hit.geomID[l];
-    const bool none = geom == RTC_INVALID_GEOMETRY_ID;
-    const bool deck = geom == deck_geom;
-    // Primitives 0-1 are a plate's top, the rest its sides.
-    const unsigned face = kPlateTop + static_cast<unsigned>(h.hit.primID[l] >= 2);
-    unsigned kind = deck ? kDeck : face;
-    kind = none ? kNone : kind;
-    int plate = static_cast<int>(geom - deck_geom) - 1;
-    plate = (none | deck) ? -1 : plate;
-    kinds[l] = static_cast<std::uint8_t>(kind);
-    plate_of[l] = static_cast<std::int16_t>(plate);
-    // A miss leaves tfar at infinity; its x, y are never used.
-    const float tfar = h.ray.tfar[l];
-    const float t = none ? 0.0f : tfar;
-    x[l] = h.ray.org_x[l] + t * h.ray.dir_x[l];
-    y[l] = h.ray.org_y[l] + t * h.ray.dir_y[l];
+// A row's surfaces, plates and hit points on the deck (z = 0), as
+// EmbreeScene::Classify gives them, packet by packet; and how many samples
+// of each packet hit a plate's top. Branch-free over whole packets (the
+// padding lanes of the last are misses), each loop over values of one
+// width, so that they vectorise.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ClassifyPackets(
+    const RTCRayHit16* __restrict packets, size_t count, unsigned deck_geom, float* __restrict x,
+    float* __restrict y, std::uint8_t* __restrict kinds, std::int16_t* __restrict plate_of,
+    int* __restrict tops) {
+  constexpr size_t kL = RowHits::kLanes;
+  constexpr auto kNone = static_cast<std::uint32_t>(Surface::kNone);
+  constexpr auto kDeck = static_cast<std::uint32_t>(Surface::kDeck);
+  constexpr auto kPlateTop = static_cast<std::uint32_t>(Surface::kPlateTop);
+  static_assert(static_cast<std::uint32_t>(Surface::kPlateSide) == kPlateTop + 1);
+  for (size_t j = 0; j < count; ++j) {
+    const RTCRayHit16& h = packets[j];
+    std::uint32_t kind[kL];
+    std::int32_t plate[kL];
+    for (size_t l = 0; l < kL; ++l) {
+      const std::uint32_t geom = h.hit.geomID[l];
+      const bool none = geom == RTC_INVALID_GEOMETRY_ID;
+      const bool deck = geom == deck_geom;
+      // Primitives 0-1 are a plate's top, the rest its sides.
+      const std::uint32_t face = kPlateTop + static_cast<std::uint32_t>(h.hit.primID[l] >= 2);
+      std::uint32_t k = deck ? kDeck : face;
+      kind[l] = none ? kNone : k;
+      const std::int32_t p = static_cast<std::int32_t>(geom - deck_geom) - 1;
+      plate[l] = (none | deck) ? -1 : p;
+      // A miss leaves tfar at infinity; its x, y are never used.
+      const float t = none ? 0.0f : h.ray.tfar[l];
+      x[j * kL + l] = h.ray.org_x[l] + t * h.ray.dir_x[l];
+      y[j * kL + l] = h.ray.org_y[l] + t * h.ray.dir_y[l];
+    }
+    int n = 0;
+    for (size_t l = 0; l < kL; ++l) {
+      kinds[j * kL + l] = static_cast<std::uint8_t>(kind[l]);
+      plate_of[j * kL + l] = static_cast<std::int16_t>(plate[l]);
+      n += static_cast<int>(kind[l] == kPlateTop);
+    }
+    tops[j] = n;
   }
-  int tops = 0;
-  for (size_t l = 0; l < lanes; ++l) tops += static_cast<int>(kinds[l] == kPlateTop);
-  return tops;
 }
 
 void ClassifyRow(const EmbreeScene& scene, const RowHits& hits, RowBuffers& row) {
   row.tops.resize(hits.packets());
-  for (size_t first = 0; first < hits.size(); first += RowHits::kLanes) {
-    row.tops[first / RowHits::kLanes] = ClassifyPacket(
-        hits.packet(first / RowHits::kLanes), std::min(RowHits::kLanes, hits.size() - first),
-        scene.deck_geom(), row.x.data() + first, row.y.data() + first, row.kind.data() + first,
-        row.plate.data() + first);
-  }
+  ClassifyPackets(&hits.packet(0), hits.packets(), scene.deck_geom(), row.x.data(), row.y.data(),
+                  row.kind.data(), row.plate.data(), row.tops.data());
 }
 
 // The albedo of the row's samples on a plate's top (row.top_r/g/b, in the
@@ -231,7 +242,7 @@ void PlateTopRow(const World& world, RowBuffers& row) {
   row.top.clear();
   for (size_t j = 0; j < row.tops.size(); ++j) {
     if (row.tops[j] == 0) continue;
-    const size_t end = std::min(row.kind.size(), (j + 1) * RowHits::kLanes);
+    const size_t end = std::min(row.n, (j + 1) * RowHits::kLanes);
     for (size_t k = j * RowHits::kLanes; k < end; ++k) {
       if (row.kind[k] == static_cast<std::uint8_t>(Surface::kPlateTop))
         row.top.push_back(static_cast<std::int32_t>(k));
@@ -300,7 +311,7 @@ inline float FromOrderedBits(std::int32_t k) {
   return std::bit_cast<float>(k ^ ((k >> 31) & 0x7FFFFFFF));
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) DeckBounds BoundsOf(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) DeckBounds BoundsOf(
     const float* __restrict x, const float* __restrict y, size_t n) {
   std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x;
   std::int32_t max_x = std::numeric_limits<std::int32_t>::min(), max_y = max_x;
@@ -319,7 +330,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) DeckBounds BoundsOf
 // a miss never is): shadow_light or 1, the grey times it. A float mask in
 // place of a select, so that the loop vectorises: light * 1 + 0 and
 // light * 0 + 1 are exact.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void ShadowLight(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ShadowLight(
     const std::uint8_t* __restrict inside, const std::uint8_t* __restrict kinds, size_t n,
     float shadow_light, float* __restrict light, float* __restrict grey) {
   for (size_t k = 0; k < n; ++k) {
@@ -367,7 +378,7 @@ void ShadeStretch(const FrameLight& sun, const std::vector<unsigned>& casters, i
 
 // The sun's glint off a plate's top where the sun reaches (a shadowed
 // sample's light is below 1), lane by lane: branch-free, so it vectorises.
-__attribute__((target_clones("avx2", "default"))) void GlintPacket(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void GlintPacket(
     const RTCRayHit16& __restrict h, size_t lanes, const Eigen::Vector3f& sun, float glare,
     const std::uint8_t* __restrict kinds, const float* __restrict light, float* __restrict glint) {
   const float sx = sun.x(), sy = sun.y(), sz = sun.z();
@@ -437,30 +448,68 @@ struct Sensor {
   float sigma;  // noise, DN
 };
 
+// Each pixel's grey summed over its S samples, times the concrete's tint,
+// pixel by pixel (`rgb`, three floats a pixel); mixed[u] = 1 where a sample
+// of pixel u is not on the deck (ShadeRow redoes those). S fixed, so that
+// the loop over the pixels vectorises.
+template <int S>
+[[gnu::always_inline]] inline void DeckPixels(const float* __restrict grey,
+                                              const std::uint8_t* __restrict kinds, int width,
+                                              float* __restrict rgb,
+                                              std::uint8_t* __restrict mixed) {
+  for (int u = 0; u < width; ++u) {
+    float sum = 0.0f;
+    int deck = 1;
+    for (int s = 0; s < S; ++s) {
+      sum += grey[u * S + s];
+      deck &= static_cast<int>(kinds[u * S + s] == static_cast<std::uint8_t>(Surface::kDeck));
+    }
+    rgb[3 * u] = sum * kConcreteTint.r;
+    rgb[3 * u + 1] = sum * kConcreteTint.g;
+    rgb[3 * u + 2] = sum * kConcreteTint.b;
+    mixed[u] = static_cast<std::uint8_t>(deck ^ 1);
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void DeckRow(
+    const float* grey, const std::uint8_t* kinds, int width, int samples, float* rgb,
+    std::uint8_t* mixed) {
+  switch (samples) {
+    case 1:
+      return DeckPixels<1>(grey, kinds, width, rgb, mixed);
+    case 4:
+      return DeckPixels<4>(grey, kinds, width, rgb, mixed);
+    case 9:
+      return DeckPixels<9>(grey, kinds, width, rgb, mixed);
+    case 16:
+      return DeckPixels<16>(grey, kinds, width, rgb, mixed);
+    default:
+      break;
+  }
+  for (int u = 0; u < width; ++u) mixed[u] = 1;
+}
+
 // Each pixel's light from its samples, summed in linear light (`rgb`, three
-// floats a pixel).
-__attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& world,
-                                                                const RowBuffers& row, bool lit,
-                                                                int samples,
-                                                                float* __restrict rgb) {
+// floats a pixel): the pixels all on the deck by DeckRow, the others here,
+// the deck's samples as grey that takes the tint once. The sums are in the
+// same order either way, so a pixel's value does not depend on which.
+void ShadeRow(const World& world, RowBuffers& row, bool lit, int samples, float* rgb) {
   const float* const grey = row.grey.data();
   const float* const light = row.light.data();
   const float* const glint = row.glare.data();
   const std::uint8_t* const kinds = row.kind.data();
   const Rgb side = world.PlateSideAlbedo();
+  const int width = static_cast<int>(row.n) / samples;
+  row.mixed.resize(static_cast<size_t>(width));
+  DeckRow(grey, kinds, width, samples, rgb, row.mixed.data());
   size_t t = 0;  // the next sample on a plate's top (PlateTopRow's order)
-  const int width = static_cast<int>(row.kind.size()) / samples;
   for (int u = 0; u < width; ++u) {
-    // Deck samples add up as grey and take the concrete tint once.
+    if (row.mixed[u] == 0) continue;
     const size_t first = static_cast<size_t>(u) * samples;
     float deck_grey = 0.0f;
     float acc[3] = {0.0f, 0.0f, 0.0f};
-    bool all_deck = true;
+    for (int s = 0; s < samples; ++s) deck_grey += grey[first + s];
     for (int s = 0; s < samples; ++s) {
-      deck_grey += grey[first + s];
-      all_deck = all_deck && kinds[first + s] == static_cast<std::uint8_t>(Surface::kDeck);
-    }
-    for (int s = 0; !all_deck && s < samples; ++s) {
       const size_t k = first + s;
       const auto kind = static_cast<Surface>(kinds[k]);
       if (kind != Surface::kDeck) deck_grey -= grey[k];
@@ -488,7 +537,7 @@ __attribute__((target_clones("avx2", "default"))) void ShadeRow(const World& wor
 // numbers: sRGB plus the sensor's noise (`sigma` DN times the table's
 // deviate `noise_index`), rounded and clamped. Branch-free over restrict
 // pointers, so it vectorises.
-__attribute__((target_clones("avx2", "default"))) void ToDigitalNumbers(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ToDigitalNumbers(
     const float* __restrict linear, const std::int32_t* __restrict noise_index, int n, float sigma,
     std::uint8_t* __restrict out) {
   const SrgbTable& srgb = Srgb();
@@ -505,7 +554,7 @@ __attribute__((target_clones("avx2", "default"))) void ToDigitalNumbers(
 // Row v of the image from its pixels' light (`rgb`, summed over their
 // samples; scaled in place): the exposure and the noise's hash pixel by
 // pixel, then the conversion value by value.
-__attribute__((target_clones("avx2", "default"))) void ExposeRow(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ExposeRow(
     float* __restrict rgb, std::int32_t* __restrict noise_index, int v, const Sensor& sensor,
     core::ImageRgb8& image) {
   const size_t first = static_cast<size_t>(v) * image.width;

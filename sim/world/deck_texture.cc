@@ -27,7 +27,7 @@ struct Octaves {
 // stains) once per group of `group` consecutive points (the samples of one
 // pixel, the group's first point at (gx[g], gy[g])), since they do not vary
 // within a pixel and need no supersampling.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void NoiseRow(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void NoiseRow(
     const float* __restrict x, const float* __restrict y, int n, int group,
     const float* __restrict gx, const float* __restrict gy, const std::uint32_t* keys,
     float stain_gain, float fine_gain, float* __restrict smooth, float* __restrict grey) {
@@ -102,7 +102,7 @@ constexpr int kWetChunk = 16;
 constexpr float kWetMargin = 1e-3f;
 
 // Each chunk's centre and half extent (|dx| + |dy|) of its pixels' points.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void WetChunks(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetChunks(
     const float* __restrict gx, const float* __restrict gy, int groups, float* __restrict cx,
     float* __restrict cy, float* __restrict reach) {
   for (int c = 0; c * kWetChunk < groups; ++c) {
@@ -121,7 +121,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void WetChunks(
 }
 
 // The most the wet noise can reach in each chunk.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void WetBounds(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetBounds(
     const float* __restrict cx, const float* __restrict cy, const float* __restrict reach,
     int chunks, std::uint32_t key, float* __restrict most) {
   for (int c = 0; c < chunks; ++c)
@@ -132,7 +132,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void WetBounds(
 // one pixel): their 2 cm soft border does not vary within a pixel. Chunks
 // that no spot reaches are left as they are (their darkening would be 1
 // exactly: below the threshold the smoothstep is 0 to within rounding).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void WetRow(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
     const float* __restrict gx, const float* __restrict gy, const float* __restrict most, int n,
     int group, std::uint32_t key, float threshold, float* __restrict dry, float* __restrict grey) {
   const int groups = n / group;

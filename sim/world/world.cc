@@ -221,7 +221,7 @@ template <bool kWorn>
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void TopAlbedoRow(
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void TopAlbedoRow(
     const TopFinish& f, const Plate& p, const float* x, const float* y, int n, float* r, float* g,
     float* b, bool worn) {
   if (worn) {
