@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 
 #include "sim/camera/cart_shadow.h"
 #include "sim/random/normal_table.h"
 #include "sim/random/rng.h"
+#include "sim/world/ordered_bits.h"
 
 namespace trisense::sim {
 
@@ -300,17 +300,6 @@ constexpr int kStretchPixels = 8;
 struct DeckBounds {
   float min_x, max_x, min_y, max_y;
 };
-// A float's bits as an int that orders as the float does (for all but NaN),
-// and back: a min or max over ints vectorises where one over floats does
-// not (without -ffast-math its order matters for NaN).
-inline std::int32_t OrderedBits(float f) {
-  const auto b = std::bit_cast<std::int32_t>(f);
-  return b ^ ((b >> 31) & 0x7FFFFFFF);
-}
-inline float FromOrderedBits(std::int32_t k) {
-  return std::bit_cast<float>(k ^ ((k >> 31) & 0x7FFFFFFF));
-}
-
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) DeckBounds BoundsOf(
     const float* __restrict x, const float* __restrict y, size_t n) {
   std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x;

@@ -5,6 +5,7 @@
 
 #include "core/io/check.h"
 #include "sim/random/rng.h"
+#include "sim/world/ordered_bits.h"
 #include "sim/world/value_noise.h"
 
 namespace trisense::sim {
@@ -107,13 +108,16 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetChun
     float* __restrict cy, float* __restrict reach) {
   for (int c = 0; c * kWetChunk < groups; ++c) {
     const int g0 = c * kWetChunk, g1 = std::min(groups, g0 + kWetChunk);
-    float min_x = gx[g0], max_x = gx[g0], min_y = gy[g0], max_y = gy[g0];
+    std::int32_t lo_x = OrderedBits(gx[g0]), hi_x = lo_x, lo_y = OrderedBits(gy[g0]), hi_y = lo_y;
     for (int g = g0 + 1; g < g1; ++g) {
-      min_x = std::min(min_x, gx[g]);
-      max_x = std::max(max_x, gx[g]);
-      min_y = std::min(min_y, gy[g]);
-      max_y = std::max(max_y, gy[g]);
+      const std::int32_t bx = OrderedBits(gx[g]), by = OrderedBits(gy[g]);
+      lo_x = std::min(lo_x, bx);
+      hi_x = std::max(hi_x, bx);
+      lo_y = std::min(lo_y, by);
+      hi_y = std::max(hi_y, by);
     }
+    const float min_x = FromOrderedBits(lo_x), max_x = FromOrderedBits(hi_x);
+    const float min_y = FromOrderedBits(lo_y), max_y = FromOrderedBits(hi_y);
     cx[c] = 0.5f * (min_x + max_x);
     cy[c] = 0.5f * (min_y + max_y);
     reach[c] = 0.5f * ((max_x - min_x) + (max_y - min_y));
@@ -147,6 +151,24 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
       for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= dry[g];
     }
   }
+}
+
+// The bounds of n points, grown by `margin` on each side.
+struct Bounds {
+  float min_x, max_x, min_y, max_y;
+};
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) Bounds StretchBounds(
+    const float* __restrict x, const float* __restrict y, int n, float margin) {
+  std::int32_t lo_x = OrderedBits(x[0]), hi_x = lo_x, lo_y = OrderedBits(y[0]), hi_y = lo_y;
+  for (int i = 1; i < n; ++i) {
+    const std::int32_t bx = OrderedBits(x[i]), by = OrderedBits(y[i]);
+    lo_x = std::min(lo_x, bx);
+    hi_x = std::max(hi_x, bx);
+    lo_y = std::min(lo_y, by);
+    hi_y = std::max(hi_y, by);
+  }
+  return {FromOrderedBits(lo_x) - margin, FromOrderedBits(hi_x) + margin,
+          FromOrderedBits(lo_y) - margin, FromOrderedBits(hi_y) + margin};
 }
 
 float FineGain(const DeckConfig& deck) {
@@ -289,15 +311,8 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
   constexpr float kStretchMarginM = 0.01f;
   for (int i0 = 0; i0 < n; i0 += kStretch) {
     const int i1 = std::min(n, i0 + kStretch);
-    Box box{x[i0], x[i0], y[i0], y[i0]};
-    for (int i = i0 + 1; i < i1; ++i) {
-      box.min_x = std::min(box.min_x, x[i]);
-      box.max_x = std::max(box.max_x, x[i]);
-      box.min_y = std::min(box.min_y, y[i]);
-      box.max_y = std::max(box.max_y, y[i]);
-    }
-    box = {box.min_x - kStretchMarginM, box.max_x + kStretchMarginM, box.min_y - kStretchMarginM,
-           box.max_y + kStretchMarginM};
+    const Bounds b = StretchBounds(x + i0, y + i0, i1 - i0, kStretchMarginM);
+    const Box box{b.min_x, b.max_x, b.min_y, b.max_y};
     // A long batch may reach more features than a list holds: then each
     // stretch looks among all of them.
     const Features near = row.capped ? Near(box) : Near(box, row);
