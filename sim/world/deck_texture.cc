@@ -24,6 +24,23 @@ struct Octaves {
   static constexpr float kCosB = 0.4226183f, kSinB = -0.9063078f;  // -65 degrees
 };
 
+// The octaves add up in sRGB space, so the stones have the same contrast in
+// the image in bright and dark stains; converted to linear light with a
+// cubic fit of the sRGB curve (error below 0.003).
+inline float ToLinear(float s) {
+  return s * (0.012522878f + s * (0.682171111f + s * 0.305306011f));
+}
+
+// The smooth octaves of each group of G points added to its points' fine
+// ones, in linear light; G fixed, so that the loop vectorises.
+template <int G>
+[[gnu::always_inline]] inline void AddSmooth(const float* __restrict smooth, int groups,
+                                             float* __restrict grey) {
+  for (int g = 0; g < groups; ++g) {
+    for (int k = 0; k < G; ++k) grey[g * G + k] = ToLinear(grey[g * G + k] + smooth[g]);
+  }
+}
+
 // Fine octaves (aggregate, grit) at every point; the smooth ones (mortar,
 // stains) once per group of `group` consecutive points (the samples of one
 // pixel, the group's first point at (gx[g], gy[g])), since they do not vary
@@ -53,15 +70,20 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void NoiseRo
     const float grit = ValueNoise(bx, by, Octaves::kGrit, k1) - 0.5f;
     grey[i] = fine_gain * (0.17f * stone + 0.10f * grit);
   }
-  for (int g = 0; g < groups; ++g) {
-    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] += smooth[g];
+  switch (group) {
+    case 1:
+      return AddSmooth<1>(smooth, groups, grey);
+    case 4:
+      return AddSmooth<4>(smooth, groups, grey);
+    case 9:
+      return AddSmooth<9>(smooth, groups, grey);
+    case 16:
+      return AddSmooth<16>(smooth, groups, grey);
+    default:
+      break;
   }
-  // The octaves add up in sRGB space, so the stones have the same contrast in
-  // the image in bright and dark stains; convert to linear light with a cubic
-  // fit of the sRGB curve (error below 0.003).
-  for (int i = 0; i < n; ++i) {
-    const float s = grey[i];
-    grey[i] = s * (0.012522878f + s * (0.682171111f + s * 0.305306011f));
+  for (int g = 0; g < groups; ++g) {
+    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] = ToLinear(grey[k] + smooth[g]);
   }
 }
 
@@ -132,6 +154,35 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetBoun
     most[c] = WetNoise(cx[c], cy[c], key) + kWetSlope * reach[c] + kWetMargin;
 }
 
+// Each group of G points times its group's factor; G fixed, so that the
+// loop vectorises.
+template <int G>
+[[gnu::always_inline]] inline void DarkenGroupsOf(const float* __restrict factor, int groups,
+                                                  float* __restrict grey) {
+  for (int g = 0; g < groups; ++g) {
+    for (int k = 0; k < G; ++k) grey[g * G + k] *= factor[g];
+  }
+}
+
+[[gnu::always_inline]] inline void DarkenGroups(const float* __restrict factor, int groups,
+                                                int group, float* __restrict grey) {
+  switch (group) {
+    case 1:
+      return DarkenGroupsOf<1>(factor, groups, grey);
+    case 4:
+      return DarkenGroupsOf<4>(factor, groups, grey);
+    case 9:
+      return DarkenGroupsOf<9>(factor, groups, grey);
+    case 16:
+      return DarkenGroupsOf<16>(factor, groups, grey);
+    default:
+      break;
+  }
+  for (int g = 0; g < groups; ++g) {
+    for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= factor[g];
+  }
+}
+
 // The wet spots' darkening once per group of `group` points (the samples of
 // one pixel): their 2 cm soft border does not vary within a pixel. Chunks
 // that no spot reaches are left as they are (their darkening would be 1
@@ -147,9 +198,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
       const float m = SmoothStep(threshold, threshold + kWetEdge, WetNoise(gx[g], gy[g], key));
       dry[g] = 1.0f - kWetDarkening * m;
     }
-    for (int g = g0; g < g1; ++g) {
-      for (int k = g * group; k < (g + 1) * group; ++k) grey[k] *= dry[g];
-    }
+    DarkenGroups(dry + g0, g1 - g0, group, grey + static_cast<size_t>(g0) * group);
   }
 }
 
