@@ -124,34 +124,25 @@ constexpr int kWetChunk = 16;
 // Room for the float rounding of WetNoise against that bound.
 constexpr float kWetMargin = 1e-3f;
 
-// Each chunk's centre and half extent (|dx| + |dy|) of its pixels' points.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetChunks(
-    const float* __restrict gx, const float* __restrict gy, int groups, float* __restrict cx,
-    float* __restrict cy, float* __restrict reach) {
-  for (int c = 0; c * kWetChunk < groups; ++c) {
-    const int g0 = c * kWetChunk, g1 = std::min(groups, g0 + kWetChunk);
-    std::int32_t lo_x = OrderedBits(gx[g0]), hi_x = lo_x, lo_y = OrderedBits(gy[g0]), hi_y = lo_y;
-    for (int g = g0 + 1; g < g1; ++g) {
-      const std::int32_t bx = OrderedBits(gx[g]), by = OrderedBits(gy[g]);
-      lo_x = std::min(lo_x, bx);
-      hi_x = std::max(hi_x, bx);
-      lo_y = std::min(lo_y, by);
-      hi_y = std::max(hi_y, by);
-    }
-    const float min_x = FromOrderedBits(lo_x), max_x = FromOrderedBits(hi_x);
-    const float min_y = FromOrderedBits(lo_y), max_y = FromOrderedBits(hi_y);
-    cx[c] = 0.5f * (min_x + max_x);
-    cy[c] = 0.5f * (min_y + max_y);
-    reach[c] = 0.5f * ((max_x - min_x) + (max_y - min_y));
-  }
+// The wet noise at each chunk's first pixel (at (fx[c], fy[c])), with room
+// for rounding: no pixel g of chunk c reaches above
+// base[c] + kWetSlope (|gx[g] - fx[c]| + |gy[g] - fy[c]|).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetBases(
+    const float* __restrict fx, const float* __restrict fy, int chunks, std::uint32_t key,
+    float* __restrict base) {
+  for (int c = 0; c < chunks; ++c) base[c] = WetNoise(fx[c], fy[c], key) + kWetMargin;
 }
 
-// The most the wet noise can reach in each chunk.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetBounds(
-    const float* __restrict cx, const float* __restrict cy, const float* __restrict reach,
-    int chunks, std::uint32_t key, float* __restrict most) {
-  for (int c = 0; c < chunks; ++c)
-    most[c] = WetNoise(cx[c], cy[c], key) + kWetSlope * reach[c] + kWetMargin;
+// Whether some pixel of groups [g0, g1) may reach the threshold, by that
+// bound: branch-free, so that it vectorises.
+inline bool MayBeWet(const float* __restrict gx, const float* __restrict gy, int g0, int g1,
+                     float base, float threshold) {
+  int may = 0;
+  for (int g = g0; g < g1; ++g) {
+    const float reach = std::fabs(gx[g] - gx[g0]) + std::fabs(gy[g] - gy[g0]);
+    may |= static_cast<int>(base + kWetSlope * reach >= threshold);
+  }
+  return may != 0;
 }
 
 // Each group of G points times its group's factor; G fixed, so that the
@@ -188,12 +179,12 @@ template <int G>
 // that no spot reaches are left as they are (their darkening would be 1
 // exactly: below the threshold the smoothstep is 0 to within rounding).
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
-    const float* __restrict gx, const float* __restrict gy, const float* __restrict most, int n,
+    const float* __restrict gx, const float* __restrict gy, const float* __restrict base, int n,
     int group, std::uint32_t key, float threshold, float* __restrict dry, float* __restrict grey) {
   const int groups = n / group;
   for (int c = 0; c * kWetChunk < groups; ++c) {
-    if (most[c] < threshold) continue;
     const int g0 = c * kWetChunk, g1 = std::min(groups, g0 + kWetChunk);
+    if (!MayBeWet(gx, gy, g0, g1, base[c], threshold)) continue;
     for (int g = g0; g < g1; ++g) {
       const float m = SmoothStep(threshold, threshold + kWetEdge, WetNoise(gx[g], gy[g], key));
       dry[g] = 1.0f - kWetDarkening * m;
@@ -318,12 +309,15 @@ void DeckTexture::Finish(const float* x, const float* gx, const float* gy, int n
   if (deck_.texture.wet_fraction <= 0.0) return;
   const int groups = n / group;
   const int chunks = (groups + kWetChunk - 1) / kWetChunk;
-  thread_local std::vector<float> dry, cx, cy, reach, most;
+  thread_local std::vector<float> dry, fx, fy, base;
   dry.resize(static_cast<size_t>(groups));
-  for (std::vector<float>* v : {&cx, &cy, &reach, &most}) v->resize(static_cast<size_t>(chunks));
-  WetChunks(gx, gy, groups, cx.data(), cy.data(), reach.data());
-  WetBounds(cx.data(), cy.data(), reach.data(), chunks, keys_[4], most.data());
-  WetRow(gx, gy, most.data(), n, group, keys_[4], wet_threshold_, dry.data(), grey);
+  for (std::vector<float>* v : {&fx, &fy, &base}) v->resize(static_cast<size_t>(chunks));
+  for (int c = 0; c < chunks; ++c) {
+    fx[c] = gx[c * kWetChunk];
+    fy[c] = gy[c * kWetChunk];
+  }
+  WetBases(fx.data(), fy.data(), chunks, keys_[4], base.data());
+  WetRow(gx, gy, base.data(), n, group, keys_[4], wet_threshold_, dry.data(), grey);
 }
 
 float DeckTexture::WetShare(float x, float y) const {
