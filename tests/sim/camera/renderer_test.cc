@@ -282,7 +282,9 @@ TEST(CartShadow, ACasterWhoseShadowHoldsAPointReachesIt) {
 
 // MarkInside, the renderer's batch form, marks exactly the points that
 // Contains finds in the shadow: for suns in general directions and for one
-// straight ahead of the cart (a step of 0 across it).
+// straight ahead of the cart (a step of 0 across it); on a grid, and on
+// pairs of points one float apart on either side of the shadow's border
+// (found by bisection along the grid's columns).
 TEST(CartShadow, MarkInsideMarksWhatContainsFinds) {
   const core::Rigid3d pose = LookingDownAt(2.0, 0.3, 1.2);
   const double ahead = std::atan2(-pose.RotationMatrix()(1, 1), -pose.RotationMatrix()(0, 1));
@@ -299,6 +301,26 @@ TEST(CartShadow, MarkInsideMarksWhatContainsFinds) {
         y.push_back(static_cast<float>(py));
       }
     }
+    // The grid's columns (constant x): bisect y between a point in the
+    // shadow and one out of it down to neighbouring floats.
+    int borders = 0;
+    const size_t grid = x.size();
+    for (size_t k = 0; k + 1 < grid; ++k) {
+      const auto in = [&](float py) { return shadow.Contains(x[k], py, CartShadow::kAllCasters); };
+      if (x[k] != x[k + 1] || in(y[k]) == in(y[k + 1])) continue;
+      float a = y[k], b = y[k + 1];
+      const bool in_a = in(a);
+      while (std::nextafter(a, b) != b) {
+        const float m = 0.5f * (a + b);
+        (in(m) == in_a ? a : b) = m;
+      }
+      for (const float at : {a, b}) {
+        x.push_back(x[k]);
+        y.push_back(at);
+      }
+      ++borders;
+    }
+    ASSERT_GT(borders, 100) << "azimuth " << azimuth;
     for (const unsigned casters : {CartShadow::kAllCasters, 0x5u, 0x2u}) {
       std::vector<std::uint8_t> inside(x.size(), 0);
       shadow.MarkInside(x.data(), y.data(), static_cast<int>(x.size()), casters, inside.data());
