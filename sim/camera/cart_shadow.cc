@@ -90,6 +90,7 @@ template <bool kClipX, bool kClipY>
                                            int n, float min_x, float max_x, float min_y,
                                            float max_y, float min_z, float max_z,
                                            const float (&shadow)[4], float inv_x, float inv_y,
+                                           const std::uint8_t* __restrict only, std::uint8_t value,
                                            std::uint8_t* __restrict inside) {
   for (int k = 0; k < n; ++k) {
     const float p = px[k], q = py[k];
@@ -113,7 +114,7 @@ template <bool kClipX, bool kClipY>
     } else {
       ok_y = (q >= min_y) & (q <= max_y);
     }
-    inside[k] |= static_cast<std::uint8_t>(near & ok_x & ok_y);
+    inside[k] |= static_cast<std::uint8_t>(near & ok_x & ok_y & (only[k] == value));
   }
 }
 
@@ -130,27 +131,28 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ToCart(
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void MarkBoxes(
     const float* px, const float* py, int n, float min_x, float max_x, float min_y, float max_y,
     float min_z, float max_z, const float (&shadow)[4], float inv_x, float inv_y,
-    std::uint8_t* inside) {
+    const std::uint8_t* only, std::uint8_t value, std::uint8_t* inside) {
   const bool clip_x = inv_x != 0.0f, clip_y = inv_y != 0.0f;
   if (clip_x && clip_y) {
     MarkBox<true, true>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
-                        inside);
+                        only, value, inside);
   } else if (clip_x) {
     MarkBox<true, false>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
-                         inside);
+                         only, value, inside);
   } else if (clip_y) {
     MarkBox<false, true>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
-                         inside);
+                         only, value, inside);
   } else {
     MarkBox<false, false>(px, py, n, min_x, max_x, min_y, max_y, min_z, max_z, shadow, inv_x, inv_y,
-                          inside);
+                          only, value, inside);
   }
 }
 
 }  // namespace
 
 void CartShadow::MarkInside(const float* x, const float* y, int n, unsigned casters,
-                            std::uint8_t* inside) const {
+                            std::uint8_t* inside, const std::uint8_t* only,
+                            std::uint8_t value) const {
   thread_local std::vector<float> px, py;
   px.resize(static_cast<size_t>(n));
   py.resize(static_cast<size_t>(n));
@@ -160,7 +162,7 @@ void CartShadow::MarkInside(const float* x, const float* y, int n, unsigned cast
     const Box& b = boxes_[i];
     const float shadow[4] = {b.shadow_min_x, b.shadow_max_x, b.shadow_min_y, b.shadow_max_y};
     MarkBoxes(px.data(), py.data(), n, b.min_x, b.max_x, b.min_y, b.max_y, b.min_z, b.max_z, shadow,
-              inv_step_.x(), inv_step_.y(), inside);
+              inv_step_.x(), inv_step_.y(), only, value, inside);
   }
 }
 

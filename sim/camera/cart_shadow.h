@@ -48,9 +48,10 @@ class CartShadow {
   // shadows do not reach it).
   bool Contains(float x, float y, unsigned casters) const;
   // Contains for n points at once, branch-free so that it vectorises:
-  // inside[k] |= 1 where (x[k], y[k]) is in the shadow.
-  void MarkInside(const float* x, const float* y, int n, unsigned casters,
-                  std::uint8_t* inside) const;
+  // inside[k] |= 1 where (x[k], y[k]) is in the shadow and only[k] == value
+  // (the samples taken at this shadow's pose).
+  void MarkInside(const float* x, const float* y, int n, unsigned casters, std::uint8_t* inside,
+                  const std::uint8_t* only, std::uint8_t value) const;
 
   static constexpr unsigned kAllCasters = 0xFu;  // every caster's bit
 

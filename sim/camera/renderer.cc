@@ -148,9 +148,9 @@ struct RowBuffers {
   std::vector<float> glare;        // specular light off a plate's top
   std::vector<std::uint8_t> kind;  // Surface of each sample
   std::vector<std::int16_t> plate;
-  std::vector<unsigned> casters;                        // LightRow's, per exposure pose
-  std::vector<std::uint8_t> inside, inside_pose, pose;  // ShadeStretch's
-  std::vector<std::uint8_t> mixed;                      // ShadeRow's, per pixel
+  std::vector<unsigned> casters;          // LightRow's, per exposure pose
+  std::vector<std::uint8_t> inside;       // ShadeStretch's
+  std::vector<std::uint8_t> mixed;        // ShadeRow's, per pixel
   std::vector<float> rgb;                 // each pixel's light, summed over its samples
   std::vector<std::int32_t> noise_index;  // ExposeRow's, per pixel and channel
   std::vector<int> tops;                  // per packet: how many samples hit a plate's top
@@ -178,14 +178,6 @@ inline float GlareLobe(float cosine) {
   const float c4 = c2 * c2;
   return c4 * c4;
 }
-
-// Sample s of pixel (u, v) is taken at exposure pose (s + u + v) mod P: each
-// pixel's samples spread over the exposure, in a different order in each.
-// A row's loops step through it sample by sample: one division a pixel.
-inline size_t FirstPose(int u, int v, size_t poses) {
-  return (static_cast<size_t>(u) + static_cast<size_t>(v)) % poses;
-}
-inline size_t NextPose(size_t pose, size_t poses) { return pose + 1 == poses ? 0 : pose + 1; }
 
 // A row's surfaces, plates and hit points on the deck (z = 0), as
 // EmbreeScene::Classify gives them, packet by packet; and how many samples
@@ -269,12 +261,22 @@ void PlateTopRow(const World& world, RowBuffers& row) {
 // The sun on one frame: the cart's shadow at each exposure pose and the
 // glint off the plates' paint.
 struct FrameLight {
+  // `row_samples`: samples per image row, `samples` per pixel.
   FrameLight(const LightingConfig& lighting, double plate_glare,
-             const std::vector<core::Rigid3d>& exposure)
+             const std::vector<core::Rigid3d>& exposure, size_t row_samples, int samples)
       : shadow_light(static_cast<float>(1.0 - lighting.cart_shadow)),
         glare(static_cast<float>(plate_glare)) {
     if (lighting.cart_shadow > 0.0) {
       for (const core::Rigid3d& pose : exposure) shadows.emplace_back(lighting, pose);
+      // Sample i of pixel (u, v) is taken at pose (u + v + i) mod P: each
+      // pixel's samples spread over the exposure, in a different order in
+      // each (ExposureRays traces them so).
+      pose_pattern.resize(row_samples);
+      const size_t poses = exposure.size();
+      for (size_t k = 0; k < row_samples; ++k) {
+        const size_t u = k / static_cast<size_t>(samples), i = k % static_cast<size_t>(samples);
+        pose_pattern[k] = static_cast<std::uint8_t>((u + i) % poses);
+      }
     }
     const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
     const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0;
@@ -285,14 +287,16 @@ struct FrameLight {
   bool lit() const { return !shadows.empty() || glare > 0.0f; }
 
   std::vector<CartShadow> shadows;  // one per exposure pose; empty without a shadow
-  float shadow_light;               // share of the light left in the shadow
-  float glare;                      // the glint's strength
-  Eigen::Vector3f sun;              // towards the sun, deck frame
+  // Per sample of a row: its pose in row 0, (u + i) mod P (in row v, plus v).
+  std::vector<std::uint8_t> pose_pattern;
+  float shadow_light;   // share of the light left in the shadow
+  float glare;          // the glint's strength
+  Eigen::Vector3f sun;  // towards the sun, deck frame
 };
 
 // Pixels per stretch of a row whose bounds on the deck pick the casters to
-// test: a few centimetres of deck, so most stretches have none.
-constexpr int kStretchPixels = 8;
+// test: about 7 cm of deck at 640 pixels, so most stretches have none.
+constexpr int kStretchPixels = 32;
 
 // Bounds that hold the hits among n samples on the deck: a miss's point is
 // the ray's origin, so the bounds may be larger than the hits' (the casters
@@ -342,24 +346,13 @@ void ShadeStretch(const FrameLight& sun, const std::vector<unsigned>& casters, i
   const float* const y = row.y.data() + k0;
   row.inside.assign(n, 0);
   const size_t poses = sun.shadows.size();
-  if (poses == 1) {
-    sun.shadows[0].MarkInside(x, y, static_cast<int>(n), casters[0], row.inside.data());
-  } else {
-    // Sample i of pixel u is taken at pose (u + v + i) mod P.
-    row.pose.resize(n);
-    for (int u = u0; u < u1; ++u) {
-      size_t pose = FirstPose(u, v, poses);
-      for (int i = 0; i < samples; ++i, pose = NextPose(pose, poses))
-        row.pose[static_cast<size_t>(u - u0) * samples + i] = static_cast<std::uint8_t>(pose);
-    }
-    row.inside_pose.resize(n);
-    for (size_t p = 0; p < poses; ++p) {
-      if (casters[p] == 0) continue;
-      std::fill(row.inside_pose.begin(), row.inside_pose.end(), 0);
-      sun.shadows[p].MarkInside(x, y, static_cast<int>(n), casters[p], row.inside_pose.data());
-      for (size_t k = 0; k < n; ++k)
-        row.inside[k] |= row.inside_pose[k] & static_cast<std::uint8_t>(row.pose[k] == p);
-    }
+  const size_t shift = static_cast<size_t>(v) % poses;
+  for (size_t p = 0; p < poses; ++p) {
+    if (casters[p] == 0) continue;
+    // The samples taken at pose p: (pattern + v) mod P = p.
+    const auto at = static_cast<std::uint8_t>((p + poses - shift) % poses);
+    sun.shadows[p].MarkInside(x, y, static_cast<int>(n), casters[p], row.inside.data(),
+                              sun.pose_pattern.data() + k0, at);
   }
   ShadowLight(row.inside.data(), row.kind.data() + k0, n, sun.shadow_light, row.light.data() + k0,
               row.grey.data() + k0);
@@ -651,7 +644,8 @@ core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposur
                                        double noise_sigma, std::uint64_t noise_key, int threads,
                                        double gain) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
-  const FrameLight sun(world_.lighting(), world_.plate_finish().glare, exposure);
+  const FrameLight sun(world_.lighting(), world_.plate_finish().glare, exposure,
+                       static_cast<size_t>(camera_.width) * n_ * n_, n_ * n_);
   const bool lit = sun.lit();
   const int samples = n_ * n_;
   const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples), falloff_,

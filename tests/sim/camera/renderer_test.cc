@@ -322,15 +322,18 @@ TEST(CartShadow, MarkInsideMarksWhatContainsFinds) {
     }
     ASSERT_GT(borders, 100) << "azimuth " << azimuth;
     for (const unsigned casters : {CartShadow::kAllCasters, 0x5u, 0x2u}) {
-      std::vector<std::uint8_t> inside(x.size(), 0);
-      shadow.MarkInside(x.data(), y.data(), static_cast<int>(x.size()), casters, inside.data());
+      // Every third point selected, as a pose selects its samples.
+      std::vector<std::uint8_t> inside(x.size(), 0), only(x.size());
+      for (size_t k = 0; k < x.size(); ++k) only[k] = static_cast<std::uint8_t>(k % 3);
+      shadow.MarkInside(x.data(), y.data(), static_cast<int>(x.size()), casters, inside.data(),
+                        only.data(), 1);
       int marked = 0;
       for (size_t k = 0; k < x.size(); ++k) {
         marked += inside[k];
-        ASSERT_EQ(inside[k] != 0, shadow.Contains(x[k], y[k], casters))
+        ASSERT_EQ(inside[k] != 0, only[k] == 1 && shadow.Contains(x[k], y[k], casters))
             << "azimuth " << azimuth << ", casters " << casters << " at " << x[k] << ", " << y[k];
       }
-      EXPECT_GT(marked, 1000) << "azimuth " << azimuth << ", casters " << casters;
+      EXPECT_GT(marked, 300) << "azimuth " << azimuth << ", casters " << casters;
     }
   }
 }
