@@ -210,11 +210,13 @@ template <bool kWorn>
                                                   float* __restrict r, float* __restrict g,
                                                   float* __restrict b) {
   const double cx = p.center_m.x(), cy = p.center_m.y(), c = p.cos_yaw, s = p.sin_yaw;
+  // A copy, which the stores cannot alias: its colours stay in registers.
+  const TopFinish local = f;
   for (int k = 0; k < n; ++k) {
     // Plate::ToPlate, term by term.
     const double dx = static_cast<double>(x[k]) - cx;
     const double dy = static_cast<double>(y[k]) - cy;
-    const Rgb a = TopAlbedoAt<kWorn>(f, c * dx + s * dy, -s * dx + c * dy);
+    const Rgb a = TopAlbedoAt<kWorn>(local, c * dx + s * dy, -s * dx + c * dy);
     r[k] = a.r;
     g[k] = a.g;
     b[k] = a.b;
