@@ -85,6 +85,22 @@ namespace {
 // tests it: the Liang-Barsky clip with selects in place of its branches
 // (std::min and std::max are its swap; a clip in an axis whose step is 0
 // is the footprint's bounds).
+// One axis of the clip: the caster heights [lo, hi] whose point p - z s
+// lies in [min, max] (s = 1 / inv), narrowed; kClip false: the step is 0,
+// and p itself must lie there.
+template <bool kClip>
+[[gnu::always_inline]] inline bool ClipAxis(float p, float inv, float min, float max, float& lo,
+                                            float& hi) {
+  if constexpr (kClip) {
+    const float a = (p - max) * inv, c = (p - min) * inv;
+    lo = std::max(lo, std::min(a, c));
+    hi = std::min(hi, std::max(c, a));
+    return lo <= hi;
+  } else {
+    return (p >= min) & (p <= max);
+  }
+}
+
 template <bool kClipX, bool kClipY>
 [[gnu::always_inline]] inline void MarkBox(const float* __restrict px, const float* __restrict py,
                                            int n, float min_x, float max_x, float min_y,
@@ -96,24 +112,8 @@ template <bool kClipX, bool kClipY>
     const float p = px[k], q = py[k];
     const bool near = (p >= shadow[0]) & (p <= shadow[1]) & (q >= shadow[2]) & (q <= shadow[3]);
     float lo = min_z, hi = max_z;
-    bool ok_x = true;
-    if (kClipX) {
-      const float a = (p - max_x) * inv_x, c = (p - min_x) * inv_x;
-      lo = std::max(lo, std::min(a, c));
-      hi = std::min(hi, std::max(c, a));
-      ok_x = lo <= hi;
-    } else {
-      ok_x = (p >= min_x) & (p <= max_x);
-    }
-    bool ok_y = true;
-    if (kClipY) {
-      const float a = (q - max_y) * inv_y, c = (q - min_y) * inv_y;
-      lo = std::max(lo, std::min(a, c));
-      hi = std::min(hi, std::max(c, a));
-      ok_y = lo <= hi;
-    } else {
-      ok_y = (q >= min_y) & (q <= max_y);
-    }
+    const bool ok_x = ClipAxis<kClipX>(p, inv_x, min_x, max_x, lo, hi);
+    const bool ok_y = ClipAxis<kClipY>(q, inv_y, min_y, max_y, lo, hi);
     inside[k] |= static_cast<std::uint8_t>(near & ok_x & ok_y & (only[k] == value));
   }
 }

@@ -9,7 +9,7 @@
 #include "sim/camera/cart_shadow.h"
 #include "sim/random/normal_table.h"
 #include "sim/random/rng.h"
-#include "sim/world/ordered_bits.h"
+#include "sim/world/point_bounds.h"
 
 namespace trisense::sim {
 
@@ -298,26 +298,10 @@ struct FrameLight {
 // test: about 7 cm of deck at 640 pixels, so most stretches have none.
 constexpr int kStretchPixels = 32;
 
-// Bounds that hold the hits among n samples on the deck: a miss's point is
-// the ray's origin, so the bounds may be larger than the hits' (the casters
-// they pick are then more than need testing, never fewer).
-struct DeckBounds {
-  float min_x, max_x, min_y, max_y;
-};
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) DeckBounds BoundsOf(
-    const float* __restrict x, const float* __restrict y, size_t n) {
-  std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x;
-  std::int32_t max_x = std::numeric_limits<std::int32_t>::min(), max_y = max_x;
-  for (size_t k = 0; k < n; ++k) {
-    const std::int32_t bx = OrderedBits(x[k]), by = OrderedBits(y[k]);
-    min_x = std::min(min_x, bx);
-    max_x = std::max(max_x, bx);
-    min_y = std::min(min_y, by);
-    max_y = std::max(max_y, by);
-  }
-  return {FromOrderedBits(min_x), FromOrderedBits(max_x), FromOrderedBits(min_y),
-          FromOrderedBits(max_y)};
-}
+// The bounds of a stretch's samples (BoundsOf) hold its hits on the deck:
+// a miss's point is the ray's origin, so the bounds may be larger than the
+// hits' (the casters they pick are then more than need testing, never
+// fewer).
 
 // Each sample's light from whether it is in the shadow (`inside`, 0 or 1;
 // a miss never is): shadow_light or 1, the grey times it. A float mask in
@@ -389,7 +373,7 @@ void LightRow(const FrameLight& sun, const RowHits& hits, int v, int samples, Ro
   // A row that no shadow reaches is lit throughout.
   bool shaded_row = false;
   if (!sun.shadows.empty()) {
-    const DeckBounds b = BoundsOf(x, y, hits.size());
+    const PointBounds b = BoundsOf(x, y, hits.size());
     for (const CartShadow& shadow : sun.shadows)
       shaded_row = shaded_row || shadow.Reaching(b.min_x, b.max_x, b.min_y, b.max_y) != 0;
   }
@@ -399,7 +383,7 @@ void LightRow(const FrameLight& sun, const RowHits& hits, int v, int samples, Ro
     const size_t n = static_cast<size_t>(u1 - u0) * samples;
     bool shaded_stretch = false;
     {
-      const DeckBounds b = BoundsOf(x + k, y + k, n);
+      const PointBounds b = BoundsOf(x + k, y + k, n);
       for (size_t p = 0; p < sun.shadows.size(); ++p) {
         casters[p] = sun.shadows[p].Reaching(b.min_x, b.max_x, b.min_y, b.max_y);
         shaded_stretch = shaded_stretch || casters[p] != 0;

@@ -5,7 +5,7 @@
 
 #include "core/io/check.h"
 #include "sim/random/rng.h"
-#include "sim/world/ordered_bits.h"
+#include "sim/world/point_bounds.h"
 #include "sim/world/value_noise.h"
 
 namespace trisense::sim {
@@ -193,24 +193,6 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
   }
 }
 
-// The bounds of n points, grown by `margin` on each side.
-struct Bounds {
-  float min_x, max_x, min_y, max_y;
-};
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) Bounds StretchBounds(
-    const float* __restrict x, const float* __restrict y, int n, float margin) {
-  std::int32_t lo_x = OrderedBits(x[0]), hi_x = lo_x, lo_y = OrderedBits(y[0]), hi_y = lo_y;
-  for (int i = 1; i < n; ++i) {
-    const std::int32_t bx = OrderedBits(x[i]), by = OrderedBits(y[i]);
-    lo_x = std::min(lo_x, bx);
-    hi_x = std::max(hi_x, bx);
-    lo_y = std::min(lo_y, by);
-    hi_y = std::max(hi_y, by);
-  }
-  return {FromOrderedBits(lo_x) - margin, FromOrderedBits(hi_x) + margin,
-          FromOrderedBits(lo_y) - margin, FromOrderedBits(hi_y) + margin};
-}
-
 float FineGain(const DeckConfig& deck) {
   // A trowelled surface shows its aggregate faintly.
   return static_cast<float>(deck.texture_contrast * (deck.finish == "smooth" ? 0.3 : 1.0));
@@ -354,8 +336,9 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
   constexpr float kStretchMarginM = 0.01f;
   for (int i0 = 0; i0 < n; i0 += kStretch) {
     const int i1 = std::min(n, i0 + kStretch);
-    const Bounds b = StretchBounds(x + i0, y + i0, i1 - i0, kStretchMarginM);
-    const Box box{b.min_x, b.max_x, b.min_y, b.max_y};
+    const PointBounds b = BoundsOf(x + i0, y + i0, static_cast<size_t>(i1 - i0));
+    const Box box{b.min_x - kStretchMarginM, b.max_x + kStretchMarginM, b.min_y - kStretchMarginM,
+                  b.max_y + kStretchMarginM};
     // A long batch may reach more features than a list holds: then each
     // stretch looks among all of them.
     const Features near = row.capped ? Near(box) : Near(box, row);
