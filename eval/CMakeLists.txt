@@ -2,6 +2,7 @@
 # and core/; never re-implements what core/ does.
 add_subdirectory(stats)
 add_subdirectory(metrics)
+add_subdirectory(texture_stats)
 add_subdirectory(fusion_keys)
 add_subdirectory(study)
 add_subdirectory(report)

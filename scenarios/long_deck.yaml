@@ -8,13 +8,18 @@ seed: 1
 deck:
   length_m: 32.0
   width_m: 3.6
+  cross_slope: 0.02            # a crown: 2 % each side of the centreline, 1.2 m left of the lane
+  crown_y_m: 1.2
+  grade: 0.015                 # 1.5 % up along the deck
+  vertical_curve_m: 2000       # on a crest curve of 2 km radius
+  joint_step_m: 0.002          # the transverse joints' height mismatch
+  eps_r_sigma: 0.05            # permittivity along the deck: moisture and chlorides
   texture:
     joint_spacing_m: 8.0
     crack_count: 24
-  eps_r_sigma: 0.05            # permittivity along the deck: moisture and chlorides
-  texture:
     wet_fraction: 0.05          # damp patches
     patch_count: 2              # repairs of a different mix
+    oil_spot_count: 4           # oil spots and dark blotches
 landmarks:
   - {x_m: 3.0, y_m: 0.02, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
   - {x_m: 8.0, y_m: 0.02, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
@@ -35,11 +40,17 @@ camera:
   height_m: 1.2
   calib_error_px: 0.3          # a checkerboard calibration: fx, fy, cx, cy to 0.3 px
   calib_error_k1: 0.005
+  calib_error_k2: 0.005        # the rest of Brown-Conrady: k2, p1, p2 as a calibration leaves them
+  calib_error_p1: 0.0003
+  calib_error_p2: 0.0003
   timestamp_jitter_s: 0.002    # a USB camera's host timestamps
   dropped_frame_rate: 0.01
   exposure_s: 0.005            # 1/200 s: 2-2.5 mm of motion blur at the cart's speed
   gain_jitter: 0.03            # auto exposure
   vignetting: 0.2
+  rolling_shutter_s: 0.02      # a USB camera's rolling shutter: 20 ms from the first row to the last
+  jpeg_quality: 90             # its MJPEG compression
+  defocus_px: 0.5              # focus a little soft
 encoder:
   scale_error: 0.005
   slip_rate_per_m: 0.1

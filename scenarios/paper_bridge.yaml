@@ -13,10 +13,14 @@ deck:
   width_m: 3.6
   eps_r: 7.0
   slab_thickness_m: 0.2
+  cross_slope: 0.02            # a crown: 2 % each side of the centreline, 1 m left of the lane
+  crown_y_m: 1.0
+  grade: 0.01                  # 1 % up along the deck
   eps_r_sigma: 0.05            # permittivity along the deck: moisture and chlorides
   texture:
     wet_fraction: 0.05          # damp patches
     patch_count: 2              # repairs of a different mix
+    oil_spot_count: 4           # oil spots and dark blotches
 landmarks:
   - {x_m: 2.0, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
   - {x_m: 5.47, y_m: 0.04, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
@@ -44,11 +48,17 @@ camera:
   k2: 0.01
   calib_error_px: 0.3          # a checkerboard calibration: fx, fy, cx, cy to 0.3 px
   calib_error_k1: 0.005
+  calib_error_k2: 0.005        # the rest of Brown-Conrady: k2, p1, p2 as a calibration leaves them
+  calib_error_p1: 0.0003
+  calib_error_p2: 0.0003
   timestamp_jitter_s: 0.002    # a USB camera's host timestamps
   dropped_frame_rate: 0.01
   exposure_s: 0.005            # 1/200 s: 2-2.5 mm of motion blur at the cart's speed
   gain_jitter: 0.03            # auto exposure
   vignetting: 0.2
+  rolling_shutter_s: 0.02      # a USB camera's rolling shutter: 20 ms from the first row to the last
+  jpeg_quality: 90             # its MJPEG compression
+  defocus_px: 0.5              # focus a little soft
 encoder:
   pulses_per_m: 1785
   scale_error: 0.005

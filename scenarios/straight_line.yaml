@@ -11,6 +11,7 @@ deck:
   texture:
     wet_fraction: 0.05          # damp patches
     patch_count: 2              # repairs of a different mix
+    oil_spot_count: 4           # oil spots and dark blotches
 landmarks:
   - {x_m: 1.2, y_m: 0.0, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
   - {x_m: 2.6, y_m: 0.0, yaw_deg: 0.0, length_m: 0.6, width_m: 0.3}
@@ -29,11 +30,17 @@ camera:
   height_m: 1.2
   calib_error_px: 0.3          # a checkerboard calibration: fx, fy, cx, cy to 0.3 px
   calib_error_k1: 0.005
+  calib_error_k2: 0.005        # the rest of Brown-Conrady: k2, p1, p2 as a calibration leaves them
+  calib_error_p1: 0.0003
+  calib_error_p2: 0.0003
   timestamp_jitter_s: 0.002    # a USB camera's host timestamps
   dropped_frame_rate: 0.01
   exposure_s: 0.005            # 1/200 s: 2-2.5 mm of motion blur at the cart's speed
   gain_jitter: 0.03            # auto exposure
   vignetting: 0.2
+  rolling_shutter_s: 0.02      # a USB camera's rolling shutter: 20 ms from the first row to the last
+  jpeg_quality: 90             # its MJPEG compression
+  defocus_px: 0.5              # focus a little soft
 encoder:
   scale_error: 0.005
   slip_rate_per_m: 0.1

@@ -6,6 +6,7 @@
 # bytes.
 add_compile_options(-ffp-contract=off)
 add_subdirectory(scenario)
+add_subdirectory(surface)
 add_subdirectory(world)
 add_subdirectory(trajectory)
 add_subdirectory(camera)

@@ -20,6 +20,9 @@ struct CameraModel {
   double p1 = 0.0;    // tangential distortion
   double p2 = 0.0;    // tangential distortion
   double fps = 10.0;  // frame rate of the camera clock, Hz
+  // Rolling shutter: time from the first row's exposure to the last's (0: a
+  // global shutter); a frame's timestamp is its middle row's moment.
+  double rolling_shutter_s = 0.0;
 
   // A camera with the given horizontal field of view and a centred principal point.
   static CameraModel FromHfov(int width_px, int height_px, double hfov_deg);

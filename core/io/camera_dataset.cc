@@ -17,6 +17,9 @@ std::string FormatCalib(const CameraModel& c) {
                                                    {"p1", c.p1}, {"p2", c.p2}, {"fps", c.fps}};
   for (const auto& [name, value] : fields)
     out += std::string(name) + ": " + FormatDouble(value) + "\n";
+  // Optional: a global shutter writes none.
+  if (c.rolling_shutter_s > 0.0)
+    out += "rolling_shutter_s: " + FormatDouble(c.rolling_shutter_s) + "\n";
   return out;
 }
 
@@ -26,7 +29,9 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
   if (!root.ok()) return root.status();
   if (!root->IsMap()) return Status::Error(file + ": expected a map of calibration keys");
   TS_RETURN_IF_ERROR(CheckYamlKeys(
-      file, *root, {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "fps"}));
+      file, *root,
+      {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "fps",
+       "rolling_shutter_s"}));
   CameraModel c;
   Expected<int> w = YamlInt(file, *root, "width");
   if (!w.ok()) return w.status();
@@ -42,6 +47,13 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
     Expected<double> v = YamlDouble(file, *root, names[i]);
     if (!v.ok()) return v.status();
     *fields[i] = *v;
+  }
+  if ((*root)["rolling_shutter_s"]) {
+    Expected<double> readout = YamlDouble(file, *root, "rolling_shutter_s");
+    if (!readout.ok()) return readout.status();
+    if (*readout < 0.0 || *readout > 1.0)
+      return Status::Error(file + ": rolling_shutter_s must be in [0, 1] s");
+    c.rolling_shutter_s = *readout;
   }
   if (c.fx <= 0 || c.fy <= 0) return Status::Error(file + ": fx and fy must be > 0");
   if (c.fps <= 0) return Status::Error(file + ": fps must be > 0");

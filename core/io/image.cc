@@ -26,6 +26,29 @@ std::vector<std::uint8_t> EncodePng(const ImageRgb8& image) {
   return bytes;
 }
 
+std::vector<std::uint8_t> EncodeJpeg(const ImageRgb8& image, int quality) {
+  TS_CHECK(static_cast<size_t>(image.width) * image.height * 3 == image.data.size());
+  TS_CHECK(quality >= 1 && quality <= 100) << "JPEG quality " << quality;
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.data.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> bytes;
+  cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
+  return bytes;
+}
+
+Expected<ImageRgb8> DecodeImage(const std::vector<std::uint8_t>& bytes) {
+  const cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  if (bgr.empty()) return Status::Error("not an image OpenCV can decode");
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  ImageRgb8 image(rgb.cols, rgb.rows);
+  for (int y = 0; y < rgb.rows; ++y)
+    std::copy_n(rgb.ptr<std::uint8_t>(y), static_cast<size_t>(rgb.cols) * 3, image.Pixel(0, y));
+  return image;
+}
+
 Status WritePng(const std::filesystem::path& path, const ImageRgb8& image) {
   const std::vector<std::uint8_t> bytes = EncodePng(image);
   return WriteTextFile(path, std::string(bytes.begin(), bytes.end()));

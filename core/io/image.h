@@ -27,6 +27,11 @@ struct ImageRgb8 {
 Status WritePng(const std::filesystem::path& path, const ImageRgb8& image);
 // Encodes an RGB image as PNG bytes; deterministic for the same pixels.
 std::vector<std::uint8_t> EncodePng(const ImageRgb8& image);
+// Encodes an RGB image as a JPEG file's bytes at `quality` (1-100), as a
+// camera that compresses its frames writes them.
+std::vector<std::uint8_t> EncodeJpeg(const ImageRgb8& image, int quality);
+// Decodes an image file's bytes (PNG, JPEG, ...) as RGB.
+Expected<ImageRgb8> DecodeImage(const std::vector<std::uint8_t>& bytes);
 // Reads a PNG (or any image OpenCV reads) as RGB.
 Expected<ImageRgb8> ReadPng(const std::filesystem::path& path);
 

@@ -18,6 +18,7 @@
 #include "eval/fusion_keys/fusion_keys.h"
 #include "eval/metrics/metrics.h"
 #include "eval/study/ablation.h"
+#include "eval/texture_stats/texture_stats.h"
 #include "eval/viewer/viewer.h"
 #include "sim/dataset/simulate.h"
 #include "sim/scenario/scenario.h"
@@ -156,6 +157,21 @@ int RunSimulate(const SimulateArgs& args) {
   const std::optional<sim::Scenario> scenario = ResolveScenario(args);
   if (!scenario) return kExitBadInput;
   return SimulateInto(*scenario, args.out, args.threads, args.force, "simulate");
+}
+
+int RunTexture(const SimulateArgs& args, int frames) {
+  const std::optional<sim::Scenario> scenario = ResolveScenario(args);
+  if (!scenario) return kExitBadInput;
+  int measured = 0;
+  const core::Expected<TextureStats> stats =
+      SurveyTexture(*scenario, frames, args.threads, &measured);
+  if (!stats.ok()) return Fail(stats.status().message(), kExitBadInput);
+  std::printf(
+      "| frames | RMS | DoG 1-2 | DoG 2-4 | DoG 4-8 | FAST /10^4 px | excess kurtosis |\n"
+      "|---|---|---|---|---|---|---|\n%s\n",
+      TextureRow(scenario->name + " (" + std::to_string(measured) + " plate-free frames)", *stats)
+          .c_str());
+  return 0;
 }
 
 int RunKeys() {

@@ -31,6 +31,9 @@ struct SimulateArgs {
 
 int RunSimulate(const SimulateArgs& args);
 int RunRun(const SimulateArgs& args);
+// Prints the texture statistics of the survey's plate-free frames (at most
+// `frames` of them) as a Markdown table row.
+int RunTexture(const SimulateArgs& args, int frames);
 // Prints the scenario keys as a Markdown table.
 int RunKeys();
 

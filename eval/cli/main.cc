@@ -62,6 +62,19 @@ void AddRun(CLI::App& app, int* code) {
   sub->callback([a, code] { *code = RunRun(*a); });
 }
 
+void AddTexture(CLI::App& app, int* code) {
+  auto a = std::make_shared<SimulateArgs>();
+  auto frames = std::make_shared<int>(40);
+  CLI::App* sub = app.add_subcommand(
+      "texture", "the deck texture's statistics on the survey's plate-free frames (no files)");
+  sub->add_option("scenario", a->scenario, "scenario YAML file (default: built-in paper_bridge)");
+  sub->add_option("--frames", *frames, "plate-free frames measured (default 40)");
+  sub->add_option("--seed", a->seed, "seed (overrides the scenario's)");
+  sub->add_option("--set", a->sets, "override a scenario key: --set deck.finish=tined");
+  sub->add_option("--threads", a->threads, "worker threads (0: all cores)");
+  sub->callback([a, frames, code] { *code = RunTexture(*a, *frames); });
+}
+
 void AddFuse(CLI::App& app, int* code) {
   auto a = std::make_shared<FuseArgs>();
   CLI::App* sub = app.add_subcommand("fuse", "fuse a dataset (no truth needed): DIR/fused");
@@ -202,6 +215,7 @@ int main(int argc, char** argv) {
   AddSimulate(app, &code);
   AddRun(app, &code);
   AddFuse(app, &code);
+  AddTexture(app, &code);
   AddFolderCommand(app, "evaluate",
                    "score RUN_DIR/fused against RUN_DIR/truth: RUN_DIR/metrics.json", "run_dir",
                    "a run folder (dataset/, truth/, fused/)", RunEvaluate, &code);

@@ -6,14 +6,22 @@
 
 namespace trisense::sim {
 
-CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam) {
+Eigen::Vector2d SunDiscOffset(int i, int n) {
+  if (n <= 1) return Eigen::Vector2d::Zero();
+  const double r = kSunRadiusRad * std::sqrt((i + 0.5) / n);
+  const double a = i * 2.399963229728653;  // the golden angle
+  return {r * std::cos(a), r * std::sin(a)};
+}
+
+CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam,
+                       const Eigen::Vector2d& sun_offset_rad, double deck_z_m) {
   const Eigen::Matrix3d r = deck_from_cam.RotationMatrix();
   // Image up (-y of the camera) on the deck is the cart's forward direction.
   Eigen::Vector2d forward = (-r.col(1)).head<2>();
   if (forward.norm() < 1e-9) forward = r.col(2).head<2>();
   forward_ = forward.normalized().cast<float>();
   origin_ = deck_from_cam.translation.head<2>().cast<float>();
-  const auto h = static_cast<float>(deck_from_cam.translation.z());
+  const auto h = static_cast<float>(deck_from_cam.translation.z() - deck_z_m);
   boxes_ = {Box{-0.06f, 0.06f, -0.06f, 0.06f, h, h + 0.10f},
             Box{-0.70f, 0.0f, -0.02f, 0.02f, h + 0.03f, h + 0.07f},
             Box{-0.72f, -0.68f, -0.02f, 0.02f, 0.35f, h + 0.07f},
@@ -21,8 +29,9 @@ CartShadow::CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck
   constexpr float kInf = std::numeric_limits<float>::infinity();
   // A caster point at height z shadows the deck point z cot(elevation) away
   // from the sun.
-  const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
-  const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0;
+  const double elevation = lighting.sun_elevation_deg * M_PI / 180.0 + sun_offset_rad.x();
+  const double azimuth = lighting.sun_azimuth_deg * M_PI / 180.0 +
+                         sun_offset_rad.y() / std::max(1e-6, std::cos(elevation));
   const Eigen::Vector2f away(static_cast<float>(-std::cos(azimuth)),
                              static_cast<float>(-std::sin(azimuth)));
   const Eigen::Vector2f left(-forward_.y(), forward_.x());

@@ -12,8 +12,10 @@
 // in metres, in the cart frame: origin on the deck below the camera, x the
 // camera's forward direction (image up) on the deck, z up, h the camera's
 // height. A point on the deck is in shadow when the line towards the sun
-// from it meets a caster; the shadow is hard (the sun's half a degree makes
-// a penumbra of a centimetre or less at these heights).
+// from it meets a caster. One CartShadow takes one direction to the sun;
+// the renderer gives each sample of a pixel its own point of the sun's disc
+// (SunDiscOffset), so the pixels along a shadow's edge average to its
+// penumbra (about 1 cm wide under the camera head at 1.2 m).
 
 #include <array>
 #include <cstdint>
@@ -28,8 +30,14 @@ namespace trisense::sim {
 
 class CartShadow {
  public:
-  // The shadow for a camera at `deck_from_cam` (deck frame D, z up).
-  CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam);
+  // The shadow for a camera at `deck_from_cam` (deck frame D, z up), the
+  // sun moved by `sun_offset_rad` (elevation, azimuth on the sky) from the
+  // centre of its disc.
+  // `deck_z_m`: the deck's height under the camera (the casters stand on it,
+  // and the points it shadows are taken at its height).
+  CartShadow(const LightingConfig& lighting, const core::Rigid3d& deck_from_cam,
+             const Eigen::Vector2d& sun_offset_rad = Eigen::Vector2d::Zero(),
+             double deck_z_m = 0.0);
 
   // The casters whose shadow may reach into the deck box [min_x, max_x] x
   // [min_y, max_y], one bit each (0: no point of the box is in the shadow).
@@ -69,5 +77,12 @@ class CartShadow {
   Eigen::Vector2f step_;      // the shadow's shift per metre of caster height, cart frame
   Eigen::Vector2f inv_step_;  // 1 / step_ (0 where a component is 0)
 };
+
+// The sun's angular radius, radians (half of its 0.53 degrees).
+inline constexpr double kSunRadiusRad = 0.00465;
+
+// Point i of n spread evenly over the sun's disc (a Vogel spiral), as an
+// (elevation, azimuth-on-the-sky) offset in radians from its centre.
+Eigen::Vector2d SunDiscOffset(int i, int n);
 
 }  // namespace trisense::sim

@@ -56,14 +56,23 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const World& world)
   const float x1 = static_cast<float>(d.length_m) + kGroundMarginM;
   const float y0 = static_cast<float>(-0.5 * d.width_m) - kGroundMarginM;
   const float y1 = static_cast<float>(0.5 * d.width_m) + kGroundMarginM;
-  AddTriangles(device.get(), {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}},
-               {{0, 1, 2}, {0, 2, 3}});
+  if (world.surface().flat()) {
+    AddTriangles(device.get(), {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}},
+                 {{0, 1, 2}, {0, 2, 3}});
+  } else {
+    std::vector<Eigen::Vector3f> vertices;
+    std::vector<Eigen::Vector3i> triangles;
+    world.surface().Mesh(x0, x1, y0, y1, &vertices, &triangles);
+    AddTriangles(device.get(), vertices, triangles);
+  }
   for (const Plate& p : world.plates()) {
     const auto top = p.TopCorners();
     std::vector<Eigen::Vector3f> v;
     for (const auto& c : top) v.push_back(c.cast<float>());
-    for (const auto& c : top)
-      v.push_back(Eigen::Vector3f(static_cast<float>(c.x()), static_cast<float>(c.y()), 0.0f));
+    const double hu = 0.5 * p.length_m, hv = 0.5 * p.width_m;
+    for (const Eigen::Vector3d& c : {p.ToDeck(-hu, -hv, 0), p.ToDeck(hu, -hv, 0),
+                                     p.ToDeck(hu, hv, 0), p.ToDeck(-hu, hv, 0)})
+      v.push_back(c.cast<float>());
     // Primitives 0-1: top face; 2-9: the four sides (the bottom is never seen).
     std::vector<Eigen::Vector3i> tris = {{0, 1, 2}, {0, 2, 3}};
     for (int i = 0; i < 4; ++i) {

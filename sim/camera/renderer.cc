@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "sim/camera/cart_shadow.h"
 #include "sim/random/normal_table.h"
@@ -262,20 +263,31 @@ void PlateTopRow(const World& world, RowBuffers& row) {
 // glint off the plates' paint.
 struct FrameLight {
   // `row_samples`: samples per image row, `samples` per pixel.
-  FrameLight(const LightingConfig& lighting, double plate_glare,
+  FrameLight(const LightingConfig& lighting, const DeckSurface& surface, double plate_glare,
              const std::vector<core::Rigid3d>& exposure, size_t row_samples, int samples)
       : shadow_light(static_cast<float>(1.0 - lighting.cart_shadow)),
         glare(static_cast<float>(plate_glare)) {
     if (lighting.cart_shadow > 0.0) {
-      for (const core::Rigid3d& pose : exposure) shadows.emplace_back(lighting, pose);
+      // Shadow q is cast at exposure pose q mod P towards point q of the
+      // sun's disc: P shadows for an exposure of P poses (one per sample),
+      // one per sample for a single pose, so each pixel's samples see the
+      // whole disc and its shadow's edge gets its penumbra.
+      const size_t poses = exposure.size();
+      const size_t count = poses > 1 ? poses : static_cast<size_t>(samples);
+      for (size_t q = 0; q < count; ++q) {
+        const core::Rigid3d& pose = exposure[q % poses];
+        shadows.emplace_back(lighting, pose,
+                             SunDiscOffset(static_cast<int>(q), static_cast<int>(count)),
+                             surface.Height(pose.translation.x(), pose.translation.y()));
+      }
       // Sample i of pixel (u, v) is taken at pose (u + v + i) mod P: each
       // pixel's samples spread over the exposure, in a different order in
-      // each (ExposureRays traces them so).
+      // each (ExposureRays traces them so); its shadow is shadow
+      // (u + v + i) mod count.
       pose_pattern.resize(row_samples);
-      const size_t poses = exposure.size();
       for (size_t k = 0; k < row_samples; ++k) {
         const size_t u = k / static_cast<size_t>(samples), i = k % static_cast<size_t>(samples);
-        pose_pattern[k] = static_cast<std::uint8_t>((u + i) % poses);
+        pose_pattern[k] = static_cast<std::uint8_t>((u + i) % count);
       }
     }
     const double elevation = lighting.sun_elevation_deg * M_PI / 180.0;
@@ -286,8 +298,8 @@ struct FrameLight {
   }
   bool lit() const { return !shadows.empty() || glare > 0.0f; }
 
-  std::vector<CartShadow> shadows;  // one per exposure pose; empty without a shadow
-  // Per sample of a row: its pose in row 0, (u + i) mod P (in row v, plus v).
+  std::vector<CartShadow> shadows;  // one per pose or sample (above); empty without a shadow
+  // Per sample of a row: its shadow in row 0, (u + i) mod count (in row v, plus v).
   std::vector<std::uint8_t> pose_pattern;
   float shadow_light;   // share of the light left in the shadow
   float glare;          // the glint's strength
@@ -412,6 +424,10 @@ struct Sensor {
   const std::vector<float>& falloff;  // vignetting per pixel; empty without
   std::uint64_t noise_key;
   float sigma;  // noise, DN
+  // With defocus: the frame's light and noise, filled row by row, converted
+  // once blurred (null: each row converted at once).
+  std::vector<float>* defocused = nullptr;
+  std::vector<std::int32_t>* noise_of_frame = nullptr;
 };
 
 // Each pixel's grey summed over its S samples, times the concrete's tint,
@@ -536,14 +552,53 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void ExposeR
           static_cast<std::int32_t>((bits >> (NormalTable::kBits * ch)) & (NormalTable::kSize - 1));
     }
   }
+  if (sensor.defocused) {
+    // The optics blur the light before the sensor: the row waits for the frame.
+    std::copy_n(rgb, 3 * image.width, sensor.defocused->data() + 3 * first);
+    std::copy_n(noise_index, 3 * image.width, sensor.noise_of_frame->data() + 3 * first);
+    return;
+  }
   ToDigitalNumbers(rgb, noise_index, 3 * image.width, sensor.sigma, image.Pixel(0, v));
+}
+
+// A Gaussian of sd `sigma` px over an interleaved RGB float image, separably,
+// its border extended (a defocused lens spreads each point's light so).
+void GaussianBlur(std::vector<float>& rgb, int width, int height, double sigma) {
+  const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+  std::vector<float> kernel(2 * radius + 1);
+  float sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i)
+    sum += kernel[i + radius] = static_cast<float>(std::exp(-0.5 * i * i / (sigma * sigma)));
+  for (float& k : kernel) k /= sum;
+  std::vector<float> tmp(rgb.size());
+  const auto pass = [&](const std::vector<float>& in, std::vector<float>& out, bool along_x) {
+    for (int v = 0; v < height; ++v) {
+      for (int u = 0; u < width; ++u) {
+        float acc[3] = {0.0f, 0.0f, 0.0f};
+        for (int i = -radius; i <= radius; ++i) {
+          const int uu = along_x ? std::clamp(u + i, 0, width - 1) : u;
+          const int vv = along_x ? v : std::clamp(v + i, 0, height - 1);
+          const float* p = &in[3 * (static_cast<size_t>(vv) * width + uu)];
+          for (int c = 0; c < 3; ++c) acc[c] += kernel[i + radius] * p[c];
+        }
+        float* q = &out[3 * (static_cast<size_t>(v) * width + u)];
+        for (int c = 0; c < 3; ++c) q[c] = acc[c];
+      }
+    }
+  };
+  pass(rgb, tmp, true);
+  pass(tmp, rgb, false);
 }
 
 }  // namespace
 
 CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& camera,
-                               int supersampling, double vignetting)
-    : world_(world), camera_(camera), n_(supersampling), scene_(device_, world) {
+                               int supersampling, double vignetting, double defocus_px)
+    : world_(world),
+      camera_(camera),
+      n_(supersampling),
+      defocus_px_(defocus_px),
+      scene_(device_, world) {
   if (vignetting > 0.0) {
     const double corner_sq =
         std::max({camera.cx * camera.cx + camera.cy * camera.cy,
@@ -588,12 +643,14 @@ size_t CameraRenderer::RowStride() const {
 }
 
 // Traces the samples of each image row in packets of 16 and hands the hits
-// to per_row(v, hits); each sample from its exposure pose.
+// to per_row(v, hits, poses); each sample from its exposure pose.
 template <typename PerRow>
-void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int threads,
+void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& fixed,
+                                const RowExposure& exposure, int threads,
                                 PerRow&& per_row) const {
   const size_t samples = static_cast<size_t>(n_) * n_;
-  const ExposureRays rays(exposure, samples);
+  const std::optional<ExposureRays> fixed_rays =
+      exposure ? std::nullopt : std::optional<ExposureRays>(std::in_place, fixed, samples);
   const size_t per_row_samples = static_cast<size_t>(camera_.width) * samples;
   const size_t stride = RowStride();
 #pragma omp parallel num_threads(ResolveThreads(threads))
@@ -606,6 +663,10 @@ void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int 
     alignas(64) int valid[RowHits::kLanes];
 #pragma omp for schedule(dynamic, 4)
     for (int v = 0; v < camera_.height; ++v) {
+      const std::vector<core::Rigid3d> row_poses = exposure ? exposure(v) : fixed;
+      const std::optional<ExposureRays> row_rays =
+          exposure ? std::optional<ExposureRays>(std::in_place, row_poses, samples) : std::nullopt;
+      const ExposureRays& rays = exposure ? *row_rays : *fixed_rays;
       const float* const dx = &directions_[static_cast<size_t>(v) * 3 * stride];
       for (size_t first = 0; first < per_row_samples; first += RowHits::kLanes) {
         RTCRayHit16& h = hits.packet(first / RowHits::kLanes);
@@ -614,7 +675,7 @@ void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& exposure, int 
           valid[l] = first + l < per_row_samples ? -1 : 0;
         rtcIntersect16(valid, scene_.get(), &context, &h);
       }
-      per_row(v, hits);
+      per_row(v, hits, row_poses);
     }
   }
 }
@@ -627,32 +688,72 @@ core::ImageRgb8 CameraRenderer::Render(const core::Rigid3d& deck_from_cam, doubl
 core::ImageRgb8 CameraRenderer::Render(const std::vector<core::Rigid3d>& exposure,
                                        double noise_sigma, std::uint64_t noise_key, int threads,
                                        double gain) const {
+  return RenderRows(exposure, {}, noise_sigma, noise_key, threads, gain);
+}
+
+core::ImageRgb8 CameraRenderer::Render(const RowExposure& exposure, double noise_sigma,
+                                       std::uint64_t noise_key, int threads, double gain) const {
+  return RenderRows({}, exposure, noise_sigma, noise_key, threads, gain);
+}
+
+core::ImageRgb8 CameraRenderer::RenderRows(const std::vector<core::Rigid3d>& fixed,
+                                           const RowExposure& exposure, double noise_sigma,
+                                           std::uint64_t noise_key, int threads,
+                                           double gain) const {
   core::ImageRgb8 image(camera_.width, camera_.height);
-  const FrameLight sun(world_.lighting(), world_.plate_finish().glare, exposure,
-                       static_cast<size_t>(camera_.width) * n_ * n_, n_ * n_);
-  const bool lit = sun.lit();
   const int samples = n_ * n_;
+  const size_t row_samples = static_cast<size_t>(camera_.width) * samples;
+  const LightingConfig& lighting = world_.lighting();
+  const double glare = world_.plate_finish().glare;
+  // One light for a fixed exposure; each row its own under a rolling shutter.
+  const std::optional<FrameLight> fixed_sun =
+      exposure ? std::nullopt
+               : std::optional<FrameLight>(std::in_place, lighting, world_.surface(), glare, fixed, row_samples,
+                                           samples);
+  std::vector<float> defocused;
+  std::vector<std::int32_t> noise_of_frame;
+  if (defocus_px_ > 0.0) {
+    defocused.resize(3 * static_cast<size_t>(camera_.width) * camera_.height);
+    noise_of_frame.resize(defocused.size());
+  }
   const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples), falloff_,
-                      Mix64(noise_key), static_cast<float>(noise_sigma)};
-  ForEachRow(exposure, threads, [&](int v, const RowHits& hits) {
-    thread_local RowBuffers row;
-    row.Resize(hits.size());
-    row.rgb.resize(3 * static_cast<size_t>(camera_.width));
-    row.noise_index.resize(row.rgb.size());
-    ClassifyRow(scene_, hits, row);
-    world_.texture().GreyLevels(row.x.data(), row.y.data(), static_cast<int>(hits.size()), samples,
-                                row.grey.data());
-    PlateTopRow(world_, row);
-    if (lit) LightRow(sun, hits, v, samples, row);
-    ShadeRow(world_, row, lit, samples, row.rgb.data());
-    ExposeRow(row.rgb.data(), row.noise_index.data(), v, sensor, image);
-  });
+                      Mix64(noise_key), static_cast<float>(noise_sigma),
+                      defocus_px_ > 0.0 ? &defocused : nullptr,
+                      defocus_px_ > 0.0 ? &noise_of_frame : nullptr};
+  ForEachRow(fixed, exposure, threads,
+             [&](int v, const RowHits& hits, const std::vector<core::Rigid3d>& poses) {
+               const std::optional<FrameLight> row_sun =
+                   exposure ? std::optional<FrameLight>(std::in_place, lighting, world_.surface(), glare, poses,
+                                                        row_samples, samples)
+                            : std::nullopt;
+               const FrameLight& sun = exposure ? *row_sun : *fixed_sun;
+               thread_local RowBuffers row;
+               row.Resize(hits.size());
+               row.rgb.resize(3 * static_cast<size_t>(camera_.width));
+               row.noise_index.resize(row.rgb.size());
+               ClassifyRow(scene_, hits, row);
+               world_.texture().GreyLevels(row.x.data(), row.y.data(),
+                                           static_cast<int>(hits.size()), samples,
+                                           row.grey.data());
+               PlateTopRow(world_, row);
+               const bool lit = sun.lit();
+               if (lit) LightRow(sun, hits, v, samples, row);
+               ShadeRow(world_, row, lit, samples, row.rgb.data());
+               ExposeRow(row.rgb.data(), row.noise_index.data(), v, sensor, image);
+             });
+  if (defocus_px_ > 0.0) {
+    GaussianBlur(defocused, camera_.width, camera_.height, defocus_px_);
+    const size_t row = 3 * static_cast<size_t>(camera_.width);
+    for (int v = 0; v < camera_.height; ++v)
+      ToDigitalNumbers(defocused.data() + v * row, noise_of_frame.data() + v * row,
+                       static_cast<int>(row), sensor.sigma, image.Pixel(0, v));
+  }
   return image;
 }
 
 size_t CameraRenderer::TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const {
   std::vector<size_t> hit_rows(camera_.height, 0);
-  ForEachRow({deck_from_cam}, threads, [&](int v, const RowHits& hits) {
+  ForEachRow({deck_from_cam}, {}, threads, [&](int v, const RowHits& hits, const auto&) {
     size_t n = 0;
     for (size_t j = 0; j < hits.packets(); ++j) {
       const RTCRayHit16& h = hits.packet(j);
@@ -674,7 +775,7 @@ std::vector<float> CameraRenderer::PlateTopCoverage(
     const std::vector<core::Rigid3d>& exposure) const {
   std::vector<float> coverage(static_cast<size_t>(camera_.width) * camera_.height, 0.0f);
   const int samples = n_ * n_;
-  ForEachRow(exposure, 0, [&](int v, const RowHits& hits) {
+  ForEachRow(exposure, {}, 0, [&](int v, const RowHits& hits, const auto&) {
     for (int u = 0; u < camera_.width; ++u) {
       int top = 0;
       for (int s = 0; s < samples; ++s) {

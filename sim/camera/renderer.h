@@ -7,6 +7,7 @@
 // thread count.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/geometry/camera_model.h"
@@ -20,9 +21,11 @@ namespace trisense::sim {
 class CameraRenderer {
  public:
   // `vignetting`: the lens's fall-off of brightness, 1 - vignetting (r / r_corner)^2
-  // with r the distance from the principal point (0: none).
+  // with r the distance from the principal point (0: none); `defocus_px`: the
+  // sd of the lens's defocus blur, a Gaussian applied to the light before
+  // the sensor's noise (0: sharp).
   CameraRenderer(const World& world, const core::CameraModel& camera, int supersampling,
-                 double vignetting = 0.0);
+                 double vignetting = 0.0, double defocus_px = 0.0);
 
   // One frame seen from `deck_from_cam`; noise is keyed by `noise_key`;
   // `gain` scales the scene's radiance before the sensor's response (the
@@ -36,6 +39,14 @@ class CameraRenderer {
   // glare) is applied at each sample's pose.
   core::ImageRgb8 Render(const std::vector<core::Rigid3d>& exposure, double noise_sigma,
                          std::uint64_t noise_key, int threads, double gain = 1.0) const;
+  // The poses of image row v's exposure (as above, one or one per sample):
+  // a rolling shutter reads the rows out one after another, so each row
+  // sees the deck from where the camera was when it was exposed.
+  using RowExposure = std::function<std::vector<core::Rigid3d>(int v)>;
+  // One frame whose rows are exposed at their own poses (the cart's shadow
+  // and the plates' glint too).
+  core::ImageRgb8 Render(const RowExposure& exposure, double noise_sigma, std::uint64_t noise_key,
+                         int threads, double gain = 1.0) const;
   // The same primary rays, intersected but not shaded: the floor of Render().
   // Returns the number of hits.
   size_t TraceOnly(const core::Rigid3d& deck_from_cam, int threads) const;
@@ -47,12 +58,20 @@ class CameraRenderer {
   const core::CameraModel& camera() const { return camera_; }
 
  private:
+  // Traces each row's samples from its exposure's poses (`exposure(v)`, or
+  // `fixed` for every row when exposure is empty) and calls per_row(v, hits, poses).
   template <typename PerRow>
-  void ForEachRow(const std::vector<core::Rigid3d>& exposure, int threads, PerRow&& per_row) const;
+  void ForEachRow(const std::vector<core::Rigid3d>& fixed, const RowExposure& exposure, int threads,
+                  PerRow&& per_row) const;
+
+  core::ImageRgb8 RenderRows(const std::vector<core::Rigid3d>& fixed, const RowExposure& exposure,
+                             double noise_sigma, std::uint64_t noise_key, int threads,
+                             double gain) const;
 
   const World& world_;
   core::CameraModel camera_;
   int n_;  // samples per pixel along each axis
+  double defocus_px_;
   EmbreeDevice device_;
   EmbreeScene scene_;
   // Samples per row, rounded up to whole packets of rays.

@@ -137,11 +137,12 @@ core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World
   return rig;
 }
 
-std::string FormatGprScans(const GprSurvey& g, const Scenario& s) {
+std::string FormatGprScans(const GprSurvey& g, const Scenario& s, const World& world) {
   core::CsvWriter csv({"j", "l_m", "s_m", "x_m", "y_m", "z_m"});
   for (size_t j = 0; j < g.poses.size(); ++j) {
+    const Eigen::Vector2d& xy = g.poses[j].xy_m;
     csv.Add(j).Add(static_cast<double>(j) / s.gpr.scans_per_m).Add(g.s_m[j]);
-    csv.Add(g.poses[j].xy_m.x()).Add(g.poses[j].xy_m.y()).Add(0.0);
+    csv.Add(xy.x()).Add(xy.y()).Add(world.surface().Height(xy.x(), xy.y()));
     csv.EndRow();
   }
   return csv.text();
@@ -195,6 +196,19 @@ nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion,
   j["frames"] = frames;
   j["scans"] = scans;
   j["encoder_scale_error"] = s.encoder.scale_error;
+  // The deck's shape (z above the nominal plane z = 0, sim/surface/deck_surface.h).
+  {
+    const DeckSurface& surface = motion.surface();
+    nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < surface.joint_x().size(); ++i)
+      joints.push_back({{"x_m", surface.joint_x()[i]}, {"step_m", surface.joint_step()[i]}});
+    j["deck_surface"] = {{"flat", surface.flat()},
+                         {"cross_slope", s.deck.cross_slope},
+                         {"crown_y_m", s.deck.crown_y_m},
+                         {"grade", s.deck.grade},
+                         {"vertical_curve_m", s.deck.vertical_curve_m},
+                         {"joints", joints}};
+  }
   j["slip_sum_m"] = encoder.SlipSum();
   nlohmann::ordered_json slips = nlohmann::ordered_json::array();
   for (const SlipEvent& e : encoder.slips()) {
@@ -236,6 +250,11 @@ core::CameraModel CalibratedCamera(const Scenario& s) {
   c.cx += rng.Normal(0.0, s.camera.calib_error_px);
   c.cy += rng.Normal(0.0, s.camera.calib_error_px);
   c.k1 += rng.Normal(0.0, s.camera.calib_error_k1);
+  // Drawn after the others, so that a scenario without them keeps its draws.
+  c.k2 += rng.Normal(0.0, s.camera.calib_error_k2);
+  c.p1 += rng.Normal(0.0, s.camera.calib_error_p1);
+  c.p2 += rng.Normal(0.0, s.camera.calib_error_p2);
+  c.rolling_shutter_s = s.camera.rolling_shutter_s;
   return c;
 }
 
@@ -254,6 +273,39 @@ double FrameGain(const Scenario& s, size_t k) {
   return std::max(0.1, 1.0 + rng.Normal(0.0, s.camera.gain_jitter));
 }
 
+core::ImageRgb8 RenderSurveyFrame(const Scenario& s, const CameraRenderer& renderer,
+                                  const CartMotion& motion, size_t k, double t_s, int threads) {
+  const std::uint64_t noise_key = HashKey(s.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
+  core::ImageRgb8 image;
+  if (s.camera.rolling_shutter_s > 0.0) {
+    // Row v is exposed (v + 0.5) / H - 0.5 of the readout after the frame's
+    // moment (its middle row's).
+    const double rows = s.camera.height_px;
+    image = renderer.Render(
+        [&](int v) {
+          return ExposurePoses(s, motion,
+                               t_s + s.camera.rolling_shutter_s * ((v + 0.5) / rows - 0.5));
+        },
+        s.camera.noise_sigma, noise_key, threads, FrameGain(s, k));
+  } else {
+    image = renderer.Render(ExposurePoses(s, motion, t_s), s.camera.noise_sigma, noise_key,
+                            threads, FrameGain(s, k));
+  }
+  return image;
+}
+
+std::vector<std::uint8_t> EncodeFrame(const Scenario& s, const core::ImageRgb8& image) {
+  return s.camera.jpeg_quality > 0 ? core::EncodeJpeg(image, s.camera.jpeg_quality)
+                                   : core::EncodePng(image);
+}
+
+core::ImageRgb8 AsRecorded(const Scenario& s, core::ImageRgb8 image) {
+  if (s.camera.jpeg_quality <= 0) return image;
+  Expected<core::ImageRgb8> decoded = core::DecodeImage(EncodeFrame(s, image));
+  TS_CHECK(decoded.ok()) << decoded.status().message();
+  return std::move(*decoded);
+}
+
 Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir,
                                    const SimulateOptions& options) {
   const World world(scenario);
@@ -270,7 +322,7 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   // Camera: frames rendered in parallel, one thread per frame.
   const std::vector<FrameTiming> times = CameraTimes(scenario, motion.duration_s());
   const CameraRenderer renderer(world, camera, scenario.camera.supersampling,
-                                scenario.camera.vignetting);
+                                scenario.camera.vignetting, scenario.camera.defocus_px);
   std::vector<core::FrameRecord> frames(times.size());
   std::vector<core::StampedPose> poses(times.size());
   std::vector<std::string> errors(times.size());
@@ -279,17 +331,16 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (size_t k = 0; k < times.size(); ++k) {
     const core::Rigid3d deck_from_cam = motion.DeckFromCamera(times[k].exposure_s);
-    const std::uint64_t noise_key =
-        HashKey(scenario.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
-    core::ImageRgb8 image =
-        renderer.Render(ExposurePoses(scenario, motion, times[k].exposure_s),
-                        scenario.camera.noise_sigma, noise_key, 1, FrameGain(scenario, k));
+    core::ImageRgb8 image = RenderSurveyFrame(scenario, renderer, motion, k, times[k].exposure_s, 1);
+    const bool jpeg = scenario.camera.jpeg_quality > 0;
     char name[32];
-    std::snprintf(name, sizeof(name), "images/%06zu.png", k);
+    std::snprintf(name, sizeof(name), "images/%06zu.%s", k, jpeg ? "jpg" : "png");
     if (options.hold_images) {
-      options.hold_images->Hold(name, std::move(image));
+      options.hold_images->Hold(name, AsRecorded(scenario, std::move(image)));
     } else {
-      const Status written = core::WritePng(cam_dir / name, image);
+      const std::vector<std::uint8_t> bytes = EncodeFrame(scenario, image);
+      const Status written =
+          core::WriteTextFile(cam_dir / name, std::string(bytes.begin(), bytes.end()));
       if (!written.ok()) errors[k] = written.message();
     }
     frames[k] = {static_cast<int>(k), times[k].stamp_s, name};
@@ -318,7 +369,7 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
                                          core::FormatRig(CalibratedRig(scenario, motion, world))));
   const std::vector<TrueCrossing> crossings = FindCrossings(world, motion, encoder);
   TS_RETURN_IF_ERROR(
-      core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario)));
+      core::WriteTextFile(truth->path() / "gpr_scans.csv", FormatGprScans(gpr, scenario, world)));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "tssm.csv", FormatTssm(crossings)));
   nlohmann::ordered_json summary_json =
       TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());

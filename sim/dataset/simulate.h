@@ -14,6 +14,7 @@
 #include "core/geometry/rigid3.h"
 #include "core/io/held_images.h"
 #include "core/io/status.h"
+#include "sim/camera/renderer.h"
 #include "sim/scenario/scenario.h"
 #include "sim/trajectory/cart_motion.h"
 
@@ -56,5 +57,14 @@ std::vector<core::Rigid3d> ExposurePoses(const Scenario& s, const CartMotion& mo
 
 // Frame k's gain: 1 + N(0, camera.gain_jitter), at least 0.1.
 double FrameGain(const Scenario& scenario, size_t k);
+
+// Frame k of the survey as its camera takes it, exposed around t_s: its
+// exposure's poses, its gain and its own sensor noise (what Simulate writes).
+core::ImageRgb8 RenderSurveyFrame(const Scenario& scenario, const CameraRenderer& renderer,
+                                  const CartMotion& motion, size_t k, double t_s, int threads);
+// A frame's file as the camera records it: PNG, or JPEG at camera.jpeg_quality.
+std::vector<std::uint8_t> EncodeFrame(const Scenario& scenario, const core::ImageRgb8& image);
+// The pixels that file holds (the image itself for PNG, its decoded JPEG).
+core::ImageRgb8 AsRecorded(const Scenario& scenario, core::ImageRgb8 image);
 
 }  // namespace trisense::sim

@@ -34,7 +34,7 @@ std::vector<TrueCrossing> FindCrossings(const World& world, const CartMotion& mo
         c.s_m = path[i - 1].s_m + alpha * (path[i].s_m - path[i - 1].s_m);
         c.pass = path[i].pass;
         c.t_s = motion.TimeAtPathLength(c.s_m);
-        c.xyz_m = Eigen::Vector3d(q.x(), q.y(), 0.0);
+        c.xyz_m = Eigen::Vector3d(q.x(), q.y(), world.surface().Height(q.x(), q.y()));
         c.l_m = encoder.Reading(c.s_m);
         // Corners run around the plate counter-clockwise, so the interior is on
         // the left of each edge: entering means going from right to left.

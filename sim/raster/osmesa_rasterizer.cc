@@ -139,17 +139,32 @@ void OsmesaRasterizer::DrawDeck() {
   glEnable(GL_TEXTURE_2D);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
   glBindTexture(GL_TEXTURE_2D, context_->texture);
-  glBegin(GL_QUADS);
   const double x1 = tex_x0_ + tex_size_m_;
   const double y1 = tex_y0_ + tex_size_m_;
-  glTexCoord2d(0, 0);
-  glVertex3d(tex_x0_, tex_y0_, 0);
-  glTexCoord2d(1, 0);
-  glVertex3d(x1, tex_y0_, 0);
-  glTexCoord2d(1, 1);
-  glVertex3d(x1, y1, 0);
-  glTexCoord2d(0, 1);
-  glVertex3d(tex_x0_, y1, 0);
+  if (world_.surface().flat()) {
+    glBegin(GL_QUADS);
+    glTexCoord2d(0, 0);
+    glVertex3d(tex_x0_, tex_y0_, 0);
+    glTexCoord2d(1, 0);
+    glVertex3d(x1, tex_y0_, 0);
+    glTexCoord2d(1, 1);
+    glVertex3d(x1, y1, 0);
+    glTexCoord2d(0, 1);
+    glVertex3d(tex_x0_, y1, 0);
+  } else {
+    // The deck's mesh over the textured square, the texture by (x, y).
+    std::vector<Eigen::Vector3f> vertices;
+    std::vector<Eigen::Vector3i> triangles;
+    world_.surface().Mesh(tex_x0_, x1, tex_y0_, y1, &vertices, &triangles);
+    glBegin(GL_TRIANGLES);
+    for (const Eigen::Vector3i& t : triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3f& v = vertices[t[k]];
+        glTexCoord2d((v.x() - tex_x0_) / tex_size_m_, (v.y() - tex_y0_) / tex_size_m_);
+        glVertex3d(v.x(), v.y(), v.z());
+      }
+    }
+  }
   glEnd();
   glDisable(GL_TEXTURE_2D);
 }
@@ -158,8 +173,8 @@ void OsmesaRasterizer::DrawPlates(bool labels_only) {
   const double cell = world_.catalogue().checker_cell_m;
   for (const Plate& p : world_.plates()) {
     const auto to_deck = [&](double u, double v, double z) {
-      glVertex3d(p.center_m.x() + p.cos_yaw * u - p.sin_yaw * v,
-                 p.center_m.y() + p.sin_yaw * u + p.cos_yaw * v, z);
+      const Eigen::Vector3d q = p.ToDeck(u, v, z);
+      glVertex3d(q.x(), q.y(), q.z());
     };
     const double hu = 0.5 * p.length_m;
     const double hv = 0.5 * p.width_m;

@@ -383,6 +383,10 @@ class Parser {
     if (s.gpr.bits != 8 && s.gpr.bits != 16 && s.gpr.bits != 32) {
       return fail("gpr.bits", "must be 8, 16 or 32 (got " + std::to_string(s.gpr.bits) + ")");
     }
+    if (s.deck.vertical_curve_m != 0.0 && std::abs(s.deck.vertical_curve_m) < 50.0) {
+      return fail("deck.vertical_curve_m",
+                  "a vertical curve's radius must be at least 50 m either way (0: none)");
+    }
     const RebarConfig& r = s.deck.rebar;
     if (r.top_cover_m + 2.0 * r.diameter_m >=
         s.deck.slab_thickness_m - r.bottom_cover_m - r.diameter_m) {
@@ -517,6 +521,19 @@ Scenario Idealised(Scenario s) {
   s.rig.calib_error_deg = d.rig.calib_error_deg;
   s.camera.calib_error_px = d.camera.calib_error_px;
   s.camera.calib_error_k1 = d.camera.calib_error_k1;
+  s.camera.calib_error_k2 = d.camera.calib_error_k2;
+  s.camera.calib_error_p1 = d.camera.calib_error_p1;
+  s.camera.calib_error_p2 = d.camera.calib_error_p2;
+  s.camera.rolling_shutter_s = d.camera.rolling_shutter_s;
+  s.camera.jpeg_quality = d.camera.jpeg_quality;
+  s.camera.defocus_px = d.camera.defocus_px;
+  s.deck.texture.oil_spot_count = d.deck.texture.oil_spot_count;
+  // The idealised world's deck is the plane z = 0.
+  s.deck.cross_slope = d.deck.cross_slope;
+  s.deck.crown_y_m = d.deck.crown_y_m;
+  s.deck.grade = d.deck.grade;
+  s.deck.vertical_curve_m = d.deck.vertical_curve_m;
+  s.deck.joint_step_m = d.deck.joint_step_m;
   s.camera.timestamp_jitter_s = d.camera.timestamp_jitter_s;
   s.camera.dropped_frame_rate = d.camera.dropped_frame_rate;
   s.camera.exposure_s = d.camera.exposure_s;

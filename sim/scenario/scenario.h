@@ -22,11 +22,12 @@ struct RebarConfig {
 };
 
 struct TextureConfig {
-  int crack_count = 6;           // hairline cracks drawn on the deck
+  int crack_count = 6;           // cracks drawn on the deck (meandering, branching)
   double joint_spacing_m = 0.0;  // transverse joints every this many metres (0: none)
   double stain_contrast = 0.15;  // relative brightness swing of large stains
   double wet_fraction = 0.0;     // share of the deck darkened by wet spots
   int patch_count = 0;           // repair patches (smooth, lighter rectangles)
+  int oil_spot_count = 0;        // oil spots and dark blotches
 };
 
 struct DeckConfig {
@@ -38,6 +39,14 @@ struct DeckConfig {
   double eps_r_sigma = 0.0;  // relative sd of eps_r along the deck (correlated over ~1 m)
   std::string finish = "broom";  // surface finish: broom, tined or smooth
   double texture_contrast = 1.0;  // contrast of the aggregate and grit (1: the shipped texture)
+  // Its shape (sim/surface/deck_surface.h): all 0 is the plane z = 0.
+  double cross_slope = 0.0;       // crown: the surface falls by this slope each side of crown_y_m
+  double crown_y_m = 0.0;         // y of the crown line
+  double grade = 0.0;             // rise per metre along x
+  double vertical_curve_m = 0.0;  // radius of a vertical curve centred on the deck (> 0 crest,
+                                  // < 0 sag; 0: none)
+  double joint_step_m = 0.0;      // sd of the height step at each transverse joint
+  double joint_gap_m = 0.012;     // width of a transverse joint's open gap
   RebarConfig rebar;
   TextureConfig texture;
 };
@@ -96,9 +105,15 @@ struct CameraConfig {
   double timestamp_jitter_s = 0.0;  // standard deviation of the frame timestamps
   double calib_error_px = 0.0;  // sd of fx, fy, cx, cy in calib.yaml against the true camera
   double calib_error_k1 = 0.0;  // sd of k1 there
+  double calib_error_k2 = 0.0;  // sd of k2 there
+  double calib_error_p1 = 0.0;  // sd of p1 there
+  double calib_error_p2 = 0.0;  // sd of p2 there
   double gain_jitter = 0.0;     // sd of the frame-to-frame gain (relative)
   double vignetting = 0.0;      // brightness lost at the image corners (relative)
   double exposure_s = 0.0;      // exposure time: motion blur from the cart's motion
+  double rolling_shutter_s = 0.0;  // readout time of a frame, first row to last (0: global)
+  int jpeg_quality = 0;            // 0: PNG images; 1-100: JPEG at this quality
+  double defocus_px = 0.0;         // sd of the defocus blur, pixels (0: sharp)
 };
 
 struct EncoderConfig {
@@ -188,9 +203,10 @@ core::Expected<Scenario> LoadScenarioText(const std::string& text, const std::st
 
 // The same survey in the idealised world: every field-like nuisance key
 // (scenarios/README.md, "Field-like nuisance") back at its default, off:
-// exact calibration and timing, no blur, gain change, vignetting or shadow,
-// no wet spots or patches, new plates, no GPR ringing, clutter or
-// permittivity drift. scenarios/ideal.yaml is Idealised(paper_bridge.yaml).
+// exact calibration and timing, a global shutter, no blur, defocus, JPEG,
+// gain change, vignetting or shadow, no wet spots, patches or oil spots, new
+// plates, a flat deck, no GPR ringing, clutter or permittivity drift.
+// scenarios/ideal.yaml is Idealised(paper_bridge.yaml).
 Scenario Idealised(Scenario scenario);
 
 // The fully resolved scenario as YAML that LoadScenarioText reads back unchanged.

@@ -24,7 +24,9 @@ core::Rigid3d RigGprFromCamera(const Scenario& scenario) {
 }
 
 CartMotion::CartMotion(const Scenario& scenario)
-    : path_(scenario.trajectory, scenario.seed), gpr_from_camera_(RigGprFromCamera(scenario)) {
+    : surface_(scenario.deck, scenario.seed),
+      path_(scenario.trajectory, scenario.seed, &surface_),
+      gpr_from_camera_(RigGprFromCamera(scenario)) {
   const TrajectoryConfig& c = scenario.trajectory;
   Rng rng(scenario.seed, 1, Stream::kTrajectory);
   // Speed jitter: three sinusoids with periods of 1.5 to 6 s.
@@ -108,10 +110,30 @@ core::Rigid3d CartMotion::DeckFromGpr(double t_s) const {
     roll += roll_amp_[i] * std::sin(2.0 * M_PI * t_s / roll_period_[i] + roll_phase_[i]);
     pitch += pitch_amp_[i] * std::sin(2.0 * M_PI * t_s / pitch_period_[i] + pitch_phase_[i]);
   }
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(p.heading_rad, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
-  return core::Rigid3d(q, Eigen::Vector3d(p.x_m, p.y_m, 0.0));
+  const Eigen::Quaterniond wobble = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  if (surface_.flat()) {
+    const Eigen::Quaterniond q =
+        Eigen::AngleAxisd(p.heading_rad, Eigen::Vector3d::UnitZ()) * wobble;
+    return core::Rigid3d(q, Eigen::Vector3d(p.x_m, p.y_m, 0.0));
+  }
+  // On a deck that is not flat the cart takes the plane of its wheels: the
+  // surface's rise over its wheelbase and track around the GPR origin (so a
+  // crown line under it tilts it by the mean of the two sides).
+  constexpr double kHalfWheelbaseM = 0.3, kHalfTrackM = 0.25;
+  const Eigen::Vector2d xy(p.x_m, p.y_m);
+  const Eigen::Vector2d f(std::cos(p.heading_rad), std::sin(p.heading_rad)), l(-f.y(), f.x());
+  const auto z = [&](const Eigen::Vector2d& q) { return surface_.Height(q.x(), q.y()); };
+  const Eigen::Vector3d along(2 * kHalfWheelbaseM * f.x(), 2 * kHalfWheelbaseM * f.y(),
+                              z(xy + kHalfWheelbaseM * f) - z(xy - kHalfWheelbaseM * f));
+  const Eigen::Vector3d across(2 * kHalfTrackM * l.x(), 2 * kHalfTrackM * l.y(),
+                               z(xy + kHalfTrackM * l) - z(xy - kHalfTrackM * l));
+  Eigen::Matrix3d r;
+  r.col(0) = along.normalized();
+  r.col(2) = r.col(0).cross(across).normalized();
+  r.col(1) = r.col(2).cross(r.col(0));
+  return core::Rigid3d(Eigen::Quaterniond(r) * wobble,
+                       Eigen::Vector3d(p.x_m, p.y_m, surface_.Height(p.x_m, p.y_m)));
 }
 
 }  // namespace trisense::sim

@@ -18,6 +18,7 @@ class CartMotion {
   CartMotion(const Scenario& scenario);
 
   const CartPath& path() const { return path_; }
+  const DeckSurface& surface() const { return surface_; }
   double duration_s() const { return duration_s_; }
 
   // True path length of the GPR origin at time t (monotone).
@@ -33,6 +34,7 @@ class CartMotion {
   const core::Rigid3d& gpr_from_camera() const { return gpr_from_camera_; }
 
  private:
+  DeckSurface surface_;
   CartPath path_;
   double dt_s_ = 0.001;
   std::vector<double> s_at_step_;  // path length at t = i * dt

@@ -48,7 +48,7 @@ class Wander {
 
 }  // namespace
 
-CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed) {
+CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurface* surface) {
   Rng rng(seed, 0, Stream::kTrajectory);
   const Wander wander(c, rng);
   const double pass_length = c.end_x_m - c.start_x_m;
@@ -116,8 +116,14 @@ CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed) {
   // True arc length and heading of the displaced path.
   samples_.resize(points.size());
   double s = 0.0;
+  const bool rises = surface && !surface->flat();
   for (size_t i = 0; i < points.size(); ++i) {
-    if (i > 0) s += (points[i] - points[i - 1]).norm();
+    if (i > 0) {
+      const double dz = rises ? surface->Height(points[i].x(), points[i].y()) -
+                                    surface->Height(points[i - 1].x(), points[i - 1].y())
+                              : 0.0;
+      s += std::sqrt((points[i] - points[i - 1]).squaredNorm() + dz * dz);
+    }
     const size_t a = i == 0 ? 0 : i - 1;
     const size_t b = std::min(points.size() - 1, i + 1);
     const Eigen::Vector2d d = points[b] - points[a];

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "sim/scenario/scenario.h"
+#include "sim/surface/deck_surface.h"
 
 namespace trisense::sim {
 
@@ -24,7 +25,10 @@ struct PathPoint {
 
 class CartPath {
  public:
-  CartPath(const TrajectoryConfig& config, std::uint64_t seed);
+  // On `surface` (optional): path lengths are then along the deck as it rises
+  // and falls, which is what the wheel rolls.
+  CartPath(const TrajectoryConfig& config, std::uint64_t seed,
+           const DeckSurface* surface = nullptr);
 
   double length_m() const { return samples_.back().s_m; }
   // Interpolated point at true path length s (clamped to the path).

@@ -12,13 +12,13 @@ namespace trisense::sim {
 
 namespace {
 
-// Octaves: aggregate (12 mm cells), fine aggregate (8 mm), mortar (30 mm) and
-// stains (0.45 m). The two fine lattices are rotated against the deck axes
-// and each other, so the texture shows no grid.
+// Octaves of the concrete's matrix: grit (3 mm cells; for a broom finish
+// stretched across the deck, the bristles' striations), sand (8 mm), mortar
+// (24 mm) and stains (0.45 m). The fine lattices are rotated against the deck
+// axes and each other, so the texture shows no grid.
 struct Octaves {
-  static constexpr float kAggregate = 1.0f / 0.012f;
-  static constexpr float kGrit = 1.0f / 0.008f;
-  static constexpr float kMortar = 1.0f / 0.03f;
+  static constexpr float kSand = 1.0f / 0.005f;
+  static constexpr float kMortar = 1.0f / 0.024f;
   static constexpr float kStain = 1.0f / 0.45f;
   static constexpr float kCosA = 0.8660254f, kSinA = 0.5f;         // 30 degrees
   static constexpr float kCosB = 0.4226183f, kSinB = -0.9063078f;  // -65 degrees
@@ -41,34 +41,65 @@ template <int G>
   }
 }
 
-// Fine octaves (aggregate, grit) at every point; the smooth ones (mortar,
-// stains) once per group of `group` consecutive points (the samples of one
-// pixel, the group's first point at (gx[g], gy[g])), since they do not vary
-// within a pixel and need no supersampling.
+// The aggregate's exposed grains: sparse bright chips and dark pores, each
+// an ellipse inside one cell of a lattice (rotated by 30 degrees), so a
+// point looks at its own cell only. A share of the cells holds a grain,
+// their sizes, shapes, places and brightness drawn from the cell's hashes.
+// Together with a matrix of low contrast they give the grey levels the
+// positive kurtosis of real pavement.
+[[gnu::always_inline]] inline float Grain(float x, float y, const FineTexture& t,
+                                          std::uint32_t key) {
+  const float u = (Octaves::kCosA * x - Octaves::kSinA * y) * t.grain_inv_cell;
+  const float v = (Octaves::kSinA * x + Octaves::kCosA * y) * t.grain_inv_cell;
+  std::int32_t iu = static_cast<std::int32_t>(u);
+  std::int32_t iv = static_cast<std::int32_t>(v);
+  iu -= u < static_cast<float>(iu);
+  iv -= v < static_cast<float>(iv);
+  const float fu = u - static_cast<float>(iu);
+  const float fv = v - static_cast<float>(iv);
+  const std::uint32_t hu = static_cast<std::uint32_t>(iu) * kHashX;
+  const std::uint32_t hv = static_cast<std::uint32_t>(iv) * kHashY;
+  const float kind = Lattice(hu, hv, key);
+  const float a = Lattice(hu, hv, key ^ 0x9e3779b9u);
+  const float b = Lattice(hu, hv, key ^ 0x85ebca6bu);
+  const float c = Lattice(hu, hv, key ^ 0xc2b2ae35u);
+  const float r = t.grain_r_min + (t.grain_r_max - t.grain_r_min) * c * c;
+  const float du = fu - (r + (1.0f - 2.0f * r) * a);
+  const float dv = fv - (r + (1.0f - 2.0f * r) * b);
+  // An ellipse of axis ratio up to about 1.8 in any direction.
+  const float e1 = 0.5f * (2.0f * a - 1.0f), e2 = 0.5f * (2.0f * b - 1.0f);
+  const float q = (1.0f + e1) * du * du + (1.0f - e1) * dv * dv + 2.0f * e2 * du * dv;
+  const float edge = (r * r - q) * t.grain_edge_inv;  // > 0 inside; about a pixel's ramp
+  const float inside = 0.5f * (std::fabs(edge + 1.0f) - std::fabs(edge - 1.0f)) * 0.5f + 0.5f;
+  const float pore = static_cast<float>(kind < t.grain_share * t.pore_share);
+  const float chip = static_cast<float>(kind < t.grain_share) - pore;
+  const float strength = 0.6f + 0.8f * c;
+  return inside * strength * (chip * t.chip_amp - pore * t.pore_amp);
+}
+
+// Fine octaves (grit, sand) and the grains at every point; the smooth ones
+// (mortar, stains) once per group of `group` consecutive points (the
+// samples of one pixel, the group's first point at (gx[g], gy[g])), since
+// they do not vary within a pixel and need no supersampling.
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void NoiseRow(
     const float* __restrict x, const float* __restrict y, int n, int group,
     const float* __restrict gx, const float* __restrict gy, const std::uint32_t* keys,
-    float stain_gain, float fine_gain, float* __restrict smooth, float* __restrict grey) {
-  const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3];
+    float stain_gain, const FineTexture& t, float* __restrict smooth, float* __restrict grey) {
+  const std::uint32_t k0 = keys[0], k1 = keys[1], k2 = keys[2], k3 = keys[3], k6 = keys[6];
   const int groups = n / group;
   for (int g = 0; g < groups; ++g) {
     const float mortar = ValueNoise(gx[g], gy[g], Octaves::kMortar, k2) - 0.5f;
     const float stain = ValueNoise(gx[g], gy[g], Octaves::kStain, k3) - 0.5f;
-    smooth[g] = 0.58f + 0.10f * mortar + stain_gain * stain;
+    smooth[g] = 0.58f + t.mortar_amp * mortar + stain_gain * stain;
   }
+  const float grit_x = t.grit_inv_cell_x, grit_y = t.grit_inv_cell_y;
   for (int i = 0; i < n; ++i) {
-    const float ax = Octaves::kCosA * x[i] - Octaves::kSinA * y[i];
-    const float ay = Octaves::kSinA * x[i] + Octaves::kCosA * y[i];
     const float bx = Octaves::kCosB * x[i] - Octaves::kSinB * y[i];
     const float by = Octaves::kSinB * x[i] + Octaves::kCosB * y[i];
-    // A steep ramp, clamped to [-1, 1], turns the noise into stones of nearly
-    // equal contrast with crisp borders, so every stone corner is about as
-    // strong a feature as any other. The clamp is written with fabs so the
-    // loop stays branch-free and vectorises.
-    const float ramp = 4.0f * (ValueNoise(ax, ay, Octaves::kAggregate, k0) - 0.5f);
-    const float stone = 0.5f * (std::fabs(ramp + 1.0f) - std::fabs(ramp - 1.0f));
-    const float grit = ValueNoise(bx, by, Octaves::kGrit, k1) - 0.5f;
-    grey[i] = fine_gain * (0.17f * stone + 0.10f * grit);
+    // Grit on an axis-aligned lattice, so a broom's striations run across the deck.
+    const float grit = ValueNoise2(x[i] * grit_x, y[i] * grit_y, k0) - 0.5f;
+    const float sand = ValueNoise(bx, by, Octaves::kSand, k1) - 0.5f;
+    grey[i] = t.grit_amp * grit + t.sand_amp * sand + Grain(x[i], y[i], t, k6);
   }
   switch (group) {
     case 1:
@@ -98,8 +129,9 @@ constexpr float kWetDarkening = 0.45f;
 constexpr float kWetEdge = 0.03f;  // soft border, in noise units
 // Linear grey of a patch's fresh mortar.
 constexpr float kPatchGrey = 0.40f;
-// Half widths of a joint and of a patch's saw-cut seam.
-constexpr float kJointHalfM = 0.006f;
+// The cell of the noise that makes a spot's edge ragged.
+constexpr float kSpotEdgeInvCell = 1.0f / 0.04f;
+// Half width of a patch's saw-cut seam.
 constexpr float kSeamM = 0.004f;
 
 inline float WetNoise(float x, float y, std::uint32_t key) {
@@ -193,40 +225,75 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void WetRow(
   }
 }
 
-float FineGain(const DeckConfig& deck) {
-  // A trowelled surface shows its aggregate faintly.
-  return static_cast<float>(deck.texture_contrast * (deck.finish == "smooth" ? 0.3 : 1.0));
+// Each finish's fine texture, its contrasts scaled by deck.texture_contrast.
+// Broom is matched to road-surface photographs at the shipped camera's
+// ground sampling (docs/simulator.md "Texture": `trisense texture`): a grey
+// matrix of low contrast with its grit stretched across the deck, and about
+// one grain in two 11 mm cells; smooth (trowelled) keeps a faint matrix and
+// its pinholes; tined is broom with its grooves (Finish).
+FineTexture FineTextureOf(const DeckConfig& deck) {
+  const bool smooth = deck.finish == "smooth";
+  const bool broom = deck.finish == "broom";
+  const float gain = static_cast<float>(deck.texture_contrast);
+  FineTexture t;
+  t.grit_inv_cell_x = 1.0f / (broom ? 0.0015f : 0.003f);
+  t.grit_inv_cell_y = 1.0f / (broom ? 0.012f : 0.003f);
+  t.grit_amp = gain * (smooth ? 0.02f : 0.05f);
+  t.sand_amp = gain * (smooth ? 0.03f : 0.08f);
+  t.mortar_amp = gain * 0.05f;
+  t.grain_inv_cell = 1.0f / 0.011f;
+  t.grain_share = smooth ? 0.3f : 0.55f;
+  t.pore_share = smooth ? 0.8f : 0.4f;
+  t.grain_r_min = 0.08f;
+  t.grain_r_max = 0.25f;
+  t.grain_edge_inv = 1.0f / 0.004f;
+  t.chip_amp = gain * 0.16f;
+  t.pore_amp = gain * (smooth ? 0.18f : 0.16f);
+  return t;
 }
 
 }  // namespace
 
 DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
-    : deck_(deck), fine_gain_(FineGain(deck)), tined_(deck.finish == "tined") {
+    : deck_(deck),
+      fine_(FineTextureOf(deck)),
+      tined_(deck.finish == "tined"),
+      joint_half_m_(static_cast<float>(0.5 * deck.joint_gap_m)) {
   TS_CHECK(deck.finish == "broom" || deck.finish == "tined" || deck.finish == "smooth")
       << "unknown deck finish " << deck.finish;
   const std::uint64_t key = HashKey(seed, static_cast<std::uint64_t>(Stream::kTexture));
-  for (int i = 0; i < 6; ++i) keys_[i] = static_cast<std::uint32_t>(Mix64(key + i) >> 32);
+  for (int i = 0; i < 7; ++i) keys_[i] = static_cast<std::uint32_t>(Mix64(key + i) >> 32);
   Rng rng(seed, 0, Stream::kTexture);
-  // Hairline cracks: random walks of a few segments.
+  // Cracks: meandering random walks of short segments that branch now and
+  // then, each crack's width and darkness drawn from a range.
   for (int c = 0; c < deck.texture.crack_count; ++c) {
-    double x = rng.Uniform(0.0, deck.length_m);
-    double y = rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m);
-    double heading = rng.Uniform(0.0, 2.0 * M_PI);
-    const int segments = 3 + static_cast<int>(rng.Uniform() * 6);
-    const double half_width = rng.Uniform(0.0008, 0.002);
-    for (int s = 0; s < segments; ++s) {
-      const double len = rng.Uniform(0.05, 0.25);
-      heading += rng.Normal(0.0, 0.5);
-      const double nx = x + len * std::cos(heading);
-      const double ny = y + len * std::sin(heading);
-      const double grow = 2.0 * half_width;
-      cracks_.push_back(
-          {static_cast<float>(x), static_cast<float>(y), static_cast<float>(nx),
-           static_cast<float>(ny), static_cast<float>(half_width),
-           static_cast<float>(std::min(x, nx) - grow), static_cast<float>(std::min(y, ny) - grow),
-           static_cast<float>(std::max(x, nx) + grow), static_cast<float>(std::max(y, ny) + grow)});
-      x = nx;
-      y = ny;
+    const double half_width = rng.Uniform(0.0015, 0.0045);
+    const float darkness = static_cast<float>(rng.Uniform(0.45, 0.8));
+    struct Tip {
+      double x, y, heading, half_width;
+      int segments;
+    };
+    std::vector<Tip> tips = {{rng.Uniform(0.0, deck.length_m),
+                              rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m),
+                              rng.Uniform(0.0, 2.0 * M_PI), half_width,
+                              10 + static_cast<int>(rng.Uniform() * 30)}};
+    while (!tips.empty()) {
+      Tip t = tips.back();
+      tips.pop_back();
+      for (int s = 0; s < t.segments; ++s) {
+        const double len = rng.Uniform(0.01, 0.035);
+        t.heading += rng.Normal(0.0, 0.35);
+        const double nx = t.x + len * std::cos(t.heading);
+        const double ny = t.y + len * std::sin(t.heading);
+        AddCrack(t.x, t.y, nx, ny, t.half_width, darkness);
+        t.x = nx;
+        t.y = ny;
+        t.half_width = std::max(0.0008, t.half_width * rng.Uniform(0.93, 1.02));
+        if (tips.size() < 8 && rng.Uniform() < 0.04)
+          tips.push_back({t.x, t.y, t.heading + (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
+                                                   rng.Uniform(0.4, 1.2),
+                          0.7 * t.half_width, 4 + static_cast<int>(rng.Uniform() * 14)});
+      }
     }
   }
   // Repair patches, from their own stream so the cracks stay as they were.
@@ -238,6 +305,16 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
     const double cy = patch_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m);
     patches_.push_back({static_cast<float>(cx - half_x), static_cast<float>(cy - half_y),
                         static_cast<float>(cx + half_x), static_cast<float>(cy + half_y)});
+  }
+  // Oil spots and dark blotches, from their own stream: irregular soft discs.
+  Rng oil_rng(seed, 3, Stream::kTexture);
+  for (int o = 0; o < deck.texture.oil_spot_count; ++o) {
+    Spot spot;
+    spot.cx = static_cast<float>(oil_rng.Uniform(0.0, deck.length_m));
+    spot.cy = static_cast<float>(oil_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m));
+    spot.radius_m = static_cast<float>(oil_rng.Uniform(0.04, 0.25));
+    spot.darkness = static_cast<float>(oil_rng.Uniform(0.15, 0.55));
+    spots_.push_back(spot);
   }
   // The wet spots' threshold: the noise's quantile over the deck that leaves
   // wet_fraction of it above.
@@ -256,6 +333,16 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
   }
 }
 
+void DeckTexture::AddCrack(double ax, double ay, double bx, double by, double half_width,
+                           float darkness) {
+  const double grow = 2.0 * half_width;
+  cracks_.push_back(
+      {static_cast<float>(ax), static_cast<float>(ay), static_cast<float>(bx),
+       static_cast<float>(by), static_cast<float>(half_width), darkness,
+       static_cast<float>(std::min(ax, bx) - grow), static_cast<float>(std::min(ay, by) - grow),
+       static_cast<float>(std::max(ax, bx) + grow), static_cast<float>(std::max(ay, by) + grow)});
+}
+
 void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, float* grey) const {
   TS_CHECK(group >= 1 && n % group == 0) << "points must come in whole groups";
   const auto groups = static_cast<size_t>(n / group);
@@ -268,7 +355,7 @@ void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, f
     gy[g] = y[g * group];
   }
   const float stain_gain = static_cast<float>(deck_.texture.stain_contrast);
-  NoiseRow(x, y, n, group, gx.data(), gy.data(), keys_, stain_gain, fine_gain_, smooth.data(),
+  NoiseRow(x, y, n, group, gx.data(), gy.data(), keys_, stain_gain, fine_, smooth.data(),
            grey);
   Finish(x, gx.data(), gy.data(), n, group, grey);
   Details(x, y, n, grey);
@@ -349,10 +436,11 @@ void DeckTexture::Details(const float* x, const float* y, int n, float* grey) co
 bool DeckTexture::JointNear(const Box& box) const {
   const float spacing = static_cast<float>(deck_.texture.joint_spacing_m);
   const float length = static_cast<float>(deck_.length_m);
-  bool near = box.min_x < kJointHalfM || box.max_x > length - kJointHalfM;
+  const float half = joint_half_m_;
+  bool near = box.min_x < half || box.max_x > length - half;
   if (spacing > 0.0f) {
-    const float first = std::ceil((box.min_x - kJointHalfM) / spacing) * spacing;
-    near = near || first <= box.max_x + kJointHalfM;
+    const float first = std::ceil((box.min_x - half) / spacing) * spacing;
+    near = near || first <= box.max_x + half;
   }
   return near;
 }
@@ -381,6 +469,14 @@ DeckTexture::Features DeckTexture::Near(const Box& box) const {
     }
     near.patches[near.n_patches++] = &p;
   }
+  for (const Spot& sp : spots_) {
+    if (!Reaches(sp, box)) continue;
+    if (near.n_spots == Features::kMax) {
+      near.capped = true;
+      break;
+    }
+    near.spots[near.n_spots++] = &sp;
+  }
   return near;
 }
 
@@ -392,6 +488,9 @@ DeckTexture::Features DeckTexture::Near(const Box& box, const Features& among) c
   }
   for (int k = 0; k < among.n_patches; ++k) {
     if (Reaches(*among.patches[k], box)) near.patches[near.n_patches++] = among.patches[k];
+  }
+  for (int k = 0; k < among.n_spots; ++k) {
+    if (Reaches(*among.spots[k], box)) near.spots[near.n_spots++] = among.spots[k];
   }
   return near;
 }
@@ -405,10 +504,11 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
     float g = grey[i];
     const bool on_deck = x[i] >= 0.0f && x[i] <= length && std::abs(y[i]) <= half_w;
     if (near.joint) {
-      bool in_joint = std::abs(x[i]) < kJointHalfM || std::abs(x[i] - length) < kJointHalfM;
+      const float half = joint_half_m_;
+      bool in_joint = std::abs(x[i]) < half || std::abs(x[i] - length) < half;
       if (spacing > 0.0f && on_deck) {
         const float r = std::fmod(x[i], spacing);
-        in_joint = in_joint || r < kJointHalfM || spacing - r < kJointHalfM;
+        in_joint = in_joint || r < half || spacing - r < half;
       }
       if (in_joint) g *= 0.6f;
     }
@@ -423,6 +523,14 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
         g *= 0.55f;
       }
     }
+    for (int k = 0; k < near.n_spots; ++k) {
+      const Spot* sp = near.spots[k];
+      // The edge wanders with a 4 cm noise: 0.7 to 1.3 times the radius.
+      const float ragged =
+          sp->radius_m * (0.7f + 0.6f * ValueNoise(x[i], y[i], kSpotEdgeInvCell, keys_[3] ^ 0x27d4eb2du));
+      const float d = std::hypot(x[i] - sp->cx, y[i] - sp->cy);
+      g *= 1.0f - sp->darkness * SmoothStep(ragged, 0.75f * ragged, d);
+    }
     for (int k = 0; k < near.n_cracks; ++k) {
       const Crack* c = near.cracks[k];
       if (x[i] < c->min_x || x[i] > c->max_x || y[i] < c->min_y || y[i] > c->max_y) continue;
@@ -431,7 +539,7 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
       const float t =
           std::clamp(((x[i] - c->ax) * dx + (y[i] - c->ay) * dy) / (dx * dx + dy * dy), 0.0f, 1.0f);
       const float d = std::hypot(x[i] - (c->ax + t * dx), y[i] - (c->ay + t * dy));
-      if (d < c->half_width_m) g *= 1.0f - 0.6f * (1.0f - d / c->half_width_m);
+      if (d < c->half_width_m) g *= 1.0f - c->darkness * (1.0f - d * d / (c->half_width_m * c->half_width_m));
     }
     grey[i] = g;
   }

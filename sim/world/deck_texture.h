@@ -17,6 +17,19 @@ struct Rgb {
   float r = 0.0f, g = 0.0f, b = 0.0f;
 };
 
+// A finish's fine texture: the matrix's octaves (in sRGB grey) and the
+// aggregate's grains (cell units: radii and the edge's ramp).
+struct FineTexture {
+  float grit_inv_cell_x = 0.0f, grit_inv_cell_y = 0.0f;  // 1 / the grit's cell, along x and y
+  float grit_amp = 0.0f, sand_amp = 0.0f, mortar_amp = 0.0f;
+  float grain_inv_cell = 0.0f;  // 1 / the grains' lattice cell
+  float grain_share = 0.0f;     // share of cells holding a grain
+  float pore_share = 0.0f;      // share of the grains that are dark pores
+  float grain_r_min = 0.0f, grain_r_max = 0.0f;
+  float grain_edge_inv = 0.0f;  // 1 / the ramp of a grain's edge in squared cell units
+  float chip_amp = 0.0f, pore_amp = 0.0f;
+};
+
 // Colour of the concrete relative to its grey level.
 inline constexpr Rgb kConcreteTint = {1.0f, 0.98f, 0.93f};
 
@@ -37,10 +50,15 @@ class DeckTexture {
   struct Crack {
     float ax, ay, bx, by;  // segment end points
     float half_width_m;
+    float darkness;                    // the share of light it takes at its centre line
     float min_x, min_y, max_x, max_y;  // bounding box grown by the width
   };
   struct Patch {
     float min_x, min_y, max_x, max_y;
+  };
+  // An oil spot or dark blotch: a disc whose edge the stain noise makes ragged.
+  struct Spot {
+    float cx, cy, radius_m, darkness;
   };
   struct Box {
     float min_x, max_x, min_y, max_y;
@@ -51,10 +69,11 @@ class DeckTexture {
     static constexpr int kMax = 64;
     bool joint = false;
     bool capped = false;
-    int n_cracks = 0, n_patches = 0;
+    int n_cracks = 0, n_patches = 0, n_spots = 0;
     const Crack* cracks[kMax];
     const Patch* patches[kMax];
-    bool empty() const { return !joint && n_cracks == 0 && n_patches == 0; }
+    const Spot* spots[kMax];
+    bool empty() const { return !joint && n_cracks == 0 && n_patches == 0 && n_spots == 0; }
   };
   void Finish(const float* x, const float* gx, const float* gy, int n, int group,
               float* grey) const;
@@ -66,6 +85,13 @@ class DeckTexture {
   }
   // A patch with its seam.
   static bool Reaches(const Patch& p, const Box& box);
+  // A spot with its ragged edge.
+  static bool Reaches(const Spot& s, const Box& box) {
+    const float r = kSpotReach * s.radius_m;
+    return s.cx + r >= box.min_x && s.cx - r <= box.max_x && s.cy + r >= box.min_y &&
+           s.cy - r <= box.max_y;
+  }
+  static constexpr float kSpotReach = 1.3f;  // a spot's ragged edge reaches this x its radius
   // The deck's features near `box`; those of `among` near it.
   Features Near(const Box& box) const;
   Features Near(const Box& box, const Features& among) const;
@@ -74,13 +100,17 @@ class DeckTexture {
   void ApplyDetails(const Features& near, const float* x, const float* y, int n,
                     float* grey) const;
 
+  void AddCrack(double ax, double ay, double bx, double by, double half_width, float darkness);
+
   DeckConfig deck_;
-  float fine_gain_ = 1.0f;  // contrast of the aggregate and grit
+  FineTexture fine_;
   bool tined_ = false;
+  float joint_half_m_ = 0.006f;  // half a joint's open gap
   float wet_threshold_ = 1.0f;
-  std::uint32_t keys_[6];
+  std::uint32_t keys_[7];
   std::vector<Crack> cracks_;
   std::vector<Patch> patches_;
+  std::vector<Spot> spots_;
 };
 
 }  // namespace trisense::sim

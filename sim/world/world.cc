@@ -14,18 +14,10 @@ bool Plate::Contains(const Eigen::Vector2d& xy) const {
 }
 
 std::array<Eigen::Vector3d, 4> Plate::TopCorners() const {
-  const double c = cos_yaw;
-  const double s = sin_yaw;
   const double hu = 0.5 * length_m;
   const double hv = 0.5 * width_m;
-  const std::array<Eigen::Vector2d, 4> uv = {Eigen::Vector2d(-hu, -hv), Eigen::Vector2d(hu, -hv),
-                                             Eigen::Vector2d(hu, hv), Eigen::Vector2d(-hu, hv)};
-  std::array<Eigen::Vector3d, 4> out;
-  for (int i = 0; i < 4; ++i) {
-    out[i] = Eigen::Vector3d(center_m.x() + c * uv[i].x() - s * uv[i].y(),
-                             center_m.y() + s * uv[i].x() + c * uv[i].y(), thickness_m);
-  }
-  return out;
+  return {ToDeck(-hu, -hv, thickness_m), ToDeck(hu, -hv, thickness_m),
+          ToDeck(hu, hv, thickness_m), ToDeck(-hu, hv, thickness_m)};
 }
 
 float SrgbToLinear(int value) {
@@ -62,6 +54,7 @@ Rgb Mix(const Rgb& a, const Rgb& b, float t) {
 
 World::World(const Scenario& scenario)
     : deck_(scenario.deck),
+      surface_(scenario.deck, scenario.seed),
       texture_(scenario.deck, scenario.seed),
       lighting_(scenario.lighting),
       plate_finish_(scenario.plate_finish) {
@@ -76,6 +69,14 @@ World::World(const Scenario& scenario)
     p.length_m = lm.length_m;
     p.width_m = lm.width_m;
     p.thickness_m = lm.thickness_m;
+    // At rest on the deck's tangent plane under its centre, its length along its yaw.
+    const Eigen::Vector3d w = surface_.Normal(lm.x_m, lm.y_m);
+    const Eigen::Vector3d along(p.cos_yaw, p.sin_yaw, 0.0);
+    const Eigen::Vector3d u = (along - along.dot(w) * w).normalized();
+    p.deck_from_plate.col(0) = u;
+    p.deck_from_plate.col(1) = w.cross(u);
+    p.deck_from_plate.col(2) = w;
+    p.base_m = Eigen::Vector3d(lm.x_m, lm.y_m, surface_.Height(lm.x_m, lm.y_m));
     plates_.push_back(p);
   }
   for (const Plate& p : plates_) {

@@ -11,6 +11,7 @@
 
 #include "core/io/rig.h"
 #include "sim/scenario/scenario.h"
+#include "sim/surface/deck_surface.h"
 #include "sim/world/deck_texture.h"
 
 namespace trisense::sim {
@@ -28,6 +29,10 @@ struct Plate {
   double thickness_m = 0.006;
   double cos_yaw = 1.0;  // cached cos(yaw_rad), sin(yaw_rad)
   double sin_yaw = 0.0;
+  // The plate at rest on the deck: its bottom face's centre, and its axes
+  // (u along its length, v across, w the deck's normal under its centre).
+  Eigen::Vector3d base_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d deck_from_plate = Eigen::Matrix3d::Identity();
 
   // Deck (x, y) -> plate (u, v), the plate's centre at the origin.
   Eigen::Vector2d ToPlate(const Eigen::Vector2d& xy) const {
@@ -35,6 +40,10 @@ struct Plate {
     return {cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y()};
   }
   bool Contains(const Eigen::Vector2d& xy) const;
+  // The point (u, v) of the plate at height w above its bottom face, deck frame.
+  Eigen::Vector3d ToDeck(double u, double v, double w) const {
+    return base_m + deck_from_plate * Eigen::Vector3d(u, v, w);
+  }
   // Corners of the top face in the deck frame, in order around the plate:
   // (-l/2,-w/2), (+l/2,-w/2), (+l/2,+w/2), (-l/2,+w/2) in plate coordinates.
   std::array<Eigen::Vector3d, 4> TopCorners() const;
@@ -62,6 +71,7 @@ class World {
   World(const Scenario& scenario, std::vector<RebarBar> rebar);
 
   const DeckConfig& deck() const { return deck_; }
+  const DeckSurface& surface() const { return surface_; }
   const std::vector<Plate>& plates() const { return plates_; }
   const std::vector<RebarBar>& rebar() const { return rebar_; }
   // gpr.clutter's scatterers, sorted by x; none without clutter.
@@ -86,6 +96,7 @@ class World {
 
  private:
   DeckConfig deck_;
+  DeckSurface surface_;
   DeckTexture texture_;
   std::vector<Plate> plates_;
   std::vector<RebarBar> rebar_;

@@ -25,3 +25,5 @@ add_test(NAME eval/viewer/browser
                  ${PROJECT_SOURCE_DIR} ${viewer_test_npm}/node_modules ${PROJECT_BINARY_DIR}/viewer_test)
 set_tests_properties(eval/viewer/browser PROPERTIES LABELS integration TIMEOUT 600)
 trisense_test(NAME eval/vo_import/fusion SOURCES vo_import/import_fusion_test.cc DEPS trisense_core_vo trisense_core_io trisense_core_fusion trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME eval/texture_stats/texture_stats SOURCES texture_stats/texture_stats_test.cc
+  DEPS trisense_eval_texture_stats opencv_imgproc LABELS unit)

@@ -20,3 +20,9 @@ trisense_test(NAME sim/gpr/gpr_model SOURCES gpr/gpr_model_test.cc DEPS trisense
 trisense_test(NAME sim/dataset/gpr_dataset SOURCES dataset/gpr_dataset_test.cc
   DEPS trisense_sim_dataset trisense_core_io trisense_core_gpr nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME sim/world/deck_texture SOURCES world/deck_texture_test.cc DEPS trisense_sim_world LABELS unit)
+trisense_test(NAME sim/camera/camera_effects SOURCES camera/camera_effects_test.cc
+  DEPS trisense_sim_camera trisense_sim_dataset LABELS unit)
+trisense_test(NAME sim/surface/deck_surface SOURCES surface/deck_surface_test.cc
+  DEPS trisense_sim_surface trisense_sim_trajectory trisense_sim_world trisense_sim_dataset trisense_core_io LABELS unit)
+trisense_test(NAME sim/dataset/camera_calibration SOURCES dataset/camera_calibration_test.cc
+  DEPS trisense_sim_dataset trisense_core_io LABELS unit)

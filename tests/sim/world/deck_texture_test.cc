@@ -33,9 +33,44 @@ TEST(DeckTexture, ContrastAndSmoothFinishScaleTheFineTexture) {
   deck.texture_contrast = 1.0;
   deck.finish = "smooth";
   const double smooth = FineVariation(DeckTexture(deck, 5));
-  // Through the sRGB curve the ratios are near, not exactly, the octaves' gains.
+  // Through the sRGB curve the ratio is near, not exactly, the octaves' gain.
   EXPECT_NEAR(doubled / broom, 2.0, 0.3);
-  EXPECT_NEAR(smooth / broom, 0.3, 0.1);
+  // A trowelled finish: a fainter matrix and fewer grains.
+  EXPECT_LT(smooth, 0.75 * broom);
+  EXPECT_GT(smooth, 0.2 * broom);
+}
+
+// Real pavement is a grey matrix with sparse bright chips and dark pores:
+// its grey levels have heavy tails (positive excess kurtosis) and a few
+// percent of the points lie far from the matrix on either side.
+TEST(DeckTexture, BroomIsAMatrixWithSparseBrightAndDarkGrains) {
+  DeckConfig deck;
+  deck.texture.stain_contrast = 0.0;  // the matrix and grains alone
+  const DeckTexture texture(deck, 21);
+  std::vector<double> g;
+  for (int i = 0; i < 400; ++i) {
+    for (int j = 0; j < 400; ++j) g.push_back(texture.GreyLevel(2.0f + 0.0013f * i, 0.0017f * j));
+  }
+  double mean = 0.0;
+  for (double v : g) mean += v;
+  mean /= g.size();
+  double m2 = 0.0, m4 = 0.0;
+  int bright = 0, dark = 0;
+  for (double v : g) {
+    m2 += (v - mean) * (v - mean);
+    m4 += std::pow(v - mean, 4);
+  }
+  m2 /= g.size();
+  m4 /= g.size();
+  const double sd = std::sqrt(m2);
+  for (double v : g) {
+    bright += v > mean + 3.0 * sd;
+    dark += v < mean - 3.0 * sd;
+  }
+  EXPECT_GT(m4 / (m2 * m2) - 3.0, 1.0) << "excess kurtosis";
+  EXPECT_GT(bright, 0.002 * g.size());
+  EXPECT_GT(dark, 0.002 * g.size());
+  EXPECT_LT(bright + dark, 0.1 * g.size());
 }
 
 // Tined: transverse grooves (along y) whose spacing along x lies in the

@@ -1,0 +1,4 @@
+trisense_library(NAME eval_texture_stats
+  SOURCES texture_stats.cc
+  PUBLIC_DEPS trisense_sim_scenario trisense_core_io opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_features2d trisense_eval_stats trisense_sim_dataset trisense_sim_camera trisense_sim_world trisense_sim_trajectory)
