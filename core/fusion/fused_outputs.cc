@@ -109,10 +109,11 @@ Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& ts
 }
 
 Status WriteLandmarksPly(const std::filesystem::path& path,
-                         const std::vector<Eigen::Vector3d>& points, const PlateMap& plates) {
+                         const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<char>& trusted, const PlateMap& plates) {
   std::vector<std::pair<Eigen::Vector3d, bool>> out;
-  for (const Eigen::Vector3d& p : points) {
-    if (p.allFinite()) out.push_back({p, false});
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (points[i].allFinite() && i < trusted.size() && trusted[i]) out.push_back({points[i], false});
   }
   for (const EdgePoint& p : plates.points) {
     if (p.valid) out.push_back({p.xyz, true});

@@ -30,9 +30,11 @@ Status WriteGprScans(const std::filesystem::path& path, const std::vector<Georef
 // and sigma_m, the 1 sigma of that origin relative to the first TSSM's.
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,
                   const CameraTrack& track, const std::vector<double>& sigma_m);
-// Map points (grey) and plate pattern points (red), metric, frame W.
+// The trusted map points (grey; `trusted` by point id, map_export.h) and the
+// plate pattern points (red), metric, frame W.
 Status WriteLandmarksPly(const std::filesystem::path& path,
-                         const std::vector<Eigen::Vector3d>& points, const PlateMap& plates);
+                         const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<char>& trusted, const PlateMap& plates);
 // The camera centres and the GPR origins as two polylines (binary little-endian
 // PLY: vertices with colours, edges between consecutive vertices of a track).
 Status WriteTrajectoryPly(const std::filesystem::path& path, const CameraTrack& track,

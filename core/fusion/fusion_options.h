@@ -14,6 +14,7 @@
 #include "core/image_edges/plate_detector.h"
 #include "core/io/option_keys.h"
 #include "core/io/status.h"
+#include "core/fusion/map_export.h"
 #include "core/optimize/fusion_optimizer.h"
 #include "core/vo/visual_odometry.h"
 
@@ -37,6 +38,7 @@ struct FusionOptions {
   double plausibility_max_disagreement = 0.1;
   double plausibility_min_tolerance_m = 0.05;
   double plausibility_encoder_sigmas = 4.0;
+  MapExportOptions export_map;  // which map points landmarks.ply holds
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -62,6 +64,7 @@ struct FusionOptions {
        "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)",
        0.0, 100},
       o.plausibility_encoder_sigmas);
+    v.Group("export", o.export_map);
   }
   Status Check() const { return CheckOptions(*this); }
 };

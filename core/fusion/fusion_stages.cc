@@ -280,7 +280,18 @@ Expected<std::string> GeorefStage(FusionRun& r) {
     scan_sigma.push_back(uncertainty.RelativeSigma(g.world_from_gpr.translation));
   TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans, scan_sigma));
   TS_RETURN_IF_ERROR(WriteTssms(r.fused / "tssm.csv", s.tssms, s.track, tssm_sigma));
-  TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, s.plates));
+  const std::vector<PointQuality> quality = AssessPoints(
+      s.points, s.vo, s.track, s.track_of_frame, s.camera, r.options.export_map);
+  std::vector<char> trusted(quality.size(), 0);
+  size_t mapped = 0, exported = 0;
+  for (size_t i = 0; i < quality.size(); ++i) {
+    trusted[i] = quality[i].trusted;
+    mapped += s.points[i].allFinite();
+    exported += quality[i].trusted;
+  }
+  r.stages["georef"]["map_points"] = mapped;
+  r.stages["georef"]["map_points_exported"] = exported;
+  TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, trusted, s.plates));
   TS_RETURN_IF_ERROR(WriteTrajectoryPly(r.fused / "trajectory.ply", s.track, scans));
   Expected<Bscan> radargram = ProcessForDisplay(r.dzt, 0, DisplayChain());
   if (!radargram.ok()) return radargram.status();

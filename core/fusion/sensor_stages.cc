@@ -8,6 +8,8 @@
 
 #include "core/fusion/fused_outputs.h"
 #include "core/fusion/stages.h"
+#include "core/io/camera_dataset.h"
+#include "core/io/file_util.h"
 #include "core/vo/pose_triangulation.h"
 #include "core/vo/vo_dataset.h"
 #include "core/vo/vo_import.h"
@@ -76,6 +78,15 @@ Expected<std::string> VoStage(FusionRun& r) {
   if (!vo.ok()) return vo.status();
   r.detected = options.vo_import.empty();
   s.vo = std::move(*vo);
+  // The VO refined the lens (core/vo/lens_refinement.h): the plates seen
+  // through calib.yaml's are seen again through it, and the later stages use it.
+  if (s.vo.camera.k1 != s.camera.k1 || s.vo.camera.k2 != s.camera.k2) {
+    for (std::vector<PlateSighting>& frame : r.sightings) {
+      for (PlateSighting& sighting : frame) Relens(sighting, s.camera, s.vo.camera);
+    }
+    s.camera = s.vo.camera;
+  }
+  TS_RETURN_IF_ERROR(WriteTextFile(r.fused / "camera_calib.yaml", FormatCalib(s.camera)));
   r.summary.vo = s.vo.stats;
   r.report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
   if (!options.vo_import.empty()) {

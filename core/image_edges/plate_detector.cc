@@ -522,4 +522,12 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
   return out;
 }
 
+void Relens(PlateSighting& sighting, const CameraModel& from, const CameraModel& to) {
+  const auto move = [&](Eigen::Vector2d& p) { p = to.Undistort(from.Distort(p)); };
+  for (Eigen::Vector2d& c : sighting.corners) move(c);
+  for (std::vector<Eigen::Vector2d>& side : sighting.junctions) {
+    for (Eigen::Vector2d& j : side) move(j);
+  }
+}
+
 }  // namespace trisense::core

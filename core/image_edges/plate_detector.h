@@ -63,6 +63,10 @@ struct PlateDetectorOptions {
   Status Check() const { return CheckOptions(*this); }
 };
 
+// The same sighting through another lens model: each point distorted by
+// `from` and undistorted by `to` (the VO's refined lens).
+void Relens(PlateSighting& sighting, const CameraModel& from, const CameraModel& to);
+
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
                                         const LandmarkCatalogue& catalogue,
                                         const PlateDetectorOptions& options = {});

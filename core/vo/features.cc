@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace trisense::core {
 
@@ -78,6 +79,25 @@ Features ExtractFeatures(const cv::Mat& gray, const CameraModel& camera,
   }
   for (size_t i = 0; i < detected.size() && static_cast<int>(kept.size()) < o.features; ++i) {
     if (!taken[i]) kept.push_back(detected[i]);
+  }
+  // The pyramid's first level to a fraction of a pixel (FAST corners are
+  // whole pixels): long-deck surveys drift half as much so.
+  if (o.subpixel_window > 0) {
+    std::vector<cv::Point2f> pts;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < kept.size(); ++i) {
+      if (kept[i].octave != 0) continue;
+      pts.push_back(kept[i].pt);
+      idx.push_back(i);
+    }
+    if (!pts.empty()) {
+      cv::cornerSubPix(gray, pts, cv::Size(o.subpixel_window, o.subpixel_window), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10, 0.01));
+      // A corner that wandered a pixel or more was not one to refine.
+      for (size_t k = 0; k < idx.size(); ++k) {
+        if (cv::norm(pts[k] - kept[idx[k]].pt) < 1.0f) kept[idx[k]].pt = pts[k];
+      }
+    }
   }
   Features f;
   f.scale_factor = o.scale_factor;

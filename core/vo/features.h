@@ -30,6 +30,9 @@ struct ExtractorOptions {
   // at 4 it gets its share (straight_line at 0.9 m camera height, 100
   // seeds from 9700: 96 tracked surveys at 2, 100 at 4).
   int detect_ratio = 4;
+  // Half-width of the window that refines the first pyramid level's corners
+  // to a fraction of a pixel (cv::cornerSubPix); 0: whole pixels.
+  int subpixel_window = 3;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -47,6 +50,11 @@ struct ExtractorOptions {
     v({"detect_ratio", "",
        "keypoints detected per keypoint kept (the grid then picks the kept ones)", 1, 16},
       o.detect_ratio);
+    v({"subpixel_window", "px",
+       "half-width of the window refining the first level's corners to a fraction of a pixel "
+       "(0: whole pixels)",
+       0, 10},
+      o.subpixel_window);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));

@@ -8,6 +8,7 @@
 
 #include "core/io/check.h"
 #include "core/vo/bundle_adjustment.h"
+#include "core/vo/lens_refinement.h"
 #include "core/vo/local_mapping.h"
 #include "core/vo/pose_optimizer.h"
 #include "core/vo/projection_matching.h"
@@ -47,7 +48,10 @@ const char* ToString(FrameStatus status) {
 }
 
 VisualOdometry::VisualOdometry(const CameraModel& camera, const VoOptions& options)
-    : camera_(camera), options_(options) {}
+    : camera_(camera), options_(options) {
+  stats_.k1_calibrated = stats_.k1_refined = camera.k1;
+  stats_.k2_calibrated = stats_.k2_refined = camera.k2;
+}
 
 void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
   const auto start = std::chrono::steady_clock::now();
@@ -55,6 +59,14 @@ void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
   f.index = index;
   f.t_s = t_s;
   f.features = ExtractFeatures(gray, camera_, options_.extractor);
+  // A rolling shutter: the keypoints moved to the frame's moment by the
+  // motion the last two tracked frames predict (constant velocity).
+  if (camera_.rolling_shutter_s > 0.0 && prev_tracked_ >= 0 && last_tracked_ > prev_tracked_) {
+    f.motion = MotionBetween(frames_[prev_tracked_].cam_from_world,
+                             frames_[last_tracked_].cam_from_world,
+                             frames_[last_tracked_].t_s - frames_[prev_tracked_].t_s, scene_depth_);
+    Undistort(f.features, camera_, f.motion);
+  }
   stats_.extract_s += Seconds(start);
   frames_.push_back(std::move(f));
   frame_matches_.emplace_back();
@@ -231,6 +243,7 @@ bool VisualOdometry::TrackFrom(int current, const Rigid3d& guess, bool relocaliz
     if (px && camera_.InImage(*px, 2.0)) ++map_.points()[id].visible;
   }
   f.status = relocalized ? FrameStatus::kRelocalized : FrameStatus::kTracked;
+  f.ref_keyframe = last_keyframe_;
   if (current > last_tracked_) {
     prev_tracked_ = last_tracked_;
     last_tracked_ = current;
@@ -281,6 +294,10 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   PlaceRecognition(kf);
   Adjust(FreeKeyframes(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
   CullPoints(map_, kf);
+  if (options_.refine_lens && !lens_refined_ && kf + 1 >= options_.lens_keyframes) {
+    RefineLens(options_.global_ba_iterations);
+    lens_refined_ = true;
+  }
   scene_depth_ = MedianDepth(map_, kf);
   last_keyframe_ = kf;
   last_keyframe_tracked_ = 0;
@@ -332,10 +349,73 @@ void VisualOdometry::PlaceRecognition(int kf) {
   }
 }
 
+void VisualOdometry::RefineLens(int max_iterations) {
+  const auto start = std::chrono::steady_clock::now();
+  const int last = static_cast<int>(map_.keyframes().size()) - 1;
+  for (int round = 0; round < options_.lens_rounds; ++round) {
+    const DomeCurvature dome = MeasureDome(map_);
+    if (round == 0 && stats_.lens_refinements == 0) stats_.dome_before = dome.a;
+    stats_.dome_after = dome.a;
+    // Too few views to say, or no dome left to speak of (0.1 px at the
+    // image's edge for the shipped lens).
+    if (dome.keyframes < 8 || std::abs(dome.a) < 1e-4) break;
+    camera_.k1 -= dome.a;
+    UndistortAll();
+    Adjust(FreeKeyframes(2, last), max_iterations);
+    ++stats_.lens_refinements;
+  }
+  stats_.k1_refined = camera_.k1;
+  stats_.k2_refined = camera_.k2;
+  stats_.lens_s += Seconds(start);
+}
+
+void VisualOdometry::UndistortAll() {
+  for (FrameData& f : frames_) {
+    Undistort(f.features, camera_, f.motion);
+    if (f.keyframe >= 0) map_.keyframes()[f.keyframe].features.normalized = f.features.normalized;
+  }
+}
+
+void VisualOdometry::ReestimateMotion() {
+  if (camera_.rolling_shutter_s <= 0.0) return;
+  for (FrameData& f : frames_) {
+    if (f.keyframe >= 0) f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
+  }
+  const auto posed = [&](int i) {
+    return i >= 0 && i < static_cast<int>(frames_.size()) &&
+           (frames_[i].status == FrameStatus::kTracked ||
+            frames_[i].status == FrameStatus::kRelocalized);
+  };
+  std::vector<FrameMotion> motion(frames_.size());
+  for (int i = 0; i < static_cast<int>(frames_.size()); ++i) {
+    if (!posed(i)) continue;
+    const int a = posed(i - 1) ? i - 1 : i, b = posed(i + 1) ? i + 1 : i;
+    if (a == b) continue;
+    const Keyframe* near = frames_[i].keyframe >= 0 ? &map_.keyframes()[frames_[i].keyframe] : nullptr;
+    const double depth = near ? MedianDepth(map_, near->id) : scene_depth_;
+    // The motion from a to b, seen in frame i's camera frame (a and b are
+    // at most a frame from it: their rotations differ by a degree or so).
+    motion[i] = MotionBetween(frames_[a].cam_from_world, frames_[b].cam_from_world,
+                              frames_[b].t_s - frames_[a].t_s, depth);
+  }
+  for (size_t i = 0; i < frames_.size(); ++i) frames_[i].motion = motion[i];
+  UndistortAll();
+}
+
 void VisualOdometry::Adjust(const std::set<int>& free, int max_iterations) {
   BundleAdjustmentOptions ba;
   ba.max_iterations = max_iterations;
+  std::vector<Rigid3d> before;
+  for (const Keyframe& kf : map_.keyframes()) before.push_back(kf.cam_from_world);
   const BundleAdjustmentSummary summary = BundleAdjust(map_, camera_, free, ba);
+  // The frames tracked after a keyframe that moved move with it: their pose
+  // relative to it stays (T_f_w' = T_f_w T_kf_w^-1 T_kf_w').
+  for (FrameData& f : frames_) {
+    if (f.keyframe >= 0 || f.ref_keyframe < 0 || !free.count(f.ref_keyframe)) continue;
+    if (f.status != FrameStatus::kTracked && f.status != FrameStatus::kRelocalized) continue;
+    f.cam_from_world = f.cam_from_world * before[f.ref_keyframe].Inverse() *
+                       map_.keyframes()[f.ref_keyframe].cam_from_world;
+  }
   ++stats_.ba_solves;
   stats_.ba_outliers_removed += summary.outliers_removed;
   stats_.ba_s += summary.seconds;
@@ -345,6 +425,9 @@ VoResult VisualOdometry::Finish() {
   const auto start = std::chrono::steady_clock::now();
   VoResult result;
   result.camera = camera_;
+  if (options_.refine_lens && map_.keyframes().size() >= 10)
+    RefineLens(options_.global_ba_iterations);
+  ReestimateMotion();
   if (map_.keyframes().size() >= 2) {
     const auto ba_start = std::chrono::steady_clock::now();
     Adjust(FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1),

@@ -21,6 +21,7 @@
 #include "core/io/option_keys.h"
 #include "core/vo/features.h"
 #include "core/vo/map.h"
+#include "core/vo/rolling_shutter.h"
 #include "core/vo/two_view.h"
 
 namespace trisense::core {
@@ -42,6 +43,11 @@ struct VoOptions {
   int local_ba_iterations = 6;
   int global_ba_iterations = 15;
   int place_recognition_min_inliers = 50;
+  // The lens's k1 from the deck's dome (core/vo/lens_refinement.h): first
+  // after `lens_keyframes` keyframes, again before the final adjustment.
+  bool refine_lens = true;
+  int lens_keyframes = 20;
+  int lens_rounds = 3;  // measure, correct, adjust: at most this many times each
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -72,6 +78,12 @@ struct VoOptions {
       o.global_ba_iterations);
     v({"place_recognition_min_inliers", "", "inliers a relocalisation needs", 6, 1000},
       o.place_recognition_min_inliers);
+    v({"refine_lens", "", "correct the lens's k1 by the dome it puts on the deck"}, o.refine_lens);
+    v({"lens_keyframes", "keyframes", "the lens is first refined after this many keyframes", 5,
+       1000},
+      o.lens_keyframes);
+    v({"lens_rounds", "", "measure-correct-adjust rounds of each lens refinement", 1, 10},
+      o.lens_rounds);
   }
   Status Check() const { return CheckOptions(*this); }
 };
@@ -112,6 +124,13 @@ struct VoStats {
   int ba_outliers_removed = 0;  // observations they dropped by the chi-square test
   double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
   double ba_s = 0.0;  // all bundle adjustments, a part of track_s and mapping_s
+  // The lens refinement: calib.yaml's k1, the one used at the end, and the
+  // dome's curvature (core/vo/lens_refinement.h) before and after.
+  double k1_calibrated = 0.0, k1_refined = 0.0;
+  double k2_calibrated = 0.0, k2_refined = 0.0;
+  double dome_before = 0.0, dome_after = 0.0;
+  int lens_refinements = 0;
+  double lens_s = 0.0;
 };
 
 struct VoResult {
@@ -140,6 +159,8 @@ class VisualOdometry {
     FrameStatus status = FrameStatus::kNotInitialized;
     Rigid3d cam_from_world;
     int keyframe = -1;
+    int ref_keyframe = -1;  // the keyframe it was tracked after; it moves with it (Adjust)
+    FrameMotion motion;  // what its rolling shutter was corrected for (known: false if nothing)
   };
 
   void TryInitialize(int current);
@@ -153,6 +174,15 @@ class VisualOdometry {
   std::vector<FrameObservation> Refine(FrameData& frame, const Rigid3d& guess, int* inliers);
   // Bundle adjustment of the keyframes in `free`, counted in the stats.
   void Adjust(const std::set<int>& free, int max_iterations);
+  // Corrects the lens's k1 by the map's dome, renormalises every feature and
+  // adjusts the whole map, in rounds (VoOptions::lens_rounds).
+  void RefineLens(int max_iterations);
+  // Every frame's features again from their pixels through the current lens
+  // and each frame's motion; the keyframes' copies too.
+  void UndistortAll();
+  // Under a rolling shutter, each posed frame's motion from its neighbours'
+  // poses (central differences), then UndistortAll.
+  void ReestimateMotion();
 
   CameraModel camera_;
   VoOptions options_;
@@ -163,6 +193,7 @@ class VisualOdometry {
   int last_keyframe_tracked_ = 0;
   int last_tracked_ = -1;
   int prev_tracked_ = -1;
+  bool lens_refined_ = false;
   double scene_depth_ = 1.0;
   std::vector<std::vector<std::pair<int, int>>>
       frame_matches_;  // per frame: (point, keypoint) inliers
