@@ -127,6 +127,22 @@ json ImportJson(const VoResult& vo) {
           {"first_posed_frame", first}};
 }
 
+// Each merge of two maps and each loop closed: where, what it tied, by how much.
+json JoinsJson(const std::vector<MapJoin>& joins) {
+  json out = json::array();
+  for (const MapJoin& j : joins) {
+    out.push_back({{"kind", j.kind},
+                   {"frame", j.frame},
+                   {"with_frame", j.with_frame},
+                   {"frames_before", j.frames_before},
+                   {"frames_after", j.frames_after},
+                   {"correction", j.correction},
+                   {"scale", j.scale},
+                   {"wall_s", j.seconds}});
+  }
+  return out;
+}
+
 json VoJson(const VoStats& s, bool imported) {
   json lost = json::array();
   for (const auto& [a, b] : s.lost_spans) lost.push_back({a, b});
@@ -139,6 +155,11 @@ json VoJson(const VoStats& s, bool imported) {
           {"initializations", imported ? json(nullptr) : json(s.initializations)},
           {"relocalizations", imported ? json(nullptr) : json(s.relocalizations)},
           {"place_recognitions", imported ? json(nullptr) : json(s.place_recognitions)},
+          {"maps_started", imported ? json(nullptr) : json(s.maps_started)},
+          {"maps_merged", imported ? json(nullptr) : json(s.maps_merged)},
+          {"loops_closed", imported ? json(nullptr) : json(s.loops_closed)},
+          {"map_frames", s.map_frames},
+          {"joins", JoinsJson(s.joins)},
           {"lost_spans", lost},
           {"extract_s", s.extract_s},
           {"track_s", s.track_s},

@@ -3,6 +3,7 @@
 // similarity or rigid transform b_from_a minimising sum |b_i - T a_i|^2
 // (Eigen::umeyama, as a Sim3d).
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,5 +25,13 @@ struct Sim3d {
 // least three points not on a line.
 Sim3d AlignUmeyama(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
                    bool with_scale);
+
+// The similarity b_from_a of the largest set of pairs it maps to within
+// `tolerance` (minimal samples of three pairs, drawn by a fixed sequence so
+// the result is the same run to run), refitted to them; nullopt when no
+// sample explains at least half the pairs.
+std::optional<Sim3d> AlignUmeyamaRansac(const std::vector<Eigen::Vector3d>& a,
+                                        const std::vector<Eigen::Vector3d>& b, double tolerance,
+                                        int samples = 200);
 
 }  // namespace trisense::core

@@ -35,7 +35,7 @@ struct PlateSighting {
 // a gain change, vignetting, faded paint and glare up to a point.
 struct PlateDetectorOptions {
   double red_chroma_share = 0.4;
-  double black_level_share = 0.45;
+  double black_level_share = 0.55;
   double min_area_px = 1500.0;
   double min_colour_share = 0.2;  // each colour covers at least this share of a region
   // Each side moved to where the light across it is half-way between the

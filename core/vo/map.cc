@@ -6,10 +6,12 @@
 
 namespace trisense::core {
 
-Keyframe& Map::AddKeyframe(int frame, const Rigid3d& cam_from_world, Features features) {
+Keyframe& Map::AddKeyframe(int frame, const Rigid3d& cam_from_world, Features features,
+                           int segment) {
   Keyframe kf;
   kf.id = static_cast<int>(keyframes_.size());
   kf.frame = frame;
+  kf.segment = segment;
   kf.cam_from_world = cam_from_world;
   kf.point_of.assign(features.size(), -1);
   kf.features = std::move(features);

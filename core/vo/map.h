@@ -16,7 +16,8 @@ namespace trisense::core {
 
 struct Keyframe {
   int id = 0;
-  int frame = 0;  // index of the camera frame it was made from
+  int frame = 0;    // index of the camera frame it was made from
+  int segment = 0;  // the map it was made in (VisualOdometry: maps started when the track was lost)
   Rigid3d cam_from_world;
   Features features;
   std::vector<int> point_of;  // map point id per keypoint, -1 for none
@@ -48,7 +49,8 @@ class Map {
   std::vector<MapPoint>& points() { return points_; }
   const std::vector<MapPoint>& points() const { return points_; }
 
-  Keyframe& AddKeyframe(int frame, const Rigid3d& cam_from_world, Features features);
+  Keyframe& AddKeyframe(int frame, const Rigid3d& cam_from_world, Features features,
+                        int segment = 0);
   // A new point seen by the given keyframe keypoints.
   int AddPoint(const Eigen::Vector3d& xyz, const std::vector<Observation>& observations);
   // Records that keypoint `kp` of keyframe `kf` sees point `id` (if the keypoint is free).

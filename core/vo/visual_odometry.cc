@@ -13,22 +13,19 @@
 #include "core/vo/pose_optimizer.h"
 #include "core/vo/projection_matching.h"
 #include "core/vo/relocalization.h"
+#include "core/geometry/alignment.h"
 
 namespace trisense::core {
 
 namespace {
 
+// How much further than its near radius a keyframe looks for another map:
+// a new map starts where the old one's motion predicts, which a gap of a few
+// seconds leaves tens of centimetres off.
+constexpr double kMergeReach = 3.0;
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// The first two keyframes stay fixed in every bundle adjustment: they define
-// the world frame and, through their baseline, the map's scale (the 7-degree
-// gauge of a monocular map).
-std::set<int> FreeKeyframes(int first, int last) {
-  std::set<int> free;
-  for (int k = std::max(2, first); k <= last; ++k) free.insert(k);
-  return free;
 }
 
 }  // namespace
@@ -73,10 +70,13 @@ void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
   const int current = static_cast<int>(frames_.size()) - 1;
   const auto track_start = std::chrono::steady_clock::now();
   const double mapping_before = stats_.mapping_s;
-  if (map_.keyframes().empty()) {
+  if (initializing_) {
     TryInitialize(current);
   } else if (!Track(current) && !Relocalize(current)) {
     frames_[current].status = FrameStatus::kLost;
+    if (++lost_run_ >= options_.new_map_after_lost) StartNewMap(current);
+  } else {
+    lost_run_ = 0;
   }
   stats_.track_s += Seconds(track_start) - (stats_.mapping_s - mapping_before);
 }
@@ -104,35 +104,54 @@ void VisualOdometry::TryInitialize(int current) {
     return;
   }
   ++stats_.initializations;
-  // Scale: median depth of the first view's points = 1.
+  // In the reference camera's frame first: scale by the median depth of the
+  // first view's points.
   std::vector<double> depths;
   for (const Eigen::Vector3d& x : r.points) depths.push_back(x.z());
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   const double scale = 1.0 / depths[depths.size() / 2];
+  const int base = static_cast<int>(map_.keyframes().size());
+  const size_t first_point = map_.points().size();
   const Rigid3d second(r.cam2_from_cam1.rotation, scale * r.cam2_from_cam1.translation);
-  map_.AddKeyframe(frames_[ref].index, Rigid3d(), frames_[ref].features);
-  map_.AddKeyframe(frames_[current].index, second, frames_[current].features);
+  map_.AddKeyframe(frames_[ref].index, Rigid3d(), frames_[ref].features, segment_);
+  map_.AddKeyframe(frames_[current].index, second, frames_[current].features, segment_);
   for (size_t i = 0; i < r.points.size(); ++i)
-    map_.AddPoint(scale * r.points[i], {{0, r.matches[i].first}, {1, r.matches[i].second}});
+    map_.AddPoint(scale * r.points[i], {{base, r.matches[i].first}, {base + 1, r.matches[i].second}});
   // Only the second keyframe moves; its baseline then sets the scale.
-  Adjust({1}, 20);
-  const double depth = MedianDepth(map_, 0);
-  for (MapPoint& p : map_.points()) p.xyz /= depth;
-  map_.keyframes()[1].cam_from_world.translation /= depth;
-  for (int k : {0, 1}) {
-    FrameData& f = frames_[k == 0 ? ref : current];
-    f.status = FrameStatus::kTracked;
-    f.cam_from_world = map_.keyframes()[k].cam_from_world;
-    f.keyframe = k;
-    std::vector<std::pair<int, int>>& m = frame_matches_[k == 0 ? ref : current];
+  Adjust({base + 1}, 20);
+  // The first map: W is its first camera, its scale the first view's median
+  // depth = 1. A later one starts where the old map's motion predicts the
+  // reference camera, at the old map's depth, so that the track runs on.
+  Rigid3d ref_from_world;
+  double depth_target = 1.0;
+  if (base > 0 && guess_.known) {
+    ref_from_world = ExtrapolateConstantVelocity(guess_.from, guess_.t_from, guess_.to,
+                                                 guess_.t_to, frames_[ref].t_s);
+    depth_target = guess_.depth;
+  }
+  const double f = depth_target / MedianDepth(map_, base);
+  const Rigid3d world_from_ref = ref_from_world.Inverse();
+  for (size_t i = first_point; i < map_.points().size(); ++i)
+    map_.points()[i].xyz = world_from_ref * (f * map_.points()[i].xyz);
+  Rigid3d& cam2 = map_.keyframes()[base + 1].cam_from_world;
+  cam2 = Rigid3d(cam2.rotation, f * cam2.translation) * ref_from_world;
+  map_.keyframes()[base].cam_from_world = ref_from_world;
+  gauge_[Root(segment_)] = base;
+  initializing_ = false;
+  for (int k : {base, base + 1}) {
+    FrameData& fr = frames_[k == base ? ref : current];
+    fr.status = FrameStatus::kTracked;
+    fr.cam_from_world = map_.keyframes()[k].cam_from_world;
+    fr.keyframe = k;
+    std::vector<std::pair<int, int>>& m = frame_matches_[k == base ? ref : current];
     const Keyframe& kf = map_.keyframes()[k];
     for (size_t i = 0; i < kf.point_of.size(); ++i) {
       if (kf.point_of[i] >= 0) m.push_back({kf.point_of[i], static_cast<int>(i)});
     }
   }
-  last_keyframe_ = 1;
+  last_keyframe_ = base + 1;
   last_keyframe_tracked_ = static_cast<int>(frame_matches_[current].size());
-  scene_depth_ = 1.0;
+  scene_depth_ = depth_target;
   // The frames between the two views, from poses interpolated between them
   // (last_tracked_ is already the second view, so they add no keyframes).
   last_tracked_ = current;
@@ -143,6 +162,39 @@ void VisualOdometry::TryInitialize(int current) {
   }
   prev_tracked_ =
       current - 1 > ref && frames_[current - 1].status == FrameStatus::kTracked ? current - 1 : ref;
+}
+
+void VisualOdometry::StartNewMap(int current) {
+  guess_.known = last_tracked_ >= 0 && prev_tracked_ >= 0 && prev_tracked_ < last_tracked_;
+  if (guess_.known) {
+    guess_.from = frames_[prev_tracked_].cam_from_world;
+    guess_.to = frames_[last_tracked_].cam_from_world;
+    guess_.t_from = frames_[prev_tracked_].t_s;
+    guess_.t_to = frames_[last_tracked_].t_s;
+    guess_.depth = scene_depth_;
+  }
+  segment_ = static_cast<int>(segment_parent_.size());
+  segment_parent_.push_back(segment_);
+  gauge_.push_back(-1);
+  initializing_ = true;
+  init_reference_ = current;
+  last_tracked_ = prev_tracked_ = -1;
+  lost_run_ = 0;
+  ++stats_.maps_started;
+}
+
+int VisualOdometry::Root(int segment) const {
+  while (segment_parent_[segment] != segment) segment = segment_parent_[segment];
+  return segment;
+}
+
+std::set<int> VisualOdometry::Free(int first, int last) const {
+  std::set<int> free;
+  for (int k = std::max(0, first); k <= last; ++k) {
+    const int g = gauge_[RootOf(k)];
+    if (k != g && k != g + 1) free.insert(k);
+  }
+  return free;
 }
 
 bool VisualOdometry::Track(int current) {
@@ -157,13 +209,16 @@ bool VisualOdometry::Track(int current) {
   return TrackFrom(current, guess, false);
 }
 
-std::vector<int> VisualOdometry::LocalKeyframes(const Eigen::Vector3d& centre) const {
+std::vector<int> VisualOdometry::LocalKeyframes(const Eigen::Vector3d& centre, int root) const {
   std::set<int> kfs;
   const int n = static_cast<int>(map_.keyframes().size());
-  for (int k = std::max(0, n - options_.recent_keyframes); k < n; ++k) kfs.insert(k);
+  if (root < 0) root = Root(segment_);
+  for (int k = std::max(0, n - options_.recent_keyframes); k < n; ++k) {
+    if (RootOf(k) == root) kfs.insert(k);
+  }
   const double radius = options_.near_radius * scene_depth_;
   for (const Keyframe& kf : map_.keyframes()) {
-    if ((kf.Centre() - centre).norm() < radius) kfs.insert(kf.id);
+    if (Root(kf.segment) == root && (kf.Centre() - centre).norm() < radius) kfs.insert(kf.id);
   }
   return {kfs.begin(), kfs.end()};
 }
@@ -184,7 +239,9 @@ std::vector<int> VisualOdometry::PointsOf(const std::vector<int>& keyframes) con
 
 std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rigid3d& guess,
                                                      int* inliers) {
-  const std::vector<int> points = PointsOf(LocalKeyframes(guess.Inverse().translation));
+  const int own = frame.keyframe >= 0 ? frame.keyframe : frame.ref_keyframe;
+  const std::vector<int> points =
+      PointsOf(LocalKeyframes(guess.Inverse().translation, own >= 0 ? RootOf(own) : -1));
   PoseOptimizerOptions po;
   po.fx = camera_.fx;
   po.fy = camera_.fy;
@@ -256,8 +313,10 @@ bool VisualOdometry::Relocalize(int current) {
   if (last_tracked_ < 0) return false;
   const Eigen::Vector3d centre = frames_[last_tracked_].cam_from_world.Inverse().translation;
   std::vector<std::pair<double, int>> by_distance;
-  for (const Keyframe& kf : map_.keyframes())
-    by_distance.push_back({(kf.Centre() - centre).norm(), kf.id});
+  for (const Keyframe& kf : map_.keyframes()) {
+    if (Root(kf.segment) == Root(segment_))
+      by_distance.push_back({(kf.Centre() - centre).norm(), kf.id});
+  }
   std::sort(by_distance.begin(), by_distance.end());
   for (size_t i = 0; i < std::min<size_t>(6, by_distance.size()); ++i) {
     const Localization loc = LocalizeAgainstKeyframe(
@@ -282,17 +341,18 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
                     tracked < options_.keyframe_track_ratio * last_keyframe_tracked_;
   if (!need) return;
   const auto start = std::chrono::steady_clock::now();
-  const int kf = map_.AddKeyframe(f.index, f.cam_from_world, f.features).id;
+  const int kf = map_.AddKeyframe(f.index, f.cam_from_world, f.features, segment_).id;
   f.keyframe = kf;
   for (const auto& [point, kp] : frame_matches_[current]) map_.AddObservation(point, kf, kp);
   std::vector<int> neighbours;
   for (int k = kf - 1;
-       k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k)
-    neighbours.push_back(k);
+       k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k) {
+    if (RootOf(k) == RootOf(kf)) neighbours.push_back(k);
+  }
   TriangulateNewPoints(map_, kf, neighbours, camera_);
   FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
   PlaceRecognition(kf);
-  Adjust(FreeKeyframes(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
+  Adjust(Free(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
   CullPoints(map_, kf);
   if (options_.refine_lens && !lens_refined_ && kf + 1 >= options_.lens_keyframes) {
     RefineLens(options_.global_ba_iterations);
@@ -307,18 +367,32 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
 }
 
 void VisualOdometry::PlaceRecognition(int kf) {
-  // An earlier pass over the same deck: keyframes close in space but far in
-  // time. Join the new keyframe's view to their points.
   const Keyframe& k = map_.keyframes()[kf];
+  const int root = RootOf(kf);
+  // Another map near where this one put the keyframe (a new map starts where
+  // the old one's motion predicts: near, not on, its ground) ...
+  int other = -1;
+  double other_d = kMergeReach * options_.near_radius * scene_depth_;
+  // ... or an earlier pass of this map: close in space but far in time.
   int best = -1;
   double best_d = options_.near_radius * scene_depth_;
   for (const Keyframe& old : map_.keyframes()) {
-    if (old.id > kf - 3 * options_.recent_keyframes) break;
+    if (old.id >= kf) break;
     const double d = (old.Centre() - k.Centre()).norm();
-    if (d < best_d) {
+    if (Root(old.segment) != root) {
+      if (d < other_d) {
+        other_d = d;
+        other = old.id;
+      }
+    } else if (old.id <= kf - 3 * options_.recent_keyframes && d < best_d) {
       best_d = d;
       best = old.id;
     }
+  }
+  if (other >= 0) {
+    const Localization loc = LocalizeAgainstKeyframe(map_, other, k.features, camera_,
+                                                     options_.place_recognition_min_inliers);
+    if (loc.ok && MergeMaps(kf, other, loc)) return;
   }
   if (best < 0) return;
   // Already joined (the projection search found the old points): nothing to do.
@@ -344,9 +418,86 @@ void VisualOdometry::PlaceRecognition(int kf) {
   const double jump = (loc.cam_from_world.Inverse().translation - k.Centre()).norm();
   if (jump > 0.03 * scene_depth_) {
     const auto start = std::chrono::steady_clock::now();
-    Adjust(FreeKeyframes(2, kf), options_.global_ba_iterations / 2);
+    Adjust(Free(0, kf), options_.global_ba_iterations / 2);
     stats_.global_ba_s += Seconds(start);
   }
+}
+
+bool VisualOdometry::MergeMaps(int kf, int old_kf, const Localization& loc) {
+  const auto start = std::chrono::steady_clock::now();
+  const int from = RootOf(kf), into = RootOf(old_kf);
+  // The keyframe's keypoints that see a point of each map: the same place in both.
+  std::vector<Eigen::Vector3d> in_from, in_into;
+  std::vector<std::pair<int, int>> pairs;  // (point of `from`, point of `into`)
+  const Keyframe& k = map_.keyframes()[kf];
+  for (const ProjectedMatch& m : loc.inliers) {
+    const int mine = k.point_of[m.keypoint];
+    if (mine < 0 || map_.points()[mine].bad || map_.points()[m.point].bad) continue;
+    in_from.push_back(map_.points()[mine].xyz);
+    in_into.push_back(map_.points()[m.point].xyz);
+    pairs.push_back({mine, m.point});
+  }
+  if (static_cast<int>(pairs.size()) < options_.merge_min_points) return false;
+  // from -> into: x_into = s R x_from + t, robust to a wrong pair.
+  const std::optional<Sim3d> found = AlignUmeyamaRansac(in_from, in_into, 0.02 * scene_depth_);
+  if (!found) return false;
+  const double scale = found->scale;
+  const Eigen::Quaterniond& rotation = found->rigid.rotation;
+  const Eigen::Vector3d& shift = found->rigid.translation;
+  for (Keyframe& key : map_.keyframes()) {
+    if (Root(key.segment) != from) continue;
+    // X_c = R_c X_from + t_c, X_from = (R^T (X_into - t)) / s: scaled by s,
+    // cam_from_into = (R_c R^T, s t_c - R_c R^T t).
+    const Eigen::Quaterniond q = key.cam_from_world.rotation * rotation.conjugate();
+    key.cam_from_world = Rigid3d(q, scale * key.cam_from_world.translation - (q * shift));
+  }
+  for (FrameData& f : frames_) {
+    const bool in_from =
+        f.keyframe >= 0 ? RootOf(f.keyframe) == from
+                        : (f.ref_keyframe >= 0 && RootOf(f.ref_keyframe) == from);
+    if (!in_from || f.status == FrameStatus::kLost || f.status == FrameStatus::kNotInitialized)
+      continue;
+    if (f.keyframe >= 0) {
+      f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
+    } else {
+      const Eigen::Quaterniond q = f.cam_from_world.rotation * rotation.conjugate();
+      f.cam_from_world = Rigid3d(q, scale * f.cam_from_world.translation - (q * shift));
+    }
+  }
+  std::vector<char> moved(map_.points().size(), 0);
+  for (const Keyframe& key : map_.keyframes()) {
+    if (Root(key.segment) != from) continue;
+    for (int id : key.point_of) {
+      if (id < 0 || moved[id]) continue;
+      moved[id] = 1;
+      map_.points()[id].xyz = *found * map_.points()[id].xyz;
+    }
+  }
+  for (const auto& [mine, theirs] : pairs) map_.Merge(mine, theirs);
+  for (const ProjectedMatch& m : loc.inliers) {
+    if (map_.keyframes()[kf].point_of[m.keypoint] < 0) map_.AddObservation(m.point, kf, m.keypoint);
+  }
+  // One map: the older one's gauge holds it; the newer one's scale is the older's.
+  segment_parent_[from] = into;
+  scene_depth_ *= scale;
+  Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
+  ++stats_.maps_merged;
+  MapJoin join;
+  join.kind = "merge";
+  join.frame = k.frame;
+  join.with_frame = map_.keyframes()[old_kf].frame;
+  for (const FrameData& f : frames_) {
+    const int ref = f.keyframe >= 0 ? f.keyframe : f.ref_keyframe;
+    if (ref < 0 || f.status == FrameStatus::kLost) continue;
+    if (map_.keyframes()[ref].segment == from) ++join.frames_after;
+    else if (Root(map_.keyframes()[ref].segment) == into) ++join.frames_before;
+  }
+  join.correction = (loc.cam_from_world.Inverse().translation -
+                     map_.keyframes()[kf].Centre()).norm();
+  join.scale = scale;
+  join.seconds = Seconds(start);
+  stats_.joins.push_back(join);
+  return true;
 }
 
 void VisualOdometry::RefineLens(int max_iterations) {
@@ -361,7 +512,7 @@ void VisualOdometry::RefineLens(int max_iterations) {
     if (dome.keyframes < 8 || std::abs(dome.a) < 1e-4) break;
     camera_.k1 -= dome.a;
     UndistortAll();
-    Adjust(FreeKeyframes(2, last), max_iterations);
+    Adjust(Free(0, last), max_iterations);
     ++stats_.lens_refinements;
   }
   stats_.k1_refined = camera_.k1;
@@ -389,7 +540,13 @@ void VisualOdometry::ReestimateMotion() {
   std::vector<FrameMotion> motion(frames_.size());
   for (int i = 0; i < static_cast<int>(frames_.size()); ++i) {
     if (!posed(i)) continue;
-    const int a = posed(i - 1) ? i - 1 : i, b = posed(i + 1) ? i + 1 : i;
+    // Neighbours in the same map (a frame across a new map's start is not one).
+    const auto root = [&](int j) {
+      const int own = frames_[j].keyframe >= 0 ? frames_[j].keyframe : frames_[j].ref_keyframe;
+      return own >= 0 ? RootOf(own) : -1;
+    };
+    const int a = posed(i - 1) && root(i - 1) == root(i) ? i - 1 : i;
+    const int b = posed(i + 1) && root(i + 1) == root(i) ? i + 1 : i;
     if (a == b) continue;
     const Keyframe* near = frames_[i].keyframe >= 0 ? &map_.keyframes()[frames_[i].keyframe] : nullptr;
     const double depth = near ? MedianDepth(map_, near->id) : scene_depth_;
@@ -430,12 +587,13 @@ VoResult VisualOdometry::Finish() {
   ReestimateMotion();
   if (map_.keyframes().size() >= 2) {
     const auto ba_start = std::chrono::steady_clock::now();
-    Adjust(FreeKeyframes(2, static_cast<int>(map_.keyframes().size()) - 1),
+    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1),
            options_.global_ba_iterations);
     stats_.global_ba_s += Seconds(ba_start);
   }
-  // Every frame against the final map: keyframes take their optimised pose,
-  // the others are refined from their tracked pose, the lost are tried again.
+  // Every frame against the final maps: keyframes take their optimised pose,
+  // the others are refined from their tracked pose in their own map, the
+  // lost are tried again.
   for (size_t i = 0; i < frames_.size(); ++i) {
     FrameData& f = frames_[i];
     if (map_.keyframes().empty()) break;
@@ -456,12 +614,14 @@ VoResult VisualOdometry::Finish() {
                                                          camera_, options_.min_tracked);
         if (!loc.ok) continue;
         int inliers = 0;
+        f.ref_keyframe = by_gap[c].second;
         Refine(f, loc.cam_from_world, &inliers);
         if (inliers >= options_.min_tracked) {
           f.status = FrameStatus::kRelocalized;
           ++stats_.relocalizations;
           break;
         }
+        f.ref_keyframe = -1;
       }
     }
   }
@@ -479,6 +639,8 @@ VoResult VisualOdometry::Finish() {
   for (const MapPoint& p : map_.points()) {
     if (!p.bad) result.points[p.id] = world_from_old * p.xyz;
   }
+  // The final maps (roots of merged segments), numbered by their first frame.
+  std::vector<int> map_of_root(segment_parent_.size(), -1);
   int lost_from = -1;
   for (size_t i = 0; i < frames_.size(); ++i) {
     const FrameData& f = frames_[i];
@@ -488,6 +650,14 @@ VoResult VisualOdometry::Finish() {
     r.status = f.status;
     r.keyframe = f.keyframe >= 0;
     if (r.has_pose()) {
+      const int own = f.keyframe >= 0 ? f.keyframe : f.ref_keyframe;
+      const int root = own >= 0 ? RootOf(own) : Root(segment_);
+      if (map_of_root[root] < 0) {
+        map_of_root[root] = static_cast<int>(stats_.map_frames.size());
+        stats_.map_frames.push_back(0);
+      }
+      r.map = map_of_root[root];
+      ++stats_.map_frames[r.map];
       r.cam_from_world = f.cam_from_world * old_from_world;
       for (const auto& [point, kp] : frame_matches_[i]) {
         if (!map_.points()[point].bad)

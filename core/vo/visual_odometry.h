@@ -43,6 +43,11 @@ struct VoOptions {
   int local_ba_iterations = 6;
   int global_ba_iterations = 15;
   int place_recognition_min_inliers = 50;
+  // Frames the track may be lost (tracking and relocalisation both failed)
+  // before a new map is started where the old one's motion predicts the
+  // camera; the maps are merged when a place ties them.
+  int new_map_after_lost = 1;
+  int merge_min_points = 12;  // 3D point pairs a merge's similarity is estimated from
   // The lens's k1 from the deck's dome (core/vo/lens_refinement.h): first
   // after `lens_keyframes` keyframes, again before the final adjustment.
   bool refine_lens = true;
@@ -78,6 +83,11 @@ struct VoOptions {
       o.global_ba_iterations);
     v({"place_recognition_min_inliers", "", "inliers a relocalisation needs", 6, 1000},
       o.place_recognition_min_inliers);
+    v({"new_map_after_lost", "frames",
+       "lost frames (tracking and relocalisation failed) before a new map starts", 1, 1000},
+      o.new_map_after_lost);
+    v({"merge_min_points", "", "point pairs the similarity between two maps needs", 3, 1000},
+      o.merge_min_points);
     v({"refine_lens", "", "correct the lens's k1 by the dome it puts on the deck"}, o.refine_lens);
     v({"lens_keyframes", "keyframes", "the lens is first refined after this many keyframes", 5,
        1000},
@@ -102,6 +112,7 @@ struct FrameResult {
   int index = 0;
   double t_s = 0.0;
   FrameStatus status = FrameStatus::kNotInitialized;
+  int map = 0;  // the map its pose is in (0, 1, ... in order of their first frame; see VoStats)
   Rigid3d cam_from_world;  // valid unless lost or not initialised
   bool keyframe = false;
   std::vector<FrameObservation> observations;  // inliers after the final refinement
@@ -109,6 +120,19 @@ struct FrameResult {
   bool has_pose() const {
     return status == FrameStatus::kTracked || status == FrameStatus::kRelocalized;
   }
+};
+
+// Where a later view tied the map to an earlier part of it (a loop) or to
+// another map (a merge): the keyframes on each side and the correction.
+struct MapJoin {
+  std::string kind;  // "loop" or "merge"
+  int frame = 0;                 // the camera frame of the keyframe that recognised the place
+  int with_frame = 0;            // the camera frame of the keyframe it recognised
+  int frames_before = 0;         // frames of the older side (the map, or the loop's start)
+  int frames_after = 0;          // frames of the newer side (the other map, or the loop)
+  double correction = 0.0;       // how far the recognising keyframe moved (map units)
+  double scale = 1.0;            // the merge's scale from the newer map to the older
+  double seconds = 0.0;
 };
 
 struct VoStats {
@@ -119,6 +143,11 @@ struct VoStats {
   int initializations = 0;  // two-view initialisations attempted before success
   int relocalizations = 0;
   int place_recognitions = 0;                   // later passes joined to earlier map points
+  int maps_started = 1;                         // 1 + the new maps the lost track started
+  int maps_merged = 0;
+  int loops_closed = 0;
+  std::vector<MapJoin> joins;                   // each merge and loop closure
+  std::vector<int> map_frames;                  // frames with a pose in each final map
   std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
   int ba_solves = 0;           // bundle adjustments run (local, global and at initialisation)
   int ba_outliers_removed = 0;  // observations they dropped by the chi-square test
@@ -164,12 +193,24 @@ class VisualOdometry {
   };
 
   void TryInitialize(int current);
+  // A new map from `current` on, placed where the old map's motion predicts.
+  void StartNewMap(int current);
+  // The map (union of merged segments) a segment belongs to.
+  int Root(int segment) const;
+  int RootOf(int kf) const { return Root(map_.keyframes()[kf].segment); }
+  // Keyframes first..last (clamped) but each map's two gauge keyframes.
+  std::set<int> Free(int first, int last) const;
+  // Brings the current map into `old_kf`'s by the similarity that keyframe
+  // `kf`'s view of both gives (loc: kf localised against old_kf); false if
+  // too few points pair up.
+  bool MergeMaps(int kf, int old_kf, const struct Localization& loc);
   bool Track(int current);
   bool TrackFrom(int current, const Rigid3d& guess, bool relocalized);
   bool Relocalize(int current);
   void MaybeAddKeyframe(int current);
   void PlaceRecognition(int kf);
-  std::vector<int> LocalKeyframes(const Eigen::Vector3d& centre) const;
+  // The local map's keyframes around `centre` in map `root` (-1: the current one's).
+  std::vector<int> LocalKeyframes(const Eigen::Vector3d& centre, int root = -1) const;
   std::vector<int> PointsOf(const std::vector<int>& keyframes) const;
   std::vector<FrameObservation> Refine(FrameData& frame, const Rigid3d& guess, int* inliers);
   // Bundle adjustment of the keyframes in `free`, counted in the stats.
@@ -189,6 +230,17 @@ class VisualOdometry {
   Map map_;
   std::vector<FrameData> frames_;
   int init_reference_ = -1;
+  bool initializing_ = true;  // the current map waits for its two-view initialisation
+  int segment_ = 0;           // the segment (map) new keyframes join
+  std::vector<int> segment_parent_ = {0};  // union-find of merged segments
+  std::vector<int> gauge_ = {0};           // per root: its first keyframe (it and the next fixed)
+  int lost_run_ = 0;
+  // The old map's last motion, to place a new map where it predicts.
+  struct Guess {
+    bool known = false;
+    Rigid3d from, to;
+    double t_from = 0.0, t_to = 0.0, depth = 1.0;
+  } guess_;
   int last_keyframe_ = -1;
   int last_keyframe_tracked_ = 0;
   int last_tracked_ = -1;

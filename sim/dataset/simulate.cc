@@ -273,9 +273,19 @@ double FrameGain(const Scenario& s, size_t k) {
   return std::max(0.1, 1.0 + rng.Normal(0.0, s.camera.gain_jitter));
 }
 
+// A blinded frame (camera.blind_*) is over-exposed thirty times: white but
+// for the plates' black.
+constexpr double kBlindGain = 30.0;
+
+bool Blinded(const Scenario& s, double t_s) {
+  return s.camera.blind_duration_s > 0.0 && t_s >= s.camera.blind_start_s &&
+         t_s < s.camera.blind_start_s + s.camera.blind_duration_s;
+}
+
 core::ImageRgb8 RenderSurveyFrame(const Scenario& s, const CameraRenderer& renderer,
                                   const CartMotion& motion, size_t k, double t_s, int threads) {
   const std::uint64_t noise_key = HashKey(s.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
+  const double gain = FrameGain(s, k) * (Blinded(s, t_s) ? kBlindGain : 1.0);
   core::ImageRgb8 image;
   if (s.camera.rolling_shutter_s > 0.0) {
     // Row v is exposed (v + 0.5) / H - 0.5 of the readout after the frame's
@@ -286,10 +296,10 @@ core::ImageRgb8 RenderSurveyFrame(const Scenario& s, const CameraRenderer& rende
           return ExposurePoses(s, motion,
                                t_s + s.camera.rolling_shutter_s * ((v + 0.5) / rows - 0.5));
         },
-        s.camera.noise_sigma, noise_key, threads, FrameGain(s, k));
+        s.camera.noise_sigma, noise_key, threads, gain);
   } else {
     image = renderer.Render(ExposurePoses(s, motion, t_s), s.camera.noise_sigma, noise_key,
-                            threads, FrameGain(s, k));
+                            threads, gain);
   }
   return image;
 }

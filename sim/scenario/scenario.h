@@ -114,6 +114,8 @@ struct CameraConfig {
   double rolling_shutter_s = 0.0;  // readout time of a frame, first row to last (0: global)
   int jpeg_quality = 0;            // 0: PNG images; 1-100: JPEG at this quality
   double defocus_px = 0.0;         // sd of the defocus blur, pixels (0: sharp)
+  double blind_start_s = 0.0;      // the camera is blinded (over-exposed) from this time ...
+  double blind_duration_s = 0.0;   // ... for this long (0: never)
 };
 
 struct EncoderConfig {

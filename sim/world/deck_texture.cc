@@ -313,7 +313,7 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
     spot.cx = static_cast<float>(oil_rng.Uniform(0.0, deck.length_m));
     spot.cy = static_cast<float>(oil_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m));
     spot.radius_m = static_cast<float>(oil_rng.Uniform(0.04, 0.25));
-    spot.darkness = static_cast<float>(oil_rng.Uniform(0.15, 0.55));
+    spot.darkness = static_cast<float>(oil_rng.Uniform(0.15, 0.4));
     spots_.push_back(spot);
   }
   // The wet spots' threshold: the noise's quantile over the deck that leaves
