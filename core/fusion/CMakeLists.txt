@@ -3,4 +3,4 @@ trisense_library(NAME core_fusion
   PUBLIC_DEPS trisense_core_vo trisense_core_io trisense_core_optimize trisense_core_gpr
     trisense_core_gpr_events trisense_core_image_edges
   PRIVATE_DEPS trisense_core_virtual_poses trisense_core_correspondence
-    trisense_core_scale trisense_core_sync trisense_core_georef nlohmann_json::nlohmann_json opencv_imgcodecs)
+    trisense_core_scale trisense_core_sync trisense_core_georef nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)

@@ -1,6 +1,7 @@
 // The sensor stages: each sensor's data on its own (the camera's track and
 // map, the GPR's plate bars, the plates' edges in the images).
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -64,8 +65,16 @@ Expected<std::string> VoStage(FusionRun& r) {
   r.sightings.assign(r.frames.size(), {});
   const FrameImageFn detect = [&](size_t f, const cv::Mat& bgr) {
     const auto start = std::chrono::steady_clock::now();
-    r.sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges);
+    cv::Mat plates;
+    r.sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges, &plates);
+    // A plate stands off the deck: the VO leaves it out of the deck's shape.
+    if (!plates.empty()) {
+      const int grow = static_cast<int>(std::lround(6.0 * s.camera.PixelScale()));
+      cv::dilate(plates, plates,
+                 cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * grow + 1, 2 * grow + 1)));
+    }
     r.detect_s += Since(start);
+    return plates;
   };
   Expected<VoResult> vo = options.vo_import.empty()
                               ? RunVisualOdometry(

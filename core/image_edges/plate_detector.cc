@@ -443,7 +443,8 @@ void JoinSides(std::vector<Side>& sides, const Eigen::Vector2d& centroid, double
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
                                         const LandmarkCatalogue& catalogue,
-                                        const PlateDetectorOptions& o) {
+                                        const PlateDetectorOptions& o, cv::Mat* regions) {
+  if (regions) *regions = cv::Mat();
   const int side = 2 * static_cast<int>(std::lround(2.0 * camera.PixelScale())) + 1;  // 5 at 640
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side));
   const PaintMasks paint = ClassifyPaint(bgr, catalogue, o, kernel);
@@ -466,6 +467,10 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
     cv::drawContours(region, std::vector<std::vector<cv::Point>>{contour}, 0, 255, cv::FILLED);
     const double n_black = cv::countNonZero(region & black), n_red = cv::countNonZero(region & red);
     if (n_black < o.min_colour_share * area || n_red < o.min_colour_share * area) continue;
+    if (regions) {
+      if (regions->empty()) *regions = cv::Mat::zeros(bgr.size(), CV_8U);
+      *regions |= region;
+    }
     std::vector<cv::Point> outline;
     for (const cv::Point& p : contour) {
       if (bodies.at<std::uint8_t>(p)) outline.push_back(p);

@@ -67,8 +67,10 @@ struct PlateDetectorOptions {
 // `from` and undistorted by `to` (the VO's refined lens).
 void Relens(PlateSighting& sighting, const CameraModel& from, const CameraModel& to);
 
+// `regions` (optional): the image's pixels on the plates found (CV_8U, 255).
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
                                         const LandmarkCatalogue& catalogue,
-                                        const PlateDetectorOptions& options = {});
+                                        const PlateDetectorOptions& options = {},
+                                        cv::Mat* regions = nullptr);
 
 }  // namespace trisense::core

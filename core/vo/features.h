@@ -69,6 +69,9 @@ struct Features {
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;                      // one 32-byte row per keypoint
   std::vector<Eigen::Vector2d> normalized;  // undistorted x/z, y/z per keypoint
+  // Per keypoint: on something standing off the deck's surface (a plate), as
+  // the caller marked it (AddFrame's mask); empty: none marked.
+  std::vector<char> off_surface;
   double scale_factor = 1.2;
 
   size_t size() const { return keypoints.size(); }

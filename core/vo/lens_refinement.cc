@@ -17,8 +17,10 @@ bool KeyframeDome(const Map& map, const Keyframe& kf, int min_points, double* a,
     double x, y, z;
   };
   std::vector<Sample> s;
-  for (int id : kf.point_of) {
+  for (size_t kp = 0; kp < kf.point_of.size(); ++kp) {
+    const int id = kf.point_of[kp];
     if (id < 0 || map.points()[id].bad) continue;
+    if (!kf.features.off_surface.empty() && kf.features.off_surface[kp]) continue;
     const Eigen::Vector3d c = kf.cam_from_world * map.points()[id].xyz;
     if (c.z() <= 0.0) continue;
     s.push_back({c.x() / c.z(), c.y() / c.z(), c.z()});
@@ -77,6 +79,11 @@ DomeCurvature MeasureDome(const Map& map, int min_points) {
   std::nth_element(b.begin(), b.begin() + b.size() / 2, b.end());
   d.a = a[a.size() / 2];
   d.b = b[b.size() / 2];
+  // The median's standard error: 1.25 x the robust sigma / sqrt(n).
+  std::vector<double> dev;
+  for (double x : a) dev.push_back(std::abs(x - d.a));
+  std::nth_element(dev.begin(), dev.begin() + dev.size() / 2, dev.end());
+  d.a_se = 1.25 * 1.4826 * dev[dev.size() / 2] / std::sqrt(static_cast<double>(a.size()));
   return d;
 }
 

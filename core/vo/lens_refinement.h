@@ -9,7 +9,9 @@
 // such curvature: its crown is two planes, its grade a plane, a vertical
 // curve's radius is hundreds of metres or more. So the dome's curvature,
 // measured in each keyframe's view and taken over the survey, is the lens's
-// k1 error: k1 <- k1 - A, A the isotropic quadratic term of the depth. (The
+// k1 error: k1 <- k1 - A, A the isotropic quadratic term of the depth,
+// where A is clear of its own noise. What stands off the deck (a plate's
+// raised top: a dome or a bowl wherever it is in the view) is left out. (The
 // quartic term, k2's, is fitted so that it does not bias A; it is too
 // correlated with A over a view to correct k2 by: on a paper_bridge survey
 // it took k2 from 0.0103 to 0.0035 against a true 0.01.)
@@ -23,6 +25,7 @@ namespace trisense::core {
 struct DomeCurvature {
   double a = 0.0;     // median over the keyframes of (Axx + Ayy) / 2
   double b = 0.0;     // and of B (not used: see above)
+  double a_se = 0.0;  // the standard error of a (from the keyframes' robust spread)
   int keyframes = 0;  // keyframes with enough points to fit
 };
 

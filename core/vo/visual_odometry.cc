@@ -24,6 +24,11 @@ namespace {
 // seconds leaves tens of centimetres off.
 constexpr double kMergeReach = 3.0;
 
+// The lens is refined from at least this many keyframes' domes, and only
+// by a dome this many standard errors from none.
+constexpr int kLensMinKeyframes = 15;
+constexpr double kLensSigmas = 3.0;
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -50,12 +55,22 @@ VisualOdometry::VisualOdometry(const CameraModel& camera, const VoOptions& optio
   stats_.k2_calibrated = stats_.k2_refined = camera.k2;
 }
 
-void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray) {
+void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray,
+                              const cv::Mat& off_surface) {
   const auto start = std::chrono::steady_clock::now();
   FrameData f;
   f.index = index;
   f.t_s = t_s;
   f.features = ExtractFeatures(gray, camera_, options_.extractor);
+  if (!off_surface.empty()) {
+    f.features.off_surface.assign(f.features.size(), 0);
+    for (size_t i = 0; i < f.features.size(); ++i) {
+      const cv::Point p(static_cast<int>(f.features.keypoints[i].pt.x + 0.5f),
+                        static_cast<int>(f.features.keypoints[i].pt.y + 0.5f));
+      if (p.x >= 0 && p.y >= 0 && p.x < off_surface.cols && p.y < off_surface.rows)
+        f.features.off_surface[i] = off_surface.at<std::uint8_t>(p) != 0;
+    }
+  }
   // A rolling shutter: the keypoints moved to the frame's moment by the
   // motion the last two tracked frames predict (constant velocity).
   if (camera_.rolling_shutter_s > 0.0 && prev_tracked_ >= 0 && last_tracked_ > prev_tracked_) {
@@ -507,9 +522,11 @@ void VisualOdometry::RefineLens(int max_iterations) {
     const DomeCurvature dome = MeasureDome(map_);
     if (round == 0 && stats_.lens_refinements == 0) stats_.dome_before = dome.a;
     stats_.dome_after = dome.a;
-    // Too few views to say, or no dome left to speak of (0.1 px at the
-    // image's edge for the shipped lens).
-    if (dome.keyframes < 8 || std::abs(dome.a) < 1e-4) break;
+    // Too few views to say, the dome within its own noise, or none left to
+    // speak of (0.1 px at the image's edge for the shipped lens).
+    if (dome.keyframes < kLensMinKeyframes || std::abs(dome.a) < kLensSigmas * dome.a_se ||
+        std::abs(dome.a) < 1e-4)
+      break;
     camera_.k1 -= dome.a;
     UndistortAll();
     Adjust(Free(0, last), max_iterations);
@@ -582,6 +599,15 @@ VoResult VisualOdometry::Finish() {
   const auto start = std::chrono::steady_clock::now();
   VoResult result;
   result.camera = camera_;
+  // The rolling shutter's correction from the poses on both sides of each
+  // frame, the map adjusted to it, and only then the lens's dome: an
+  // uncorrected shutter bends the deck too.
+  if (camera_.rolling_shutter_s > 0.0 && map_.keyframes().size() >= 2) {
+    ReestimateMotion();
+    const auto ba_start = std::chrono::steady_clock::now();
+    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
+    stats_.global_ba_s += Seconds(ba_start);
+  }
   if (options_.refine_lens && map_.keyframes().size() >= 10)
     RefineLens(options_.global_ba_iterations);
   ReestimateMotion();

@@ -173,8 +173,10 @@ struct VoResult {
 class VisualOdometry {
  public:
   VisualOdometry(const CameraModel& camera, const VoOptions& options);
-  // Frames must come in time order.
-  void AddFrame(int index, double t_s, const cv::Mat& gray);
+  // Frames must come in time order. `off_surface` (optional, CV_8U, the
+  // image's size): non-zero where something stands off the surface (the
+  // plates), so that the surface's shape (the lens refinement) leaves it out.
+  void AddFrame(int index, double t_s, const cv::Mat& gray, const cv::Mat& off_surface = {});
   // Global bundle adjustment, final per-frame refinement, world = first camera.
   VoResult Finish();
 

@@ -59,8 +59,8 @@ Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& o
                            std::to_string(bgr.rows) + ", calib.yaml says " +
                            std::to_string(camera->width) + "x" + std::to_string(camera->height));
     }
-    if (on_image) on_image(i, bgr);
-    vo.AddFrame(f.index, f.t_s, GreyOfBgr(bgr));
+    const cv::Mat off_surface = on_image ? on_image(i, bgr) : cv::Mat();
+    vo.AddFrame(f.index, f.t_s, GreyOfBgr(bgr), off_surface);
     if (progress) progress(i + 1, frames->size());
   }
   return vo.Finish();

@@ -16,8 +16,10 @@ namespace trisense::core {
 
 using FrameProgressFn = std::function<void(size_t done, size_t total)>;
 // Called with each frame's colour image (BGR) as it is read, by its position
-// in frames.csv: a caller that needs the images too reads each file once.
-using FrameImageFn = std::function<void(size_t frame, const cv::Mat& bgr)>;
+// in frames.csv: a caller that needs the images too reads each file once. It
+// may return a mask of what stands off the deck's surface (the plates it
+// found there; VisualOdometry::AddFrame), or an empty one.
+using FrameImageFn = std::function<cv::Mat(size_t frame, const cv::Mat& bgr)>;
 
 // `held`: images taken from memory instead of their PNG files (a file not
 // held is read).

@@ -1,6 +1,6 @@
 trisense_test(NAME eval/cli/errors SOURCES cli/errors_test.cc DEPS trisense_core_io LABELS integration)
 trisense_test(NAME eval/cli/radargram SOURCES cli/radargram_test.cc DEPS trisense_core_io LABELS integration)
-trisense_test(NAME eval/cli/run SOURCES cli/run_test.cc DEPS trisense_core_io nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME eval/cli/run SOURCES cli/run_test.cc DEPS trisense_core_io trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME eval/stats/quantile SOURCES stats/quantile_test.cc DEPS trisense_eval_stats LABELS unit)
 trisense_test(NAME eval/study/study_spec SOURCES study/study_spec_test.cc DEPS trisense_eval_study LABELS unit)
 trisense_test(NAME eval/study/summary SOURCES study/summary_test.cc DEPS trisense_eval_study LABELS unit)

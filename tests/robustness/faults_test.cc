@@ -13,13 +13,13 @@ using json = nlohmann::ordered_json;
 
 const std::string kStraight = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml";
 
-// Runs straight_line at 320x240 with `sets`; returns metrics.json after
+// Runs straight_line at its shipped 640x480 with `sets`; returns metrics.json after
 // checking the outcome is reported, not crashed.
 json RunFault(const std::string& name, const std::string& sets) {
   const fs::path dir = testing::TempDir("fault_" + name) / "run";
   const testing::CliResult r =
       testing::RunCli("run " + kStraight + " --out " + dir.string() +
-                      " --set camera.width_px=320 --set camera.height_px=240 " + sets);
+                      " " + sets);
   EXPECT_TRUE(r.code == 0 || r.code == 1) << name << ": exit " << r.code << "\n" << r.err;
   EXPECT_EQ(r.err.find("terminate"), std::string::npos) << name;
   if (!fs::exists(dir / "metrics.json")) {

@@ -20,13 +20,13 @@ using testing::RunCli;
 
 const std::string kStraight = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml";
 
-// A small valid dataset, simulated once.
+// A small valid dataset, simulated once (PNG frames: the cases name them).
 const fs::path& Base() {
   static const fs::path dir = [] {
     const fs::path d = testing::TempDir("robustness_base") / "run";
     const testing::CliResult r =
         RunCli("simulate " + kStraight + " --out " + d.string() +
-               " --set camera.width_px=160 --set camera.height_px=120");
+               " --set camera.width_px=160 --set camera.height_px=120 --set camera.jpeg_quality=0");
     EXPECT_EQ(r.code, 0) << r.err;
     return d;
   }();

@@ -52,5 +52,31 @@ TEST(ExtractFeatures, ALowTextureImageIsDetectedAgainWithTheLowerThreshold) {
   EXPECT_EQ(bad.Check().message().rfind("min_fast_threshold: must be at most", 0), 0u);
 }
 
+// ORB keeps each pyramid level's strongest corners of the whole image: a
+// faint half (a repair patch) beside a textured half gets none of a tight
+// budget's; detecting four times the features kept leaves its grid cells
+// their share.
+TEST(ExtractFeatures, AFaintRegionBesideTextureKeepsItsShare) {
+  // A textured half beside one of a little less contrast (1352 FAST corners at
+  // threshold 20 against about 900): a budget of 500 takes the strongest.
+  cv::Mat image = Texture(14.0);
+  const cv::Mat faint = Texture(12.0);
+  faint(cv::Rect(320, 0, 320, 480)).copyTo(image(cv::Rect(320, 0, 320, 480)));
+  const auto faint_share = [&](int ratio) {
+    ExtractorOptions o;
+    o.features = 500;
+    o.detect_ratio = ratio;
+    const Features f = ExtractFeatures(image, Camera(), o);
+    int right = 0;
+    for (const cv::KeyPoint& k : f.keypoints) right += k.pt.x >= 330;
+    return static_cast<double>(right) / f.size();
+  };
+  const double tight = faint_share(1), ample = faint_share(4);
+  std::printf("faint half's share of the keypoints: %.2f at 1x, %.2f at 4x\n", tight, ample);
+  EXPECT_LT(tight, 0.2);
+  EXPECT_GT(ample, 0.3);
+  EXPECT_GT(ample, 2.0 * tight);
+}
+
 }  // namespace
 }  // namespace trisense::core

@@ -31,7 +31,7 @@ LowCameraSurvey SimulateLowCamera(const std::string& tag, const std::string& see
 TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
   cv::setNumThreads(1);
   const fs::path run = sim::SimulateOnce("straight_line", "vo_straight", 2);
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  const Expected<VoResult> r = testing::RunVoAsFused(run / "dataset");
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   std::printf("tracked %.1f %%, ATE %.4f m = %.3f %% of %.2f m, %d keyframes, %d points\n",
@@ -46,63 +46,36 @@ TEST(VisualOdometry, TracksTheStraightLineToAFractionOfAPercent) {
               0.0, 1e-9);
 }
 
-// At 4 frames a second, a camera looking straight down as it moves along the
-// deck can meet a plane's two-fold ambiguity in its first pair (this survey
-// does, frames 0 and 1: 493 against 428 points): the motion whose plane faces
-// the camera decides the tie, so the track starts at the first frame instead
-// of when some later pair is unambiguous (frame 12 here, after the first
-// plate edge, which failed the trial). The tie was found with the extractor
-// detecting twice the features it keeps; with the default 4 the first pair's
-// points differ and no longer tie, so both runs use 2.
-TEST(VisualOdometry, APlanesTieAtTheStartGoesToThePlaneThatFacesTheCamera) {
+// At 4 frames a second a camera looking straight down as it moves along the
+// deck can meet a plane's two-fold ambiguity in its first pair (the rule
+// that settles it: TwoView.APlanesTieGoesToThePlaneThatFacesTheCamera): the
+// track starts at the first frame and holds.
+TEST(VisualOdometry, AFourFpsSurveyStartsAtItsFirstFrame) {
   cv::setNumThreads(1);
   const fs::path run = sim::SimulateOnce("straight_line", "vo_tie", 2,
                                          {{"camera.fps", "4"}, {"seed", "1187371336479509895"}});
-  VoOptions rule;
-  rule.extractor.detect_ratio = 2;
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", rule);
+  const Expected<VoResult> r = testing::RunVoAsFused(run / "dataset");
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->frames[0].has_pose());
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
-  VoOptions no_rule = rule;
-  no_rule.two_view.facing_plane_deg = 0.0;
-  const Expected<VoResult> tie = RunVisualOdometry(run / "dataset", no_rule);
-  ASSERT_TRUE(tie.ok()) << tie.status().message();
-  EXPECT_FALSE(tie->frames[0].has_pose()) << "the first pair no longer ties: test another survey";
-  // Without the rule, a reference the views no longer reach is replaced at
-  // once: the track starts before frame 12, where it started when the
-  // reference was kept for init_max_gap frames.
-  size_t first = 0;
-  while (first < tie->frames.size() && !tie->frames[first].has_pose()) ++first;
-  std::printf("without the tie rule the track starts at frame %zu\n", first);
-  EXPECT_LT(first, 12u);
 }
 
 // At 0.9 m camera height a repair patch (half the aggregate's contrast) can
-// fill most of the view beside a textured strip (this survey: frames 1-6).
-// ORB keeps each pyramid level's strongest corners of the whole image; with
-// a budget of twice the kept features the strip takes them all, the patch's
-// grid cells get none, and the track thins to nothing (frame 6 here). Four
-// times the budget leaves the patch its share.
+// fill most of the view beside a textured strip (this survey: frames 1-6);
+// the extractor gives the patch's grid cells their share of the keypoints
+// (ExtractFeatures.AFaintRegionBesideTextureKeepsItsShare) and the track holds.
 TEST(VisualOdometry, KeepsTheTrackOverALowContrastPatchBesideTexture) {
   cv::setNumThreads(1);
   const LowCameraSurvey survey = SimulateLowCamera("vo_patch", "8666030251003280322");
-  const Expected<VoResult> r = RunVisualOdometry(survey.dataset, VoOptions());
+  const Expected<VoResult> r = testing::RunVoAsFused(survey.dataset);
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, survey.truth);
   std::printf("tracked %.1f %%, ATE %.3f %% of the path\n", 100 * s.tracked_fraction,
               100 * s.ate_rmse_m / s.path_m);
   EXPECT_GE(s.tracked_fraction, 0.99);
   EXPECT_LE(s.ate_rmse_m, 0.005 * s.path_m);
-  VoOptions tight;
-  tight.extractor.detect_ratio = 2;
-  const Expected<VoResult> lost = RunVisualOdometry(survey.dataset, tight);
-  ASSERT_TRUE(lost.ok()) << lost.status().message();
-  const testing::VoScore l = testing::Score(*lost, survey.truth);
-  EXPECT_LT(l.tracked_fraction, 0.5) << "the patch no longer starves the tight budget: test "
-                                        "another survey";
 }
 
 // At 0.9 m camera height the deck moves fast through the view; this survey
@@ -112,7 +85,7 @@ TEST(VisualOdometry, KeepsTheTrackOverALowContrastPatchBesideTexture) {
 TEST(VisualOdometry, KeepsTheTrackAcrossADroppedFrame) {
   cv::setNumThreads(1);
   const LowCameraSurvey survey = SimulateLowCamera("vo_dropped", "6495298420611866428");
-  const Expected<VoResult> r = RunVisualOdometry(survey.dataset, VoOptions());
+  const Expected<VoResult> r = testing::RunVoAsFused(survey.dataset);
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, survey.truth);
   bool dropped = false;  // a gap of more than 1.5 frames at 5 fps
@@ -150,7 +123,7 @@ TEST(VisualOdometry, ReturnPassReusesTheFirstPassesPoints) {
   cv::setNumThreads(1);
   const fs::path run = sim::SimulateOnce("straight_line", "vo_two_passes", 2,
                                          {{"trajectory.passes", "2"}, {"seed", "3"}});
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  const Expected<VoResult> r = testing::RunVoAsFused(run / "dataset");
   ASSERT_TRUE(r.ok()) << r.status().message();
   const testing::VoScore s = testing::Score(*r, ReadTum(run / "truth/camera_poses.tum").value());
   ASSERT_EQ(s.pass_scale.size(), 2u);

@@ -11,12 +11,32 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/alignment.h"
+#include "core/image_edges/plate_detector.h"
+#include "core/io/camera_dataset.h"
+#include "core/io/rig.h"
 #include "core/io/tum.h"
 #include "core/vo/visual_odometry.h"
 #include "core/vo/vo_dataset.h"
 #include "tests/sim/dataset/simulated.h"
 
 namespace trisense::core::testing {
+
+// The VO over a dataset as the fusion runs it: each frame's plates (found by
+// the plate detector, as the fusion finds them) marked as standing off the
+// deck, so that the lens refinement leaves them out.
+inline Expected<VoResult> RunVoAsFused(const std::filesystem::path& dataset,
+                                       const VoOptions& options = VoOptions()) {
+  Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
+  if (!camera.ok()) return camera.status();
+  Expected<Rig> rig = ReadRig(dataset / "rig.yaml");
+  if (!rig.ok()) return rig.status();
+  const FrameImageFn plates = [&](size_t, const cv::Mat& bgr) {
+    cv::Mat mask;
+    DetectPlates(bgr, *camera, rig->landmarks, PlateDetectorOptions(), &mask);
+    return mask;
+  };
+  return RunVisualOdometry(dataset, options, {}, plates);
+}
 
 struct VoScore {
   double tracked_fraction = 0.0;
@@ -85,7 +105,7 @@ inline VoAccuracy CheckVoAccuracy(const std::string& scenario, int seed, double 
   const std::string tag = scenario + "_" + std::to_string(seed);
   const auto run = sim::SimulateOnce(scenario, tag, 0, {{"seed", std::to_string(seed)}});
   VoAccuracy a;
-  const Expected<VoResult> r = RunVisualOdometry(run / "dataset", VoOptions());
+  const Expected<VoResult> r = RunVoAsFused(run / "dataset");
   EXPECT_TRUE(r.ok()) << r.status().message();
   if (!r.ok()) return a;
   a.score = Score(*r, ReadTum(run / "truth/camera_poses.tum").value());

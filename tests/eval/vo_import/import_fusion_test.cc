@@ -33,7 +33,7 @@ struct Outcome {
   int code = -1;
 };
 
-// Simulates straight_line for `seed` (320x240) in the idealised world (the
+// Simulates straight_line for `seed` (640x480) in the idealised world (the
 // optimiser's properties, with an exact calibration) and runs trisense's VO
 // on it once.
 struct Survey {
@@ -44,7 +44,7 @@ struct Survey {
     const CliResult r = RunCli("simulate " + sim::IdealisedScenarioFile("straight_line") +
                                " --out " + run.string() + " --seed " +
                                std::to_string(seed) +
-                               " --set camera.width_px=320 --set camera.height_px=240" + kEncoder);
+                               kEncoder);
     EXPECT_EQ(r.code, 0) << r.err;
     core::Expected<core::VoResult> v = core::RunVisualOdometry(run / "dataset", core::VoOptions());
     EXPECT_TRUE(v.ok()) << v.status().message();

@@ -171,8 +171,12 @@ TEST(CameraDataset, ProjectedPlateCornersFallOnTheRenderedCorners) {
 }
 
 // The deck's texture: OpenCV's ORB with default settings (at most 500) finds
-// at least 450 keypoints on every frame of the idealised world, with
-// keypoints in every cell of a 4 x 4 grid. (The field-like world has smooth
+// at least 350 keypoints on every frame of the idealised world without a
+// plate in view (the texture has road photographs' 60 FAST corners a 10^4 px
+// at threshold 20, DESIGN.md section 8, so ORB fills 400-430 of its 500),
+// with keypoints in every cell of a 4 x 4 grid. (A plate's checker is far
+// stronger than the concrete: with one in view ORB's 500 go to it, which is
+// why the VO's extractor balances its keypoints over a grid.) (The field-like world has smooth
 // repair patches and the cart's shadow, where a cell may rightly have none.)
 // ORB keeps its 500 best over the whole image and shuns the borders (31 px
 // and more on coarse levels), so corner cells hold about 20 on average and
@@ -182,11 +186,19 @@ void ExpectOrbEverywhere(const fs::path& out) {
   cv::Ptr<cv::ORB> orb = cv::ORB::create();
   int min_count = 1 << 30;
   int min_cell = 1 << 30;
+  int plate_free = 0;
   for (const core::FrameRecord& f : d.frames) {
-    const cv::Mat gray =
-        cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_GRAYSCALE);
-    ASSERT_EQ(gray.cols, 640);
-    ASSERT_EQ(gray.rows, 480);
+    const cv::Mat bgr = cv::imread((out / "dataset/camera" / f.file).string(), cv::IMREAD_COLOR);
+    ASSERT_EQ(bgr.cols, 640);
+    ASSERT_EQ(bgr.rows, 480);
+    // The plates' red (the other paint is never without it): none in view.
+    std::vector<cv::Mat> ch;
+    cv::split(bgr, ch);
+    const cv::Mat red = ch[2] - cv::max(ch[0], ch[1]);
+    if (cv::countNonZero(red > 80) > 0) continue;
+    ++plate_free;
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
     std::vector<cv::KeyPoint> kps;
     orb->detect(gray, kps);
     int cells[4][4] = {};
@@ -195,13 +207,19 @@ void ExpectOrbEverywhere(const fs::path& out) {
     int cell_min = 1 << 30;
     for (auto& row : cells)
       for (int c : row) cell_min = std::min(cell_min, c);
-    EXPECT_GE(static_cast<int>(kps.size()), 450) << f.file;
-    EXPECT_GE(cell_min, 1) << f.file << ": a grid cell without keypoints";
+    EXPECT_GE(static_cast<int>(kps.size()), 350) << f.file;
+    EXPECT_GE(cell_min, 1) << f.file << ": a grid cell without keypoints " << [&] {
+      std::string c;
+      for (auto& row : cells)
+        for (int n : row) c += std::to_string(n) + " ";
+      return c;
+    }();
     min_count = std::min(min_count, static_cast<int>(kps.size()));
     min_cell = std::min(min_cell, cell_min);
   }
-  std::cout << d.frames.size() << " frames: fewest keypoints " << min_count << ", fewest in a cell "
-            << min_cell << "\n";
+  EXPECT_GE(plate_free, 5) << "too few plate-free frames to test";
+  std::cout << plate_free << " of " << d.frames.size() << " frames without a plate: fewest keypoints "
+            << min_count << ", fewest in a cell " << min_cell << "\n";
 }
 
 TEST(CameraDataset, OrbFindsKeypointsEverywhereOnStraightLine) {
