@@ -241,7 +241,6 @@ json WithoutWallTimes(json j) {
 TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
   const fs::path root = testing::TempDir("run_config");
   Result r = RunCli("run " + kStraight + " --seed 3 --out " + (root / "run").string() +
-                    " --set camera.width_px=320 --set camera.height_px=240"
                     " --set fusion.optimize.beta_max=1e7 --set fusion.vo.extractor.features=1200");
   ASSERT_EQ(r.code, 0) << r.err;
   const fs::path config = root / "run/fused/fusion_config.yaml";

@@ -183,8 +183,7 @@ TEST(MonteCarlo, AKilledStudyResumesWithEveryTrialOnce) {
 TEST(MonteCarlo, AFailedTrialIsAResultThatCounts) {
   const fs::path out = testing::TempDir("mc_failed") / "study";
   const std::string cmd = "montecarlo " + std::string(TRISENSE_SOURCE_DIR) +
-                          "/scenarios/straight_line.yaml --trials 1 --threads 2 --set "
-                          "camera.width_px=320 --set camera.height_px=240 --sweep "
+                          "/scenarios/straight_line.yaml --trials 1 --threads 2 --sweep "
                           "landmarks.1.y_m=0,-1.2 --out " + out.string();
   const testing::CliResult r = RunCli(cmd);
   EXPECT_EQ(r.code, 1) << r.err;
