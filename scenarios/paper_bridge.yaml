@@ -92,6 +92,7 @@ gates:
   e_tri_pct.median: {max: 0.65}
   e_tri_pct.p95: {max: 1.0}
   success_rate: {min: 0.99}
-  ate_gpr_m.rmse.median: {max: 0.045}
-  tssm_error_mm.median.median: {max: 25}
-  sync_error_mm.median.median: {max: 8}
+  ate_gpr_m.rmse.median: {max: 0.02}
+  tssm_error_mm.median.median: {max: 15}
+  sync_error_mm.median.median: {max: 6}
+  map_surface_error_m.rmse.median: {max: 0.02}

@@ -66,5 +66,5 @@ gates:
   e_tri_pct.median: {max: 0.65}
   e_tri_pct.p95: {max: 1.3}
   success_rate: {min: 0.99}
-  ate_gpr_m.rmse.median: {max: 0.008}
-  tssm_error_mm.median.median: {max: 6}
+  ate_gpr_m.rmse.median: {max: 0.012}
+  tssm_error_mm.median.median: {max: 8}

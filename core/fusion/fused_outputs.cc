@@ -245,6 +245,65 @@ Status WriteFrameOverlays(const std::filesystem::path& path, const CameraModel& 
   return WriteTextFile(path, csv.text());
 }
 
+Status WritePlates(const std::filesystem::path& path, const PlateMap& plates,
+                   const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
+                   const std::vector<double>& frame_t_s) {
+  std::vector<std::string> header = {"plate", "visit", "frames", "first_frame", "last_frame"};
+  for (int c = 0; c < 4; ++c) {
+    for (const char* axis : {"x", "y", "z"})
+      header.push_back("c" + std::to_string(c) + "_" + axis + "_m");
+  }
+  CsvWriter csv(header);
+  for (const PlateEdges& plate : plates.plates) {
+    // The frames that saw a corner, in time order, cut into visits at gaps.
+    std::vector<int> frames;
+    for (int c : plate.corner_point) {
+      if (c < 0) continue;
+      for (int f : plates.points[c].frames) {
+        if (f < static_cast<int>(has_pose.size()) && has_pose[f]) frames.push_back(f);
+      }
+    }
+    std::sort(frames.begin(), frames.end());
+    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+    if (frames.empty()) continue;
+    std::vector<std::pair<int, int>> visits;  // [first, last] frame
+    for (int f : frames) {
+      if (visits.empty() || frame_t_s[f] - frame_t_s[visits.back().second] > kPlateVisitGapS)
+        visits.push_back({f, f});
+      visits.back().second = f;
+    }
+    const auto row = [&](int visit, int first, int last) {
+      std::array<Eigen::Vector3d, 4> corner;
+      int seen = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int c = plate.corner_point[k];
+        if (c < 0) return;
+        std::vector<ViewRay> views;
+        const EdgePoint& p = plates.points[c];
+        for (size_t i = 0; i < p.frames.size(); ++i) {
+          const int f = p.frames[i];
+          if (f >= first && f <= last && f < static_cast<int>(has_pose.size()) && has_pose[f])
+            views.push_back({poses[f], p.normalized[i]});
+        }
+        if (views.size() < 3) return;
+        const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
+        if (!x) return;
+        corner[k] = *x;
+        seen = std::max(seen, static_cast<int>(views.size()));
+      }
+      csv.Add(plate.id).Add(visit).Add(seen).Add(first).Add(last);
+      for (const Eigen::Vector3d& x : corner) csv.Add(x.x()).Add(x.y()).Add(x.z());
+      csv.EndRow();
+    };
+    row(-1, frames.front(), frames.back());
+    if (visits.size() > 1) {
+      for (size_t v = 0; v < visits.size(); ++v)
+        row(static_cast<int>(v), visits[v].first, visits[v].second);
+    }
+  }
+  return WriteTextFile(path, csv.text());
+}
+
 Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars) {
   CsvWriter csv({"bar", "start_scan", "end_scan", "start_m", "end_m"});
   for (size_t i = 0; i < bars.size(); ++i) {

@@ -54,6 +54,15 @@ Status WriteFrameOverlays(const std::filesystem::path& path, const CameraModel& 
                           const VoResult& vo,
                           const std::vector<std::vector<PlateSighting>>& sightings,
                           const PlateMap& plates);
+// plate,visit,frames,first_frame,last_frame, then the top's corners
+// c0_x_m ... c3_z_m in order around it (metric, frame W): each plate from all
+// the frames that saw it (visit -1), and from each visit alone (the frames
+// that saw it without a gap of kPlateVisitGapS: a pass over it), so that two
+// passes' views of one plate can be compared.
+Status WritePlates(const std::filesystem::path& path, const PlateMap& plates,
+                   const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
+                   const std::vector<double>& frame_t_s);
+inline constexpr double kPlateVisitGapS = 2.0;
 // bar,start_scan,end_scan,start_m,end_m: the plate bars found in the radargram.
 Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars);
 

@@ -293,6 +293,13 @@ Expected<std::string> GeorefStage(FusionRun& r) {
   r.stages["georef"]["map_points_exported"] = exported;
   TS_RETURN_IF_ERROR(WriteLandmarksPly(r.fused / "landmarks.ply", s.points, trusted, s.plates));
   TS_RETURN_IF_ERROR(WriteTrajectoryPly(r.fused / "trajectory.ply", s.track, scans));
+  {
+    std::vector<char> has;
+    const std::vector<Rigid3d> poses = FramePoses(s, &has);
+    std::vector<double> frame_t;
+    for (const FrameResult& f : s.vo.frames) frame_t.push_back(f.t_s);
+    TS_RETURN_IF_ERROR(WritePlates(r.fused / "plates.csv", s.plates, poses, has, frame_t));
+  }
   Expected<Bscan> radargram = ProcessForDisplay(r.dzt, 0, DisplayChain());
   if (!radargram.ok()) return radargram.status();
   TS_RETURN_IF_ERROR(WriteGprCurtainPly(r.fused / "gpr_curtain.ply", scans, *radargram,

@@ -6,11 +6,12 @@
 // camera along the track; the map takes that dome and the camera track bends
 // with it (the "doming" of near-parallel photogrammetry, James and Robson
 // 2014). Bundle adjustment alone cannot tell the two apart. A deck has no
-// such curvature: its crown is two planes, its grade a plane, a vertical
-// curve's radius is hundreds of metres or more. So the dome's curvature,
-// measured in each keyframe's view and taken over the survey, is the lens's
-// k1 error: k1 <- k1 - A, A the isotropic quadratic term of the depth,
-// where A is clear of its own noise. What stands off the deck (a plate's
+// such curvature: its grade is a plane, a vertical curve's radius is
+// hundreds of metres or more, and its crown is two planes (a view with the
+// crown line in it is left out: its ridge reads as a dome several times a
+// calibration's error). So the dome's curvature, measured in each
+// keyframe's view and taken over the survey, is the lens's k1 error:
+// k1 <- k1 - A, where A is clear of its own noise. What stands off the deck (a plate's
 // raised top: a dome or a bowl wherever it is in the view) is left out. (The
 // quartic term, k2's, is fitted so that it does not bias A; it is too
 // correlated with A over a view to correct k2 by: on a paper_bridge survey
@@ -32,8 +33,8 @@ struct DomeCurvature {
 // Each keyframe's depth over its view, fitted robustly to
 //   Z / Z0 = 1 + c1 x + c2 y + Axx x^2 + Axy x y + Ayy y^2 + B r^4
 // (x, y its points' normalised coordinates, r^2 = x^2 + y^2), and the
-// medians over the keyframes with at least `min_points` points of
-// (Axx + Ayy) / 2 and of B.
+// medians over the keyframes with at least `min_points` points and no ridge
+// in view of (Axx + Ayy) / 2 and of B.
 DomeCurvature MeasureDome(const Map& map, int min_points = 60);
 
 // A feature set's undistorted normalised coordinates again, through `camera`.

@@ -12,6 +12,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
+#include "eval/metrics/map_metrics.h"
 #include "eval/stats/quantile.h"
 #include "trisense_version.h"
 
@@ -471,6 +472,9 @@ Expected<json> PositionErrors(const fs::path& truth_dir, const fs::path& fused_d
   Expected<json> sync_error = SyncErrorMm(truth, fusion, *tscans, *tcam);
   if (!sync_error.ok()) return sync_error.status();
   m["sync_error_mm"] = *sync_error;
+  Expected<json> map = MapErrors(truth_dir, fused_dir, truth, to_deck);
+  if (!map.ok()) return map.status();
+  m.update(*map);
   return m;
 }
 
@@ -486,9 +490,38 @@ json RunFacts(const json& fusion) {
   m["frames_tracked"] = fusion["vo"]["frames_tracked"];
   m["vo_source"] = fusion["vo"].value("source", std::string("trisense"));
   m["vo_lost_spans"] = fusion["vo"].value("lost_spans", json::array());
+  m["vo_maps_started"] = fusion["vo"].value("maps_started", json(nullptr));
+  m["vo_maps_merged"] = fusion["vo"].value("maps_merged", json(nullptr));
+  m["vo_loops_closed"] = fusion["vo"].value("loops_closed", json(nullptr));
   if (fusion["vo"].contains("import")) m["vo_import"] = fusion["vo"]["import"];
   m["encoder_scale"] = fusion["encoder_scale"];
   return m;
+}
+
+// The longest span without a camera pose, in seconds of the camera clock
+// (from the last posed frame before it to the first after; 0 without one).
+Expected<double> LongestLostS(const fs::path& fused_dir) {
+  if (!fs::exists(fused_dir / "vo_frames.csv")) return 0.0;
+  Expected<core::CsvTable> vo =
+      core::CsvTable::Read(fused_dir / "vo_frames.csv", {"index", "t_s", "status"});
+  if (!vo.ok()) return vo.status();
+  double longest = 0.0, last_posed = NAN;
+  bool in_gap = false;
+  for (size_t r = 0; r < vo->rows(); ++r) {
+    const std::string status = *vo->String(r, "status");
+    const double t = *vo->Double(r, "t_s");
+    const bool posed = status == "tracked" || status == "relocalized";
+    if (posed) {
+      if (in_gap && !std::isnan(last_posed)) longest = std::max(longest, t - last_posed);
+      last_posed = t;
+      in_gap = false;
+    } else {
+      in_gap = true;
+    }
+  }
+  if (in_gap && !std::isnan(last_posed) && vo->rows() > 0)
+    longest = std::max(longest, *vo->Double(vo->rows() - 1, "t_s") - last_posed);
+  return longest;
 }
 
 }  // namespace
@@ -574,6 +607,9 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   if (!positions.ok()) return positions.status();
   m.update(*positions);
   m.update(RunFacts(*fusion));
+  Expected<double> lost = LongestLostS(fused_dir);
+  if (!lost.ok()) return lost.status();
+  m["vo_lost_max_s"] = *lost;
   return m;
 }
 

@@ -203,6 +203,7 @@ nlohmann::ordered_json TruthSummary(const Scenario& s, const CartMotion& motion,
     for (size_t i = 0; i < surface.joint_x().size(); ++i)
       joints.push_back({{"x_m", surface.joint_x()[i]}, {"step_m", surface.joint_step()[i]}});
     j["deck_surface"] = {{"flat", surface.flat()},
+                         {"length_m", s.deck.length_m},
                          {"cross_slope", s.deck.cross_slope},
                          {"crown_y_m", s.deck.crown_y_m},
                          {"grade", s.deck.grade},

@@ -76,6 +76,13 @@ DeckSurface::DeckSurface(const DeckConfig& deck, std::uint64_t seed) : deck_(dec
           joint_x_.empty();
 }
 
+DeckSurface::DeckSurface(const DeckConfig& deck, std::vector<double> joint_x,
+                         std::vector<double> joint_step)
+    : deck_(deck), joint_x_(std::move(joint_x)), joint_step_(std::move(joint_step)) {
+  flat_ = deck.cross_slope == 0.0 && deck.grade == 0.0 && deck.vertical_curve_m == 0.0 &&
+          joint_x_.empty();
+}
+
 double DeckSurface::Height(double x, double y) const {
   if (flat_) return 0.0;
   double z = -deck_.cross_slope * std::abs(y - deck_.crown_y_m) + deck_.grade * x;

@@ -19,6 +19,8 @@ namespace trisense::sim {
 class DeckSurface {
  public:
   DeckSurface(const DeckConfig& deck, std::uint64_t seed);
+  // The same surface with its joints' steps given (truth.json's deck_surface).
+  DeckSurface(const DeckConfig& deck, std::vector<double> joint_x, std::vector<double> joint_step);
 
   // True when the deck is the plane z = 0.
   bool flat() const { return flat_; }
