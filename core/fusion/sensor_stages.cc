@@ -122,7 +122,12 @@ Expected<std::string> VoStage(FusionRun& r) {
     s.track.frame.push_back(static_cast<int>(f));
     s.track.t_s.push_back(s.vo.frames[f].t_s);
     s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
+    s.track.map.push_back(s.vo.frames[f].map);
   }
+  if (s.vo.stats.map_frames.size() > 1)
+    Warn(r, "the visual odometry ended with " + std::to_string(s.vo.stats.map_frames.size()) +
+                " maps that no place tied together: across each border the track runs on as "
+                "the lost track's motion placed the new map, and the encoder gives its length");
   if (s.track.frame.size() < 2) return std::string("visual odometry tracked fewer than two frames");
   s.points = s.vo.points;
   s.anchor.assign(s.points.size(), -1);

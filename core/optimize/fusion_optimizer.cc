@@ -333,7 +333,11 @@ class PenalisedProblem {
     }
     const CameraTrack& track = *pr_.track;
     for (int k = 1; k < n_; ++k) {
-      if (reprojections[k - 1] >= o_.min_observations && reprojections[k] >= o_.min_observations)
+      // Two maps that never merged share no points: across their border
+      // only this term holds the one to the other.
+      const bool border = !track.map.empty() && track.map[k] != track.map[k - 1];
+      if (!border && reprojections[k - 1] >= o_.min_observations &&
+          reprojections[k] >= o_.min_observations)
         continue;
       const Rigid3d b_from_a = track.cam_from_world[k] * track.cam_from_world[k - 1].Inverse();
       problem_.AddResidualBlock(

@@ -22,6 +22,10 @@ struct CameraTrack {
   std::vector<int> frame;  // index in the dataset's frames
   std::vector<double> t_s;
   std::vector<Rigid3d> cam_from_world;
+  // The VO map each pose is in (empty: one map). Two maps the VO never
+  // merged share no points: across their border the track runs on as the
+  // VO's motion placed the new map.
+  std::vector<int> map;
 };
 
 // World position of the GPR origin for a camera pose; the calibration's

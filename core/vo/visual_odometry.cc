@@ -24,6 +24,9 @@ namespace {
 // seconds leaves tens of centimetres off.
 constexpr double kMergeReach = 3.0;
 
+// A new map continues the mean motion of the old one's last second.
+constexpr double kGuessWindowS = 1.0;
+
 // The lens is refined from at least this many keyframes' domes, and only
 // by a dome this many standard errors from none.
 constexpr int kLensMinKeyframes = 15;
@@ -140,8 +143,14 @@ void VisualOdometry::TryInitialize(int current) {
   Rigid3d ref_from_world;
   double depth_target = 1.0;
   if (base > 0 && guess_.known) {
-    ref_from_world = ExtrapolateConstantVelocity(guess_.from, guess_.t_from, guess_.to,
-                                                 guess_.t_to, frames_[ref].t_s);
+    // The last view's rotation (a cart holds its heading), its centre moved
+    // on by the mean velocity of the last second: extrapolating the rotation
+    // over a gap of seconds turns the new map by degrees.
+    const Eigen::Vector3d from = guess_.from.Inverse().translation;
+    const Eigen::Vector3d to = guess_.to.Inverse().translation;
+    const Eigen::Vector3d velocity = (to - from) / (guess_.t_to - guess_.t_from);
+    const Eigen::Vector3d centre = to + velocity * (frames_[ref].t_s - guess_.t_to);
+    ref_from_world = Rigid3d(guess_.to.rotation, -(guess_.to.rotation * centre));
     depth_target = guess_.depth;
   }
   const double f = depth_target / MedianDepth(map_, base);
@@ -180,11 +189,22 @@ void VisualOdometry::TryInitialize(int current) {
 }
 
 void VisualOdometry::StartNewMap(int current) {
-  guess_.known = last_tracked_ >= 0 && prev_tracked_ >= 0 && prev_tracked_ < last_tracked_;
+  // The last tracked frame, and the earliest of the tracked frames within a
+  // second before it (in its map): the motion the new map continues.
+  int from = prev_tracked_;
+  if (last_tracked_ >= 0) {
+    for (int j = last_tracked_ - 1; j >= 0; --j) {
+      const FrameData& fj = frames_[j];
+      if (frames_[last_tracked_].t_s - fj.t_s > kGuessWindowS) break;
+      const bool posed = fj.status == FrameStatus::kTracked || fj.status == FrameStatus::kRelocalized;
+      if (posed && fj.ref_keyframe >= 0 && RootOf(fj.ref_keyframe) == Root(segment_)) from = j;
+    }
+  }
+  guess_.known = last_tracked_ >= 0 && from >= 0 && from < last_tracked_;
   if (guess_.known) {
-    guess_.from = frames_[prev_tracked_].cam_from_world;
+    guess_.from = frames_[from].cam_from_world;
     guess_.to = frames_[last_tracked_].cam_from_world;
-    guess_.t_from = frames_[prev_tracked_].t_s;
+    guess_.t_from = frames_[from].t_s;
     guess_.t_to = frames_[last_tracked_].t_s;
     guess_.depth = scene_depth_;
   }
@@ -367,6 +387,7 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   TriangulateNewPoints(map_, kf, neighbours, camera_);
   FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
   PlaceRecognition(kf);
+  NoteLoop(kf);
   Adjust(Free(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
   CullPoints(map_, kf);
   if (options_.refine_lens && !lens_refined_ && kf + 1 >= options_.lens_keyframes) {
@@ -429,12 +450,96 @@ void VisualOdometry::PlaceRecognition(int kf) {
     }
   }
   ++stats_.place_recognitions;
-  // A large correction: spread it over the whole map.
+  // A large correction closes a loop: spread over the keyframes since the
+  // place was last seen, then the whole map adjusted.
   const double jump = (loc.cam_from_world.Inverse().translation - k.Centre()).norm();
   if (jump > 0.03 * scene_depth_) {
     const auto start = std::chrono::steady_clock::now();
+    SpreadLoopCorrection(kf, best, loc);
     Adjust(Free(0, kf), options_.global_ba_iterations / 2);
     stats_.global_ba_s += Seconds(start);
+    MapJoin join;
+    join.kind = "loop";
+    join.frame = k.frame;
+    join.with_frame = map_.keyframes()[best].frame;
+    join.frames_before = join.with_frame - frames_.front().index + 1;
+    join.frames_after = join.frame - join.with_frame;
+    join.correction = jump;
+    join.seconds = Seconds(start);
+    stats_.joins.push_back(join);
+    ++stats_.loops_closed;
+    in_loop_ = true;
+  }
+}
+
+void VisualOdometry::NoteLoop(int kf) {
+  // Points of keyframes made long before (an earlier pass, lane or plate)
+  // seen again: the map closes on itself here.
+  int old_points = 0, oldest = kf;
+  for (int id : map_.keyframes()[kf].point_of) {
+    if (id < 0 || map_.points()[id].bad) continue;
+    int first = kf;
+    for (const Observation& o : map_.points()[id].observations) first = std::min(first, o.keyframe);
+    if (first <= kf - 3 * options_.recent_keyframes && RootOf(first) == RootOf(kf)) {
+      ++old_points;
+      oldest = std::min(oldest, first);
+    }
+  }
+  const bool closing = old_points >= options_.place_recognition_min_inliers;
+  if (closing && !in_loop_) {
+    MapJoin join;
+    join.kind = "loop";
+    join.frame = map_.keyframes()[kf].frame;
+    join.with_frame = map_.keyframes()[oldest].frame;
+    join.frames_before = join.with_frame - frames_.front().index + 1;
+    join.frames_after = join.frame - join.with_frame;
+    stats_.joins.push_back(join);
+    ++stats_.loops_closed;
+  }
+  in_loop_ = closing;
+}
+
+void VisualOdometry::SpreadLoopCorrection(int kf, int old_kf, const Localization& loc) {
+  // The similarity that takes keyframe kf's points to where the old keyframe's
+  // map has them; keyframe k after the old one takes the share
+  // (k - old_kf) / (kf - old_kf) of it (rotation by slerp, translation and
+  // log scale linearly), each point its first keyframe's.
+  std::vector<Eigen::Vector3d> mine, theirs;
+  const Keyframe& k = map_.keyframes()[kf];
+  for (const ProjectedMatch& m : loc.inliers) {
+    const int id = k.point_of[m.keypoint];
+    if (id < 0 || id == m.point || map_.points()[id].bad || map_.points()[m.point].bad) continue;
+    mine.push_back(map_.points()[id].xyz);
+    theirs.push_back(map_.points()[m.point].xyz);
+  }
+  std::optional<Sim3d> s;
+  if (static_cast<int>(mine.size()) >= options_.merge_min_points)
+    s = AlignUmeyamaRansac(mine, theirs, 0.02 * scene_depth_);
+  if (!s) return;
+  const auto share = [&](int key) {
+    return std::clamp(static_cast<double>(key - old_kf) / std::max(1, kf - old_kf), 0.0, 1.0);
+  };
+  const auto partial = [&](double w) {
+    Sim3d p;
+    p.scale = std::exp(w * std::log(s->scale));
+    p.rigid = Rigid3d(Eigen::Quaterniond::Identity().slerp(w, s->rigid.rotation),
+                      w * s->rigid.translation);
+    return p;
+  };
+  const int root = RootOf(kf);
+  std::vector<char> moved(map_.points().size(), 0);
+  for (MapPoint& p : map_.points()) {
+    if (p.bad || RootOf(p.first_keyframe) != root || p.first_keyframe <= old_kf) continue;
+    p.xyz = partial(share(p.first_keyframe)) * p.xyz;
+  }
+  for (Keyframe& key : map_.keyframes()) {
+    if (key.id <= old_kf || Root(key.segment) != root) continue;
+    const Sim3d c = partial(share(key.id));
+    const Eigen::Quaterniond q = key.cam_from_world.rotation * c.rigid.rotation.conjugate();
+    key.cam_from_world = Rigid3d(q, c.scale * key.cam_from_world.translation - (q * c.rigid.translation));
+  }
+  for (FrameData& f : frames_) {
+    if (f.keyframe >= 0) f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
   }
 }
 

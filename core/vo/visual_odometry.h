@@ -21,6 +21,7 @@
 #include "core/io/option_keys.h"
 #include "core/vo/features.h"
 #include "core/vo/map.h"
+#include "core/vo/relocalization.h"
 #include "core/vo/rolling_shutter.h"
 #include "core/vo/two_view.h"
 
@@ -205,12 +206,18 @@ class VisualOdometry {
   // Brings the current map into `old_kf`'s by the similarity that keyframe
   // `kf`'s view of both gives (loc: kf localised against old_kf); false if
   // too few points pair up.
-  bool MergeMaps(int kf, int old_kf, const struct Localization& loc);
+  bool MergeMaps(int kf, int old_kf, const Localization& loc);
   bool Track(int current);
   bool TrackFrom(int current, const Rigid3d& guess, bool relocalized);
   bool Relocalize(int current);
   void MaybeAddKeyframe(int current);
   void PlaceRecognition(int kf);
+  // Counts a loop when keyframe kf first sees again the points of keyframes
+  // made long before (an earlier pass or lane), as tracking found them.
+  void NoteLoop(int kf);
+  // Spreads the correction place recognition found for kf (localised against
+  // old_kf) over the keyframes between them, and their points.
+  void SpreadLoopCorrection(int kf, int old_kf, const Localization& loc);
   // The local map's keyframes around `centre` in map `root` (-1: the current one's).
   std::vector<int> LocalKeyframes(const Eigen::Vector3d& centre, int root = -1) const;
   std::vector<int> PointsOf(const std::vector<int>& keyframes) const;
@@ -237,6 +244,7 @@ class VisualOdometry {
   std::vector<int> segment_parent_ = {0};  // union-find of merged segments
   std::vector<int> gauge_ = {0};           // per root: its first keyframe (it and the next fixed)
   int lost_run_ = 0;
+  bool in_loop_ = false;  // the last keyframe saw points made long before
   // The old map's last motion, to place a new map where it predicts.
   struct Guess {
     bool known = false;
