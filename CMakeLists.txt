@@ -29,6 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)  # stella_vslam map databases (core/io/stella_map.cc)
 find_package(OpenMP REQUIRED)
+find_package(GDAL CONFIG REQUIRED)  # deck plans as GeoTIFFs (core/plans/geotiff.cc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 

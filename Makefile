@@ -44,8 +44,9 @@ check-all: build
 	@ctest --preset release -j $(JOBS)
 
 # Each benchmark BENCH_REPETITIONS times (medians), its JSON (the format
-# github-action-benchmark reads) in build/bench/results/, then the ratios of
-# the speed targets from that one run.
+# github-action-benchmark reads) in build/bench/results/, then the guarded
+# ratios of that one run: a row appended to bench/results.csv, and
+# docs/benchmarks.md regenerated from it.
 bench: build
 	@mkdir -p build/bench/results
 	@for b in build/bench/bench_*; do \
@@ -53,7 +54,10 @@ bench: build
 	    --benchmark_out=build/bench/results/$$(basename $$b).json --benchmark_out_format=json \
 	    || exit 1; \
 	done
-	@build/bench/ratios build/bench/results/*.json
+	@build/bench/ratios --append bench/results.csv --docs docs/benchmarks.md \
+	  --commit "$$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" \
+	  --machine "$$(nproc) cores, $$(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -1)" \
+	  build/bench/results/*.json
 
 clean:
 	@rm -rf build build-debug build-asan build-fuzz

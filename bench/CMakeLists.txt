@@ -14,3 +14,7 @@ add_executable(ratios ratios.cc)
 target_link_libraries(ratios PRIVATE nlohmann_json::nlohmann_json)
 trisense_warnings(ratios)
 set_target_properties(ratios PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+trisense_bench(NAME bench_plans SOURCES plans_bench.cc
+  DEPS trisense_core_plans trisense_core_fusion trisense_sim_dataset trisense_eval_plan_scores
+  trisense_eval_fusion_keys opencv_core)
+target_compile_definitions(bench_plans PRIVATE TRISENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "bench/bench_util.h"
 #include "core/fusion/fusion_run.h"
 #include "core/fusion/pipeline.h"
 #include "core/fusion/stages.h"
@@ -30,22 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace trisense;
 
-double Since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// A scratch folder for this process, removed at exit.
-const fs::path& Scratch() {
-  static const struct Dir {
-    fs::path path = fs::temp_directory_path() / ("trisense_bench_" + std::to_string(getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
+using bench::Scratch;
+using bench::Since;
 
 sim::Scenario Shipped(const std::string& name) {
   return sim::LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + name + ".yaml", {})
@@ -73,7 +60,8 @@ TrialTimes RunTrial(const sim::Scenario& scenario, const fs::path& out) {
   start = std::chrono::steady_clock::now();
   cv::setNumThreads(1);
   const core::FusionOptions options = eval::FusionOptionsOf(scenario).value();
-  const core::FusionSummary fused = core::Fuse(out / "dataset", out, options, {}, {}, &held).value();
+  const core::FusionSummary fused =
+      core::Fuse(out / "dataset", out, options, {}, {}, &held).value();
   t.fuse_s = Since(start);
   start = std::chrono::steady_clock::now();
   const nlohmann::ordered_json metrics = eval::EvaluateRun(out).value();
@@ -127,16 +115,14 @@ class StageInputs {
     size_t next = 1;
     // The copies keep references to the options and the progress function:
     // both are members, which outlive them.
-    core::Fuse(run / "dataset", run, options_, progress_,
-               [&](const char*, core::FusionRun& r) {
-                 if (next < stages.size()) {
-                   auto copy = std::make_unique<core::FusionRun>(r);
-                   copy->fused = fused_;
-                   before_.emplace(stages[next++].name, std::move(copy));
-                 }
-                 return true;
-               })
-        .value();
+    core::Fuse(run / "dataset", run, options_, progress_, [&](const char*, core::FusionRun& r) {
+      if (next < stages.size()) {
+        auto copy = std::make_unique<core::FusionRun>(r);
+        copy->fused = fused_;
+        before_.emplace(stages[next++].name, std::move(copy));
+      }
+      return true;
+    }).value();
   }
   fs::path fused_;
   core::FusionOptions options_;

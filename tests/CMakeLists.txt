@@ -10,3 +10,7 @@ trisense_test(NAME architecture/module_rules SOURCES architecture/module_rules_t
 # build of `make check` runs (ctest --preset asan -L unit).
 get_property(unit_tests GLOBAL PROPERTY TRISENSE_UNIT_TESTS)
 add_custom_target(unit_tests DEPENDS ${unit_tests})
+
+# The sources against .clang-format (clang-format-14, Debian's).
+add_test(NAME style/clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/style/clang_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(style/clang_format PROPERTIES LABELS style)

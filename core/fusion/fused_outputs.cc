@@ -80,9 +80,9 @@ Status WriteGprScans(const std::filesystem::path& path, const std::vector<Georef
 
 Status WriteTssms(const std::filesystem::path& path, const std::vector<Tssm>& tssms,
                   const CameraTrack& track, const std::vector<double>& sigma_m) {
-  CsvWriter csv({"p", "scan", "l_m", "frame", "alpha", "plate", "edge", "entering", "t_s",
-                 "cam_x_m", "cam_y_m", "cam_z_m", "cam_qx", "cam_qy", "cam_qz", "cam_qw", "gpr_x_m",
-                 "gpr_y_m", "gpr_z_m", "sigma_m"});
+  CsvWriter csv({"p",        "scan",   "l_m",     "frame",   "alpha",   "plate",  "edge",
+                 "entering", "t_s",    "cam_x_m", "cam_y_m", "cam_z_m", "cam_qx", "cam_qy",
+                 "cam_qz",   "cam_qw", "gpr_x_m", "gpr_y_m", "gpr_z_m", "sigma_m"});
   for (size_t i = 0; i < tssms.size(); ++i) {
     const Tssm& t = tssms[i];
     const Crossing& c = t.crossing;
@@ -113,7 +113,8 @@ Status WriteLandmarksPly(const std::filesystem::path& path,
                          const std::vector<char>& trusted, const PlateMap& plates) {
   std::vector<std::pair<Eigen::Vector3d, bool>> out;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (points[i].allFinite() && i < trusted.size() && trusted[i]) out.push_back({points[i], false});
+    if (points[i].allFinite() && i < trusted.size() && trusted[i])
+      out.push_back({points[i], false});
   }
   for (const EdgePoint& p : plates.points) {
     if (p.valid) out.push_back({p.xyz, true});
@@ -302,6 +303,68 @@ Status WritePlates(const std::filesystem::path& path, const PlateMap& plates,
     }
   }
   return WriteTextFile(path, csv.text());
+}
+
+Expected<std::vector<FusedScan>> ReadGprScans(const std::filesystem::path& path) {
+  Expected<CsvTable> t =
+      CsvTable::Read(path, {"j", "l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"});
+  if (!t.ok()) return t.status();
+  const bool has_posed = t->Column("posed") >= 0, has_sigma = t->Column("sigma_m") >= 0;
+  std::vector<FusedScan> out;
+  for (size_t r = 0; r < t->rows(); ++r) {
+    double v[8];
+    const char* names[] = {"l_m", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"};
+    for (int i = 0; i < 8; ++i) {
+      Expected<double> x = t->Double(r, names[i]);
+      if (!x.ok()) return x.status();
+      v[i] = *x;
+    }
+    Expected<long long> j = t->Integer(r, "j");
+    if (!j.ok()) return j.status();
+    FusedScan s;
+    s.scan.j = static_cast<int>(*j);
+    s.scan.l_m = v[0];
+    s.scan.world_from_gpr = Rigid3d(Eigen::Quaterniond(v[7], v[4], v[5], v[6]).normalized(),
+                                    Eigen::Vector3d(v[1], v[2], v[3]));
+    if (has_posed) {
+      Expected<long long> posed = t->Integer(r, "posed");
+      if (!posed.ok()) return posed.status();
+      s.scan.posed = *posed != 0;
+    }
+    if (has_sigma) {
+      Expected<double> sd = t->Double(r, "sigma_m");
+      if (!sd.ok()) return sd.status();
+      s.sigma_m = *sd;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+Expected<std::vector<FusedPlate>> ReadPlates(const std::filesystem::path& path) {
+  Expected<CsvTable> t =
+      CsvTable::Read(path, {"plate", "visit", "frames", "first_frame", "last_frame"});
+  if (!t.ok()) return t.status();
+  std::vector<FusedPlate> out;
+  for (size_t r = 0; r < t->rows(); ++r) {
+    FusedPlate p;
+    int* ints[] = {&p.plate, &p.visit, &p.frames, &p.first_frame, &p.last_frame};
+    const char* int_names[] = {"plate", "visit", "frames", "first_frame", "last_frame"};
+    for (int i = 0; i < 5; ++i) {
+      Expected<long long> x = t->Integer(r, int_names[i]);
+      if (!x.ok()) return x.status();
+      *ints[i] = static_cast<int>(*x);
+    }
+    for (int c = 0; c < 4; ++c) {
+      for (int a = 0; a < 3; ++a) {
+        Expected<double> x = t->Double(r, "c" + std::to_string(c) + "_" + "xyz"[a] + "_m");
+        if (!x.ok()) return x.status();
+        p.corners[c][a] = *x;
+      }
+    }
+    out.push_back(p);
+  }
+  return out;
 }
 
 Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars) {

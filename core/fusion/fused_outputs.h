@@ -5,14 +5,15 @@
 // PLY (for MeshLab and CloudCompare), and what the viewer draws over each
 // camera frame.
 
+#include <array>
 #include <filesystem>
 #include <vector>
 
 #include "core/correspondence/correspondence.h"
 #include "core/geometry/camera_model.h"
+#include "core/georef/georef.h"
 #include "core/gpr/processing.h"
 #include "core/gpr_events/gpr_events.h"
-#include "core/georef/georef.h"
 #include "core/image_edges/plate_edges.h"
 #include "core/io/status.h"
 #include "core/virtual_poses/virtual_poses.h"
@@ -23,7 +24,7 @@ namespace trisense::core {
 Status WriteCameraTrajectory(const std::filesystem::path& path, const CameraTrack& track);
 // j,l_m,x_m,y_m,z_m,qx,qy,qz,qw,posed,sigma_m: the GPR frame's pose in W for
 // every scan; posed 0 for a scan without a pose of its own (GeorefScan::posed);
-// its 1 sigma relative to the first TSSM's GPR origin (README "Uncertainty").
+// its 1 sigma relative to the first TSSM's GPR origin (docs/outputs.md, "Uncertainty").
 Status WriteGprScans(const std::filesystem::path& path, const std::vector<GeorefScan>& scans,
                      const std::vector<double>& sigma_m);
 // p,scan,l_m,frame,alpha,plate,edge,entering,t_s, the virtual camera pose and GPR origin,
@@ -63,6 +64,22 @@ Status WritePlates(const std::filesystem::path& path, const PlateMap& plates,
                    const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
                    const std::vector<double>& frame_t_s);
 inline constexpr double kPlateVisitGapS = 2.0;
+// A plate's top as plates.csv holds it: its corners (frame W) from all its
+// views (visit -1) or from one visit.
+struct FusedPlate {
+  int plate = 0, visit = -1, frames = 0, first_frame = 0, last_frame = 0;
+  std::array<Eigen::Vector3d, 4> corners;
+};
+
+// The readers of what the writers above wrote (errors name the file, line
+// and column): every scan's pose and its 1 sigma, and the plates.
+struct FusedScan {
+  GeorefScan scan;
+  double sigma_m = 0.0;
+};
+Expected<std::vector<FusedScan>> ReadGprScans(const std::filesystem::path& path);
+Expected<std::vector<FusedPlate>> ReadPlates(const std::filesystem::path& path);
+
 // bar,start_scan,end_scan,start_m,end_m: the plate bars found in the radargram.
 Status WriteGprBars(const std::filesystem::path& path, const std::vector<PlateBar>& bars);
 

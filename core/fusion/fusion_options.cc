@@ -102,7 +102,8 @@ class KeyLister {
   template <class T>
   void operator()(const KeySpec& k, const T& field) {
     std::string doc = k.doc;
-    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) doc += "; " + DescribeRange(k);
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>)
+      doc += "; " + DescribeRange(k);
     out_->push_back({prefix_ + k.name, TypeName<T>(), FormatValue(field), k.unit, doc});
   }
   template <class S>

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "core/correspondence/correspondence.h"
+#include "core/fusion/map_export.h"
 #include "core/gpr_events/gpr_events.h"
 #include "core/image_edges/plate_detector.h"
 #include "core/io/option_keys.h"
 #include "core/io/status.h"
-#include "core/fusion/map_export.h"
 #include "core/optimize/fusion_optimizer.h"
 #include "core/vo/visual_odometry.h"
 
@@ -27,8 +27,8 @@ struct FusionOptions {
   GprEventOptions gpr_events;
   PlateDetectorOptions image_edges;
   CorrespondenceOptions correspondence;
-  PenalisedFusionOptions optimize;  // the penalised optimisation and its continuation
-  int observations_per_frame = 40;  // reprojections a non-keyframe brings to C (about)
+  PenalisedFusionOptions optimize;     // the penalised optimisation and its continuation
+  int observations_per_frame = 40;     // reprojections a non-keyframe brings to C (about)
   int observations_per_keyframe = 80;  // and a keyframe
   // The fused track between consecutive TSSMs may disagree with the encoder
   // by this share of the encoder's distance, or by min_tolerance_m, or by
@@ -61,8 +61,8 @@ struct FusionOptions {
     v({"plausibility.min_tolerance_m", "m", "but never less than this", 0.0, 100},
       o.plausibility_min_tolerance_m);
     v({"plausibility.encoder_sigmas", "",
-       "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)",
-       0.0, 100},
+       "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)", 0.0,
+       100},
       o.plausibility_encoder_sigmas);
     v.Group("export", o.export_map);
   }

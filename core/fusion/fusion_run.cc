@@ -168,16 +168,15 @@ json VoJson(const VoStats& s, bool imported) {
           {"ba_solves", imported ? json(nullptr) : json(s.ba_solves)},
           {"ba_outliers_removed", imported ? json(nullptr) : json(s.ba_outliers_removed)},
           {"ba_s", s.ba_s},
-          {"lens",
-           imported ? json(nullptr)
-                    : json{{"k1_calibrated", s.k1_calibrated},
-                           {"k1_refined", s.k1_refined},
-                           {"k2_calibrated", s.k2_calibrated},
-                           {"k2_refined", s.k2_refined},
-                           {"dome_before", s.dome_before},
-                           {"dome_after", s.dome_after},
-                           {"refinements", s.lens_refinements},
-                           {"wall_s", s.lens_s}}},
+          {"lens", imported ? json(nullptr)
+                            : json{{"k1_calibrated", s.k1_calibrated},
+                                   {"k1_refined", s.k1_refined},
+                                   {"k2_calibrated", s.k2_calibrated},
+                                   {"k2_refined", s.k2_refined},
+                                   {"dome_before", s.dome_before},
+                                   {"dome_after", s.dome_after},
+                                   {"refinements", s.lens_refinements},
+                                   {"wall_s", s.lens_s}}},
           {"wall_s", s.wall_s}};
 }
 

@@ -20,7 +20,7 @@ constexpr double kEdgeSigmaPx = 0.5;
 // The plate size fixes the scale no better than this (relative).
 constexpr double kMinScaleSigma = 1e-4;
 
-// Uncertainty, a documented approximation (README "Uncertainty"): each
+// Uncertainty, a documented approximation (docs/outputs.md, "Uncertainty"): each
 // TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
 // a pixel of the camera's edge at the GPR origin's depth), the encoder's
 // scale, whose error scales every distance (the crew's wheel calibration, or
@@ -280,8 +280,8 @@ Expected<std::string> GeorefStage(FusionRun& r) {
     scan_sigma.push_back(uncertainty.RelativeSigma(g.world_from_gpr.translation));
   TS_RETURN_IF_ERROR(WriteGprScans(r.fused / "gpr_scans.csv", scans, scan_sigma));
   TS_RETURN_IF_ERROR(WriteTssms(r.fused / "tssm.csv", s.tssms, s.track, tssm_sigma));
-  const std::vector<PointQuality> quality = AssessPoints(
-      s.points, s.vo, s.track, s.track_of_frame, s.camera, r.options.export_map);
+  const std::vector<PointQuality> quality =
+      AssessPoints(s.points, s.vo, s.track, s.track_of_frame, s.camera, r.options.export_map);
   std::vector<char> trusted(quality.size(), 0);
   size_t mapped = 0, exported = 0;
   for (size_t i = 0; i < quality.size(); ++i) {
@@ -316,9 +316,35 @@ Expected<std::string> GeorefStage(FusionRun& r) {
 // has lost its scale or its shape (a VO
 // that jumped across a gap, a crossing matched to the wrong bar), and the
 // run fails saying where, rather than report a distance no one should trust.
-// Between the two edges of one plate the cart runs straight, so there the
-// straight distance must agree too (a track folded back keeps its length).
-// The fused files stay for inspection.
+// The encoder is compared with the fused path's length (the arc the wheel
+// ran), never with a straight line: a weaving cart runs further than the
+// chord. Between the two edges of one plate the cart runs forward, so there
+// the track must not fold back (a track folded back keeps its length): its
+// progress along the chord from edge to edge may fall back by no more than
+// the tolerance. The fused files stay for inspection.
+namespace {
+
+// How far the track between two crossings falls back along the direction
+// it entered in: the largest drop of its progress from the furthest it had
+// come (a weaving cart's heading stays well within 90 degrees of it).
+double FoldBack(const std::vector<Eigen::Vector3d>& gpr, const Crossing& a, const Crossing& b) {
+  if (a.k + 1 >= static_cast<int>(gpr.size())) return 0.0;
+  const Eigen::Vector3d entry = gpr[a.k + 1] - gpr[a.k];
+  if (entry.norm() <= 0.0) return 0.0;
+  const Eigen::Vector3d u = entry.normalized();
+  double furthest = 0.0, back = 0.0;
+  const auto visit = [&](const Eigen::Vector3d& p) {
+    const double along = (p - a.gpr).dot(u);
+    furthest = std::max(furthest, along);
+    back = std::max(back, furthest - along);
+  };
+  for (int k = a.k + 1; k <= b.k && k < static_cast<int>(gpr.size()); ++k) visit(gpr[k]);
+  visit(b.gpr);
+  return back;
+}
+
+}  // namespace
+
 Expected<std::string> PlausibilityStage(FusionRun& r) {
   const State& s = r.s;
   const FusionOptions& o = r.options;
@@ -331,10 +357,10 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
                          const char* what) {
     const double encoder_m = b.l_m - a.l_m;
     const double off = std::abs(fused_m - encoder_m);
-    const double noise_m = std::sqrt(
-        2.0 * edge_m * edge_m + EncoderWalkVariance(s.rig.encoder_walk_sigma_m_per_sqrt_m,
-                                                    s.rig.encoder_turn_walk_sigma_m_per_sqrt_m,
-                                                    encoder_m, turn_m));
+    const double noise_m = std::sqrt(2.0 * edge_m * edge_m +
+                                     EncoderWalkVariance(s.rig.encoder_walk_sigma_m_per_sqrt_m,
+                                                         s.rig.encoder_turn_walk_sigma_m_per_sqrt_m,
+                                                         encoder_m, turn_m));
     worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
     if (off <=
             std::max({o.plausibility_min_tolerance_m, o.plausibility_max_disagreement * encoder_m,
@@ -362,9 +388,17 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
                     {"encoder_m", b.l_m - a.l_m},
                     {"encoder_in_turns_m", turn_m}};
     if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
-      const double straight_m = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
-      check(a, b, turn_m, straight_m, "straight across the plate");
-      segment["straight_m"] = straight_m;
+      const double back_m = r.kappa * FoldBack(gpr, a.crossing, b.crossing);
+      segment["straight_m"] = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
+      segment["fold_back_m"] = back_m;
+      if (back_m > o.plausibility_min_tolerance_m && reason.empty()) {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "the fused track folds back by %.3f m across the plate between TSSMs %d "
+                      "and %d (%.3f m of track, %.3f m of encoder)",
+                      back_m, a.p, b.p, track_m, b.l_m - a.l_m);
+        reason = text;
+      }
     }
     segments.push_back(segment);
   }

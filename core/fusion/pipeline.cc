@@ -58,4 +58,3 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
 }
 
 }  // namespace trisense::core
-

@@ -28,7 +28,7 @@ using AfterStageFn = std::function<bool(const char* stage, FusionRun& run)>;
 
 struct FusionSummary {
   bool ok = false;
-  std::string reason;  // why the fusion failed, when !ok (a result, not a crash)
+  std::string reason;         // why the fusion failed, when !ok (a result, not a crash)
   std::string stopped_after;  // the stage after which AfterStageFn stopped it (then !ok)
   VoStats vo;
   int tssms = 0;               // matched three-sensor synchronisation moments

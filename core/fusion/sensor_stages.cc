@@ -33,13 +33,14 @@ double EdgeOffset(FusionRun& r, nlohmann::json* out) {
   const DztHeader& h = r.dzt.headers[0];
   const std::optional<GprAntenna>& antenna = r.s.rig.gpr_antenna;
   const double freq = antenna && antenna->center_freq_ghz > 0.0 ? antenna->center_freq_ghz
-                                                                 : DztAntennaFrequencyGhz(h);
+                                                                : DztAntennaFrequencyGhz(h);
   if (!antenna || !(freq > 0.0) || !(h.rhf_epsr >= 1.0)) {
     Warn(r, std::string("GPR bar edges uncorrected for the antenna's footprint: ") +
-                (!antenna ? "rig.yaml has no gpr: antenna geometry"
+                (!antenna     ? "rig.yaml has no gpr: antenna geometry"
                  : freq > 0.0 ? "the DZT header's rhf_epsr is below 1"
                               : "no centre frequency in rig.yaml gpr.center_freq_ghz or the DZT "
-                                "header's antenna name '" + h.rh_antname + "'"));
+                                "header's antenna name '" +
+                                    h.rh_antname + "'"));
     (*out)["edge_offset_m"] = 0.0;
     return 0.0;
   }
@@ -220,8 +221,8 @@ Expected<std::string> ImageEdgesStage(FusionRun& r) {
                              {"edge_lines", edges},
                              {"frames_on_a_local_deck_plane", local_planes},
                              {"deck_points_triangulated", triangulated}};
-  TS_RETURN_IF_ERROR(WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings,
-                                        s.plates));
+  TS_RETURN_IF_ERROR(
+      WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings, s.plates));
   if (edges == 0) return std::string("no plate edges found in the images");
   return std::string();
 }

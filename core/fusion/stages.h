@@ -5,8 +5,8 @@
 // for bad input; otherwise the reason the fusion cannot go on, empty when it
 // can.
 
-#include <string>
 #include <span>
+#include <string>
 
 #include "core/fusion/fusion_run.h"
 #include "core/io/status.h"
@@ -16,9 +16,9 @@ namespace trisense::core {
 using StageFn = Expected<std::string> (*)(FusionRun&);
 
 // The sensor stages (sensor_stages.cc).
-Expected<std::string> VoStage(FusionRun& r);           // the camera track and the map
-Expected<std::string> GprEventsStage(FusionRun& r);    // the plates' bars in the radargram
-Expected<std::string> ImageEdgesStage(FusionRun& r);   // the plate map from the images
+Expected<std::string> VoStage(FusionRun& r);          // the camera track and the map
+Expected<std::string> GprEventsStage(FusionRun& r);   // the plates' bars in the radargram
+Expected<std::string> ImageEdgesStage(FusionRun& r);  // the plate map from the images
 // The fusion stages (fusion_stages.cc).
 Expected<std::string> CorrespondenceStage(FusionRun& r);  // virtual poses and the TSSMs
 Expected<std::string> ScaleStage(FusionRun& r);           // eq. (2), the local scales

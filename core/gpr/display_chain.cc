@@ -9,12 +9,10 @@ namespace trisense::core {
 Status DisplayChain::Check() const {
   if (time_zero != "auto" && time_zero != "none") {
     if (time_zero.empty() || time_zero.find_first_not_of("0123456789") != std::string::npos)
-      return Status::Error("--time-zero " + time_zero +
-                           ": expected auto, none or a sample index");
+      return Status::Error("--time-zero " + time_zero + ": expected auto, none or a sample index");
   }
   if (dewow_ns && (!std::isfinite(*dewow_ns) || *dewow_ns < 0.0))
-    return Status::Error("--dewow " + FormatDouble(*dewow_ns) +
-                         ": a window in ns, >= 0 (0: off)");
+    return Status::Error("--dewow " + FormatDouble(*dewow_ns) + ": a window in ns, >= 0 (0: off)");
   if (!std::isfinite(tpow) || tpow < 0.0 || tpow > 4.0)
     return Status::Error("--tpow " + FormatDouble(tpow) + ": must be in [0, 4] (0: off)");
   if (!std::isfinite(agc_ns) || agc_ns < 0.0)

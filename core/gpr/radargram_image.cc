@@ -47,7 +47,8 @@ std::vector<std::uint8_t> RadargramGreyLevels(const Bscan& b, double clip_percen
     const int k =
         std::min(b.samples - 1, static_cast<int>(static_cast<double>(y) * b.samples / height));
     for (int x = 0; x < width; ++x) {
-      const int s = std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / width));
+      const int s =
+          std::min(b.scans - 1, static_cast<int>(static_cast<double>(x) * b.scans / width));
       const float v = std::clamp(b.At(s, k) / clip, -1.0f, 1.0f);
       grey[static_cast<size_t>(y) * width + x] =
           static_cast<std::uint8_t>(std::lround(127.5 + 127.5 * v));

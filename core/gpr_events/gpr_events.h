@@ -25,7 +25,7 @@ struct GprEventOptions {
   double background_window_m = 4.0;  // running median length, metres of encoder distance
   double min_bar_m = 0.10;           // shorter bars are not plates
   double max_gap_m = 0.01;           // dips shorter than this inside a bar are bridged
-  double min_bar_contrast = 0.01;    // a bar's rise over the floor, share of the background's energy
+  double min_bar_contrast = 0.01;  // a bar's rise over the floor, share of the background's energy
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -35,11 +35,10 @@ struct GprEventOptions {
     v({"background_window_m", "m", "running-median background length", 0.1, 100},
       o.background_window_m);
     v({"min_bar_m", "m", "shorter bars are not plates", 0.0, 5}, o.min_bar_m);
-    v({"max_gap_m", "m", "dips shorter than this inside a bar are bridged", 0.0, 1},
-      o.max_gap_m);
+    v({"max_gap_m", "m", "dips shorter than this inside a bar are bridged", 0.0, 1}, o.max_gap_m);
     v({"min_bar_contrast", "",
-       "a bar's rise over the floor, as a share of the background trace's early-time energy",
-       0.0, 1.0},
+       "a bar's rise over the floor, as a share of the background trace's early-time energy", 0.0,
+       1.0},
       o.min_bar_contrast);
   }
   Status Check() const { return CheckOptions(*this); }

@@ -181,8 +181,7 @@ struct CornerClusters {
 };
 
 CornerClusters ClusterCorners(const std::vector<std::vector<PlateSighting>>& sightings,
-                              const std::vector<Rigid3d>& poses,
-                              const std::vector<char>& has_pose,
+                              const std::vector<Rigid3d>& poses, const std::vector<char>& has_pose,
                               const std::vector<DeckPlane>& planes) {
   CornerClusters out;
   std::vector<Corner>& corners = out.corners;

@@ -28,10 +28,9 @@ Expected<CameraModel> ReadCalib(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   if (!root->IsMap()) return Status::Error(file + ": expected a map of calibration keys");
-  TS_RETURN_IF_ERROR(CheckYamlKeys(
-      file, *root,
-      {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "fps",
-       "rolling_shutter_s"}));
+  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root,
+                                   {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1",
+                                    "p2", "fps", "rolling_shutter_s"}));
   CameraModel c;
   Expected<int> w = YamlInt(file, *root, "width");
   if (!w.ok()) return w.status();

@@ -41,8 +41,8 @@ class KeyChecker {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       const double v = static_cast<double>(value);
       if (status_.ok() && !(std::isfinite(v) && v >= k.lo && v <= k.hi))
-        status_ = Status::Error(std::string(k.name) + ": must be " + DescribeRange(k) +
-                                " (got " + FormatDouble(v) + ")");
+        status_ = Status::Error(std::string(k.name) + ": must be " + DescribeRange(k) + " (got " +
+                                FormatDouble(v) + ")");
     }
   }
   // A nested struct by its own Check() (its ranges, and any rule between its keys).

@@ -17,8 +17,8 @@ std::string List(std::initializer_list<double> values) {
 
 Expected<GprAntenna> ReadGprAntenna(const std::string& file, const YAML::Node& gpr) {
   if (!gpr.IsMap()) return Status::Error(YamlWhere(file, gpr, "gpr") + ": expected a map");
-  TS_RETURN_IF_ERROR(CheckYamlKeys(
-      file, gpr, {"antenna_height_m", "tx_rx_offset_m", "center_freq_ghz"}, "gpr"));
+  TS_RETURN_IF_ERROR(
+      CheckYamlKeys(file, gpr, {"antenna_height_m", "tx_rx_offset_m", "center_freq_ghz"}, "gpr"));
   GprAntenna a;
   struct Field {
     const char* key;
@@ -34,8 +34,7 @@ Expected<GprAntenna> ReadGprAntenna(const std::string& file, const YAML::Node& g
     if (!v.ok()) return v.status();
     if (!(*v >= f.lo && *v <= f.hi))
       return Status::Error(YamlWhere(file, gpr[f.key], std::string("gpr.") + f.key) +
-                           ": must be in [" + FormatDouble(f.lo) + ", " + FormatDouble(f.hi) +
-                           "]");
+                           ": must be in [" + FormatDouble(f.lo) + ", " + FormatDouble(f.hi) + "]");
     *f.value = *v;
   }
   return a;
@@ -64,9 +63,10 @@ std::string FormatRig(const Rig& rig) {
     out += "    - {length_m: " + FormatDouble(p.length_m) +
            ", width_m: " + FormatDouble(p.width_m) + "}\n";
   }
-  out += "# the wheel's calibration: 1 sigma of its scale (relative) and of its random\n"
-         "# error, which grows with the square root of the travel (slips and skids),\n"
-         "# on the straights and in turns\n";
+  out +=
+      "# the wheel's calibration: 1 sigma of its scale (relative) and of its random\n"
+      "# error, which grows with the square root of the travel (slips and skids),\n"
+      "# on the straights and in turns\n";
   out += "encoder:\n  scale_sigma: " + FormatDouble(rig.encoder_scale_sigma) +
          "\n  walk_sigma_m_per_sqrt_m: " + FormatDouble(rig.encoder_walk_sigma_m_per_sqrt_m) +
          "\n  turn_walk_sigma_m_per_sqrt_m: " +
@@ -87,8 +87,7 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   Expected<YAML::Node> root = LoadYamlFile(file);
   if (!root.ok()) return root.status();
   Rig rig;
-  TS_RETURN_IF_ERROR(
-      CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder", "gpr"}));
+  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder", "gpr"}));
   if (const YAML::Node gpr = (*root)["gpr"]) {
     Expected<GprAntenna> antenna = ReadGprAntenna(file, gpr);
     if (!antenna.ok()) return antenna.status();
@@ -96,10 +95,9 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   }
   if (const YAML::Node enc = (*root)["encoder"]) {
     if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
-    TS_RETURN_IF_ERROR(
-        CheckYamlKeys(file, enc,
-                      {"scale_sigma", "walk_sigma_m_per_sqrt_m", "turn_walk_sigma_m_per_sqrt_m"},
-                      "encoder"));
+    TS_RETURN_IF_ERROR(CheckYamlKeys(
+        file, enc, {"scale_sigma", "walk_sigma_m_per_sqrt_m", "turn_walk_sigma_m_per_sqrt_m"},
+        "encoder"));
     const std::pair<const char*, double*> sigmas[] = {
         {"scale_sigma", &rig.encoder_scale_sigma},
         {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m},
@@ -131,8 +129,9 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
 
   const YAML::Node lm = (*root)["landmarks"];
   if (!lm || !lm.IsMap()) return Status::Error(file + ": landmarks: missing");
-  TS_RETURN_IF_ERROR(CheckYamlKeys(
-      file, lm, {"top_colors_rgb", "checker_cell_m", "dot_diameter_m", "plate_types"}, "landmarks"));
+  TS_RETURN_IF_ERROR(
+      CheckYamlKeys(file, lm, {"top_colors_rgb", "checker_cell_m", "dot_diameter_m", "plate_types"},
+                    "landmarks"));
   const YAML::Node colors = lm["top_colors_rgb"];
   if (!colors || !colors.IsSequence() || colors.size() != 2) {
     return Status::Error(YamlWhere(file, lm, "landmarks.top_colors_rgb") +

@@ -62,7 +62,8 @@ double GResidual(const PoseBlocks& blocks, const Eigen::Vector3d& origin, const 
                  const Tssm& b, double kappa) {
   int first = 0, count = 0;
   if (!Span(a, b, blocks.frames(), &first, &count)) return 0.0;
-  const EdgeDistanceCost cost(origin, count, a.crossing.fraction, b.crossing.fraction, b.l_m - a.l_m);
+  const EdgeDistanceCost cost(origin, count, a.crossing.fraction, b.crossing.fraction,
+                              b.l_m - a.l_m);
   std::vector<const double*> p;
   for (int i = 0; i < count; ++i) p.push_back(blocks.pose(first + i));
   p.push_back(&kappa);
@@ -251,7 +252,8 @@ class PenalisedProblem {
     for (int k = 0; k < n_; ++k) g[k] = GprOriginOf(blocks_.pose(k), pr_.gpr_origin_in_cam);
     FrameSync next = SyncFrames(*pr_.tssms, g, pr_.scans_per_m, *kappa());
     double moved = 0.0;
-    for (int k = 0; k < n_; ++k) moved = std::max(moved, std::abs(next.scan[k] - pr_.sync->scan[k]));
+    for (int k = 0; k < n_; ++k)
+      moved = std::max(moved, std::abs(next.scan[k] - pr_.sync->scan[k]));
     *pr_.sync = std::move(next);
     TakeSync();
     return moved;
@@ -352,9 +354,8 @@ class PenalisedProblem {
   void AddEncoderIncrements() {
     TakeSync();
     for (int k = 1; k < n_; ++k) {
-      problem_.AddResidualBlock(
-          EncoderIncrementCost::Create(pr_.gpr_origin_in_cam, &increment_[k]), &f_loss_,
-          blocks_.pose(k - 1), blocks_.pose(k), kappa());
+      problem_.AddResidualBlock(EncoderIncrementCost::Create(pr_.gpr_origin_in_cam, &increment_[k]),
+                                &f_loss_, blocks_.pose(k - 1), blocks_.pose(k), kappa());
     }
   }
 

@@ -109,7 +109,7 @@ struct PenalisedFusionProblem {
   // The encoder's distance between two TSSMs errs by both TSSMs' edge
   // localisation and by the slips between them (a random walk): G's noise,
   // when G is weighed as a measurement (options.measured_g).
-  double edge_sigma_m = 0.0;                     // one TSSM's encoder reading, 1 sigma
+  double edge_sigma_m = 0.0;                          // one TSSM's encoder reading, 1 sigma
   double encoder_walk_sigma_m_per_sqrt_m = 0.0;       // rig.yaml's, on the straights
   double encoder_turn_walk_sigma_m_per_sqrt_m = 0.0;  // rig.yaml's in turns (0: the straights')
   // The encoder travel in turns between TSSMs p-1 and p (index p;
@@ -133,22 +133,13 @@ struct PenalisedFusionOptions {
   // F's weight, the same at every step, when G is weighed by its noise. Each
   // re-sync recomputes F's increments from the track just solved (eqs. 3-5),
   // so from the second step on F holds the track where it is; G, weighed by
-  // its noise, is no match for a growing alpha (on paper_bridge at 5x the
-  // slips, G's 11 terms weigh a uniform stretch of the track about 13000
-  // eps^2, F's 365 at alpha 100 about 18000 eps^2), and the stretch the
-  // encoder asks for never came. On that survey (README "optimize") alpha
-  // 1 gave e_tri 0.63 % against 1.60 % with the continuation, both with G
-  // following the TSSMs and the tolerance of SolvePenalisedFusion; on 8
-  // seeds from 6101 at 5x the slips, 0.1, 1 and 10 gave medians of 0.50,
-  // 0.49 and 0.48 %.
+  // its noise, would be no match for a growing alpha (docs/tuning.md).
   double alpha_measured = 1.0;
-  double beta0 = 1e4;      // first weight of G (it grows by growth per step: G becomes hard)
+  double beta0 = 1e4;  // first weight of G (it grows by growth per step: G becomes hard)
   // Factor per continuation step. Smaller steps start each solve nearer its
-  // optimum: on paper_bridge (20 seeds, resync_tolerance_scans 2) 10 took
-  // 719 iterations against 100's 775, for the same e_tri (median 0.491
-  // against 0.496 %).
+  // optimum (docs/tuning.md).
   double growth = 10.0;
-  double beta_max = 1e8;   // last weight of G
+  double beta_max = 1e8;  // last weight of G
   // With the plate size the camera measures metres and kappa is free: G is
   // then one more measurement, each distance weighed by its noise (1 /
   // sigma^2 of the relative residual), not a constraint that would force the
@@ -158,10 +149,7 @@ struct PenalisedFusionOptions {
   // small G is held hard (the reprojections, many and correlated, would
   // outweigh a G weighed by its noise); above this walk sigma (rig.yaml's,
   // m / sqrt(m)) G is weighed by its noise, as a hard G would force the
-  // slips into the track. On 8 paper_bridge seeds from 6101 with the
-  // shipped slips scaled k times (walk 3.05 k^1.5 mm/sqrt(m)), median e_tri
-  // held hard / weighed: k = 2 (8.6 mm) 0.078 / 0.533 %; k = 3 (15.8 mm)
-  // 0.551 % with one failure / 0.111 %; k = 5 (34 mm) 1.72 / 0.63 %.
+  // slips into the track (the threshold's study: docs/tuning.md).
   double measured_g_walk_sigma = 0.012;
   double g_tolerance =
       1e-3;  // stop when every |r_G| is below this (relative; 0.6 mm over a 0.6 m plate)
@@ -171,15 +159,13 @@ struct PenalisedFusionOptions {
   int max_resync_rounds = 12;  // re-sync after each of the first this many steps (0: never)
   // Settled when no frame's scan moves more. Each re-sync recomputes every
   // frame's reading as the track's length from the first TSSM, so the frames
-  // far from it swing by a scan or so from step to step; 2 scans (5 mm at
-  // 390 scans/m) ended every paper_bridge trial of 20 settled, 0.5 only 19,
-  // with 775 iterations against 956 and the same e_tri.
+  // far from it swing by a scan or so from step to step (2 scans: 5 mm at
+  // 390 scans/m; docs/tuning.md).
   double resync_tolerance_scans = 2.0;
-  int iterations = 60;                  // trust-region iterations per solve at most
-  // A step has converged when the cost changes by less (relative). On
+  int iterations = 60;  // trust-region iterations per solve at most
+  // A step has converged when the cost changes by less (relative; on
   // paper_bridge the cost ends near 1600, so 1e-3 stops at a change of
-  // about 1.6; 1e-4 took half as many iterations again (8 seeds: 546
-  // against 372) for the same e_tri (median 0.360 against 0.353 %).
+  // about 1.6).
   double function_tolerance = 1e-3;
   // The same for the steps before the sync first settles (until a re-sync
   // moves no frame by resync_tolerance_scans): such a step's optimum moves
@@ -194,20 +180,11 @@ struct PenalisedFusionOptions {
   //                    Schur complement (SPARSE_SCHUR): a rejected step
   //                    shrinks the region without a new factorisation;
   //   lm_cholesky      Levenberg-Marquardt; the sparse Cholesky.
-  // The G terms tie every frame between two TSSMs together, so the Schur
-  // complement is dense over each span: on paper_bridge seed 1 one Cholesky
-  // took about 80 ms (the triplet matrix's sort and the factorisation), one
-  // solve by conjugate gradients about 8. On the 20 paper_bridge seeds from
-  // 6001, lm_cg for every step was as accurate (median e_tri 0.481 against
-  // 0.491 %) in 58 % of the time (median). But Levenberg-Marquardt stops
-  // early where a direction is weakly held (the track's stretch between
-  // TSSMs when G is weighed by a slipping wheel's noise): on 8 seeds from
-  // 6101 with 5x the slips, lm_cg or lm_cholesky for every step gave a median
-  // e_tri of 1.98 or 2.06 %, lm_cg for the loose steps 1.94 %, against the
-  // dogleg's 0.63 %, each solve in CONVERGENCE. So the dogleg is the
-  // default for both. With lm_cg, a solve that reaches `iterations` (LM
-  // crawls where G is stiff) is finished by dogleg_cholesky from where it
-  // stopped.
+  // Levenberg-Marquardt stops early where a direction is weakly held (the
+  // track's stretch between TSSMs when G is weighed by a slipping wheel's
+  // noise), so the dogleg is the default for both (docs/tuning.md). With
+  // lm_cg, a solve that reaches `iterations` (LM crawls where G is stiff) is
+  // finished by dogleg_cholesky from where it stopped.
   std::string solver = "dogleg_cholesky";
   std::string solver_unsettled = "dogleg_cholesky";
   double cg_tolerance = 0.01;
@@ -280,7 +257,8 @@ struct PenalisedFusionOptions {
        "complement) or lm_cholesky"},
       o.solver);
     v({"solver_unsettled", "",
-       "the same for the loose steps, before the sync first settles (function_tolerance_unsettled)"},
+       "the same for the loose steps, before the sync first settles "
+       "(function_tolerance_unsettled)"},
       o.solver_unsettled);
     v({"cg_tolerance", "",
        "lm_cg: each linear system solved to this relative residual (Ceres's eta)", 1e-10, 0.9},
@@ -341,8 +319,7 @@ struct ContinuationStep {
   // tolerance ends where it started too (Ceres does not take that step), but
   // its cost has converged: no step was turned down.
   bool Stalled(double g_tolerance) const {
-    return beta > 0.0 && final_cost >= initial_cost && rejected_steps > 0 &&
-           max_g > g_tolerance;
+    return beta > 0.0 && final_cost >= initial_cost && rejected_steps > 0 && max_g > g_tolerance;
   }
 };
 

@@ -110,8 +110,9 @@ std::vector<Crossing> FindCrossings(const PlateMap& plates, const CameraTrack& t
       }
     }
   }
-  std::sort(out.begin(), out.end(),
-            [](const Crossing& x, const Crossing& y) { return x.k + x.fraction < y.k + y.fraction; });
+  std::sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) {
+    return x.k + x.fraction < y.k + y.fraction;
+  });
   return out;
 }
 

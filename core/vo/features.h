@@ -85,8 +85,8 @@ struct Features {
   // pyramid levels [min_level, max_level], grid cell by grid cell (in each,
   // by index).
   template <typename Visit>
-  void ForEachInRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level,
-                       int max_level, Visit&& visit) const {
+  void ForEachInRadius(const Eigen::Vector2d& pixel, double radius_px, int min_level, int max_level,
+                       Visit&& visit) const {
     const int x0 = std::max(0, static_cast<int>(std::floor((pixel.x() - radius_px) / kCellPx)));
     const int x1 =
         std::min(cols_ - 1, static_cast<int>(std::floor((pixel.x() + radius_px) / kCellPx)));

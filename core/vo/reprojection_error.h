@@ -21,7 +21,8 @@
 namespace trisense::core {
 
 // The manifold of a pose block: the quaternion's and the translation's.
-using PoseManifold = ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>;
+using PoseManifold =
+    ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>;
 
 class ReprojectionError : public ceres::SizedCostFunction<2, 7, 3> {
  public:

@@ -138,7 +138,8 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
 TwoViewResult InitializeTwoView(const Features& first, const Features& second,
                                 const CameraModel& camera, const TwoViewOptions& o) {
   TwoViewResult result;
-  const std::vector<std::pair<int, int>> matches = MatchForInitialization(first, second, std::max(1.0, camera.PixelScale()), o);
+  const std::vector<std::pair<int, int>> matches =
+      MatchForInitialization(first, second, std::max(1.0, camera.PixelScale()), o);
   if (static_cast<int>(matches.size()) < o.min_matches) {
     result.reason = "too few matches (" + std::to_string(matches.size()) + ")";
     result.out_of_reach = true;
@@ -169,7 +170,8 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
     for (size_t k = 0; k < rs.size(); ++k) {
       if (cv::norm(ts[k]) < 1e-9) continue;
       candidates.push_back(Check(FromCv(rs[k], ts[k]), matches, h_inlier, first, second, camera));
-      candidates.back().facing_cos = std::abs(ns[k].at<double>(2)) / std::max(1e-12, cv::norm(ns[k]));
+      candidates.back().facing_cos =
+          std::abs(ns[k].at<double>(2)) / std::max(1e-12, cv::norm(ns[k]));
     }
   } else {
     const cv::Matx33d e = K(camera).t() * f * K(camera);

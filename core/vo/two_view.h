@@ -34,7 +34,8 @@ struct TwoViewOptions {
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
-    v({"search_radius_px", "px", "how far a feature may move between the two views (per 640 px of width)", 5, 2000},
+    v({"search_radius_px", "px",
+       "how far a feature may move between the two views (per 640 px of width)", 5, 2000},
       o.search_radius_px);
     v({"max_descriptor_distance", "", "Hamming distance of a match", 1, 256},
       o.max_descriptor_distance);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "core/geometry/alignment.h"
 #include "core/io/check.h"
 #include "core/vo/bundle_adjustment.h"
 #include "core/vo/lens_refinement.h"
@@ -13,7 +14,6 @@
 #include "core/vo/pose_optimizer.h"
 #include "core/vo/projection_matching.h"
 #include "core/vo/relocalization.h"
-#include "core/geometry/alignment.h"
 
 namespace trisense::core {
 
@@ -77,9 +77,9 @@ void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray,
   // A rolling shutter: the keypoints moved to the frame's moment by the
   // motion the last two tracked frames predict (constant velocity).
   if (camera_.rolling_shutter_s > 0.0 && prev_tracked_ >= 0 && last_tracked_ > prev_tracked_) {
-    f.motion = MotionBetween(frames_[prev_tracked_].cam_from_world,
-                             frames_[last_tracked_].cam_from_world,
-                             frames_[last_tracked_].t_s - frames_[prev_tracked_].t_s, scene_depth_);
+    f.motion =
+        MotionBetween(frames_[prev_tracked_].cam_from_world, frames_[last_tracked_].cam_from_world,
+                      frames_[last_tracked_].t_s - frames_[prev_tracked_].t_s, scene_depth_);
     Undistort(f.features, camera_, f.motion);
   }
   stats_.extract_s += Seconds(start);
@@ -134,7 +134,8 @@ void VisualOdometry::TryInitialize(int current) {
   map_.AddKeyframe(frames_[ref].index, Rigid3d(), frames_[ref].features, segment_);
   map_.AddKeyframe(frames_[current].index, second, frames_[current].features, segment_);
   for (size_t i = 0; i < r.points.size(); ++i)
-    map_.AddPoint(scale * r.points[i], {{base, r.matches[i].first}, {base + 1, r.matches[i].second}});
+    map_.AddPoint(scale * r.points[i],
+                  {{base, r.matches[i].first}, {base + 1, r.matches[i].second}});
   // Only the second keyframe moves; its baseline then sets the scale.
   Adjust({base + 1}, 20);
   // The first map: W is its first camera, its scale the first view's median
@@ -196,7 +197,8 @@ void VisualOdometry::StartNewMap(int current) {
     for (int j = last_tracked_ - 1; j >= 0; --j) {
       const FrameData& fj = frames_[j];
       if (frames_[last_tracked_].t_s - fj.t_s > kGuessWindowS) break;
-      const bool posed = fj.status == FrameStatus::kTracked || fj.status == FrameStatus::kRelocalized;
+      const bool posed =
+          fj.status == FrameStatus::kTracked || fj.status == FrameStatus::kRelocalized;
       if (posed && fj.ref_keyframe >= 0 && RootOf(fj.ref_keyframe) == Root(segment_)) from = j;
     }
   }
@@ -536,7 +538,8 @@ void VisualOdometry::SpreadLoopCorrection(int kf, int old_kf, const Localization
     if (key.id <= old_kf || Root(key.segment) != root) continue;
     const Sim3d c = partial(share(key.id));
     const Eigen::Quaterniond q = key.cam_from_world.rotation * c.rigid.rotation.conjugate();
-    key.cam_from_world = Rigid3d(q, c.scale * key.cam_from_world.translation - (q * c.rigid.translation));
+    key.cam_from_world =
+        Rigid3d(q, c.scale * key.cam_from_world.translation - (q * c.rigid.translation));
   }
   for (FrameData& f : frames_) {
     if (f.keyframe >= 0) f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
@@ -572,9 +575,8 @@ bool VisualOdometry::MergeMaps(int kf, int old_kf, const Localization& loc) {
     key.cam_from_world = Rigid3d(q, scale * key.cam_from_world.translation - (q * shift));
   }
   for (FrameData& f : frames_) {
-    const bool in_from =
-        f.keyframe >= 0 ? RootOf(f.keyframe) == from
-                        : (f.ref_keyframe >= 0 && RootOf(f.ref_keyframe) == from);
+    const bool in_from = f.keyframe >= 0 ? RootOf(f.keyframe) == from
+                                         : (f.ref_keyframe >= 0 && RootOf(f.ref_keyframe) == from);
     if (!in_from || f.status == FrameStatus::kLost || f.status == FrameStatus::kNotInitialized)
       continue;
     if (f.keyframe >= 0) {
@@ -609,11 +611,13 @@ bool VisualOdometry::MergeMaps(int kf, int old_kf, const Localization& loc) {
   for (const FrameData& f : frames_) {
     const int ref = f.keyframe >= 0 ? f.keyframe : f.ref_keyframe;
     if (ref < 0 || f.status == FrameStatus::kLost) continue;
-    if (map_.keyframes()[ref].segment == from) ++join.frames_after;
-    else if (Root(map_.keyframes()[ref].segment) == into) ++join.frames_before;
+    if (map_.keyframes()[ref].segment == from)
+      ++join.frames_after;
+    else if (Root(map_.keyframes()[ref].segment) == into)
+      ++join.frames_before;
   }
-  join.correction = (loc.cam_from_world.Inverse().translation -
-                     map_.keyframes()[kf].Centre()).norm();
+  join.correction =
+      (loc.cam_from_world.Inverse().translation - map_.keyframes()[kf].Centre()).norm();
   join.scale = scale;
   join.seconds = Seconds(start);
   stats_.joins.push_back(join);
@@ -670,7 +674,8 @@ void VisualOdometry::ReestimateMotion() {
     const int a = posed(i - 1) && root(i - 1) == root(i) ? i - 1 : i;
     const int b = posed(i + 1) && root(i + 1) == root(i) ? i + 1 : i;
     if (a == b) continue;
-    const Keyframe* near = frames_[i].keyframe >= 0 ? &map_.keyframes()[frames_[i].keyframe] : nullptr;
+    const Keyframe* near =
+        frames_[i].keyframe >= 0 ? &map_.keyframes()[frames_[i].keyframe] : nullptr;
     const double depth = near ? MedianDepth(map_, near->id) : scene_depth_;
     // The motion from a to b, seen in frame i's camera frame (a and b are
     // at most a frame from it: their rotations differ by a degree or so).
@@ -718,8 +723,7 @@ VoResult VisualOdometry::Finish() {
   ReestimateMotion();
   if (map_.keyframes().size() >= 2) {
     const auto ba_start = std::chrono::steady_clock::now();
-    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1),
-           options_.global_ba_iterations);
+    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
     stats_.global_ba_s += Seconds(ba_start);
   }
   // Every frame against the final maps: keyframes take their optimised pose,

@@ -9,9 +9,9 @@
 // frame is the first camera's; the scale is arbitrary (median depth of the
 // first keyframe = 1).
 
+#include <set>
 #include <string>
 #include <utility>
-#include <set>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -64,15 +64,14 @@ struct VoOptions {
     v({"min_tracked", "", "inliers below this and the track is lost", 6, 1000}, o.min_tracked);
     v({"keyframe_baseline", "", "new keyframe after this translation / scene depth", 0.01, 2.0},
       o.keyframe_baseline);
-    v({"keyframe_rotation_deg", "deg", "or after this rotation", 0.1, 90},
-      o.keyframe_rotation_deg);
+    v({"keyframe_rotation_deg", "deg", "or after this rotation", 0.1, 90}, o.keyframe_rotation_deg);
     v({"keyframe_track_ratio", "", "or below this share of the last keyframe's points tracked",
        0.05, 1.0},
       o.keyframe_track_ratio);
     v({"local_window", "keyframes", "keyframes refined by local bundle adjustment", 2, 100},
       o.local_window);
-    v({"triangulation_neighbours", "keyframes", "earlier keyframes new points are triangulated with",
-       1, 20},
+    v({"triangulation_neighbours", "keyframes",
+       "earlier keyframes new points are triangulated with", 1, 20},
       o.triangulation_neighbours);
     v({"near_radius", "", "keyframes within this x depth join the local map", 0.0, 10.0},
       o.near_radius);
@@ -126,13 +125,13 @@ struct FrameResult {
 // Where a later view tied the map to an earlier part of it (a loop) or to
 // another map (a merge): the keyframes on each side and the correction.
 struct MapJoin {
-  std::string kind;  // "loop" or "merge"
-  int frame = 0;                 // the camera frame of the keyframe that recognised the place
-  int with_frame = 0;            // the camera frame of the keyframe it recognised
-  int frames_before = 0;         // frames of the older side (the map, or the loop's start)
-  int frames_after = 0;          // frames of the newer side (the other map, or the loop)
-  double correction = 0.0;       // how far the recognising keyframe moved (map units)
-  double scale = 1.0;            // the merge's scale from the newer map to the older
+  std::string kind;         // "loop" or "merge"
+  int frame = 0;            // the camera frame of the keyframe that recognised the place
+  int with_frame = 0;       // the camera frame of the keyframe it recognised
+  int frames_before = 0;    // frames of the older side (the map, or the loop's start)
+  int frames_after = 0;     // frames of the newer side (the other map, or the loop)
+  double correction = 0.0;  // how far the recognising keyframe moved (map units)
+  double scale = 1.0;       // the merge's scale from the newer map to the older
   double seconds = 0.0;
 };
 
@@ -143,14 +142,14 @@ struct VoStats {
   int points = 0;
   int initializations = 0;  // two-view initialisations attempted before success
   int relocalizations = 0;
-  int place_recognitions = 0;                   // later passes joined to earlier map points
-  int maps_started = 1;                         // 1 + the new maps the lost track started
+  int place_recognitions = 0;  // later passes joined to earlier map points
+  int maps_started = 1;        // 1 + the new maps the lost track started
   int maps_merged = 0;
   int loops_closed = 0;
   std::vector<MapJoin> joins;                   // each merge and loop closure
   std::vector<int> map_frames;                  // frames with a pose in each final map
   std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
-  int ba_solves = 0;           // bundle adjustments run (local, global and at initialisation)
+  int ba_solves = 0;            // bundle adjustments run (local, global and at initialisation)
   int ba_outliers_removed = 0;  // observations they dropped by the chi-square test
   double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
   double ba_s = 0.0;  // all bundle adjustments, a part of track_s and mapping_s
@@ -192,7 +191,7 @@ class VisualOdometry {
     Rigid3d cam_from_world;
     int keyframe = -1;
     int ref_keyframe = -1;  // the keyframe it was tracked after; it moves with it (Adjust)
-    FrameMotion motion;  // what its rolling shutter was corrected for (known: false if nothing)
+    FrameMotion motion;     // what its rolling shutter was corrected for (known: false if nothing)
   };
 
   void TryInitialize(int current);
@@ -239,8 +238,8 @@ class VisualOdometry {
   Map map_;
   std::vector<FrameData> frames_;
   int init_reference_ = -1;
-  bool initializing_ = true;  // the current map waits for its two-view initialisation
-  int segment_ = 0;           // the segment (map) new keyframes join
+  bool initializing_ = true;               // the current map waits for its two-view initialisation
+  int segment_ = 0;                        // the segment (map) new keyframes join
   std::vector<int> segment_parent_ = {0};  // union-find of merged segments
   std::vector<int> gauge_ = {0};           // per root: its first keyframe (it and the next fixed)
   int lost_run_ = 0;

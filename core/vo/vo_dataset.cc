@@ -39,8 +39,8 @@ Expected<cv::Mat> ReadFrameBgr(const fs::path& camera_dir, const std::string& fi
 }
 
 Expected<VoResult> RunVisualOdometry(const fs::path& dataset, const VoOptions& options,
-                                     const FrameProgressFn& progress,
-                                     const FrameImageFn& on_image, const HeldImages* held) {
+                                     const FrameProgressFn& progress, const FrameImageFn& on_image,
+                                     const HeldImages* held) {
   Expected<CameraModel> camera = ReadCalib(dataset / "camera" / "calib.yaml");
   if (!camera.ok()) return camera.status();
   Expected<std::vector<FrameRecord>> frames = ReadFrames(dataset / "camera" / "frames.csv");

@@ -1,7 +1,7 @@
 trisense_library(NAME eval_cli
   SOURCES commands.cc progress.cc study_commands.cc
-  PUBLIC_DEPS trisense_core_io trisense_core_gpr trisense_core_fusion
-  PRIVATE_DEPS trisense_eval_fusion_keys trisense_eval_metrics trisense_eval_study trisense_eval_report trisense_eval_texture_stats trisense_eval_viewer trisense_sim_dataset trisense_sim_scenario nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS trisense_core_io trisense_core_gpr trisense_core_fusion trisense_core_plans
+  PRIVATE_DEPS trisense_eval_json_file trisense_eval_fusion_keys trisense_eval_metrics trisense_eval_plan_scores trisense_eval_study trisense_eval_report trisense_eval_texture_stats trisense_eval_viewer trisense_sim_dataset trisense_sim_scenario nlohmann_json::nlohmann_json)
 add_executable(trisense main.cc)
 target_link_libraries(trisense PRIVATE trisense_eval_cli CLI11::CLI11)
 trisense_warnings(trisense)

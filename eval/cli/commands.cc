@@ -1,4 +1,5 @@
 #include "eval/cli/commands.h"
+#include "eval/json_file/json_file.h"
 
 #include <opencv2/core.hpp>
 
@@ -13,10 +14,12 @@
 #include "core/io/dzt.h"
 #include "core/io/file_util.h"
 #include "core/io/image.h"
+#include "core/plans/plans.h"
 #include "eval/cli/exit_codes.h"
 #include "eval/cli/progress.h"
 #include "eval/fusion_keys/fusion_keys.h"
 #include "eval/metrics/metrics.h"
+#include "eval/plan_scores/plan_scores.h"
 #include "eval/study/ablation.h"
 #include "eval/texture_stats/texture_stats.h"
 #include "eval/viewer/viewer.h"
@@ -70,15 +73,17 @@ core::Status WriteRunInfo(const fs::path& out, const sim::Scenario& scenario,
 
 // What a run folder holds; `simulate` and `run` replace it only when forced,
 // so old results are never left beside a new survey.
-const char* const kRunOutputs[] = {"dataset", "truth",    "fused",  "metrics.json",
-                                   "run.json", "scenario.resolved.yaml", "report", "viewer"};
+const char* const kRunOutputs[] = {"dataset",      "truth",    "fused",
+                                   "metrics.json", "run.json", "scenario.resolved.yaml",
+                                   "report",       "viewer",   "map"};
 
 // Empties `out` of an old run's outputs (only when forced) and creates it.
 int PrepareRunFolder(const fs::path& out, bool force) {
   std::error_code ec;
   std::string held;
   for (const char* name : kRunOutputs) {
-    if (fs::exists(fs::symlink_status(out / name))) held += (held.empty() ? "" : ", ") + std::string(name);
+    if (fs::exists(fs::symlink_status(out / name)))
+      held += (held.empty() ? "" : ", ") + std::string(name);
   }
   if (!held.empty() && !force)
     return Fail(out.string() + " already holds a run (" + held +
@@ -118,8 +123,7 @@ int LinkSimulated(const sim::Scenario& scenario, const fs::path& simulated, cons
   std::error_code ec;
   for (const char* name : {"dataset", "truth"}) {
     // Relative, so that the two folders can move together (a study folder).
-    const fs::path target =
-        fs::relative(fs::absolute(simulated / name), fs::absolute(out), ec);
+    const fs::path target = fs::relative(fs::absolute(simulated / name), fs::absolute(out), ec);
     if (!ec) fs::create_directory_symlink(target, out / name, ec);
     if (ec)
       return Fail((out / name).string() + ": cannot link to the simulated survey: " + ec.message(),
@@ -241,6 +245,12 @@ int RunFuse(const FuseArgs& args) {
 int RunEvaluate(const std::string& run_dir) {
   core::Expected<nlohmann::ordered_json> metrics = EvaluateRun(run_dir);
   if (!metrics.ok()) return Fail(metrics.status().message(), kExitBadInput);
+  // The plans that `map` made are scored again with the rest.
+  if (fs::exists(fs::path(run_dir) / "map" / "map.json")) {
+    const core::Expected<nlohmann::ordered_json> scores = ScorePlans(run_dir);
+    if (!scores.ok()) return Fail(scores.status().message(), kExitBadInput);
+    metrics->update(*scores);
+  }
   const core::Status written =
       core::WriteTextFile(fs::path(run_dir) / "metrics.json", metrics->dump(2) + "\n");
   if (!written.ok()) return Fail(written.message(), kExitFailed);
@@ -255,12 +265,88 @@ int RunEvaluate(const std::string& run_dir) {
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 
+namespace {
+
+// One line of the plans' scores; a plan that was not made is said so.
+void PrintPlanScores(const nlohmann::ordered_json& scores) {
+  const auto stat = [&](const char* key, const char* s) { return PlanScore(scores, key, s); };
+  const auto share = [&](const char* key) { return PlanScore(scores, key); };
+  char surface[160] = "no surface plan";
+  if (std::isfinite(share("map_mosaic_tiles_matched")))
+    std::snprintf(surface, sizeof surface,
+                  "mosaic shift p95 %.1f mm (%.0f %% of tiles matched, %.0f %% of the deck)",
+                  1000.0 * stat("map_mosaic_shift_m", "p95"),
+                  100.0 * share("map_mosaic_tiles_matched"), 100.0 * share("map_surface_coverage"));
+  std::fprintf(stderr,
+               "plans scored: %s; picks along %.1f mm / depth %.1f mm (median), %.0f %% of bars "
+               "found, %.0f %% spurious; GPR plan %.0f %% of the deck\n",
+               surface, 1000.0 * stat("map_pick_along_error_m", "median"),
+               1000.0 * stat("map_pick_depth_error_m", "median"), 100.0 * share("map_bars_found"),
+               100.0 * share("map_spurious_picks"), 100.0 * share("map_gpr_coverage"));
+}
+
+// RUN_DIR/map/ from dataset/ and fused/; with the truth, its scores go into
+// map.json ("scores") and metrics.json (map_*). Prints what it made.
+core::Status MakeAndScorePlans(const fs::path& run_dir, double px_m,
+                               const core::HeldImages* held = nullptr) {
+  core::PlanOptions options;
+  options.px_m = px_m;
+  const fs::path map_dir = run_dir / "map";
+  const core::Expected<core::PlansSummary> plans =
+      core::MakePlans(run_dir / "dataset", run_dir / "fused", map_dir, options, held);
+  if (!plans.ok()) return plans.status();
+  for (const std::string& w : plans->warnings)
+    std::fprintf(stderr, "trisense: warning: %s\n", w.c_str());
+  std::fprintf(stderr,
+               "plans of %s: surface %d x %d px at %.1f mm from %d frames, %d lanes, %d rebar "
+               "picks, top mat at %.1f cm -> %s\n",
+               run_dir.c_str(), plans->width, plans->height, 1000.0 * plans->px_m, plans->frames,
+               plans->lanes, plans->picks, 100.0 * plans->top_mat_depth_m, map_dir.c_str());
+  if (!fs::exists(run_dir / "truth")) {
+    std::fprintf(stderr, "%s: no truth/: the plans are not scored\n", run_dir.c_str());
+    return core::Status::Ok();
+  }
+  const core::Expected<nlohmann::ordered_json> scores = ScorePlans(run_dir);
+  if (!scores.ok()) return scores.status();
+  for (const fs::path& path : {map_dir / "map.json", run_dir / "metrics.json"}) {
+    if (!fs::exists(path)) continue;
+    core::Expected<nlohmann::ordered_json> read = ReadJsonFile(path);
+    if (!read.ok()) return read.status();
+    nlohmann::ordered_json& j = *read;
+    if (path.filename() == "map.json") {
+      j["scores"] = *scores;
+    } else {
+      j.update(*scores);
+    }
+    TS_RETURN_IF_ERROR(
+        core::WriteTextFile(path, j.dump(path.filename() == "map.json" ? 1 : 2) + "\n"));
+  }
+  PrintPlanScores(*scores);
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+int RunMap(const MapArgs& args) {
+  if (!std::isfinite(args.mm_per_px) || args.mm_per_px < 0.0)
+    return Fail("--mm-per-px " + core::FormatDouble(args.mm_per_px) + ": a spacing in mm (> 0)",
+                kExitBadInput);
+  const fs::path run_dir(args.run_dir);
+  for (const char* need : {"dataset", "fused"}) {
+    if (!fs::is_directory(run_dir / need))
+      return Fail(args.run_dir + ": not a run folder (no " + need + "/)", kExitBadInput);
+  }
+  const core::Status made = MakeAndScorePlans(run_dir, args.mm_per_px / 1000.0);
+  if (!made.ok()) return Fail(made.message(), kExitBadInput);
+  return 0;
+}
+
 int RunView(const std::string& run_dir) {
   core::Expected<ViewerSummary> viewer = WriteViewer(run_dir);
   if (!viewer.ok()) return Fail(viewer.status().message(), kExitBadInput);
-  std::fprintf(stderr, "viewer of %s: %d frames%s, %d scans%s -> %s\n", run_dir.c_str(),
+  std::fprintf(stderr, "viewer of %s: %d frames%s, %d scans%s%s -> %s\n", run_dir.c_str(),
                viewer->frames, viewer->images ? "" : " (images not kept)", viewer->scans,
-               viewer->truth ? ", with the truth" : "",
+               viewer->truth ? ", with the truth" : "", viewer->plans ? ", the deck plans" : "",
                (fs::path(run_dir) / "viewer" / "index.html").c_str());
   return 0;
 }
@@ -272,9 +358,9 @@ int RunRadargram(const RadargramArgs& args) {
                 kExitBadInput);
   if (!std::isfinite(args.clip_percentile) || args.clip_percentile <= 50.0 ||
       args.clip_percentile > 100.0)
-    return Fail("--clip " + core::FormatDouble(args.clip_percentile) +
-                    ": a percentile in (50, 100]",
-                kExitBadInput);
+    return Fail(
+        "--clip " + core::FormatDouble(args.clip_percentile) + ": a percentile in (50, 100]",
+        kExitBadInput);
   core::DisplayChain chain;
   chain.time_zero = args.time_zero;
   chain.dewow_ns = args.dewow_ns;
@@ -301,8 +387,8 @@ int RunRadargram(const RadargramArgs& args) {
                 std::to_string(b->scans) + " scans";
   const core::Status written = core::WritePng(args.out, core::RenderRadargram(*b, style));
   if (!written.ok()) return Fail(written.message(), kExitFailed);
-  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(),
-               b->scans, b->samples, args.out.c_str());
+  std::fprintf(stderr, "radargram of %s: %d scans x %d samples -> %s\n", args.dzt.c_str(), b->scans,
+               b->samples, args.out.c_str());
   return 0;
 }
 
@@ -340,10 +426,9 @@ int RunRun(const SimulateArgs& args) {
   // Discarded, the images go from the simulator to the fusion in memory.
   core::HeldImages held;
   core::HeldImages* hold = args.discard_images ? &held : nullptr;
-  const int code =
-      args.simulated.empty()
-          ? SimulateInto(*scenario, args.out, args.threads, args.force, "run", hold)
-          : LinkSimulated(*scenario, args.simulated, args.out, args.force);
+  const int code = args.simulated.empty()
+                       ? SimulateInto(*scenario, args.out, args.threads, args.force, "run", hold)
+                       : LinkSimulated(*scenario, args.simulated, args.out, args.force);
   if (code != 0) return code;
   const core::Expected<core::FusionOptions> options = FusionOptionsOf(*scenario);
   if (!options.ok()) return Fail(options.status().message(), kExitBadInput);
@@ -356,9 +441,15 @@ int RunRun(const SimulateArgs& args) {
   const core::Status written =
       core::WriteTextFile(fs::path(args.out) / "metrics.json", metrics->dump(2) + "\n");
   if (!written.ok()) return Fail(written.message(), kExitFailed);
+  // The plans of a fused survey; a survey they cannot be made of is still a trial.
+  if (args.map && fused->ok) {
+    const core::Status plans = MakeAndScorePlans(args.out, 0.0, hold);
+    if (!plans.ok())
+      std::fprintf(stderr, "trisense: warning: no deck plans: %s\n", plans.message().c_str());
+  }
   PrintTableI(*metrics);
-  std::fprintf(stderr, "results in %s (metrics.json, fused/, dataset/, truth/)\n",
-               args.out.c_str());
+  std::fprintf(stderr, "results in %s (metrics.json, fused/, dataset/, truth/%s)\n",
+               args.out.c_str(), args.map && fused->ok ? ", map/" : "");
   return (*metrics)["status"] == "ok" ? 0 : kExitFailed;
 }
 

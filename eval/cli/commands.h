@@ -17,7 +17,7 @@ struct SimulateArgs {
   std::string scenario;  // empty: the built-in paper_bridge
   std::string out;
   std::optional<std::string> seed;  // checked by sim::ParseSeed
-  std::vector<std::string> sets;  // key=value
+  std::vector<std::string> sets;    // key=value
   int threads = 0;
   bool force = false;  // replace a run already in `out`
   // run only: a folder `simulate` wrote for this scenario (fusion keys aside),
@@ -27,6 +27,8 @@ struct SimulateArgs {
   bool global_scale_variant = false;
   // run only: no camera images written; the fusion takes them from memory.
   bool discard_images = false;
+  // run only: the deck plans (RUN_DIR/map/), scored into metrics.json.
+  bool map = true;
 };
 
 int RunSimulate(const SimulateArgs& args);
@@ -46,6 +48,13 @@ struct FuseArgs {
 int RunFuse(const FuseArgs& args);
 // RUN_DIR/metrics.json from RUN_DIR/fused and RUN_DIR/truth.
 int RunEvaluate(const std::string& run_dir);
+struct MapArgs {
+  std::string run_dir;
+  double mm_per_px = 0.0;  // 0: the camera's ground sampling
+};
+// RUN_DIR/map/: the deck plans, from dataset/ and fused/; scored into
+// map.json and metrics.json when RUN_DIR has the truth.
+int RunMap(const MapArgs& args);
 // RUN_DIR/viewer/: the synchronised camera, GPR and world views.
 int RunView(const std::string& run_dir);
 

@@ -59,6 +59,7 @@ void AddRun(CLI::App& app, int* code) {
   sub->add_flag("--discard-images", a->discard_images,
                 "write no camera images: the fusion takes them from memory (a study's trials; "
                 "dataset/ then cannot be fused again)");
+  sub->add_flag("!--no-map", a->map, "make no deck plans (RUN_DIR/map/)");
   sub->callback([a, code] { *code = RunRun(*a); });
 }
 
@@ -146,9 +147,8 @@ void AddMerge(CLI::App& app, const std::string& command_line, int* code) {
       app.add_subcommand("merge", "merge the shards of one study, every trial exactly once");
   sub->add_option("dirs", *dirs, "study folders (shards)")->required();
   sub->add_option("--out", *out, "merged study folder")->required();
-  sub->callback([dirs, out, command_line, code] {
-    *code = RunMergeCommand(*dirs, *out, command_line);
-  });
+  sub->callback(
+      [dirs, out, command_line, code] { *code = RunMergeCommand(*dirs, *out, command_line); });
 }
 
 void AddGate(CLI::App& app, int* code) {
@@ -159,6 +159,17 @@ void AddGate(CLI::App& app, int* code) {
   sub->add_option("--max", a->max, "metric.stat=value: fail above value");
   sub->add_option("--min", a->min, "metric.stat=value: fail below value");
   sub->callback([a, code] { *code = RunGateCommand(*a); });
+}
+
+void AddMap(CLI::App& app, int* code) {
+  auto a = std::make_shared<MapArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "map", "the deck plans of a run: RUN_DIR/map/ (surface and GPR plans, picks, map.json)");
+  sub->add_option("run_dir", a->run_dir, "a run folder (dataset/, fused/; truth/ to score)")
+      ->required();
+  sub->add_option("--mm-per-px", a->mm_per_px,
+                  "the surface plan's pixel spacing, mm (default: the camera's ground sampling)");
+  sub->callback([a, code] { *code = RunMap(*a); });
 }
 
 void AddRadargram(CLI::App& app, int* code) {
@@ -172,12 +183,10 @@ void AddRadargram(CLI::App& app, int* code) {
                   "auto, none, or the sample of time zero (default auto)");
   sub->add_option("--dewow", a->dewow_ns,
                   "dewow window, ns (0: off; default: 1.5 periods of the antenna)");
-  sub->add_flag("!--no-bgr", a->background,
-                "keep the background (do not subtract the mean trace)");
+  sub->add_flag("!--no-bgr", a->background, "keep the background (do not subtract the mean trace)");
   sub->add_option("--tpow", a->tpow, "power gain t^p (0: off; default 1)");
   sub->add_option("--agc", a->agc_ns, "automatic gain window, ns (0: off)");
-  sub->add_option("--clip", a->clip_percentile,
-                  "clip amplitudes at this percentile (default 99)");
+  sub->add_option("--clip", a->clip_percentile, "clip amplitudes at this percentile (default 99)");
   sub->callback([a, code] { *code = RunRadargram(*a); });
 }
 
@@ -231,6 +240,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("keys", "list every scenario key with its type, default and unit")
       ->callback([&code] { code = RunKeys(); });
   AddRadargram(app, &code);
+  AddMap(app, &code);
   if (const std::optional<int> word = CheckCommandWord(app, argc, argv)) return *word;
   try {
     app.parse(argc, argv);

@@ -1,4 +1,5 @@
 #include "eval/cli/study_commands.h"
+#include "eval/json_file/json_file.h"
 
 #include "eval/cli/exit_codes.h"
 
@@ -46,10 +47,9 @@ class StudyProgressLine {
   }
   void Update(const StudyProgress& p) {
     const int ran = p.done - p.resumed;
-    const std::string eta =
-        ran > 0 && p.done < p.total
-            ? ", ETA " + Duration(p.elapsed_s / ran * (p.total - p.done))
-            : "";
+    const std::string eta = ran > 0 && p.done < p.total
+                                ? ", ETA " + Duration(p.elapsed_s / ran * (p.total - p.done))
+                                : "";
     char line[256];
     std::snprintf(line, sizeof(line), "montecarlo: %d/%d trials, %d failed, %s%s%s", p.done,
                   p.total, p.failed, Duration(p.elapsed_s).c_str(), eta.c_str(),
@@ -88,7 +88,8 @@ int StudyOptions(const MonteCarloArgs& a, MonteCarloOptions& o) {
   for (const std::string& s : a.sets) {
     const core::Expected<sim::Override> ov = sim::ParseOverride(s);
     if (!ov.ok()) return Fail(ov.status().message(), kExitBadInput);
-    if (ov->key == "seed") return Fail("--set seed: a study's seeds come from --seed", kExitBadInput);
+    if (ov->key == "seed")
+      return Fail("--set seed: a study's seeds come from --seed", kExitBadInput);
     o.spec.sets.push_back(*ov);
   }
   for (const std::string& s : a.sweeps) {
@@ -171,14 +172,9 @@ int RunGateCommand(const GateArgs& a) {
   const fs::path dir = a.dir;
   const core::Expected<json> study = ReadStudyJson(dir);
   if (!study.ok()) return Fail(study.status().message(), kExitBadInput);
-  const core::Expected<std::string> text = core::ReadTextFile(dir / "summary.json");
-  if (!text.ok()) return Fail(text.status().message(), kExitBadInput);
-  json summary;
-  try {
-    summary = json::parse(*text);
-  } catch (const json::exception& e) {
-    return Fail((dir / "summary.json").string() + ": not JSON", kExitBadInput);
-  }
+  const core::Expected<json> summary_read = ReadJsonFile(dir / "summary.json");
+  if (!summary_read.ok()) return Fail(summary_read.status().message(), kExitBadInput);
+  const json& summary = *summary_read;
   std::vector<GateBound> bounds = StudyGateBounds(*study);
   for (const auto& [list, is_max] : {std::pair{&a.max, true}, std::pair{&a.min, false}}) {
     for (const std::string& s : *list) {

@@ -9,7 +9,7 @@
 
 #include "core/io/csv.h"
 #include "core/io/ply.h"
-#include "eval/stats/quantile.h"
+#include "eval/stats/summary_json.h"
 #include "sim/surface/deck_surface.h"
 
 namespace trisense::eval {
@@ -20,12 +20,6 @@ using core::Status;
 using json = nlohmann::ordered_json;
 
 namespace {
-
-json Summary(const std::vector<double>& v) {
-  if (v.empty()) return nullptr;
-  const Stats s = Summarize(v);
-  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
-}
 
 // The true deck surface from truth.json's deck_surface (flat without one).
 sim::DeckSurface TrueSurface(const json& truth) {
@@ -86,7 +80,7 @@ double YawDifference(double a, double b) {
 
 Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, const json& truth,
                          const core::Sim3d& deck_from_w) {
-  json m;
+  json m = json::object();
   const sim::DeckSurface surface = TrueSurface(truth);
   // The exported map points (grey; the plates' red points stand on them).
   if (fs::exists(fused_dir / "landmarks.ply")) {
@@ -95,7 +89,8 @@ Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, c
     std::vector<double> off;
     size_t far = 0;
     for (size_t i = 0; i < ply->vertices.size(); ++i) {
-      const bool plate = !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
+      const bool plate =
+          !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
       if (plate) continue;
       const Eigen::Vector3d x = deck_from_w * ply->vertices[i];
       const double d = std::abs(x.z() - surface.Height(x.x(), x.y()));
@@ -103,14 +98,16 @@ Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, c
       far += d > kMapPointFarM;
     }
     m["map_points"] = off.size();
-    m["map_surface_error_m"] = Summary(off);
-    m["map_points_beyond_5cm"] = off.empty() ? json(nullptr) : json(static_cast<double>(far) / off.size());
+    m["map_surface_error_m"] = SummaryJson(off);
+    m["map_points_beyond_5cm"] =
+        off.empty() ? json(nullptr) : json(static_cast<double>(far) / off.size());
   }
   // The plates: each fused one (visit -1) paired with the nearest true one.
+  if (!fs::exists(fused_dir / "plates.csv")) return m;
   Expected<std::vector<PlateOutline>> truths = TruePlates(truth_dir);
   if (!truths.ok()) return truths.status();
-  if (!fs::exists(fused_dir / "plates.csv")) return m;
-  Expected<core::CsvTable> table = core::CsvTable::Read(fused_dir / "plates.csv", {"plate", "visit"});
+  Expected<core::CsvTable> table =
+      core::CsvTable::Read(fused_dir / "plates.csv", {"plate", "visit"});
   if (!table.ok()) return table.status();
   std::map<int, PlateOutline> whole;
   std::map<int, std::vector<PlateOutline>> visits;
@@ -158,9 +155,9 @@ Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, c
   }
   m["plates_true"] = truths->size();
   m["plates_fused"] = whole.size();
-  m["plate_centre_error_m"] = Summary(centre_err);
-  m["plate_yaw_error_deg"] = Summary(yaw_err);
-  m["plate_pass_offset_m"] = Summary(visit_offset);
+  m["plate_centre_error_m"] = SummaryJson(centre_err);
+  m["plate_yaw_error_deg"] = SummaryJson(yaw_err);
+  m["plate_pass_offset_m"] = SummaryJson(visit_offset);
   return m;
 }
 

@@ -12,8 +12,10 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/tum.h"
+#include "eval/json_file/json_file.h"
 #include "eval/metrics/map_metrics.h"
 #include "eval/stats/quantile.h"
+#include "eval/stats/summary_json.h"
 #include "trisense_version.h"
 
 namespace trisense::eval {
@@ -64,22 +66,6 @@ std::string NoPoseAt(const std::string& edge, double t_s, const std::vector<int>
              Seconds(t[k]) + ")";
   }
   return "";
-}
-
-Expected<json> ReadJson(const fs::path& path) {
-  Expected<std::string> text = core::ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  try {
-    return json::parse(*text);
-  } catch (const json::exception& e) {
-    return Status::Error(path.string() + ": not JSON: " + e.what());
-  }
-}
-
-json Summary(const std::vector<double>& v) {
-  if (v.empty()) return nullptr;
-  const Stats s = Summarize(v);
-  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
 
 // True and fused TSSMs paired one to one by encoder reading: the closest
@@ -256,8 +242,7 @@ Expected<json> SyncErrorMm(const json& truth, const json& fusion, const core::Cs
   std::vector<double> sync_err;
   size_t cursor = 0;
   for (size_t k = 0; k < frame_index.size(); ++k) {
-    const Eigen::Vector3d g =
-        (tcam[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
+    const Eigen::Vector3d g = (tcam[frame_index[k]].world_from_sensor * cam_from_gpr).translation;
     // Nearest true scan position, searched a metre forward from the last
     // frame's (the track comes back over itself on later passes, so a
     // global search would find the wrong pass).
@@ -277,11 +262,12 @@ Expected<json> SyncErrorMm(const json& truth, const json& fusion, const core::Cs
     if (best + 1 < true_scans.size()) {
       const Eigen::Vector2d seg = (true_scans[best + 1] - true_scans[best]).head<2>();
       if (seg.squaredNorm() > 0)
-        fraction = std::clamp((g - true_scans[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
+        fraction =
+            std::clamp((g - true_scans[best]).head<2>().dot(seg) / seg.squaredNorm(), -1.0, 1.0);
     }
     sync_err.push_back(1000.0 * std::abs(frame_scans[k] - (best + fraction)) / spm);
   }
-  return Summary(sync_err);
+  return SummaryJson(sync_err);
 }
 // Absolute positions, anchored on the first TSSM only (no fit): what a crew
 // gets when it ties the survey to one surveyed plate edge. The TSSMs' and
@@ -309,8 +295,8 @@ json AnchoredErrors(const json& final_tssms, const std::vector<core::StampedPose
         abs_tssm.push_back(1000.0 * (deck_from_w * paired.at(t.p) - t.xyz).norm());
     }
     for (size_t i = 0; i < a.size(); ++i) abs_scan.push_back((deck_from_w * a[i] - b[i]).norm());
-    out["tssm_abs_error_mm"] = Summary(abs_tssm);
-    out["gpr_abs_error_m"] = Summary(abs_scan);
+    out["tssm_abs_error_mm"] = SummaryJson(abs_tssm);
+    out["gpr_abs_error_m"] = SummaryJson(abs_scan);
     // The share of posed scans whose anchored error lies within their 95 %
     // interval (the sigma models the along-track error and the scale only).
     if (scan_sigma.size() == abs_scan.size() && !abs_scan.empty()) {
@@ -427,8 +413,7 @@ Expected<json> PositionErrors(const fs::path& truth_dir, const fs::path& fused_d
   json m;
   std::vector<Eigen::Vector3d> a, b, unposed_a, unposed_b;
   std::vector<double> scan_sigma;
-  TS_RETURN_IF_ERROR(
-      MatchScans(fused_dir, truth_dir, &a, &b, &unposed_a, &unposed_b, &scan_sigma));
+  TS_RETURN_IF_ERROR(MatchScans(fused_dir, truth_dir, &a, &b, &unposed_a, &unposed_b, &scan_sigma));
   if (a.size() < 3)
     return Status::Error((fused_dir / "gpr_scans.csv").string() +
                          ": fewer than three posed scans to align on");
@@ -439,21 +424,21 @@ Expected<json> PositionErrors(const fs::path& truth_dir, const fs::path& fused_d
   // Every scan (DESIGN.md section 5), aligned on the posed ones.
   std::vector<double> gpr_err;
   for (size_t i = 0; i < a.size(); ++i) gpr_err.push_back((to_deck * a[i] - b[i]).norm());
-  m["ate_gpr_posed_m"] = Summary(gpr_err);
+  m["ate_gpr_posed_m"] = SummaryJson(gpr_err);
   // Scans without a pose of their own (gpr_scans.csv posed 0), apart.
   std::vector<double> unposed_err;
   for (size_t i = 0; i < unposed_a.size(); ++i)
     unposed_err.push_back((to_deck * unposed_a[i] - unposed_b[i]).norm());
   m["scans_unposed"] = unposed_a.size();
-  if (!unposed_err.empty()) m["ate_gpr_unposed_m"] = Summary(unposed_err);
+  if (!unposed_err.empty()) m["ate_gpr_unposed_m"] = SummaryJson(unposed_err);
   gpr_err.insert(gpr_err.end(), unposed_err.begin(), unposed_err.end());
-  m["ate_gpr_m"] = Summary(gpr_err);
+  m["ate_gpr_m"] = SummaryJson(gpr_err);
   // TSSM localisation in the same alignment.
   std::vector<double> tssm_err;
   for (const TrueTssm& t : true_tssms) {
     if (paired.count(t.p)) tssm_err.push_back(1000.0 * (to_deck * paired.at(t.p) - t.xyz).norm());
   }
-  m["tssm_error_mm"] = Summary(tssm_err);
+  m["tssm_error_mm"] = SummaryJson(tssm_err);
   // Camera centres.
   Expected<std::vector<core::StampedPose>> fcam =
       core::ReadTum(fused_dir / "camera_trajectory.tum");
@@ -466,7 +451,7 @@ Expected<json> PositionErrors(const fs::path& truth_dir, const fs::path& fused_d
     const core::Sim3d cam_to_deck = core::AlignUmeyama(ca, cb, false);
     std::vector<double> cam_err;
     for (size_t i = 0; i < ca.size(); ++i) cam_err.push_back((cam_to_deck * ca[i] - cb[i]).norm());
-    m["ate_camera_m"] = Summary(cam_err);
+    m["ate_camera_m"] = SummaryJson(cam_err);
   }
   m.update(AnchoredErrors(final_tssms, *fcam, *tcam, true_tssms, paired, a, b, scan_sigma));
   Expected<json> sync_error = SyncErrorMm(truth, fusion, *tscans, *tcam);
@@ -527,7 +512,7 @@ Expected<double> LongestLostS(const fs::path& fused_dir) {
 }  // namespace
 
 Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
-  Expected<json> truth = ReadJson(truth_dir / "truth.json");
+  Expected<json> truth = ReadJsonFile(truth_dir / "truth.json");
   if (!truth.ok()) return truth.status();
   Expected<std::vector<TrueTssm>> read_tssms = ReadTrueTssms(truth_dir);
   if (!read_tssms.ok()) return read_tssms.status();
@@ -535,7 +520,7 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   json m = WheelFigures(*truth);
   const bool has_span = (*truth)["span"].is_object();
   const double d_gt = has_span ? (*truth)["d_gt_m"].get<double>() : NAN;
-  Expected<json> fusion = ReadJson(fused_dir / "fusion.json");
+  Expected<json> fusion = ReadJsonFile(fused_dir / "fusion.json");
   if (!fusion.ok()) return fusion.status();
   Expected<json> provenance = Provenance(*truth, *fusion, truth_dir, fused_dir);
   if (!provenance.ok()) return provenance.status();

@@ -14,7 +14,7 @@ add_custom_command(
   DEPENDS ${uplot_dist}/uPlot.iife.min.js ${uplot_dist}/uPlot.min.css
           ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake)
 trisense_library(NAME eval_report
-  SOURCES report.cc study_figures.cc chart.cc ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc
+  SOURCES report.cc study_figures.cc chart.cc plan_section.cc ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc
   PUBLIC_DEPS trisense_core_io
-  PRIVATE_DEPS trisense_eval_study trisense_eval_metrics trisense_eval_stats trisense_core_gpr trisense_core_geometry
+  PRIVATE_DEPS trisense_eval_json_file trisense_eval_plan_scores trisense_eval_study trisense_eval_metrics trisense_eval_stats trisense_core_gpr trisense_core_geometry
                nlohmann_json::nlohmann_json opencv_core opencv_imgproc)

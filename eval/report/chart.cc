@@ -60,7 +60,7 @@ struct Range {
 }  // namespace
 
 Rgb PaletteColor(int index) {
-  static const Rgb kColors[] = {{31, 119, 180}, {214, 39, 40},  {44, 160, 44},
+  static const Rgb kColors[] = {{31, 119, 180}, {214, 39, 40},   {44, 160, 44},
                                 {255, 127, 14}, {148, 103, 189}, {140, 86, 75}};
   return kColors[index % 6];
 }
@@ -159,8 +159,8 @@ core::ImageRgb8 Chart::Render(int width, int height) const {
     for (int i = 0; i < n; ++i) {
       const int y0 = plot.y + static_cast<int>(i * slot + 0.15 * slot);
       const int y1 = plot.y + static_cast<int>((i + 1) * slot - 0.15 * slot);
-      cv::rectangle(m, cv::Point(px(0.0), y0), cv::Point(px(bar_values_[i]), y1),
-                    Bgr(bar_color_), cv::FILLED);
+      cv::rectangle(m, cv::Point(px(0.0), y0), cv::Point(px(bar_values_[i]), y1), Bgr(bar_color_),
+                    cv::FILLED);
       Text(m, bar_labels_[i], {plot.x - 10 - TextWidth(bar_labels_[i], 0.42), (y0 + y1) / 2 + 5},
            0.42);
     }
@@ -172,8 +172,10 @@ core::ImageRgb8 Chart::Render(int width, int height) const {
     const cv::Point origin(plot.x, plot.y);
     if (s.kind == Series::Kind::kBand) {
       std::vector<cv::Point> poly;
-      for (size_t i = 0; i < s.x.size(); ++i) poly.push_back(cv::Point(px(s.x[i]), py(s.y2[i])) - origin);
-      for (size_t i = s.x.size(); i-- > 0;) poly.push_back(cv::Point(px(s.x[i]), py(s.y[i])) - origin);
+      for (size_t i = 0; i < s.x.size(); ++i)
+        poly.push_back(cv::Point(px(s.x[i]), py(s.y2[i])) - origin);
+      for (size_t i = s.x.size(); i-- > 0;)
+        poly.push_back(cv::Point(px(s.x[i]), py(s.y[i])) - origin);
       if (poly.size() >= 3) {
         cv::Mat layer = clip.clone();
         cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, Bgr(s.color), cv::LINE_AA);

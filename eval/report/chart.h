@@ -21,8 +21,8 @@ class Chart {
  public:
   Chart(std::string title, std::string x_label, std::string y_label);
 
-  void AddLine(const std::string& label, const std::vector<double>& x,
-               const std::vector<double>& y, Rgb color);
+  void AddLine(const std::string& label, const std::vector<double>& x, const std::vector<double>& y,
+               Rgb color);
   void AddPoints(const std::string& label, const std::vector<double>& x,
                  const std::vector<double>& y, Rgb color);
   // A shaded area between lo and hi over x.

@@ -9,7 +9,9 @@
 
 #include "core/io/file_util.h"
 #include "core/io/image.h"
+#include "eval/json_file/json_file.h"
 #include "eval/report/chart.h"
+#include "eval/report/plan_section.h"
 #include "eval/report/study_figures.h"
 #include "eval/stats/quantile.h"
 #include "eval/study/montecarlo.h"
@@ -165,14 +167,9 @@ std::string TableOne(const json& m) {
 }
 
 Expected<fs::path> RunReport(const fs::path& run) {
-  Expected<std::string> text = core::ReadTextFile(run / "metrics.json");
-  if (!text.ok()) return text.status();
-  json m;
-  try {
-    m = json::parse(*text);
-  } catch (const json::exception&) {
-    return Status::Error((run / "metrics.json").string() + ": not JSON");
-  }
+  Expected<json> read = ReadJsonFile(run / "metrics.json");
+  if (!read.ok()) return read.status();
+  const json& m = *read;
   const fs::path dir = run / "report";
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -208,6 +205,12 @@ Expected<fs::path> RunReport(const fs::path& run) {
   }
   page.Heading("Trajectory and radargram");
   TS_RETURN_IF_ERROR(RunFigures(page, run, ""));
+  const Expected<std::string> plans = PlanSection(run, dir);
+  if (!plans.ok()) return plans.status();
+  if (!plans->empty()) {
+    page.Heading("Deck plans");
+    page.Html(*plans);
+  }
   TS_RETURN_IF_ERROR(page.Write("trisense run report"));
   return dir / "index.html";
 }

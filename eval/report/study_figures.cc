@@ -58,8 +58,10 @@ Expected<core::ImageRgb8> TrajectoryFigure(const fs::path& run,
   for (const Eigen::Vector3d& p : *truth) tx.push_back(p.x()), ty.push_back(p.y());
   chart.AddLine("truth (GPR origin)", tx, ty, {60, 60, 60});
   // The VO camera, Sim(3)-aligned to the true camera by timestamp.
-  const Expected<std::vector<core::StampedPose>> vo = core::ReadTum(run / "fused" / "vo_trajectory.tum");
-  const Expected<std::vector<core::StampedPose>> cam = core::ReadTum(run / "truth" / "camera_poses.tum");
+  const Expected<std::vector<core::StampedPose>> vo =
+      core::ReadTum(run / "fused" / "vo_trajectory.tum");
+  const Expected<std::vector<core::StampedPose>> cam =
+      core::ReadTum(run / "truth" / "camera_poses.tum");
   if (vo.ok() && cam.ok()) {
     std::vector<Eigen::Vector3d> a, b;
     MatchCentres(*vo, *cam, &a, &b);
@@ -75,7 +77,8 @@ Expected<core::ImageRgb8> TrajectoryFigure(const fs::path& run,
   }
   // The fused scans, SE(3)-aligned onto the true ones (as metrics.json's ATE).
   const Expected<std::vector<Eigen::Vector3d>> fused = ReadXyz(run / "fused" / "gpr_scans.csv");
-  const Expected<core::CsvTable> truth_l = core::CsvTable::Read(run / "truth" / "gpr_scans.csv", {"l_m"});
+  const Expected<core::CsvTable> truth_l =
+      core::CsvTable::Read(run / "truth" / "gpr_scans.csv", {"l_m"});
   if (fused.ok() && fused->size() >= 3 && truth_l.ok()) {
     const size_t n = std::min(fused->size(), truth->size());
     const std::vector<Eigen::Vector3d> a(fused->begin(), fused->begin() + n);
@@ -106,10 +109,11 @@ Expected<core::ImageRgb8> RadargramFigure(const fs::path& run) {
   style.max_width_px = 1400;
   const Expected<core::CsvTable> tssm = core::CsvTable::Read(run / "fused" / "tssm.csv", {"scan"});
   if (tssm.ok()) {
-    for (size_t r = 0; r < tssm->rows(); ++r) style.marker_scans.push_back(*tssm->Double(r, "scan"));
+    for (size_t r = 0; r < tssm->rows(); ++r)
+      style.marker_scans.push_back(*tssm->Double(r, "scan"));
   }
-  style.title = "radargram, " + std::to_string(style.marker_scans.size()) +
-                " fused TSSMs marked in red";
+  style.title =
+      "radargram, " + std::to_string(style.marker_scans.size()) + " fused TSSMs marked in red";
   return core::RenderRadargram(*b, style);
 }
 
@@ -142,9 +146,10 @@ core::ImageRgb8 ErrorDistributionFigure(const std::vector<TrialRecord>& records)
   const auto [tx, ty] = histogram(tri);
   const auto [wx, wy] = histogram(wheel);
   char note[160];
-  std::snprintf(note, sizeof(note),
-                "%zu trials; median e_tri %.3f %%, e_wheel %.3f %%; %d failed (e_tri +inf, not drawn)",
-                records.size(), Quantile(tri, 0.5), Quantile(wheel, 0.5), failed);
+  std::snprintf(
+      note, sizeof(note),
+      "%zu trials; median e_tri %.3f %%, e_wheel %.3f %%; %d failed (e_tri +inf, not drawn)",
+      records.size(), Quantile(tri, 0.5), Quantile(wheel, 0.5), failed);
   chart.SetNote(note);
   chart.AddLine("e_wheel_pct (wheel alone, eq. 12)", wx, wy, PaletteColor(1));
   chart.AddLine("e_tri_pct (fused, eq. 11)", tx, ty, PaletteColor(0));
@@ -175,8 +180,8 @@ core::ImageRgb8 KeyFigure(const std::vector<TrialRecord>& records, const std::st
   std::vector<std::vector<std::pair<double, const TrialRecord*>>> groups;
   std::map<double, int> distinct;
   for (const auto& e : by_value) distinct[e.first]++;
-  const size_t n_groups = distinct.size() <= 12 ? distinct.size()
-                                                : std::min<size_t>(8, by_value.size());
+  const size_t n_groups =
+      distinct.size() <= 12 ? distinct.size() : std::min<size_t>(8, by_value.size());
   if (distinct.size() <= 12) {
     for (const auto& [value, count] : distinct) {
       groups.emplace_back();
@@ -252,8 +257,8 @@ core::ImageRgb8 OutcomeFigure(const std::vector<TrialRecord>& records) {
   std::vector<double> values = {static_cast<double>(ok)};
   for (const auto& [reason, count] : counts) labels.push_back(reason), values.push_back(count);
   Chart chart("Trial outcomes", "trials", "");
-  chart.SetNote(counts.empty() ? "no trial failed" : std::to_string(records.size() - ok) +
-                                                         " failed trials by reason");
+  chart.SetNote(counts.empty() ? "no trial failed"
+                               : std::to_string(records.size() - ok) + " failed trials by reason");
   chart.SetBars(labels, values, PaletteColor(counts.empty() ? 2 : 1));
   return chart.Render(1000, 120 + 40 * static_cast<int>(labels.size()));
 }

@@ -1,3 +1,4 @@
 trisense_library(NAME eval_stats
-  SOURCES quantile.cc
+  SOURCES quantile.cc summary_json.cc
+  PUBLIC_DEPS nlohmann_json::nlohmann_json
   PRIVATE_DEPS trisense_core_io)

@@ -9,8 +9,8 @@
 
 #include "core/fusion/fusion_run.h"
 #include "core/io/csv.h"
-#include "core/scale/local_scale.h"
 #include "core/io/file_util.h"
+#include "core/scale/local_scale.h"
 #include "eval/stats/quantile.h"
 #include "eval/study/trial_log.h"
 
@@ -35,10 +35,10 @@ double Number(const json& j) { return j.is_number() ? j.get<double>() : kInf; }
 bool RecordGlobalScaleVariant(const char* stage, core::FusionRun& r) {
   if (std::string_view(stage) != "correspondence") return true;
   core::State global = r.s;
-  core::ApplyScales(core::EstimateGlobalScale(global.tssms,
-                                              core::GprTrack(global.track, global.rig.cam_from_gpr,
+  core::ApplyScales(
+      core::EstimateGlobalScale(global.tssms, core::GprTrack(global.track, global.rig.cam_from_gpr,
                                                              global.metres_per_unit)),
-                    global.track, global.points, global.anchor);
+      global.track, global.points, global.anchor);
   global.metres_per_unit = 1.0;
   core::Refresh(global);
   r.stages["global_scale"] = {{"tssms", core::TssmJson(global.tssms)}};
@@ -80,9 +80,7 @@ core::Expected<AblationOutcome> RunAblation(MonteCarloOptions o) {
     for (int v = 0; v < kVariantCount; ++v) values[v].push_back(row[v]);
     ok += plain[s]->status == "ok" && plate[s]->status == "ok";
     better += row[4] < row[0];
-    csv.Add(static_cast<long long>(plain[s]->seed))
-        .Add(plain[s]->status)
-        .Add(plate[s]->status);
+    csv.Add(static_cast<long long>(plain[s]->seed)).Add(plain[s]->status).Add(plate[s]->status);
     for (double x : row) csv.Add(x);
     csv.Add(Number(plate[s]->metrics.value("encoder_scale", json())));
     csv.EndRow();

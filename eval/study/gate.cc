@@ -28,11 +28,20 @@ std::string XmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -79,7 +88,8 @@ std::vector<GateBound> StudyGateBounds(const json& study) {
   for (const json& g : study.value("gates", json::array())) {
     const std::string metric = g["metric"].get<std::string>();
     if (g.contains("max")) out.push_back({metric, true, g["max"].get<double>(), "scenario gates:"});
-    if (g.contains("min")) out.push_back({metric, false, g["min"].get<double>(), "scenario gates:"});
+    if (g.contains("min"))
+      out.push_back({metric, false, g["min"].get<double>(), "scenario gates:"});
   }
   return out;
 }
@@ -116,9 +126,9 @@ std::string GateJunitXml(const std::vector<GateCase>& cases) {
            XmlEscape(Condition(c.bound)) + "\">";
     if (!c.passed) {
       xml += "\n      <failure message=\"" +
-             XmlEscape("measured " + Number(c.measured) + ", bound " + Condition(c.bound)) +
-             "\">" + XmlEscape(c.bound.name + " = " + Number(c.measured) + " in cell " + c.cell +
-                               " (" + c.bound.origin + ")") +
+             XmlEscape("measured " + Number(c.measured) + ", bound " + Condition(c.bound)) + "\">" +
+             XmlEscape(c.bound.name + " = " + Number(c.measured) + " in cell " + c.cell + " (" +
+                       c.bound.origin + ")") +
              "</failure>\n    ";
     }
     xml += "</testcase>\n";
@@ -130,10 +140,10 @@ std::string GateJunitXml(const std::vector<GateCase>& cases) {
 std::string GateMarkdown(const std::vector<GateCase>& cases) {
   int failures = 0;
   for (const GateCase& c : cases) failures += !c.passed;
-  std::string md = failures ? "## Accuracy gate: FAILED (" + std::to_string(failures) + " of " +
-                                  std::to_string(cases.size()) + " bounds)\n\n"
-                            : "## Accuracy gate: passed (" + std::to_string(cases.size()) +
-                                  " bounds)\n\n";
+  std::string md =
+      failures ? "## Accuracy gate: FAILED (" + std::to_string(failures) + " of " +
+                     std::to_string(cases.size()) + " bounds)\n\n"
+               : "## Accuracy gate: passed (" + std::to_string(cases.size()) + " bounds)\n\n";
   md += "| bound | cell | measured | verdict |\n|---|---|---|---|\n";
   for (const GateCase& c : cases)
     md += "| `" + Condition(c.bound) + "` | " + c.cell + " | " + Number(c.measured) + " | " +

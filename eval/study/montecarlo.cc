@@ -182,8 +182,7 @@ bool SweepsFusionKeysOnly(const StudySpec& spec) {
 }
 
 double NowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -244,9 +243,8 @@ class StudyRun {
     outcome_.resumed = static_cast<int>(done_.size());
     if (share_) {
       // A replicate's trials together, so its survey's images go early.
-      std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
-        return a % o_.spec.trials < b % o_.spec.trials;
-      });
+      std::stable_sort(todo.begin(), todo.end(),
+                       [&](int a, int b) { return a % o_.spec.trials < b % o_.spec.trials; });
       for (const int t : todo) ++trials_left_[t % o_.spec.trials];
       for (const auto& [replicate, left] : trials_left_) {
         if (fs::exists(SurveyDone(replicate))) survey_[replicate] = Survey::kReady;
@@ -389,8 +387,8 @@ class StudyRun {
     const Expected<fs::path> yaml = WriteScenario(plan, dir, &bad);
     if (bad) return Finish(BadScenario(plan, yaml.status().message()));
     if (!yaml.ok()) return yaml.status();
-    std::vector<std::string> argv = {o_.trial_executable, "run", yaml->string(), "--out",
-                                     dir.string(), "--threads", "1"};
+    std::vector<std::string> argv = {
+        o_.trial_executable, "run", yaml->string(), "--out", dir.string(), "--threads", "1"};
     argv.insert(argv.end(), o_.trial_args.begin(), o_.trial_args.end());
     if (share_) {
       argv.push_back("--simulated");
@@ -413,11 +411,10 @@ class StudyRun {
     }
     survey_[replicate] = Survey::kFailed;
     const std::string last = LastLine(SurveyDir(replicate) / "simulate.log");
-    survey_failure_[replicate] =
-        "simulation failed: " +
-        (f.signal != 0 ? "signal " + std::to_string(f.signal)
-                       : "exit code " + std::to_string(f.exit_code)) +
-        (last.empty() ? "" : ": " + last);
+    survey_failure_[replicate] = "simulation failed: " +
+                                 (f.signal != 0 ? "signal " + std::to_string(f.signal)
+                                                : "exit code " + std::to_string(f.exit_code)) +
+                                 (last.empty() ? "" : ": " + last);
     return Status::Ok();
   }
 

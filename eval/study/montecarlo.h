@@ -18,9 +18,9 @@
 namespace trisense::eval {
 
 struct StudyProgress {
-  int done = 0;    // trials with a line in trials.jsonl (this shard)
-  int total = 0;   // trials of this shard
-  int failed = 0;  // of those done
+  int done = 0;     // trials with a line in trials.jsonl (this shard)
+  int total = 0;    // trials of this shard
+  int failed = 0;   // of those done
   int resumed = 0;  // done before this run started
   double elapsed_s = 0.0;
 };
@@ -30,10 +30,10 @@ struct MonteCarloOptions {
   std::filesystem::path out;
   int threads = 0;  // trials at once; 0: one per core
   Shard shard;
-  bool keep_images = false;      // keep each trial's images, frame overlays and curtain PLY
-  std::string trial_executable;  // the trisense binary; each trial is its `run`
+  bool keep_images = false;             // keep each trial's images, frame overlays and curtain PLY
+  std::string trial_executable;         // the trisense binary; each trial is its `run`
   std::vector<std::string> trial_args;  // after each trial's `run SCENARIO --out DIR`
-  std::string command_line;      // recorded in study.json
+  std::string command_line;             // recorded in study.json
   std::function<void(const StudyProgress&)> progress;
   std::function<void(const std::string&)> warn;
 };

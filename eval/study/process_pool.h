@@ -18,9 +18,9 @@
 namespace trisense::eval {
 
 struct FinishedProcess {
-  int id = 0;              // the caller's id given to Start
-  int exit_code = -1;      // when it exited
-  int signal = 0;          // when a signal ended it
+  int id = 0;          // the caller's id given to Start
+  int exit_code = -1;  // when it exited
+  int signal = 0;      // when a signal ended it
   double wall_s = 0.0;
   double max_rss_mb = 0.0;  // peak resident set
 };
@@ -34,8 +34,8 @@ class ProcessPool {
   bool Empty() const { return running_.empty(); }
   // Starts argv[0] with `argv`, stdout and stderr to `log`, and the extra
   // environment `env` ("NAME=value").
-  core::Status Start(int id, const std::vector<std::string>& argv,
-                     const std::filesystem::path& log, const std::vector<std::string>& env);
+  core::Status Start(int id, const std::vector<std::string>& argv, const std::filesystem::path& log,
+                     const std::vector<std::string>& env);
   // Waits for any child to end.
   FinishedProcess WaitOne();
 

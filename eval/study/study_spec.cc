@@ -153,8 +153,7 @@ Expected<Shard> ParseShard(const std::string& argument) {
   double i = 0, n = 0;
   if (!ParseNumber(argument.substr(0, slash), &i) || !ParseNumber(argument.substr(slash + 1), &n))
     return bad();
-  if (i != std::floor(i) || n != std::floor(n) || n < 1 || i < 0 || i >= n || n > 1e6)
-    return bad();
+  if (i != std::floor(i) || n != std::floor(n) || n < 1 || i < 0 || i >= n || n > 1e6) return bad();
   return Shard{static_cast<int>(i), static_cast<int>(n)};
 }
 
@@ -174,8 +173,8 @@ Expected<Shard> ShardFromSlurmEnvironment(bool* found) {
                            std::to_string(static_cast<long long>(n));
   Expected<Shard> shard = ParseShard(text);
   if (!shard.ok())
-    return Status::Error("Slurm array task " + std::string(id) + " of " + count +
-                         " (min " + (min ? min : "0") + ") is not a shard I/N: " + text +
+    return Status::Error("Slurm array task " + std::string(id) + " of " + count + " (min " +
+                         (min ? min : "0") + ") is not a shard I/N: " + text +
                          " (use a contiguous --array)");
   return shard;
 }

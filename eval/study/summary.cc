@@ -15,13 +15,16 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The figures summary.md shows per cell, when a trial has them.
-const char* const kHeadline[] = {"e_tri_pct",         "e_wheel_pct",          "e_max_pct",
-                                 "e_tri_m",           "e_wheel_m",            "e_tri_all_m",
-                                 "ate_gpr_m.rmse",    "ate_camera_m.rmse",    "tssm_error_mm.median",
-                                 "sync_error_mm.median", "tssm_abs_error_mm.median",
-                                 "gpr_abs_error_m.median", "d_est_z",       "d_est_in_95",
-                                 "gpr_in_95",         "tssm_missed",          "wall_s",
-                                 "rss_mb"};
+const char* const kHeadline[] = {
+    "e_tri_pct", "e_wheel_pct", "e_max_pct", "e_tri_m", "e_wheel_m", "e_tri_all_m",
+    "ate_gpr_m.rmse", "ate_camera_m.rmse", "tssm_error_mm.median", "sync_error_mm.median",
+    "tssm_abs_error_mm.median", "gpr_abs_error_m.median", "d_est_z", "d_est_in_95", "gpr_in_95",
+    "tssm_missed",
+    // the whole map, and the deck plans
+    "gpr_abs_error_m.p95", "plate_centre_error_m.median", "map_surface_error_m.median",
+    "map_points_beyond_5cm", "map_mosaic_shift_m.p95", "map_mosaic_tiles_matched",
+    "map_pick_along_error_m.median", "map_pick_depth_error_m.median", "map_bars_found",
+    "map_spurious_picks", "map_gpr_width_share", "wall_s", "rss_mb"};
 
 std::string Fmt(const json& v) {
   const double x = ReadSummaryNumber(v);

@@ -21,8 +21,7 @@ std::map<std::string, double> FlatMetrics(const TrialRecord& record);
 
 // `cell_labels[c]` names cell c; `total_trials` is what the study plans.
 nlohmann::ordered_json BuildSummary(const std::vector<TrialRecord>& records,
-                                    const std::vector<std::string>& cell_labels,
-                                    int total_trials);
+                                    const std::vector<std::string>& cell_labels, int total_trials);
 std::string SummaryMarkdown(const nlohmann::ordered_json& summary);
 
 // A summary number: a JSON number, or the string "inf" (JSON has no infinity).

@@ -16,9 +16,9 @@ using core::Status;
 using json = nlohmann::ordered_json;
 
 json TrialRecord::ToJson() const {
-  return {{"trial", trial},   {"seed", seed},     {"cell", cell},     {"overrides", overrides},
-          {"status", status}, {"reason", reason}, {"metrics", metrics}, {"wall_s", wall_s},
-          {"rss_mb", rss_mb}};
+  return {{"trial", trial},         {"seed", seed},     {"cell", cell},
+          {"overrides", overrides}, {"status", status}, {"reason", reason},
+          {"metrics", metrics},     {"wall_s", wall_s}, {"rss_mb", rss_mb}};
 }
 
 Expected<TrialRecord> TrialRecord::FromJson(const json& j) {

@@ -20,7 +20,7 @@ struct TrialRecord {
   std::uint64_t seed = 0;
   int cell = 0;
   nlohmann::ordered_json overrides = nlohmann::ordered_json::object();  // key -> value applied
-  std::string status;  // "ok" or "failed"
+  std::string status;                                                   // "ok" or "failed"
   std::string reason;  // why it failed; empty when ok
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();  // metrics.json, if any
   double wall_s = 0.0;

@@ -86,8 +86,8 @@ TextureStats MedianTexture(const std::vector<TextureStats>& per_image) {
   return out;
 }
 
-core::Expected<TextureStats> SurveyTexture(const sim::Scenario& survey, int frames,
-                                           int threads, int* measured) {
+core::Expected<TextureStats> SurveyTexture(const sim::Scenario& survey, int frames, int threads,
+                                           int* measured) {
   // The deck's own texture: the cart's shadow is the lighting's, and
   // photographs of a pavement have none.
   sim::Scenario scenario = survey;
@@ -95,7 +95,8 @@ core::Expected<TextureStats> SurveyTexture(const sim::Scenario& survey, int fram
   const sim::World world(scenario);
   const sim::CartMotion motion(scenario);
   const sim::CameraRenderer renderer(world, sim::ScenarioCamera(scenario),
-                                     scenario.camera.supersampling, scenario.camera.vignetting, scenario.camera.defocus_px);
+                                     scenario.camera.supersampling, scenario.camera.vignetting,
+                                     scenario.camera.defocus_px);
   // The survey's frame moments with no plate in view (the plate test at the
   // frame's middle pose, from one sample a pixel: coarse, and enough).
   std::vector<size_t> free;

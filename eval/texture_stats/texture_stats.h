@@ -37,8 +37,8 @@ TextureStats MedianTexture(const std::vector<TextureStats>& per_image);
 // exposure, gain, vignetting and noise; without the cart's shadow, which is
 // the lighting's and which photographs of a pavement do not have), and their median
 // statistics. An error if the survey has no plate-free frame.
-core::Expected<TextureStats> SurveyTexture(const sim::Scenario& scenario, int frames,
-                                           int threads, int* measured = nullptr);
+core::Expected<TextureStats> SurveyTexture(const sim::Scenario& scenario, int frames, int threads,
+                                           int* measured = nullptr);
 
 // A Markdown table row: | label | rms | dog... | fast | kurtosis |.
 std::string TextureRow(const std::string& label, const TextureStats& s);

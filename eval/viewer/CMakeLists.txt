@@ -27,5 +27,5 @@ add_custom_command(
 trisense_library(NAME eval_viewer
   SOURCES viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cc
   PUBLIC_DEPS trisense_core_io
-  PRIVATE_DEPS trisense_eval_metrics trisense_core_gpr trisense_core_geometry trisense_core_image_edges
+  PRIVATE_DEPS trisense_eval_json_file trisense_eval_metrics trisense_core_gpr trisense_core_geometry trisense_core_image_edges
                trisense_sim_raster nlohmann_json::nlohmann_json yaml-cpp)

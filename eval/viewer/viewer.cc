@@ -20,6 +20,7 @@
 #include "core/io/image.h"
 #include "core/io/ply.h"
 #include "core/io/tum.h"
+#include "eval/json_file/json_file.h"
 #include "eval/metrics/metrics.h"
 #include "sim/raster/scene_snapshot.h"
 
@@ -55,14 +56,6 @@ json Flat(const std::vector<Eigen::Vector3d>& points, double per_m = 1e4) {
     for (int i = 0; i < 3; ++i) out.push_back(std::round(p[i] * per_m) / per_m);
   }
   return out;
-}
-
-Expected<json> ReadJson(const fs::path& path) {
-  Expected<std::string> text = core::ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  json j = json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return Status::Error(path.string() + ": not valid JSON");
-  return j;
 }
 
 // The frame the world view is drawn in: the deck frame when the run has a
@@ -374,9 +367,63 @@ sim::SnapshotScene WorldSnapshot(const FusedWorld& w, const std::vector<Eigen::V
   return scene;
 }
 
+// The deck plans (RUN_DIR/map/, `trisense map`), when the run has them: the
+// plans referenced where they lie, the lanes, picks, plates and the frames'
+// centres in the plan frame P.
+Expected<json> PlansSection(const fs::path& run) {
+  const fs::path map_dir = run / "map";
+  if (!fs::exists(map_dir / "map.json")) return json(nullptr);
+  Expected<json> map = ReadJsonFile(map_dir / "map.json");
+  if (!map.ok()) return map.status();
+  json out;
+  out["extent_m"] = (*map)["extent_m"];
+  out["surface"] = (*map)["surface"].is_null()
+                       ? json(nullptr)
+                       : json("../map/" + (*map)["surface"]["png"].get<std::string>());
+  out["gpr"] = "../map/" + (*map)["gpr_slice"]["png"].get<std::string>();
+  out["top_mat_depth_m"] = (*map)["gpr_slice"]["top_mat_depth_m"];
+  json lanes = json::array();
+  for (const json& l : (*map)["lanes"]) {
+    json flat = json::array();
+    for (const json& p : l["xy_m"]) {
+      flat.push_back(p[0]);
+      flat.push_back(p[1]);
+    }
+    lanes.push_back(flat);
+  }
+  out["lanes"] = lanes;
+  out["frames"] = (*map)["frames"];
+  Expected<core::CsvTable> picks =
+      core::CsvTable::Read(map_dir / "rebar_picks.csv", {"x_m", "y_m"});
+  if (!picks.ok()) return picks.status();
+  json flat = json::array();
+  for (size_t r = 0; r < picks->rows(); ++r) {
+    flat.push_back(*picks->Double(r, "x_m"));
+    flat.push_back(*picks->Double(r, "y_m"));
+  }
+  out["picks"] = flat;
+  Expected<core::CsvTable> plates = core::CsvTable::Read(
+      map_dir / "plates.csv",
+      {"visit", "c0_x_m", "c0_y_m", "c1_x_m", "c1_y_m", "c2_x_m", "c2_y_m", "c3_x_m", "c3_y_m"});
+  if (!plates.ok()) return plates.status();
+  json outlines = json::array();
+  for (size_t r = 0; r < plates->rows(); ++r) {
+    if (*plates->Integer(r, "visit") != -1) continue;
+    json poly = json::array();
+    for (int c = 0; c < 4; ++c) {
+      poly.push_back(*plates->Double(r, "c" + std::to_string(c) + "_x_m"));
+      poly.push_back(*plates->Double(r, "c" + std::to_string(c) + "_y_m"));
+    }
+    outlines.push_back(poly);
+  }
+  out["plates"] = outlines;
+  return out;
+}
+
 // data.js and the page's own files.
 Status WritePage(const fs::path& out, const json& data) {
-  TS_RETURN_IF_ERROR(core::WriteTextFile(out / "data.js", "window.TRISENSE = " + data.dump() + ";\n"));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(out / "data.js", "window.TRISENSE = " + data.dump() + ";\n"));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out / "index.html", std::string(ViewerHtml())));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out / "viewer.js", std::string(ViewerJs())));
   TS_RETURN_IF_ERROR(core::WriteTextFile(out / "viewer.css", std::string(ViewerCss())));
@@ -400,7 +447,7 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   if (!frames.ok()) return frames.status();
   Expected<core::DztFile> dzt = core::ReadDzt(dataset / "gpr" / "line.dzt");
   if (!dzt.ok()) return dzt.status();
-  Expected<json> fusion = ReadJson(fused / "fusion.json");
+  Expected<json> fusion = ReadJsonFile(fused / "fusion.json");
   if (!fusion.ok()) return fusion.status();
 
   Expected<core::StagedDir> out = core::StagedDir::Create(run / "viewer");
@@ -471,11 +518,15 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   // Metrics and the fusion's per-stage figures.
   data["metrics"] = nullptr;
   if (fs::exists(run / "metrics.json")) {
-    Expected<json> m = ReadJson(run / "metrics.json");
+    Expected<json> m = ReadJsonFile(run / "metrics.json");
     if (!m.ok()) return m.status();
     data["metrics"] = *m;
   }
   data["stages"] = StagesSection(*fusion);
+  Expected<json> plans = PlansSection(run);
+  if (!plans.ok()) return plans.status();
+  data["plans"] = *plans;
+  summary.plans = !plans->is_null();
   data["fused_ok"] = fusion->value("status", "") == "ok";
   int chunks = 0;
   TS_RETURN_IF_ERROR(WriteOverlayChunks(fused, out->path(), summary.frames, &chunks));

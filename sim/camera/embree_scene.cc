@@ -70,8 +70,8 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const World& world)
     std::vector<Eigen::Vector3f> v;
     for (const auto& c : top) v.push_back(c.cast<float>());
     const double hu = 0.5 * p.length_m, hv = 0.5 * p.width_m;
-    for (const Eigen::Vector3d& c : {p.ToDeck(-hu, -hv, 0), p.ToDeck(hu, -hv, 0),
-                                     p.ToDeck(hu, hv, 0), p.ToDeck(-hu, hv, 0)})
+    for (const Eigen::Vector3d& c :
+         {p.ToDeck(-hu, -hv, 0), p.ToDeck(hu, -hv, 0), p.ToDeck(hu, hv, 0), p.ToDeck(-hu, hv, 0)})
       v.push_back(c.cast<float>());
     // Primitives 0-1: top face; 2-9: the four sides (the bottom is never seen).
     std::vector<Eigen::Vector3i> tris = {{0, 1, 2}, {0, 2, 3}};

@@ -646,8 +646,7 @@ size_t CameraRenderer::RowStride() const {
 // to per_row(v, hits, poses); each sample from its exposure pose.
 template <typename PerRow>
 void CameraRenderer::ForEachRow(const std::vector<core::Rigid3d>& fixed,
-                                const RowExposure& exposure, int threads,
-                                PerRow&& per_row) const {
+                                const RowExposure& exposure, int threads, PerRow&& per_row) const {
   const size_t samples = static_cast<size_t>(n_) * n_;
   const std::optional<ExposureRays> fixed_rays =
       exposure ? std::nullopt : std::optional<ExposureRays>(std::in_place, fixed, samples);
@@ -708,23 +707,25 @@ core::ImageRgb8 CameraRenderer::RenderRows(const std::vector<core::Rigid3d>& fix
   // One light for a fixed exposure; each row its own under a rolling shutter.
   const std::optional<FrameLight> fixed_sun =
       exposure ? std::nullopt
-               : std::optional<FrameLight>(std::in_place, lighting, world_.surface(), glare, fixed, row_samples,
-                                           samples);
+               : std::optional<FrameLight>(std::in_place, lighting, world_.surface(), glare, fixed,
+                                           row_samples, samples);
   std::vector<float> defocused;
   std::vector<std::int32_t> noise_of_frame;
   if (defocus_px_ > 0.0) {
     defocused.resize(3 * static_cast<size_t>(camera_.width) * camera_.height);
     noise_of_frame.resize(defocused.size());
   }
-  const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples), falloff_,
-                      Mix64(noise_key), static_cast<float>(noise_sigma),
+  const Sensor sensor{static_cast<float>(gain) / static_cast<float>(samples),
+                      falloff_,
+                      Mix64(noise_key),
+                      static_cast<float>(noise_sigma),
                       defocus_px_ > 0.0 ? &defocused : nullptr,
                       defocus_px_ > 0.0 ? &noise_of_frame : nullptr};
   ForEachRow(fixed, exposure, threads,
              [&](int v, const RowHits& hits, const std::vector<core::Rigid3d>& poses) {
                const std::optional<FrameLight> row_sun =
-                   exposure ? std::optional<FrameLight>(std::in_place, lighting, world_.surface(), glare, poses,
-                                                        row_samples, samples)
+                   exposure ? std::optional<FrameLight>(std::in_place, lighting, world_.surface(),
+                                                        glare, poses, row_samples, samples)
                             : std::nullopt;
                const FrameLight& sun = exposure ? *row_sun : *fixed_sun;
                thread_local RowBuffers row;
@@ -733,8 +734,7 @@ core::ImageRgb8 CameraRenderer::RenderRows(const std::vector<core::Rigid3d>& fix
                row.noise_index.resize(row.rgb.size());
                ClassifyRow(scene_, hits, row);
                world_.texture().GreyLevels(row.x.data(), row.y.data(),
-                                           static_cast<int>(hits.size()), samples,
-                                           row.grey.data());
+                                           static_cast<int>(hits.size()), samples, row.grey.data());
                PlateTopRow(world_, row);
                const bool lit = sun.lit();
                if (lit) LightRow(sun, hits, v, samples, row);

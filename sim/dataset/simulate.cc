@@ -285,7 +285,8 @@ bool Blinded(const Scenario& s, double t_s) {
 
 core::ImageRgb8 RenderSurveyFrame(const Scenario& s, const CameraRenderer& renderer,
                                   const CartMotion& motion, size_t k, double t_s, int threads) {
-  const std::uint64_t noise_key = HashKey(s.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
+  const std::uint64_t noise_key =
+      HashKey(s.seed, k, static_cast<std::uint64_t>(Stream::kCameraNoise));
   const double gain = FrameGain(s, k) * (Blinded(s, t_s) ? kBlindGain : 1.0);
   core::ImageRgb8 image;
   if (s.camera.rolling_shutter_s > 0.0) {
@@ -299,8 +300,8 @@ core::ImageRgb8 RenderSurveyFrame(const Scenario& s, const CameraRenderer& rende
         },
         s.camera.noise_sigma, noise_key, threads, gain);
   } else {
-    image = renderer.Render(ExposurePoses(s, motion, t_s), s.camera.noise_sigma, noise_key,
-                            threads, gain);
+    image = renderer.Render(ExposurePoses(s, motion, t_s), s.camera.noise_sigma, noise_key, threads,
+                            gain);
   }
   return image;
 }
@@ -342,7 +343,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (size_t k = 0; k < times.size(); ++k) {
     const core::Rigid3d deck_from_cam = motion.DeckFromCamera(times[k].exposure_s);
-    core::ImageRgb8 image = RenderSurveyFrame(scenario, renderer, motion, k, times[k].exposure_s, 1);
+    core::ImageRgb8 image =
+        RenderSurveyFrame(scenario, renderer, motion, k, times[k].exposure_s, 1);
     const bool jpeg = scenario.camera.jpeg_quality > 0;
     char name[32];
     std::snprintf(name, sizeof(name), "images/%06zu.%s", k, jpeg ? "jpg" : "png");
@@ -365,7 +367,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   for (const std::string& e : errors) {
     if (!e.empty()) return Status::Error(e);
   }
-  TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "calib.yaml", core::FormatCalib(CalibratedCamera(scenario))));
+  TS_RETURN_IF_ERROR(
+      core::WriteTextFile(cam_dir / "calib.yaml", core::FormatCalib(CalibratedCamera(scenario))));
   TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "frames.csv", core::FormatFrames(frames)));
   TS_RETURN_IF_ERROR(core::WriteTum(truth->path() / "camera_poses.tum", poses));
   TS_RETURN_IF_ERROR(core::WriteTextFile(truth->path() / "landmarks.yaml", FormatLandmarks(world)));
@@ -385,7 +388,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   nlohmann::ordered_json summary_json =
       TruthSummary(scenario, motion, encoder, crossings, frames.size(), gpr.poses.size());
   // The dataset this truth describes; evaluate refuses a fused/ made from another.
-  const Expected<std::string> dataset_hash = core::DatasetHash(dataset->path(), options.hold_images);
+  const Expected<std::string> dataset_hash =
+      core::DatasetHash(dataset->path(), options.hold_images);
   if (!dataset_hash.ok()) return dataset_hash.status();
   summary_json["dataset_hash"] = *dataset_hash;
   summary_json["seed"] = scenario.seed;

@@ -15,8 +15,8 @@ namespace {
 
 constexpr double kVacuumImpedanceOhm = 376.730313668;
 constexpr int kRickerOversampling = 16;
-constexpr double kBeamHalfWidthM = 0.6;  // bars further away than this are not traced
-constexpr double kClutterReachM = 0.3;   // scatterers further away than this are not traced
+constexpr double kBeamHalfWidthM = 0.6;    // bars further away than this are not traced
+constexpr double kClutterReachM = 0.3;     // scatterers further away than this are not traced
 constexpr double kClutterRadiusM = 0.008;  // a scatterer echoes like a bar of this radius
 // Ringing: a sine at the centre frequency, from half a period after the direct
 // wave, rising over half a period and decaying with this many periods.
@@ -142,9 +142,8 @@ void GprModel::Trace(const AntennaPose& pose, std::span<float> out) const {
   }
   // Clutter: point scatterers, each echoing like a short piece of bar.
   const std::vector<Scatterer>& scatterers = world_.scatterers();
-  auto it = std::lower_bound(
-      scatterers.begin(), scatterers.end(), pose.xy_m.x() - kClutterReachM,
-      [](const Scatterer& sc, double x) { return sc.xy_m.x() < x; });
+  auto it = std::lower_bound(scatterers.begin(), scatterers.end(), pose.xy_m.x() - kClutterReachM,
+                             [](const Scatterer& sc, double x) { return sc.xy_m.x() < x; });
   for (; it != scatterers.end() && it->xy_m.x() <= pose.xy_m.x() + kClutterReachM; ++it) {
     const Eigen::Vector2d offset = it->xy_m - pose.xy_m;
     if (offset.squaredNorm() > kClutterReachM * kClutterReachM) continue;

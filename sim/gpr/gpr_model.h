@@ -42,10 +42,10 @@ inline constexpr double kSpeedOfLightMPerNs = 0.299792458;
 // 7, 30 mm offset; 0.9 GHz, 50 mm, 5.5, 50 mm): the half-energy crossing
 // within 0.9 mm and the 10-90 % ramp within 3 % of each.
 struct GprCalibration {
-  double footprint_per_radius = 0.857;  // Gaussian footprint width / A
+  double footprint_per_radius = 0.857;   // Gaussian footprint width / A
   double edge_growth_per_offset = 0.40;  // plate outline grown by this / Tx-Rx offset
-  double shadow_leak = 0.3;                        // amplitude that still passes under a plate
-  double direct_amplitude = 0.5;                   // direct coupling, fraction of full scale
+  double shadow_leak = 0.3;              // amplitude that still passes under a plate
+  double direct_amplitude = 0.5;         // direct coupling, fraction of full scale
   double reflection_gain = 0.8;  // a perfect reflector at the antenna, fraction of full scale
 };
 
@@ -79,8 +79,8 @@ class GprModel {
   const World& world_;
   GprCalibration cal_;
   double dt_ns_;
-  double sigma_m_;     // footprint width
-  double grow_m_;      // plate outline growth
+  double sigma_m_;  // footprint width
+  double grow_m_;   // plate outline growth
   // Ricker wavelet tabulated at 1/16 of a sample over its support.
   std::vector<float> ricker_;
   double ricker_step_ns_;

@@ -29,8 +29,9 @@ namespace {
 
 // Letters, digits, _ and . only: what a key or a metric.stat name may hold.
 bool IsKeyName(const std::string& name) {
-  return !name.empty() && name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                 "0123456789_.") == std::string::npos;
+  return !name.empty() && name.find_first_not_of(
+                              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                              "0123456789_.") == std::string::npos;
 }
 
 size_t EditDistance(const std::string& a, const std::string& b) {
@@ -155,7 +156,8 @@ class Parser {
   // fusion: maps of keys down to single values (the core checks the keys).
   Status CheckFusion(const YAML::Node& node, const std::string& prefix) const {
     if (node.IsNull()) return Status::Ok();
-    if (!node.IsMap()) return Status::Error(Where(node, prefix) + ": expected a map of fusion keys");
+    if (!node.IsMap())
+      return Status::Error(Where(node, prefix) + ": expected a map of fusion keys");
     for (const auto& item : node) {
       if (!item.first.IsScalar())
         return Status::Error(Where(item.first, prefix) + ": expected a key name");
@@ -177,7 +179,8 @@ class Parser {
                   std::vector<FusionSetting>* out) const {
     if (!node.IsMap()) return;
     for (const auto& item : node) {
-      const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+      const std::string key =
+          prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
       if (item.second.IsMap())
         ReadFusion(item.second, key, out);
       else
@@ -281,8 +284,10 @@ class Parser {
       }
       // A key may be written whole at the top level (`landmarks.wear: 0.3`:
       // landmarks is the list of plates), but not both ways.
-      if (const YAML::Node whole = root[field.key]; whole && field.key.find('.') != std::string::npos) {
-        if (present) return Status::Error(Where(whole, field.key) + ": set twice (dotted and nested)");
+      if (const YAML::Node whole = root[field.key];
+          whole && field.key.find('.') != std::string::npos) {
+        if (present)
+          return Status::Error(Where(whole, field.key) + ": set twice (dotted and nested)");
         node.reset(whole);
         present = true;
       }
@@ -308,9 +313,8 @@ class Parser {
     }
     if (const YAML::Node fusion = root["fusion"]) ReadFusion(fusion, "", &s.fusion.settings);
     // What --set gave comes last, so that it wins over the file's own.
-    std::stable_partition(
-        s.fusion.settings.begin(), s.fusion.settings.end(),
-        [](const FusionSetting& f) { return f.where.rfind("--set ", 0) != 0; });
+    std::stable_partition(s.fusion.settings.begin(), s.fusion.settings.end(),
+                          [](const FusionSetting& f) { return f.where.rfind("--set ", 0) != 0; });
     for (const auto& item : root["gates"]) {
       GateSpec g{item.first.as<std::string>(), std::nullopt, std::nullopt};
       if (item.second["min"]) g.min = item.second["min"].as<double>();

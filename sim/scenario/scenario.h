@@ -36,8 +36,8 @@ struct DeckConfig {
   double eps_r = 7.0;                  // relative permittivity of the concrete
   double slab_thickness_m = 0.2;       // slab bottom depth
   double conductivity_s_per_m = 0.01;  // concrete conductivity (GPR attenuation)
-  double eps_r_sigma = 0.0;  // relative sd of eps_r along the deck (correlated over ~1 m)
-  std::string finish = "broom";  // surface finish: broom, tined or smooth
+  double eps_r_sigma = 0.0;            // relative sd of eps_r along the deck (correlated over ~1 m)
+  std::string finish = "broom";        // surface finish: broom, tined or smooth
   double texture_contrast = 1.0;  // contrast of the aggregate and grit (1: the shipped texture)
   // Its shape (sim/surface/deck_surface.h): all 0 is the plane z = 0.
   double cross_slope = 0.0;       // crown: the surface falls by this slope each side of crown_y_m
@@ -103,19 +103,19 @@ struct CameraConfig {
   int supersampling = 2;            // samples per pixel along each axis
   double dropped_frame_rate = 0.0;  // probability that a frame is lost
   double timestamp_jitter_s = 0.0;  // standard deviation of the frame timestamps
-  double calib_error_px = 0.0;  // sd of fx, fy, cx, cy in calib.yaml against the true camera
-  double calib_error_k1 = 0.0;  // sd of k1 there
-  double calib_error_k2 = 0.0;  // sd of k2 there
-  double calib_error_p1 = 0.0;  // sd of p1 there
-  double calib_error_p2 = 0.0;  // sd of p2 there
-  double gain_jitter = 0.0;     // sd of the frame-to-frame gain (relative)
-  double vignetting = 0.0;      // brightness lost at the image corners (relative)
-  double exposure_s = 0.0;      // exposure time: motion blur from the cart's motion
-  double rolling_shutter_s = 0.0;  // readout time of a frame, first row to last (0: global)
-  int jpeg_quality = 0;            // 0: PNG images; 1-100: JPEG at this quality
-  double defocus_px = 0.0;         // sd of the defocus blur, pixels (0: sharp)
-  double blind_start_s = 0.0;      // the camera is blinded (over-exposed) from this time ...
-  double blind_duration_s = 0.0;   // ... for this long (0: never)
+  double calib_error_px = 0.0;      // sd of fx, fy, cx, cy in calib.yaml against the true camera
+  double calib_error_k1 = 0.0;      // sd of k1 there
+  double calib_error_k2 = 0.0;      // sd of k2 there
+  double calib_error_p1 = 0.0;      // sd of p1 there
+  double calib_error_p2 = 0.0;      // sd of p2 there
+  double gain_jitter = 0.0;         // sd of the frame-to-frame gain (relative)
+  double vignetting = 0.0;          // brightness lost at the image corners (relative)
+  double exposure_s = 0.0;          // exposure time: motion blur from the cart's motion
+  double rolling_shutter_s = 0.0;   // readout time of a frame, first row to last (0: global)
+  int jpeg_quality = 0;             // 0: PNG images; 1-100: JPEG at this quality
+  double defocus_px = 0.0;          // sd of the defocus blur, pixels (0: sharp)
+  double blind_start_s = 0.0;       // the camera is blinded (over-exposed) from this time ...
+  double blind_duration_s = 0.0;    // ... for this long (0: never)
 };
 
 struct EncoderConfig {

@@ -98,8 +98,8 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
       TS_FIELD(Scenario, "deck.finish", kChoice, deck.finish, Any(), "",
                "surface finish: broom (aggregate and grit), tined (transverse grooves 9.5-28.5 "
                "mm apart), smooth (trowelled: faint texture)"),
-      TS_FIELD(Scenario, "deck.texture_contrast", kDouble, deck.texture_contrast,
-               Between(0.0, 3.0), "", "contrast of the aggregate and grit (1: the shipped texture)"),
+      TS_FIELD(Scenario, "deck.texture_contrast", kDouble, deck.texture_contrast, Between(0.0, 3.0),
+               "", "contrast of the aggregate and grit (1: the shipped texture)"),
       TS_FIELD(Scenario, "deck.rebar.top_cover_m", kDouble, deck.rebar.top_cover_m, Positive(), "m",
                "depth of the top of the top mat's bars"),
       TS_FIELD(Scenario, "deck.rebar.bottom_cover_m", kDouble, deck.rebar.bottom_cover_m,
@@ -187,10 +187,10 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
       TS_FIELD(Scenario, "camera.calib_error_px", kDouble, camera.calib_error_px,
                Between(0.0, 50.0), "px",
                "sd of fx, fy, cx, cy in calib.yaml against the rendering camera"),
-      TS_FIELD(Scenario, "camera.calib_error_k1", kDouble, camera.calib_error_k1,
-               Between(0.0, 0.5), "", "sd of k1 in calib.yaml against the rendering camera"),
-      TS_FIELD(Scenario, "camera.calib_error_k2", kDouble, camera.calib_error_k2,
-               Between(0.0, 0.5), "", "sd of k2 in calib.yaml against the rendering camera"),
+      TS_FIELD(Scenario, "camera.calib_error_k1", kDouble, camera.calib_error_k1, Between(0.0, 0.5),
+               "", "sd of k1 in calib.yaml against the rendering camera"),
+      TS_FIELD(Scenario, "camera.calib_error_k2", kDouble, camera.calib_error_k2, Between(0.0, 0.5),
+               "", "sd of k2 in calib.yaml against the rendering camera"),
       TS_FIELD(Scenario, "camera.calib_error_p1", kDouble, camera.calib_error_p1,
                Between(0.0, 0.05), "", "sd of p1 in calib.yaml against the rendering camera"),
       TS_FIELD(Scenario, "camera.calib_error_p2", kDouble, camera.calib_error_p2,
@@ -206,18 +206,18 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "rolling shutter: time from the first row's exposure to the last's (0: global)"),
       TS_FIELD(Scenario, "camera.jpeg_quality", kInt, camera.jpeg_quality, Between(0, 100), "",
                "0: PNG images; 1-100: the camera's JPEG compression at this quality"),
-      TS_FIELD(Scenario, "camera.defocus_px", kDouble, camera.defocus_px, Between(0.0, 10.0),
-               "px", "defocus blur: sd of its Gaussian, pixels"),
+      TS_FIELD(Scenario, "camera.defocus_px", kDouble, camera.defocus_px, Between(0.0, 10.0), "px",
+               "defocus blur: sd of its Gaussian, pixels"),
       TS_FIELD(Scenario, "camera.blind_start_s", kDouble, camera.blind_start_s, NonNegative(), "s",
                "the camera is blinded (over-exposed: the sun in the lens) from this time"),
-      TS_FIELD(Scenario, "camera.blind_duration_s", kDouble, camera.blind_duration_s,
-               NonNegative(), "s", "for this long (0: never)"),
+      TS_FIELD(Scenario, "camera.blind_duration_s", kDouble, camera.blind_duration_s, NonNegative(),
+               "s", "for this long (0: never)"),
       TS_FIELD(Scenario, "encoder.pulses_per_m", kDouble, encoder.pulses_per_m, Between(10.0, 1e6),
                "1/m", "encoder resolution"),
       TS_FIELD(Scenario, "encoder.scale_error", kDouble, encoder.scale_error, Between(-0.2, 0.2),
                "", "relative error of the wheel calibration"),
-      TS_FIELD(Scenario, "encoder.scale_sigma", kDouble, encoder.scale_sigma, Between(0.0, 0.2),
-               "", "1 sigma of the wheel's calibration as the crew knows it (rig.yaml)"),
+      TS_FIELD(Scenario, "encoder.scale_sigma", kDouble, encoder.scale_sigma, Between(0.0, 0.2), "",
+               "1 sigma of the wheel's calibration as the crew knows it (rig.yaml)"),
       TS_FIELD(Scenario, "encoder.slip_rate_per_m", kDouble, encoder.slip_rate_per_m,
                Between(0.0, 10.0), "1/m", "slip and skid events per metre on straights"),
       TS_FIELD(Scenario, "encoder.slip_max_m", kDouble, encoder.slip_max_m, Between(0.0, 0.2), "m",
@@ -236,8 +236,8 @@ const std::vector<Field<Scenario>>& ScenarioFields() {
                "noise relative to full scale"),
       TS_FIELD(Scenario, "gpr.antenna_height_m", kDouble, gpr.antenna_height_m, Between(0.0, 0.5),
                "m", "air gap between antenna and deck"),
-      TS_FIELD(Scenario, "gpr.tx_rx_offset_m", kDouble, gpr.tx_rx_offset_m, Between(0.0, 0.5),
-               "m", "transmitter-receiver spacing along the direction of travel"),
+      TS_FIELD(Scenario, "gpr.tx_rx_offset_m", kDouble, gpr.tx_rx_offset_m, Between(0.0, 0.5), "m",
+               "transmitter-receiver spacing along the direction of travel"),
       TS_FIELD(Scenario, "gpr.time_zero_ns", kDouble, gpr.time_zero_ns, NonNegative(), "ns",
                "time of the direct wave in the window"),
       TS_FIELD(Scenario, "gpr.bits", kInt, gpr.bits, Between(8, 32), "",
@@ -345,9 +345,9 @@ std::vector<KeyDoc> ScenarioKeyDocs() {
   for (const auto& f : ScenarioFields()) {
     docs.push_back(
         {f.key, type_name(f.type), FormatValue(f.type, f.member(s)), f.unit,
-         f.doc + (f.type == Type::kChoice                          ? "; one of " + ChoiceList(f.key)
+         f.doc + (f.type == Type::kChoice                     ? "; one of " + ChoiceList(f.key)
                   : f.range.lo == -kInf && f.range.hi == kInf ? ""
-                                                               : "; " + f.range.Describe())});
+                                                              : "; " + f.range.Describe())});
   }
   LandmarkConfig lm;
   for (const auto& f : LandmarkFields()) {

@@ -61,7 +61,6 @@ void DeckSurface::Mesh(double x0, double x1, double y0, double y1,
   }
 }
 
-
 DeckSurface::DeckSurface(const DeckConfig& deck, std::uint64_t seed) : deck_(deck) {
   if (deck.joint_step_m > 0.0 && deck.texture.joint_spacing_m > 0.0) {
     // Its own draws (stream 4 of the texture's), so the texture stays as it was.

@@ -273,10 +273,9 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
       double x, y, heading, half_width;
       int segments;
     };
-    std::vector<Tip> tips = {{rng.Uniform(0.0, deck.length_m),
-                              rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m),
-                              rng.Uniform(0.0, 2.0 * M_PI), half_width,
-                              10 + static_cast<int>(rng.Uniform() * 30)}};
+    std::vector<Tip> tips = {
+        {rng.Uniform(0.0, deck.length_m), rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m),
+         rng.Uniform(0.0, 2.0 * M_PI), half_width, 10 + static_cast<int>(rng.Uniform() * 30)}};
     while (!tips.empty()) {
       Tip t = tips.back();
       tips.pop_back();
@@ -290,8 +289,8 @@ DeckTexture::DeckTexture(const DeckConfig& deck, std::uint64_t seed)
         t.y = ny;
         t.half_width = std::max(0.0008, t.half_width * rng.Uniform(0.93, 1.02));
         if (tips.size() < 8 && rng.Uniform() < 0.04)
-          tips.push_back({t.x, t.y, t.heading + (rng.Uniform() < 0.5 ? -1.0 : 1.0) *
-                                                   rng.Uniform(0.4, 1.2),
+          tips.push_back({t.x, t.y,
+                          t.heading + (rng.Uniform() < 0.5 ? -1.0 : 1.0) * rng.Uniform(0.4, 1.2),
                           0.7 * t.half_width, 4 + static_cast<int>(rng.Uniform() * 14)});
       }
     }
@@ -355,8 +354,7 @@ void DeckTexture::GreyLevels(const float* x, const float* y, int n, int group, f
     gy[g] = y[g * group];
   }
   const float stain_gain = static_cast<float>(deck_.texture.stain_contrast);
-  NoiseRow(x, y, n, group, gx.data(), gy.data(), keys_, stain_gain, fine_, smooth.data(),
-           grey);
+  NoiseRow(x, y, n, group, gx.data(), gy.data(), keys_, stain_gain, fine_, smooth.data(), grey);
   Finish(x, gx.data(), gy.data(), n, group, grey);
   Details(x, y, n, grey);
 }
@@ -526,8 +524,8 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
     for (int k = 0; k < near.n_spots; ++k) {
       const Spot* sp = near.spots[k];
       // The edge wanders with a 4 cm noise: 0.7 to 1.3 times the radius.
-      const float ragged =
-          sp->radius_m * (0.7f + 0.6f * ValueNoise(x[i], y[i], kSpotEdgeInvCell, keys_[3] ^ 0x27d4eb2du));
+      const float ragged = sp->radius_m * (0.7f + 0.6f * ValueNoise(x[i], y[i], kSpotEdgeInvCell,
+                                                                    keys_[3] ^ 0x27d4eb2du));
       const float d = std::hypot(x[i] - sp->cx, y[i] - sp->cy);
       g *= 1.0f - sp->darkness * SmoothStep(ragged, 0.75f * ragged, d);
     }
@@ -539,7 +537,8 @@ void DeckTexture::ApplyDetails(const Features& near, const float* x, const float
       const float t =
           std::clamp(((x[i] - c->ax) * dx + (y[i] - c->ay) * dy) / (dx * dx + dy * dy), 0.0f, 1.0f);
       const float d = std::hypot(x[i] - (c->ax + t * dx), y[i] - (c->ay + t * dy));
-      if (d < c->half_width_m) g *= 1.0f - c->darkness * (1.0f - d * d / (c->half_width_m * c->half_width_m));
+      if (d < c->half_width_m)
+        g *= 1.0f - c->darkness * (1.0f - d * d / (c->half_width_m * c->half_width_m));
     }
     grey[i] = g;
   }

@@ -3,8 +3,8 @@
 // has no resolution limit. Aggregate speckle at millimetre to centimetre
 // scale, larger stains, hairline cracks and joints; a finish (broom: the
 // aggregate and grit; tined: transverse grooves; smooth: trowelled, faint),
-// wet spots and repair patches; deterministic from the seed. Evaluated in batches (a row of ray hits at a time) so the compiler
-// can vectorise the noise.
+// wet spots and repair patches; deterministic from the seed. Evaluated in batches (a row of ray
+// hits at a time) so the compiler can vectorise the noise.
 
 #include <cstdint>
 #include <vector>
@@ -97,8 +97,7 @@ class DeckTexture {
   Features Near(const Box& box, const Features& among) const;
   // Darkens the n points by the features in `near` (the joints, the patches'
   // seams and mortar, the cracks).
-  void ApplyDetails(const Features& near, const float* x, const float* y, int n,
-                    float* grey) const;
+  void ApplyDetails(const Features& near, const float* x, const float* y, int n, float* grey) const;
 
   void AddCrack(double ax, double ay, double bx, double by, double half_width, float darkness);
 

@@ -48,6 +48,8 @@ inline float ValueNoise(float x, float y, float inv_cell, std::uint32_t key) {
 
 // The same noise at lattice coordinates (sx, sy) (a point already divided by
 // the cells, which may differ along x and y).
-inline float ValueNoise2(float sx, float sy, std::uint32_t key) { return ValueNoise(sx, sy, 1.0f, key); }
+inline float ValueNoise2(float sx, float sy, std::uint32_t key) {
+  return ValueNoise(sx, sy, 1.0f, key);
+}
 
 }  // namespace trisense::sim

@@ -16,8 +16,8 @@ bool Plate::Contains(const Eigen::Vector2d& xy) const {
 std::array<Eigen::Vector3d, 4> Plate::TopCorners() const {
   const double hu = 0.5 * length_m;
   const double hv = 0.5 * width_m;
-  return {ToDeck(-hu, -hv, thickness_m), ToDeck(hu, -hv, thickness_m),
-          ToDeck(hu, hv, thickness_m), ToDeck(-hu, hv, thickness_m)};
+  return {ToDeck(-hu, -hv, thickness_m), ToDeck(hu, -hv, thickness_m), ToDeck(hu, hv, thickness_m),
+          ToDeck(-hu, hv, thickness_m)};
 }
 
 float SrgbToLinear(int value) {

@@ -70,15 +70,19 @@ TEST(ModuleRules, SimUsesOnlyCoreIoAndGeometryAndNeverEval) {
   ASSERT_GT(includes.size(), 30u);
   for (const Include& i : includes) {
     const bool core = StartsWith(i.target, "core/");
-    EXPECT_FALSE(core && !StartsWith(i.target, "core/io/") && !StartsWith(i.target, "core/geometry/"))
-        << i.file << ":" << i.line << " includes " << i.target << " (sim may use core/io and core/geometry only)";
-    EXPECT_FALSE(StartsWith(i.target, "eval/")) << i.file << ":" << i.line << " includes " << i.target;
+    EXPECT_FALSE(core && !StartsWith(i.target, "core/io/") &&
+                 !StartsWith(i.target, "core/geometry/"))
+        << i.file << ":" << i.line << " includes " << i.target
+        << " (sim may use core/io and core/geometry only)";
+    EXPECT_FALSE(StartsWith(i.target, "eval/"))
+        << i.file << ":" << i.line << " includes " << i.target;
   }
 }
 
 TEST(ModuleRules, ACrossingIncludeIsFound) {
   // The check itself can fail: a file that breaks the rule is caught.
-  const fs::path dir = fs::temp_directory_path() / ("module_rules_" + std::to_string(::getpid())) / "core";
+  const fs::path dir =
+      fs::temp_directory_path() / ("module_rules_" + std::to_string(::getpid())) / "core";
   fs::create_directories(dir / "x");
   std::ofstream(dir / "x" / "bad.cc") << "#include <vector>\n  #include \"sim/world/world.h\"\n";
   const std::vector<Include> includes = IncludesUnder(dir);

@@ -42,3 +42,6 @@ trisense_test(NAME core/fusion/plate_scale SOURCES fusion/plate_scale_test.cc DE
 trisense_test(NAME core/fusion/stages SOURCES fusion/stages_test.cc
   DEPS trisense_core_fusion trisense_core_io trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME core/vo/vo_import SOURCES vo/vo_import_test.cc DEPS trisense_core_vo SQLite::SQLite3 LABELS unit)
+trisense_test(NAME core/plans/geotiff SOURCES plans/geotiff_test.cc DEPS trisense_core_plans GDAL::GDAL LABELS unit)
+trisense_test(NAME core/plans/gpr_plan SOURCES plans/gpr_plan_test.cc
+  DEPS trisense_core_plans trisense_sim_gpr trisense_sim_scenario trisense_sim_world LABELS unit)

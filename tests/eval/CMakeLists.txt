@@ -6,6 +6,7 @@ trisense_test(NAME eval/study/study_spec SOURCES study/study_spec_test.cc DEPS t
 trisense_test(NAME eval/study/summary SOURCES study/summary_test.cc DEPS trisense_eval_study LABELS unit)
 trisense_test(NAME eval/study/montecarlo SOURCES study/montecarlo_test.cc DEPS trisense_eval_study trisense_core_io LABELS integration)
 trisense_test(NAME eval/study/slurm SOURCES study/slurm_test.cc DEPS trisense_eval_study trisense_core_io LABELS integration)
+trisense_test(NAME eval/study/parallel SOURCES study/parallel_test.cc DEPS trisense_eval_study trisense_core_io LABELS integration)
 # The accuracy gate of CI: its verdicts (gate.md, gate-junit.xml) stay in build/gate/.
 add_test(NAME eval/gate/accuracy
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gate/accuracy_gate.sh $<TARGET_FILE:trisense>
@@ -27,3 +28,5 @@ set_tests_properties(eval/viewer/browser PROPERTIES LABELS integration TIMEOUT 6
 trisense_test(NAME eval/vo_import/fusion SOURCES vo_import/import_fusion_test.cc DEPS trisense_core_vo trisense_core_io trisense_core_fusion trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME eval/texture_stats/texture_stats SOURCES texture_stats/texture_stats_test.cc
   DEPS trisense_eval_texture_stats opencv_imgproc LABELS unit)
+trisense_test(NAME eval/plan_scores/plans SOURCES plan_scores/plans_test.cc
+  DEPS trisense_core_plans trisense_eval_plan_scores trisense_sim_dataset trisense_sim_scenario nlohmann_json::nlohmann_json LABELS integration)

@@ -18,8 +18,7 @@ const std::string kStraight = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/str
 json RunFault(const std::string& name, const std::string& sets) {
   const fs::path dir = testing::TempDir("fault_" + name) / "run";
   const testing::CliResult r =
-      testing::RunCli("run " + kStraight + " --out " + dir.string() +
-                      " " + sets);
+      testing::RunCli("run " + kStraight + " --out " + dir.string() + " " + sets);
   EXPECT_TRUE(r.code == 0 || r.code == 1) << name << ": exit " << r.code << "\n" << r.err;
   EXPECT_EQ(r.err.find("terminate"), std::string::npos) << name;
   if (!fs::exists(dir / "metrics.json")) {
@@ -42,7 +41,8 @@ json RunFault(const std::string& name, const std::string& sets) {
   // reason exactly where it failed; never a nan.
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << name << "\n" << r.out;
   EXPECT_EQ(r.out.find("status: failed (") != std::string::npos, m["status"] != "ok")
-      << name << "\n" << r.out;
+      << name << "\n"
+      << r.out;
   return m;
 }
 
@@ -55,7 +55,8 @@ TEST(Faults, APlateTheGprMisses) {
   // The camera sees the second plate beside the track; the GPR passes it by.
   const json m = RunFault("gpr_misses", "--set landmarks.1.y_m=0.45");
   EXPECT_EQ(m["status"], "failed");
-  EXPECT_NE(m["reason"].get<std::string>().find("fewer than two"), std::string::npos) << m["reason"];
+  EXPECT_NE(m["reason"].get<std::string>().find("fewer than two"), std::string::npos)
+      << m["reason"];
 }
 
 TEST(Faults, FewerThanTwoTssms) {
@@ -70,8 +71,9 @@ TEST(Faults, VoLostForAStretch) {
 
 TEST(Faults, TheCartStandingStill) {
   // 2 cm/s over 0.5 m: almost no parallax between frames, no plate reached.
-  const json m = RunFault("still", "--set trajectory.speed_mps=0.02 --set trajectory.end_x_m=0.8 "
-                                   "--set camera.width_px=160 --set camera.height_px=120");
+  const json m = RunFault("still",
+                          "--set trajectory.speed_mps=0.02 --set trajectory.end_x_m=0.8 "
+                          "--set camera.width_px=160 --set camera.height_px=120");
   EXPECT_EQ(m["status"], "failed");
 }
 
@@ -85,12 +87,11 @@ TEST(Faults, ACornerClipBeforeTheFirstPlate) {
   // 5.6 cm: too short a bar for the GPR, so neither side makes TSSMs of it;
   // the truth keeps its two crossings (missed) and the span starts at the
   // next plate's first edge, 1.7 m from the last.
-  const json m = RunFault(
-      "corner_clip",
-      "--set trajectory.lateral_wander_m=0 --set 'landmarks=["
-      "{x_m: 0.8, y_m: -0.29, yaw_deg: 45, length_m: 0.6, width_m: 0.3},"
-      "{x_m: 1.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3},"
-      "{x_m: 3.0, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3}]'");
+  const json m = RunFault("corner_clip",
+                          "--set trajectory.lateral_wander_m=0 --set 'landmarks=["
+                          "{x_m: 0.8, y_m: -0.29, yaw_deg: 45, length_m: 0.6, width_m: 0.3},"
+                          "{x_m: 1.9, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3},"
+                          "{x_m: 3.0, y_m: 0.0, yaw_deg: 0, length_m: 0.6, width_m: 0.3}]'");
   EXPECT_EQ(m["status"], "ok") << m["reason"];
   EXPECT_NEAR(m["d_gt_m"].get<double>(), 1.7, 0.01);
   EXPECT_EQ(m["tssm_true"], 6);

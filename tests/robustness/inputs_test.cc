@@ -87,8 +87,8 @@ int cases = 0;
 void ExpectRefused(const testing::CliResult& r, const std::string& names, const std::string& what) {
   ++cases;
   EXPECT_EQ(r.code, 2) << what << ": " << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << what << ": does not name " << names << ": "
-                                                  << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos)
+      << what << ": does not name " << names << ": " << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": not one line:\n"
                                                              << r.err;
   EXPECT_EQ(r.err.find("terminate"), std::string::npos) << what << ": crashed";
@@ -181,9 +181,11 @@ std::vector<DatasetCase> DatasetCases() {
        }},
       {"rig.yaml colour 300", rig,
        [](const fs::path& d) {
-         ReplaceLine(d / "rig.yaml", "  top_colors_rgb:", "  top_colors_rgb: [[300, 0, 0], [0, 0, 0]]");
+         ReplaceLine(d / "rig.yaml",
+                     "  top_colors_rgb:", "  top_colors_rgb: [[300, 0, 0], [0, 0, 0]]");
        }},
-      {"rig.yaml negative checker cell", rig, replace(rig, "checker_cell_m: ", "checker_cell_m: -")},
+      {"rig.yaml negative checker cell", rig,
+       replace(rig, "checker_cell_m: ", "checker_cell_m: -")},
       {"line.dzt empty", dzt, set(dzt, "")},
       {"line.dzt truncated header", dzt, cut(dzt, 0.0001)},
       {"line.dzt bad tag", dzt,
@@ -291,13 +293,13 @@ TEST(Robustness, ScenariosAndOverrides) {
     const fs::path dir = root / std::to_string(n++);
     fs::create_directories(dir);
     Write(dir / "s.yaml", text);
-    ExpectRefused(RunCli("simulate " + (dir / "s.yaml").string() + " --out " + (dir / "out").string()),
-                  (dir / "s.yaml").string(), what);
+    ExpectRefused(
+        RunCli("simulate " + (dir / "s.yaml").string() + " --out " + (dir / "out").string()),
+        (dir / "s.yaml").string(), what);
     EXPECT_FALSE(fs::exists(dir / "out" / "dataset")) << what;
   }
-  for (const std::string set :
-       {"camera.fps=.nan", "camera.width_px=-5", "gpr.samples=1e12", "deck.eps_r=inf",
-        "landmarks.7.x_m=1", "camera=3", "seed=0.5"}) {
+  for (const std::string set : {"camera.fps=.nan", "camera.width_px=-5", "gpr.samples=1e12",
+                                "deck.eps_r=inf", "landmarks.7.x_m=1", "camera=3", "seed=0.5"}) {
     const fs::path dir = root / std::to_string(n++);
     ExpectRefused(RunCli("run --out " + dir.string() + " --set " + set), "--set " + set, set);
     EXPECT_FALSE(fs::exists(dir / "dataset")) << set;

@@ -1,8 +1,8 @@
 // trisense viewer: camera, GPR and world views of one run, kept in step.
 // The state is one camera frame; its pose (the fused track's index) and its
 // scan (the scan sync gave it) follow from fusion.json's sync. Choosing a
-// frame anywhere (buttons, slider, keys, a click on the radargram or on a
-// pose in 3D) moves every view. data.js holds the run; frames and their
+// frame anywhere (buttons, slider, keys, a click on the radargram, on a
+// pose in 3D or on the deck plan) moves every view. data.js holds the run; frames and their
 // overlays are loaded when shown.
 'use strict';
 
@@ -316,6 +316,12 @@
   });
   // For scripts and tests: where camera pose k is drawn, in client pixels.
   window.trisenseViewer = {
+    // Where plan point (x, y) (frame P, metres) is on the screen.
+    planOnScreen(x, y) {
+      const [u, v] = planToCanvas(x, y);
+      const r = planCanvas.getBoundingClientRect();
+      return [r.left + u * r.width / planCanvas.width, r.top + v * r.height / planCanvas.height];
+    },
     poseOnScreen(k) {
       const p = new THREE.Vector3().fromArray(W.cameras, 3 * k).project(camera);
       const rect = renderer.domElement.getBoundingClientRect();
@@ -326,6 +332,110 @@
     $(id).addEventListener('change', () => { obj.visible = $(id).checked; redrawSurvey(); });
   }
   for (const id of ['show-features', 'show-outlines', 'show-edge-points']) $(id).addEventListener('change', drawOverlay);
+
+
+  // ---- plan view --------------------------------------------------------------
+  // The deck plans in the plan frame P (x along the lanes, y across; rows
+  // of the plan images run from +y down): the surface mosaic, the GPR slice
+  // over it when chosen, the picks, plates and lanes, the current frame's
+  // camera centre. A click chooses the frame whose centre is nearest.
+  const P = D.plans;
+  const planCanvas = $('plan');
+  const planImages = {};
+  let planScale = 1;  // canvas pixels per metre
+  function planToCanvas(x, y) { return [(x - P.extent_m.min_x) * planScale, (P.extent_m.max_y - y) * planScale]; }
+  function canvasToPlan(u, v) { return [P.extent_m.min_x + u / planScale, P.extent_m.max_y - v / planScale]; }
+  function frameOfPlanPoint(x, y) {
+    let best = -1, bestD = Infinity;
+    for (const [f, fx, fy] of P.frames) {
+      const d = (fx - x) * (fx - x) + (fy - y) * (fy - y);
+      if (d < bestD) { bestD = d; best = f; }
+    }
+    return best;
+  }
+  function drawPlan() {
+    if (!P) return;
+    const g = planCanvas.getContext('2d');
+    g.clearRect(0, 0, planCanvas.width, planCanvas.height);
+    const layer = (name, show) => {
+      const im = planImages[name];
+      if (show && im && im.complete && im.naturalWidth > 0) g.drawImage(im, 0, 0, planCanvas.width, planCanvas.height);
+    };
+    layer('surface', $('show-surface').checked);
+    layer('gpr', $('show-gpr-slice').checked);
+    const path = (flat, close) => {
+      g.beginPath();
+      for (let i = 0; i + 1 < flat.length; i += 2) {
+        const [u, v] = planToCanvas(flat[i], flat[i + 1]);
+        if (i === 0) g.moveTo(u, v); else g.lineTo(u, v);
+      }
+      if (close) g.closePath();
+      g.stroke();
+    };
+    if ($('show-lanes').checked) {
+      g.strokeStyle = 'rgba(0, 176, 255, 0.8)';
+      g.lineWidth = 1.5;
+      for (const lane of P.lanes) path(lane, false);
+    }
+    if ($('show-plates').checked) {
+      g.strokeStyle = '#ffeb3b';
+      g.lineWidth = 2;
+      for (const poly of P.plates) path(poly, true);
+    }
+    if ($('show-picks').checked) {
+      g.fillStyle = '#00e676';
+      g.beginPath();
+      for (let i = 0; i + 1 < P.picks.length; i += 2) {
+        const [u, v] = planToCanvas(P.picks[i], P.picks[i + 1]);
+        g.rect(u - 2, v - 2, 4, 4);
+      }
+      g.fill();
+    }
+    const here = P.frames.find(([f]) => f === state.frame);
+    planCanvas.dataset.frameShown = here ? String(here[0]) : '';
+    if (here) {
+      const [u, v] = planToCanvas(here[1], here[2]);
+      g.strokeStyle = '#e53935';
+      g.lineWidth = 3;
+      g.beginPath();
+      g.arc(u, v, 8, 0, 2 * Math.PI);
+      g.stroke();
+    }
+  }
+  function sizePlan() {
+    if (!P) return;
+    const w = P.extent_m.max_x - P.extent_m.min_x, h = P.extent_m.max_y - P.extent_m.min_y;
+    // The box's width, but never under 240 pixels high (a long deck scrolls).
+    planScale = Math.max($('plan-box').clientWidth / w, 240 / h);
+    planCanvas.width = Math.round(w * planScale);
+    planCanvas.height = Math.round(h * planScale);
+    drawPlan();
+  }
+  if (P) {
+    $('plan-view').hidden = false;
+    $('plan-label').textContent = (P.extent_m.max_x - P.extent_m.min_x).toFixed(1) + ' m x ' +
+      (P.extent_m.max_y - P.extent_m.min_y).toFixed(1) + ' m, ' + P.lanes.length + ' lanes, ' +
+      P.picks.length / 2 + ' rebar picks, top mat at ' + (100 * P.top_mat_depth_m).toFixed(1) + ' cm';
+    if (!P.surface) { $('show-surface').checked = false; $('show-surface').disabled = true; $('show-gpr-slice').checked = true; }
+    for (const [name, src] of [['surface', P.surface], ['gpr', P.gpr]]) {
+      if (!src) continue;
+      const im = new Image();
+      im.onload = drawPlan;
+      im.src = src;
+      planImages[name] = im;
+    }
+    for (const id of ['show-surface', 'show-gpr-slice', 'show-picks', 'show-plates', 'show-lanes'])
+      $(id).addEventListener('change', drawPlan);
+    planCanvas.addEventListener('click', (ev) => {
+      const r = planCanvas.getBoundingClientRect();
+      const [x, y] = canvasToPlan((ev.clientX - r.left) * planCanvas.width / r.width,
+                                  (ev.clientY - r.top) * planCanvas.height / r.height);
+      planCanvas.dataset.clicked = x.toFixed(4) + ',' + y.toFixed(4);
+      const f = frameOfPlanPoint(x, y);
+      if (f >= 0) select(f);
+    });
+    window.addEventListener('resize', sizePlan);
+  }
 
   // ---- metrics panel ----------------------------------------------------------------
   function num(v, digits) { return typeof v === 'number' && isFinite(v) ? v.toFixed(digits) : '-'; }
@@ -373,6 +483,7 @@
     showCamera();
     drawRadargram();
     showWorld();
+    drawPlan();
   }
   function play() {
     if (state.playing) return;
@@ -413,6 +524,7 @@
   if (!D.camera.images) $('camera-box').style.minHeight = '120px';
   showMetrics();
   resize();
+  sizePlan();
   // Start at the first synchronised frame.
   let first = 0;
   while (first < frameCount - 1 && scanOf(first) === null) ++first;

@@ -46,7 +46,8 @@ TEST(FusionOptions, BadConfigsNameTheFileLineAndKey) {
   EXPECT_NE(error("list", "- 1\n").find("expected a map"), std::string::npos);
   EXPECT_NE(error("syntax", "use_plate_size: [\n").find("YAML syntax"), std::string::npos);
   EXPECT_NE(error("key", "? [a]\n: 1\n").find("unknown key"), std::string::npos);
-  EXPECT_NE(error("folder", "vo_import: [a, b]\n").find("vo_import: expected a single value"), std::string::npos);
+  EXPECT_NE(error("folder", "vo_import: [a, b]\n").find("vo_import: expected a single value"),
+            std::string::npos);
   EXPECT_FALSE(ReadFusionOptions("/nonexistent/fusion.yaml").ok());
 }
 
@@ -58,7 +59,8 @@ class BreakOne {
   void operator()(const KeySpec& k, T& field) {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       if (seen_++ != n_) return;
-      const double off = above_ ? k.hi + std::max(1.0, std::abs(k.hi)) : k.lo - std::max(1.0, std::abs(k.lo));
+      const double off =
+          above_ ? k.hi + std::max(1.0, std::abs(k.hi)) : k.lo - std::max(1.0, std::abs(k.lo));
       field = static_cast<T>(off);
       name_ = prefix_ + k.name;
     }
@@ -128,8 +130,7 @@ TEST(FusionOptions, CheckRefusesEveryOutOfRangeValueNamingTheKey) {
             "optimize.solver: must be lm_cg, dogleg_cholesky or lm_cholesky (got qr)");
   FusionOptions rule;
   rule.vo.extractor.min_fast_threshold = rule.vo.extractor.fast_threshold + 1;
-  EXPECT_EQ(rule.Check().message().rfind("vo.extractor.min_fast_threshold: must be at most", 0),
-            0u)
+  EXPECT_EQ(rule.Check().message().rfind("vo.extractor.min_fast_threshold: must be at most", 0), 0u)
       << rule.Check().message();
 }
 

@@ -1,10 +1,12 @@
 // The plausibility stage against hand-made tracks: the fused track between
-// two TSSMs of one plate agrees with the encoder (passes), folds back with
-// the right length (fails: the straight distance), or runs too long (fails:
-// the length); a disagreement within the tolerance (10 %, 5 cm, or 4 sigmas
-// of the wheel's known noise) passes.
+// two TSSMs of one plate agrees with the encoder (passes), weaves so that
+// the wheel runs 13 % further than the chord (passes: the encoder is
+// compared with the arc), folds back with the right length (fails: the
+// fold), or runs too long (fails: the length); a disagreement within the
+// tolerance (10 %, 5 cm, or 4 sigmas of the wheel's known noise) passes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -22,7 +24,10 @@ struct Survey {
   StageProgressFn progress;
   FusionRun run{"dataset", options, progress, "fused"};
 
-  Survey(const std::function<double(int)>& x, double encoder_m) {
+  // `y(k)`: the track's offset across W's x axis (a weaving cart).
+  Survey(
+      const std::function<double(int)>& x, double encoder_m,
+      const std::function<double(int)>& y = [](int) { return 0.0; }) {
     run.s.rig.cam_from_gpr = Rigid3d();
     run.scans_per_m = 400.0;  // a TSSM's edge: 0.7 mm of scan spacing
     run.s.camera.fx = 500.0;
@@ -30,7 +35,7 @@ struct Survey {
       run.s.track.frame.push_back(k);
       run.s.track.t_s.push_back(0.25 * k);
       run.s.track.cam_from_world.push_back(
-          Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(-x(k), 0.0, 0.0)));
+          Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(-x(k), -y(k), 0.0)));
     }
     for (int i = 0; i < 2; ++i) {
       Tssm t;
@@ -38,7 +43,7 @@ struct Survey {
       t.crossing.plate = 0;
       t.crossing.k = i == 0 ? 2 : 8;
       t.crossing.entering = i == 0;
-      t.crossing.gpr = Eigen::Vector3d(x(t.crossing.k), 0.0, 0.0);
+      t.crossing.gpr = Eigen::Vector3d(x(t.crossing.k), y(t.crossing.k), 0.0);
       t.l_m = 1.0 + i * encoder_m;
       run.s.tssms.push_back(t);
     }
@@ -67,10 +72,27 @@ TEST(Plausibility, AStraightTrackThatAgreesWithTheEncoderPasses) {
 TEST(Plausibility, ATrackFoldedBackAcrossAPlateFails) {
   Survey survey(Folded, 0.6);  // 0.6 m of track, as the encoder says, but 0.2 m apart
   const std::string reason = survey.Check();
-  EXPECT_NE(reason.find("between TSSMs 1 and 2: 0.000 m straight across the plate, 0.600 m of "
-                        "encoder"),
+  EXPECT_NE(reason.find("the fused track folds back by 0.300 m across the plate between TSSMs 1 "
+                        "and 2 (0.600 m of track, 0.600 m of encoder)"),
             std::string::npos)
       << reason;
+}
+
+// A weaving cart: 0.1 m forward and 0.05 m across at each step, the side
+// changing every step. Its wheel runs 0.671 m over a 0.6 m chord (12 %
+// more, beyond the 10 % tolerance): the encoder agrees with that arc.
+double Weave(int k) { return k % 2 == 0 ? 0.0 : 0.05; }
+
+TEST(Plausibility, AWeavingCartIsComparedWithItsArc) {
+  const double arc = 6 * std::hypot(0.1, 0.05);
+  Survey survey(Straight, arc, Weave);
+  EXPECT_EQ(survey.Check(), "");
+  const auto& segment = survey.run.stages["plausibility"]["segments"][0];
+  EXPECT_NEAR(segment["track_m"].get<double>(), arc, 1e-9);
+  EXPECT_NEAR(segment["straight_m"].get<double>(), 0.6, 1e-9);
+  EXPECT_NEAR(segment["fold_back_m"].get<double>(), 0.0, 1e-9);
+  Survey off(Straight, 0.6, Weave);  // an encoder that read the chord: 7 cm and 11 % short
+  EXPECT_NE(off.Check().find("0.671 m of track, 0.600 m of encoder"), std::string::npos);
 }
 
 TEST(Plausibility, ATrackTwiceTheEncodersLengthFails) {

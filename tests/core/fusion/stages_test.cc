@@ -22,8 +22,8 @@ TEST(FusionStages, ACallerSeesEachStageInOrderAndCanStopAfterAny) {
   const fs::path out = testing::TempDir("fusion_stages_out");
   std::vector<std::string> seen;
   size_t bars = 0, sightings_frames = 0;
-  const Expected<FusionSummary> summary = Fuse(
-      run / "dataset", out, FusionOptions(), {}, [&](const char* stage, FusionRun& r) {
+  const Expected<FusionSummary> summary =
+      Fuse(run / "dataset", out, FusionOptions(), {}, [&](const char* stage, FusionRun& r) {
         seen.push_back(stage);
         if (seen.back() == "vo") sightings_frames = r.s.track.frame.size();
         if (seen.back() == "gpr_events") bars = r.events.bars.size();

@@ -37,8 +37,8 @@ double ExpectBarsAtTheTrueCrossings(const fs::path& out, bool corrected = true) 
   const Expected<DztFile> dzt = ReadDzt(out / "dataset/gpr/line.dzt");
   EXPECT_TRUE(dzt.ok()) << dzt.status().message();
   if (!dzt.ok()) return INFINITY;
-  const Expected<GprEvents> events = DetectPlateBars(
-      *dzt, GprEventOptions(), corrected ? DatasetEdgeOffset(out, *dzt) : 0.0);
+  const Expected<GprEvents> events =
+      DetectPlateBars(*dzt, GprEventOptions(), corrected ? DatasetEdgeOffset(out, *dzt) : 0.0);
   EXPECT_TRUE(events.ok()) << events.status().message();
   if (!events.ok()) return INFINITY;
   const CsvTable tssm = CsvTable::Read(out / "truth/tssm.csv", {"p", "l_m"}).value();

@@ -59,11 +59,10 @@ TEST(Rig, EncoderSigmasAreOptionalAndChecked) {
   EXPECT_NE(ReadRig(path).status().message().find("encoder.scale_sigma: must be in [0, 0.5]"),
             std::string::npos);
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  walk_sigma_m_per_sqrt_m: 0.7\n").ok());
-  EXPECT_NE(ReadRig(path).status().message().find(
-                "encoder.walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
-            std::string::npos);
-  ASSERT_TRUE(
-      WriteTextFile(path, base + "encoder:\n  turn_walk_sigma_m_per_sqrt_m: -0.1\n").ok());
+  EXPECT_NE(
+      ReadRig(path).status().message().find("encoder.walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
+      std::string::npos);
+  ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  turn_walk_sigma_m_per_sqrt_m: -0.1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find(
                 "encoder.turn_walk_sigma_m_per_sqrt_m: must be in [0, 0.5]"),
             std::string::npos);

@@ -40,12 +40,10 @@ TEST(EncoderIncrementCost, HandComputedTranslation) {
   const double dl = 4.0;
   std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, &dl));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
-              (5.0 - 4.0) / 4.0, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}), (5.0 - 4.0) / 4.0, 1e-12);
   // An encoder that over-counts by 25 %: 4 m read are 3.2 m travelled.
   kappa = 1.25;
-  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
-              (5.0 - 3.2) / 3.2, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}), (5.0 - 3.2) / 3.2, 1e-12);
 }
 
 TEST(EncoderIncrementCost, HandComputedRotation) {
@@ -58,8 +56,7 @@ TEST(EncoderIncrementCost, HandComputedRotation) {
   const double dl = 1.0;
   std::unique_ptr<ceres::CostFunction> cost(EncoderIncrementCost::Create(origin, &dl));
   double kappa = 1.0;
-  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}),
-              std::sqrt(2.0) - 1.0, 1e-12);
+  EXPECT_NEAR(Evaluate(*cost, {a.data(), b.data(), &kappa}), std::sqrt(2.0) - 1.0, 1e-12);
 }
 
 // Origins g = -t (origin at the camera centre, identity rotations).

@@ -303,8 +303,8 @@ TEST(SolvePenalisedFusion, EachSolverReachesTheSameTrack) {
       iterations += step.iterations;
     }
     const double error = WorstCentreError(run.track, run.s.truth);
-    std::printf("%s: %zu steps, %d iterations, worst centre error %.3f mm\n", solver,
-                steps.size(), iterations, 1e3 * error);
+    std::printf("%s: %zu steps, %d iterations, worst centre error %.3f mm\n", solver, steps.size(),
+                iterations, 1e3 * error);
     EXPECT_LT(steps.back().max_g, options.g_tolerance) << solver;
     EXPECT_LT(error, options.g_tolerance * SurveyLength(run.s)) << solver;
     tracks.push_back(run.track);
@@ -470,8 +470,8 @@ TEST(SolvePenalisedFusion, GFollowsTheTssmsTheRefreshFinds) {
     return WorstCentreError(track, s.truth);
   };
   const double followed = worst(true), stale = worst(false);
-  std::printf("worst centre error: G following the TSSMs %.2f mm, stale %.2f mm\n",
-              1e3 * followed, 1e3 * stale);
+  std::printf("worst centre error: G following the TSSMs %.2f mm, stale %.2f mm\n", 1e3 * followed,
+              1e3 * stale);
   EXPECT_LT(followed, PenalisedFusionOptions{}.g_tolerance * 4.0);
   EXPECT_GT(stale, 0.02);
 }
@@ -483,7 +483,8 @@ TEST(TravelInTurns, FindsTheUTurnAndNotTheWander) {
   std::vector<Vector3d> g;
   std::vector<double> l;
   const double step = 0.01;
-  for (double x = 0.0; x < 4.0; x += step) g.push_back({x, 0.025 * std::sin(2 * M_PI * x / 1.2), 0});
+  for (double x = 0.0; x < 4.0; x += step)
+    g.push_back({x, 0.025 * std::sin(2 * M_PI * x / 1.2), 0});
   const size_t turn_begin = g.size();
   for (double a = 0.0; a < M_PI; a += step / 0.5)
     g.push_back({4.0 + 0.5 * std::sin(a), 0.5 - 0.5 * std::cos(a), 0});
@@ -508,7 +509,8 @@ TEST(TravelInTurns, FindsTheUTurnAndNotTheWander) {
   EXPECT_LT(turn[3], arc + 2.0 * o.turn_window_m);
   EXPECT_EQ(turn[4], 0.0);
   // The turns' walk over the turn travel, the straights' over the rest.
-  EXPECT_DOUBLE_EQ(EncoderWalkVariance(0.01, 0.03, 5.0, 2.0), 0.01 * 0.01 * 3.0 + 0.03 * 0.03 * 2.0);
+  EXPECT_DOUBLE_EQ(EncoderWalkVariance(0.01, 0.03, 5.0, 2.0),
+                   0.01 * 0.01 * 3.0 + 0.03 * 0.03 * 2.0);
   EXPECT_DOUBLE_EQ(EncoderWalkVariance(0.01, 0.0, 5.0, 2.0), 0.01 * 0.01 * 5.0);
 }
 

@@ -43,7 +43,8 @@ TEST(ExtractFeatures, ALowTextureImageIsDetectedAgainWithTheLowerThreshold) {
   // A textured image fills the first detection's budget: no second one, the
   // same keypoints.
   const cv::Mat rich = Texture(40.0);
-  const Features a = ExtractFeatures(rich, Camera(), single), b = ExtractFeatures(rich, Camera(), twice);
+  const Features a = ExtractFeatures(rich, Camera(), single),
+                 b = ExtractFeatures(rich, Camera(), twice);
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.keypoints[i].pt, b.keypoints[i].pt) << i;
   // Out of order thresholds are refused.

@@ -111,10 +111,11 @@ TEST(VisualOdometry, TracksTheLongDeckWithinAPercentOfItsPath) {
 // pass scale -0.026 %).
 TEST(VisualOdometry, TracksThePaperBridgeWithOneScaleOverItsPasses) {
   const testing::VoAccuracy a = testing::CheckVoAccuracy("paper_bridge", 1, 0.99, 0.005);
-  std::printf("paper_bridge: %.1f %% tracked, ATE %.4f m (%.3f %% of %.1f m), last pass scale "
-              "%+.3f %%\n",
-              100 * a.score.tracked_fraction, a.score.ate_rmse_m,
-              100 * a.score.ate_rmse_m / a.score.path_m, a.score.path_m, a.last_vs_first_pct);
+  std::printf(
+      "paper_bridge: %.1f %% tracked, ATE %.4f m (%.3f %% of %.1f m), last pass scale "
+      "%+.3f %%\n",
+      100 * a.score.tracked_fraction, a.score.ate_rmse_m, 100 * a.score.ate_rmse_m / a.score.path_m,
+      a.score.path_m, a.last_vs_first_pct);
 }
 
 // A return pass over the same deck matches the points of the first pass

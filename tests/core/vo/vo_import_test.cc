@@ -199,7 +199,7 @@ TEST(VoImport, ReadsWhatARealStellaVslamRunWrote) {
   const StellaMap map = ReadStellaMap(stella / "pb4404_map.db").value();
   EXPECT_EQ(map.keyframes.size(), 12u);
   EXPECT_EQ(map.landmarks.size(), 3136u);
-  // The README's figures: 8,410 observations reprojecting with a median of
+  // The database's figures: 8,410 observations reprojecting with a median of
   // 0.55 px (pinhole of the database's camera, no distortion: undistorted keypoints).
   CameraModel camera =
       CameraModel::FromHfov(640, 480, 60.0);  // fx = fy = 554.26, as in its cameras table

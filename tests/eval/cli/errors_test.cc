@@ -94,8 +94,9 @@ TEST(CliErrors, OneSeedRuleEverywhere) {
   const std::string scenario = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml";
   for (const std::string& args : std::vector<std::string>{
            "simulate " + scenario + " --seed -1", "run --seed 9223372036854775808",
-        "run --set seed=-1", "run --seed 1e3", "montecarlo --trials 2 --seed -1",
-        "ablation --seeds 2 --first-seed -1", "ablation --seeds 2 --first-seed 18446744073709551615"}) {
+           "run --set seed=-1", "run --seed 1e3", "montecarlo --trials 2 --seed -1",
+           "ablation --seeds 2 --first-seed -1",
+           "ablation --seeds 2 --first-seed 18446744073709551615"}) {
     const Result r = RunCli(args + " --out " + (out / "x").string());
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find("seed"), std::string::npos) << args << ": " << r.err;

@@ -48,9 +48,9 @@ TEST(RadargramCli, BadInputIsExitCode2) {
   const std::string out = " --out " + (dir / "x.png").string();
   EXPECT_EQ(RunCli("radargram /nonexistent.dzt" + out), 2);
   ASSERT_TRUE(fs::exists(kRealFile));
-  for (const char* option : {"--channel 3", "--time-zero 9999", "--time-zero soon", "--clip 0",
-                             "--clip -5", "--clip 150", "--dewow -3", "--tpow 50", "--tpow -1",
-                             "--agc -2"}) {
+  for (const char* option :
+       {"--channel 3", "--time-zero 9999", "--time-zero soon", "--clip 0", "--clip -5",
+        "--clip 150", "--dewow -3", "--tpow 50", "--tpow -1", "--agc -2"}) {
     EXPECT_EQ(RunCli("radargram " + kRealFile.string() + " " + option + out), 2) << option;
   }
   EXPECT_FALSE(fs::exists(dir / "x.png"));

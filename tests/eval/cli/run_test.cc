@@ -135,6 +135,61 @@ TEST(Run, FusedOutputs) {
   EXPECT_EQ(last_tolerance, 1e-3);
 }
 
+// `run` makes the deck plans; the run's report shows them: both layers, a
+// mark for every pick, an outline for every fused plate, a line per lane.
+TEST(Run, TheReportShowsTheDeckPlans) {
+  const fs::path map = StraightRun() / "map";
+  for (const char* f : {"surface.tif", "surface.png", "gpr_slice.tif", "gpr_slice.png",
+                        "rebar_picks.csv", "plates.csv", "map.json"})
+    EXPECT_TRUE(fs::exists(map / f)) << f;
+  const Result r = RunCli("report " + StraightRun().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path report = StraightRun() / "report";
+  EXPECT_TRUE(fs::exists(report / "plan_surface.png"));
+  EXPECT_TRUE(fs::exists(report / "plan_gpr_slice.png"));
+  const std::string html = core::ReadTextFile(report / "index.html").value();
+  const auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  const size_t picks = core::CsvTable::Read(map / "rebar_picks.csv", {"x_m", "y_m"}).value().rows();
+  EXPECT_GT(picks, 0u);
+  EXPECT_EQ(count("<circle "), picks);
+  const core::CsvTable plates = core::CsvTable::Read(map / "plates.csv", {"visit"}).value();
+  size_t whole = 0;
+  for (size_t i = 0; i < plates.rows(); ++i) whole += plates.Integer(i, "visit").value() < 0;
+  EXPECT_EQ(count("<polygon "), whole);
+  EXPECT_EQ(count("<polyline "), ReadJson(map / "map.json")["lanes"].size());
+  EXPECT_NE(html.find("spurious picks"), std::string::npos) << "the plans' scores";
+}
+
+// Debian's gdalinfo reads the plans' GeoTIFFs as map.json says they are:
+// size, origin (the extent's top-left corner) and pixel spacing.
+TEST(Run, GdalinfoReadsThePlansGeoreference) {
+  const fs::path map = StraightRun() / "map";
+  const json m = ReadJson(map / "map.json");
+  for (const auto& [plan, spacing] :
+       {std::pair{"surface", "px_m"}, std::pair{"gpr_slice", "cell_m"}}) {
+    const fs::path out = testing::TempDir("gdalinfo") / (std::string(plan) + ".json");
+    const std::string cmd = "gdalinfo -json " + (map / m[plan]["tif"].get<std::string>()).string() +
+                            " >" + out.string() + " 2>/dev/null";  // PROJ: "no geodetic CRS"
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const json info = ReadJson(out);
+    EXPECT_EQ(info["size"][0], m[plan]["width"]) << plan;
+    EXPECT_EQ(info["size"][1], m[plan]["height"]) << plan;
+    const json& t = info["geoTransform"];
+    const double px = m[plan][spacing].get<double>();
+    EXPECT_DOUBLE_EQ(t[0].get<double>(), m["extent_m"]["min_x"].get<double>()) << plan;
+    EXPECT_DOUBLE_EQ(t[3].get<double>(), m["extent_m"]["max_y"].get<double>()) << plan;
+    EXPECT_DOUBLE_EQ(t[1].get<double>(), px) << plan;
+    EXPECT_DOUBLE_EQ(t[5].get<double>(), -px) << plan;
+    // A local engineering system (WKT2's ENGCRS), named for the plan frame.
+    const std::string wkt = info["coordinateSystem"]["wkt"].get<std::string>();
+    EXPECT_EQ(wkt.rfind("ENGCRS[\"trisense deck plan frame P\"", 0), 0u) << plan << ": " << wkt;
+  }
+}
+
 TEST(Run, TheGlobalScaleVariantIsTheAblationsAlone) {
   // The production fusion does not compute the ablation's global-scale
   // variant; `--global-scale-variant` records it beside the same fusion.
@@ -168,7 +223,7 @@ TEST(Run, EvaluateReproducesTheMetrics) {
 
 // The files of a fused/ folder that must not depend on anything but the dataset.
 const char* const kFusedFiles[] = {"vo_trajectory.tum", "vo_frames.csv", "camera_trajectory.tum",
-                                   "gpr_scans.csv", "tssm.csv", "landmarks.ply"};
+                                   "gpr_scans.csv",     "tssm.csv",      "landmarks.ply"};
 
 json WithoutTimes(json m) {
   m.erase("stage_wall_s");
@@ -270,8 +325,7 @@ TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
     r = RunCli("run " + kStraight + " --out " + (root / "bad").string() + " --set " + bad);
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))),
-              std::string::npos)
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find('='))), std::string::npos)
         << r.err;
     EXPECT_FALSE(fs::exists(root / "bad"));
   }
@@ -301,8 +355,8 @@ TEST(Run, TheSameSeedGivesTheSameFilesForAnyThreadCount) {
 // held, differs. With --simulated (a survey on disk) the flag is refused.
 TEST(Run, DiscardedImagesAreFusedFromMemoryAsFromTheirFiles) {
   const fs::path root = testing::TempDir("run_discard");
-  Result r = RunCli("run " + kStraight + " --seed 3 --discard-images --out " +
-                    (root / "run").string());
+  Result r =
+      RunCli("run " + kStraight + " --seed 3 --discard-images --out " + (root / "run").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(root / "run/dataset/camera/images"));
   EXPECT_TRUE(fs::exists(root / "run/dataset/camera/frames.csv"));
@@ -357,8 +411,8 @@ TEST(Run, ACalibrationErrorShowsInTheAbsolutePositions) {
   const std::string ideal = sim::IdealisedScenarioFile("straight_line");
   for (const char* sd : {"0", "0.02"}) {
     const Result r = RunCli("run " + ideal + " --seed 21 --out " + (root / sd).string() +
-                            " --set rig.calib_error_m=" + sd + " --set rig.calib_error_deg=" +
-                            (std::string(sd) == "0" ? "0" : "2"));
+                            " --set rig.calib_error_m=" + sd +
+                            " --set rig.calib_error_deg=" + (std::string(sd) == "0" ? "0" : "2"));
     ASSERT_EQ(r.code, 0) << r.err;
   }
   // The offset this seed drew: the rig.yaml the core got against the truth.

@@ -34,22 +34,23 @@ struct Survey {
     std::string tssm = "p,edge,t_s,x_m,y_m,z_m,s_m,l_m\n";
     for (size_t p = 0; p < crossing_s.size(); ++p) {
       const double s = crossing_s[p];
-      tssm += std::to_string(p) + ",0," + std::to_string(s) + "," + std::to_string(s) +
-              ",0,0," + std::to_string(s) + "," + std::to_string(1.01 * s) + "\n";
+      tssm += std::to_string(p) + ",0," + std::to_string(s) + "," + std::to_string(s) + ",0,0," +
+              std::to_string(s) + "," + std::to_string(1.01 * s) + "\n";
     }
     Write(truth / "tssm.csv", tssm);
     const double d_gt = 1.3;  // from p = 0 to p = 3
-    const json t = {{"span", {{"p_first", 0}, {"p_last", 3}}},
-                    {"d_gt_m", d_gt},
-                    {"e_wheel_m", 0.013},
-                    {"e_wheel_pct", 1.0},
-                    {"e_max_m", 0.02 * 1.313},
-                    {"e_max_pct", 2.02},
-                    {"dataset_hash", "h64:0000000000000001"},
-                    {"seed", 7},
-                    {"scenario", "hand_made"},
-                    {"T_cam_from_gpr_true",
-                     {{"translation_m", {0.0, 0.0, 1.0}}, {"rotation_xyzw", {0.0, 0.0, 0.0, 1.0}}}}};
+    const json t = {
+        {"span", {{"p_first", 0}, {"p_last", 3}}},
+        {"d_gt_m", d_gt},
+        {"e_wheel_m", 0.013},
+        {"e_wheel_pct", 1.0},
+        {"e_max_m", 0.02 * 1.313},
+        {"e_max_pct", 2.02},
+        {"dataset_hash", "h64:0000000000000001"},
+        {"seed", 7},
+        {"scenario", "hand_made"},
+        {"T_cam_from_gpr_true",
+         {{"translation_m", {0.0, 0.0, 1.0}}, {"rotation_xyzw", {0.0, 0.0, 0.0, 1.0}}}}};
     Write(truth / "truth.json", t.dump());
     // Scans every 1 cm of path; frames every 10 cm.
     std::string scans = "j,l_m,s_m,x_m,y_m,z_m\n", fscans = "j,l_m,x_m,y_m,z_m,qx,qy,qz,qw\n";
@@ -128,8 +129,7 @@ TEST(Metrics, SyncErrorIsNotShiftedByUnposedScansAtTheStart) {
   for (int j = 0; j <= 300; ++j) {
     const bool posed = j >= 50;
     fscans += std::to_string(j) + "," + std::to_string(0.0101 * j) + "," +
-              std::to_string(posed ? 0.01 * j : 0.5) + ",0,0,0,0,0,1," + (posed ? "1" : "0") +
-              "\n";
+              std::to_string(posed ? 0.01 * j : 0.5) + ",0,0,0,0,0,1," + (posed ? "1" : "0") + "\n";
   }
   Survey::Write(survey.fused / "gpr_scans.csv", fscans);
   const json m = survey.Evaluate();

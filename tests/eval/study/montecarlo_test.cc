@@ -2,8 +2,8 @@
 // straight_line, as a user or CI would run them: the same per-trial results
 // for any thread count, sharding or interruption; failed trials counted;
 // resumes and refusals; the gate's verdicts; an offline report.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -95,8 +95,8 @@ TEST(MonteCarlo, WritesOneLinePerTrialAndASummary) {
 TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
   const fs::path root = testing::TempDir("mc_shards");
   for (int i = 0; i < 2; ++i) {
-    const testing::CliResult r = RunCli(Study("--threads 1 --shard " + std::to_string(i) + "/2 --out " +
-                                              (root / std::to_string(i)).string()));
+    const testing::CliResult r = RunCli(Study("--threads 1 --shard " + std::to_string(i) +
+                                              "/2 --out " + (root / std::to_string(i)).string()));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(StudyResults(root / std::to_string(i)).size(), 2u);
   }
@@ -106,16 +106,16 @@ TEST(MonteCarlo, ShardsMergedGiveTheSameTrials) {
              "SLURM_ARRAY_TASK_ID=7 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=6");
   ASSERT_EQ(slurm.code, 0) << slurm.err;
   EXPECT_EQ(testing::ReadJsonFile(root / "slurm/study.json")["shard"]["index"], 1);
-  const testing::CliResult m = RunCli("merge " + (root / "0").string() + " " +
-                                      (root / "slurm").string() + " --out " +
-                                      (root / "merged").string());
+  const testing::CliResult m =
+      RunCli("merge " + (root / "0").string() + " " + (root / "slurm").string() + " --out " +
+             (root / "merged").string());
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_EQ(StudyResults(root / "merged"), StudyResults(Reference()));
   EXPECT_TRUE(fs::exists(root / "merged/trials/000001/fused/tssm.csv"));  // linked
 
   // Missing, doubled and foreign trials are refused, naming them.
-  testing::CliResult bad = RunCli("merge " + (root / "0").string() + " --out " +
-                                  (root / "m2").string());
+  testing::CliResult bad =
+      RunCli("merge " + (root / "0").string() + " --out " + (root / "m2").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("2 of 4 trials missing: 1, 3"), std::string::npos) << bad.err;
   bad = RunCli("merge " + (root / "0").string() + " " + (root / "1").string() + " " +
@@ -165,7 +165,8 @@ TEST(MonteCarlo, AKilledStudyResumesWithEveryTrialOnce) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find(std::to_string(partial.records.size()) + " resumed"), std::string::npos)
       << again.err;
-  EXPECT_EQ(StudyResults(out), StudyResults(Reference()));  // threads 1, killed, resumed == threads 2
+  EXPECT_EQ(StudyResults(out),
+            StudyResults(Reference()));  // threads 1, killed, resumed == threads 2
   // Once more: nothing left to run, nothing appended.
   const testing::CliResult done = RunCli(Study("--threads 1 --out " + out.string()));
   EXPECT_EQ(done.code, 0);
@@ -184,7 +185,8 @@ TEST(MonteCarlo, AFailedTrialIsAResultThatCounts) {
   const fs::path out = testing::TempDir("mc_failed") / "study";
   const std::string cmd = "montecarlo " + std::string(TRISENSE_SOURCE_DIR) +
                           "/scenarios/straight_line.yaml --trials 1 --threads 2 --sweep "
-                          "landmarks.1.y_m=0,-1.2 --out " + out.string();
+                          "landmarks.1.y_m=0,-1.2 --out " +
+                          out.string();
   const testing::CliResult r = RunCli(cmd);
   EXPECT_EQ(r.code, 1) << r.err;
   const json s = testing::ReadJsonFile(out / "summary.json");
@@ -269,7 +271,8 @@ TEST(Gate, VerdictsAsExitCodesJunitAndMarkdown) {
   EXPECT_NE(xml.find("tests=\"2\" failures=\"1\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("<failure message=\"measured "), std::string::npos) << xml;
   EXPECT_NE(core::ReadTextFile(Reference() / "gate.md").value().find("FAILED"), std::string::npos);
-  r = RunCli("gate " + dir + " --max e_tri_pct.p95=5 --max ate_gpr_m.rmse.median=0.5 --min success_rate=1");
+  r = RunCli("gate " + dir +
+             " --max e_tri_pct.p95=5 --max ate_gpr_m.rmse.median=0.5 --min success_rate=1");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   xml = core::ReadTextFile(Reference() / "gate-junit.xml").value();
   EXPECT_NE(xml.find("tests=\"3\" failures=\"0\""), std::string::npos) << xml;
@@ -295,13 +298,13 @@ bool NotBlank(const fs::path& png) {
 
 void ExpectOfflineReport(const fs::path& report) {
   const std::string html = core::ReadTextFile(report / "index.html").value();
-  EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)\\s*=\\s*[\"']?\\s*(https?:)?//",
-                                                  std::regex::icase)))
+  EXPECT_FALSE(std::regex_search(
+      html, std::regex("(src|href)\\s*=\\s*[\"']?\\s*(https?:)?//", std::regex::icase)))
       << "the report loads something from the network";
   const std::regex asset("(src|href)=\"([^\"]+)\"");
   int assets = 0, pngs = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), asset); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), asset);
+       it != std::sregex_iterator(); ++it) {
     const fs::path file = report / (*it)[2].str();
     ++assets;
     EXPECT_TRUE(fs::exists(file)) << file;
@@ -325,10 +328,9 @@ TEST(Report, StudyAndRunReportsAreOfflineWithFigures) {
   r = RunCli("report " + (Reference() / "trials/000002").string());
   ASSERT_EQ(r.code, 0) << r.err;
   ExpectOfflineReport(Reference() / "trials/000002/report");
-  EXPECT_NE(core::ReadTextFile(Reference() / "trials/000002/report/index.html")
-                .value()
-                .find("Table I"),
-            std::string::npos);
+  EXPECT_NE(
+      core::ReadTextFile(Reference() / "trials/000002/report/index.html").value().find("Table I"),
+      std::string::npos);
   EXPECT_EQ(RunCli("report " + testing::TempDir("empty").string()).code, 2);
 }
 

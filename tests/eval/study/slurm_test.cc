@@ -1,4 +1,4 @@
-// The README's Slurm array job on a real Slurm: a one-node cluster on
+// The Slurm array job of docs/studies.md on a real Slurm: a one-node cluster on
 // loopback (Debian's slurm-wlm and munge, started by slurm_cluster.sh with
 // its state in a temporary folder, stopped by PID at the end) runs a 4-trial
 // study as 2 array tasks; merged, the shards equal the same study run here.
@@ -9,6 +9,7 @@
 
 #include "core/io/file_util.h"
 #include "tests/cli_runner.h"
+#include "tests/doc_util.h"
 #include "tests/eval/study/study_results.h"
 
 namespace trisense::eval {
@@ -17,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kScript = std::string(TRISENSE_SOURCE_DIR) + "/eval/study/montecarlo.sbatch";
-const std::string kCluster = std::string(TRISENSE_SOURCE_DIR) + "/tests/eval/study/slurm_cluster.sh";
+const std::string kCluster =
+    std::string(TRISENSE_SOURCE_DIR) + "/tests/eval/study/slurm_cluster.sh";
 
 // Stops the cluster however the test ends.
 class Cluster {
@@ -41,9 +43,9 @@ TEST(Slurm, ArrayJobShardsMergeIntoTheLocalStudy) {
   const std::string scenario = std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml";
   const std::string submit =
       cluster.Env() + " sbatch --wait --array=0-1 --cpus-per-task=1 --chdir=" + root.string() +
-      " --export=ALL,STUDY=" + (root / "study").string() + ",TRIALS=4,SEED=11,SCENARIO=" +
-      scenario + ",TRISENSE=" + TRISENSE_CLI + " " + kScript + " >" + (root / "sbatch.out").string() +
-      " 2>&1";
+      " --export=ALL,STUDY=" + (root / "study").string() +
+      ",TRIALS=4,SEED=11,SCENARIO=" + scenario + ",TRISENSE=" + TRISENSE_CLI + " " + kScript +
+      " >" + (root / "sbatch.out").string() + " 2>&1";
   ASSERT_EQ(std::system(submit.c_str()), 0) << core::ReadTextFile(root / "sbatch.out").value();
   for (int task = 0; task < 2; ++task) {
     const nlohmann::ordered_json study =
@@ -55,25 +57,17 @@ TEST(Slurm, ArrayJobShardsMergeIntoTheLocalStudy) {
       testing::RunCli("merge " + (root / "study/shard_0").string() + " " +
                       (root / "study/shard_1").string() + " --out " + (root / "merged").string());
   ASSERT_EQ(merged.code, 0) << merged.err;
-  const testing::CliResult local = testing::RunCli("montecarlo " + scenario +
-                                                   " --trials 4 --seed 11 --threads 2 --out " +
-                                                   (root / "local").string());
+  const testing::CliResult local =
+      testing::RunCli("montecarlo " + scenario + " --trials 4 --seed 11 --threads 2 --out " +
+                      (root / "local").string());
   ASSERT_EQ(local.code, 0) << local.err;
   const auto slurm_results = StudyResults(root / "merged");
   EXPECT_EQ(slurm_results.size(), 4u);
   EXPECT_EQ(slurm_results, StudyResults(root / "local"));
 }
 
-TEST(Slurm, TheReadmeShowsTheScriptThatIsTested) {
-  const std::string readme = core::ReadTextFile(std::string(TRISENSE_SOURCE_DIR) + "/README.md").value();
-  std::ifstream script(kScript);
-  int lines = 0;
-  for (std::string line; std::getline(script, line);) {
-    if (line.empty()) continue;
-    ++lines;
-    EXPECT_NE(readme.find(line + "\n"), std::string::npos) << "README lacks: " << line;
-  }
-  EXPECT_GT(lines, 10);
+TEST(Slurm, TheDocsShowTheScriptThatIsTested) {
+  testing::ExpectDocShowsScript(std::string(TRISENSE_SOURCE_DIR) + "/docs/studies.md", kScript);
 }
 
 }  // namespace

@@ -26,9 +26,9 @@ TEST(StudySpec, ParsesSweepsVariesAndShards) {
   EXPECT_DOUBLE_EQ(u.b, 0.02);
   EXPECT_EQ(ParseVary("camera.fps=choice(5, 10)").value().choices,
             (std::vector<std::string>{"5", "10"}));
-  for (const char* bad : {"x=uniform(1,1)", "x=uniform(2,1)", "x=normal(0,0)", "x=normal(0)",
-                          "x=gamma(1,2)", "x=uniform(a,b)", "x=uniform(0,inf)", "x=choice(1,)",
-                          "uniform(0,1)", "x=uniform(0,1"})
+  for (const char* bad :
+       {"x=uniform(1,1)", "x=uniform(2,1)", "x=normal(0,0)", "x=normal(0)", "x=gamma(1,2)",
+        "x=uniform(a,b)", "x=uniform(0,inf)", "x=choice(1,)", "uniform(0,1)", "x=uniform(0,1"})
     EXPECT_FALSE(ParseVary(bad).ok()) << bad;
 
   const Shard sh = ParseShard("2/5").value();
@@ -70,7 +70,8 @@ TEST(StudySpec, TrialSeedsAreDistinctBelow2To63AndSharedByCells) {
   StudySpec spec;
   spec.scenario = kStraight;
   spec.trials = 3;
-  spec.sweeps = {ParseSweep("camera.fps=4,10").value(), ParseSweep("camera.height_m=1,1.4").value()};
+  spec.sweeps = {ParseSweep("camera.fps=4,10").value(),
+                 ParseSweep("camera.height_m=1,1.4").value()};
   EXPECT_EQ(spec.Cells(), 4);
   EXPECT_EQ(spec.TotalTrials(), 12);
   EXPECT_EQ(spec.CellLabel(1), "camera.fps=4, camera.height_m=1.4");

@@ -37,9 +37,8 @@ TrialRecord Failed(int trial, int cell, const std::string& reason) {
 }
 
 TEST(Summary, CountsFailedTrialsAsInfinity) {
-  const std::vector<TrialRecord> records = {Ok(0, 0, 0.4), Failed(1, 0, "no plates"),
-                                            Ok(2, 0, 0.6), Failed(3, 0, "no plates"),
-                                            Ok(4, 1, 0.5)};
+  const std::vector<TrialRecord> records = {Ok(0, 0, 0.4), Failed(1, 0, "no plates"), Ok(2, 0, 0.6),
+                                            Failed(3, 0, "no plates"), Ok(4, 1, 0.5)};
   const json s = BuildSummary(records, {"a", "b"}, 6);
   EXPECT_EQ(s["trials_planned"], 6);
   EXPECT_EQ(s["trials"], 5);
@@ -81,12 +80,10 @@ TEST(Gate, FailsATightBoundAndPassesALooseOne) {
   EXPECT_NE(GateMarkdown(cases).find("FAILED (1 of 3 bounds)"), std::string::npos);
   // A failed trial's +inf fails an upper bound on its error.
   const json f = BuildSummary({Ok(0, 0, 0.4), Failed(1, 0, "x")}, {"all"}, 2);
-  EXPECT_FALSE(EvaluateGate(f, {ParseGateBound("e_tri_pct.max=100", true).value()})
-                   .value()[0]
-                   .passed);
-  EXPECT_FALSE(EvaluateGate(f, {ParseGateBound("success_rate=0.99", false).value()})
-                   .value()[0]
-                   .passed);
+  EXPECT_FALSE(
+      EvaluateGate(f, {ParseGateBound("e_tri_pct.max=100", true).value()}).value()[0].passed);
+  EXPECT_FALSE(
+      EvaluateGate(f, {ParseGateBound("success_rate=0.99", false).value()}).value()[0].passed);
 }
 
 TEST(Gate, RefusesBoundsThatNameNoStatistic) {
@@ -97,8 +94,9 @@ TEST(Gate, RefusesBoundsThatNameNoStatistic) {
   }
   for (const char* bad : {"e_tri_pct.p95", "e_tri_pct.p95=x", "e_tri_pct.p95=inf", "=3"})
     EXPECT_FALSE(ParseGateBound(bad, true).ok()) << bad;
-  const json study = {{"gates", {{{"metric", "e_tri_pct.p95"}, {"max", 0.9}},
-                                 {{"metric", "success_rate"}, {"min", 0.99}}}}};
+  const json study = {
+      {"gates",
+       {{{"metric", "e_tri_pct.p95"}, {"max", 0.9}}, {{"metric", "success_rate"}, {"min", 0.99}}}}};
   const std::vector<GateBound> b = StudyGateBounds(study);
   ASSERT_EQ(b.size(), 2u);
   EXPECT_TRUE(b[0].is_max);

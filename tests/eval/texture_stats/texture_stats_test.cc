@@ -33,7 +33,8 @@ TEST(TextureStats, GaussianNoiseHasItsContrastAndNoExcessKurtosis) {
   EXPECT_NEAR(s.excess_kurtosis, 0.0, 0.05);
   EXPECT_GT(s.dog_1_2, s.dog_2_4);
   EXPECT_GT(s.dog_2_4, s.dog_4_8);
-  // White noise of sd s through G(a) - G(b): s sqrt(1/(4 pi a^2) + 1/(4 pi b^2) - 2/(2 pi (a^2 + b^2))).
+  // White noise of sd s through G(a) - G(b): s sqrt(1/(4 pi a^2) + 1/(4 pi b^2) - 2/(2 pi (a^2 +
+  // b^2))).
   const double band = 12.0 * std::sqrt(1 / (4 * M_PI) + 1 / (16 * M_PI) - 2 / (10 * M_PI));
   EXPECT_NEAR(s.dog_1_2, band / 128.0, 0.15 * band / 128.0);
 }

@@ -102,18 +102,56 @@ function consistent(s, fusion) {
   const w = await syncState(page);
   check(w.pose === pose && consistent(w, fusion), `click on pose ${pose} in 3D: frame ${w.frame}, scan ${w.scan}, pose ${w.pose}`);
 
+  // The deck plan (the run made its map/): a click on it chooses the frame
+  // whose camera centre is nearest; the GPR slice is a layer that switches.
+  const map = JSON.parse(fs.readFileSync(path.join(runDir, 'map', 'map.json'), 'utf8'));
+  check(await page.isVisible('#plan'), 'the plan view is shown');
+  const aim = map.frames[Math.floor(map.frames.length * 0.6)];
+  await page.locator('#plan').scrollIntoViewIfNeeded();
+  const [sx, sy] = await page.evaluate(([x, y]) => window.trisenseViewer.planOnScreen(x, y), [aim[1], aim[2]]);
+  await page.mouse.click(sx, sy);
+  const clicked = (await page.$eval('#plan', (e) => e.dataset.clicked)).split(',').map(Number);
+  let near = null;
+  for (const f of map.frames) {
+    const d = (f[1] - clicked[0]) ** 2 + (f[2] - clicked[1]) ** 2;
+    if (near === null || d < near.d) near = { f: f[0], d };
+  }
+  const pl = await syncState(page);
+  check(pl.frame === near.f && consistent(pl, fusion),
+        `plan click at (${clicked[0].toFixed(3)}, ${clicked[1].toFixed(3)}) m chose frame ${pl.frame} (nearest centre: frame ${near.f}; aimed at frame ${aim[0]})`);
+  check(await page.$eval('#plan', (e) => e.dataset.frameShown) === String(pl.frame), 'the plan marks the chosen frame');
+  // A screenshot's RGBA pixels, decoded in the page.
+  await page.evaluate(() => {
+    window.testPixels = async (b64) => {
+      const img = new Image();
+      img.src = 'data:image/png;base64,' + b64;
+      await img.decode();
+      const cv = document.createElement('canvas');
+      cv.width = img.width; cv.height = img.height;
+      const g = cv.getContext('2d');
+      g.drawImage(img, 0, 0);
+      return g.getImageData(0, 0, cv.width, cv.height).data;
+    };
+  });
+  const planShot = async () => (await page.locator('#plan').screenshot()).toString('base64');
+  const before = await planShot();
+  await page.locator('#show-gpr-slice').check();
+  const withSlice = await planShot();
+  check(before !== withSlice, 'the GPR slice layer changes the plan when switched on');
+  const planStats = await page.evaluate(async (b64) => {
+    const px = await window.testPixels(b64);
+    let drawn = 0;
+    for (let i = 0; i < px.length; i += 4) if (Math.abs(px[i] - 250) + Math.abs(px[i + 1] - 250) + Math.abs(px[i + 2] - 250) > 30) ++drawn;
+    return drawn / (px.length / 4);
+  }, withSlice);
+  check(planStats > 0.1, `the plan drew the surface and the slice: ${(100 * planStats).toFixed(1)} % of its pixels`);
+  await page.locator('#show-gpr-slice').uncheck();
+
   // The camera frame and the 3D view are drawn: count colours in a screenshot.
   await page.waitForFunction(() => document.getElementById('camera-image').complete);
   const shot = await page.screenshot({ path: screenshotPath, fullPage: true });
   const stats = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = 'data:image/png;base64,' + b64;
-    await img.decode();
-    const cv = document.createElement('canvas');
-    cv.width = img.width; cv.height = img.height;
-    const g = cv.getContext('2d');
-    g.drawImage(img, 0, 0);
-    const px = g.getImageData(0, 0, cv.width, cv.height).data;
+    const px = await window.testPixels(b64);
     const colours = new Set();
     let dark = 0;
     for (let i = 0; i < px.length; i += 4) {

@@ -57,8 +57,7 @@ TEST(CameraEffects, RollingShutterSkewsAVerticalEdgeByTheMotionDuringTheReadout)
   const auto at = [&](int v) {
     // Moving along deck -y (image right) during the readout.
     const double t = readout * ((v + 0.5) / camera.height - 0.5);
-    return std::vector<core::Rigid3d>{
-        Down(plate.center_m.x(), y_edge - speed * t, h)};
+    return std::vector<core::Rigid3d>{Down(plate.center_m.x(), y_edge - speed * t, h)};
   };
   const core::ImageRgb8 global = renderer.Render(still, 0.0, 1, 1);
   const core::ImageRgb8 rolling = renderer.Render(CameraRenderer::RowExposure(at), 0.0, 1, 1);

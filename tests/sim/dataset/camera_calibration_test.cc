@@ -17,8 +17,8 @@ namespace trisense::sim {
 namespace {
 
 Scenario Base(const std::vector<Override>& overrides = {}) {
-  core::Expected<Scenario> s = LoadScenario(
-      std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", overrides);
+  core::Expected<Scenario> s =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml", overrides);
   return Idealised(s.value());
 }
 

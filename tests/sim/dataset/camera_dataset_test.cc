@@ -218,8 +218,9 @@ void ExpectOrbEverywhere(const fs::path& out) {
     min_cell = std::min(min_cell, cell_min);
   }
   EXPECT_GE(plate_free, 5) << "too few plate-free frames to test";
-  std::cout << plate_free << " of " << d.frames.size() << " frames without a plate: fewest keypoints "
-            << min_count << ", fewest in a cell " << min_cell << "\n";
+  std::cout << plate_free << " of " << d.frames.size()
+            << " frames without a plate: fewest keypoints " << min_count << ", fewest in a cell "
+            << min_cell << "\n";
 }
 
 TEST(CameraDataset, OrbFindsKeypointsEverywhereOnStraightLine) {

@@ -119,8 +119,9 @@ TEST(GprDataset, TruthSummaryHasTheWheelOnlyErrorOfEq12) {
 // The idealised world's rig.yaml is the true extrinsic; with the error asked,
 // it is off by it.
 TEST(GprDataset, RigCarriesTheCalibrationErrorAsked) {
-  const fs::path exact = SimulateOnce("straight_line", "gpr_ideal", 2,
-                                      {{"camera.width_px", "64"}, {"camera.height_px", "48"}}, true);
+  const fs::path exact =
+      SimulateOnce("straight_line", "gpr_ideal", 2,
+                   {{"camera.width_px", "64"}, {"camera.height_px", "48"}}, true);
   const fs::path off = SimulateOnce("straight_line", "gpr_calib_error", 2,
                                     {{"rig.calib_error_m", "0.01"},
                                      {"rig.calib_error_deg", "0.5"},

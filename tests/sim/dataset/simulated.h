@@ -17,8 +17,7 @@ namespace trisense::sim {
 // `idealised`: the scenario's survey in the idealised world (sim::Idealised),
 // for tests of properties the field-like nuisance would blur.
 inline std::filesystem::path SimulateOnce(const std::string& scenario, const std::string& tag,
-                                          int threads,
-                                          const std::vector<Override>& overrides = {},
+                                          int threads, const std::vector<Override>& overrides = {},
                                           bool idealised = false) {
   static std::map<std::string, std::filesystem::path> done;
   if (done.count(tag)) return done[tag];
@@ -29,8 +28,7 @@ inline std::filesystem::path SimulateOnce(const std::string& scenario, const std
   EXPECT_TRUE(s.ok()) << s.status().message();
   SimulateOptions options;
   options.threads = threads;
-  core::Expected<SimulateSummary> summary =
-      Simulate(idealised ? Idealised(*s) : *s, out, options);
+  core::Expected<SimulateSummary> summary = Simulate(idealised ? Idealised(*s) : *s, out, options);
   EXPECT_TRUE(summary.ok()) << summary.status().message();
   return out;
 }
@@ -39,8 +37,8 @@ inline std::filesystem::path SimulateOnce(const std::string& scenario, const std
 // for the command line (`trisense run FILE`).
 inline std::string IdealisedScenarioFile(const std::string& scenario) {
   const std::filesystem::path file = testing::TempDir("idealised") / (scenario + ".yaml");
-  core::Expected<Scenario> s = LoadScenario(
-      std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", {});
+  core::Expected<Scenario> s =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/" + scenario + ".yaml", {});
   EXPECT_TRUE(s.ok()) << s.status().message();
   EXPECT_TRUE(core::WriteTextFile(file, FormatScenario(Idealised(*s))).ok());
   return file.string();

@@ -165,7 +165,8 @@ TEST(GprModel, ClutterEchoesFromTheSlabAndScalesWithTheKey) {
   }
   const int samples = u.s.gpr.samples;
   const double dt = plain.sample_interval_ns();
-  const double surface = u.s.gpr.time_zero_ns + 2.0 * u.s.gpr.antenna_height_m / kSpeedOfLightMPerNs;
+  const double surface =
+      u.s.gpr.time_zero_ns + 2.0 * u.s.gpr.antenna_height_m / kSpeedOfLightMPerNs;
   const double energy_before = [&] {
     double e = 0.0;
     for (int k = 0; k < static_cast<int>((surface - 1.3 / u.s.gpr.center_freq_ghz) / dt); ++k)
@@ -181,7 +182,8 @@ TEST(GprModel, ClutterEchoesFromTheSlabAndScalesWithTheKey) {
   EXPECT_GT(e2, 0.0);
   EXPECT_NEAR(std::sqrt(e2 / e1), 2.0, 0.01);
   // Scan 0.6 m and scan 1.2 m see different scatterers.
-  for (int k = 0; k < samples; ++k) cross += std::abs(by_level[1][k] - by_level[1][2 * samples + k]);
+  for (int k = 0; k < samples; ++k)
+    cross += std::abs(by_level[1][k] - by_level[1][2 * samples + k]);
   EXPECT_GT(cross, 0.0);
 }
 

@@ -178,7 +178,8 @@ BScan Model(const nlohmann::json& meta, bool with_plate, const GprCalibration& c
 class GprmaxReference : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(fs::exists(kDir / "meta.json")) << "../shared/data/gprmax is part of every checkout";
+    ASSERT_TRUE(fs::exists(kDir / "meta.json"))
+        << "../shared/data/gprmax is part of every checkout";
     reference_ = LoadReference("meta.json", "plate_rebar_bscan.f32", &meta_);
   }
   nlohmann::json meta_;
@@ -308,8 +309,7 @@ EdgeFindings MeasureEdge(const BScan& b, const std::vector<double>& bare, double
   level /= on;
   EdgeFindings f;
   f.edge50_outside_mm = 1000.0 * (edge_x_m - Crossing(b, energy, 0.5 * level, true));
-  f.ramp_width_m =
-      Crossing(b, energy, 0.9 * level, true) - Crossing(b, energy, 0.1 * level, true);
+  f.ramp_width_m = Crossing(b, energy, 0.9 * level, true) - Crossing(b, energy, 0.1 * level, true);
   return f;
 }
 

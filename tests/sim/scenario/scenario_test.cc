@@ -95,8 +95,7 @@ TEST(Scenario, FusionKeysAreCarriedWithWhereTheyWereSet) {
   EXPECT_EQ(s.fusion.settings[1].key, "optimize.beta_max");
   EXPECT_EQ(s.fusion.settings[1].value, "1e7");
   EXPECT_EQ(s.fusion.settings[2].key, "optimize.alpha0");
-  EXPECT_EQ(s.fusion.settings[2].where,
-            "--set fusion.optimize.alpha0=50: fusion.optimize.alpha0");
+  EXPECT_EQ(s.fusion.settings[2].where, "--set fusion.optimize.alpha0=50: fusion.optimize.alpha0");
   const std::string text = FormatScenario(s);
   const Scenario back = LoadScenarioText(text, "back.yaml", {}).value();
   ASSERT_EQ(back.fusion.settings.size(), 3u);
@@ -187,9 +186,9 @@ TEST(Scenario, ResolvedScenarioReadsBackIdentically) {
 // (`landmarks.wear: 0.4`), from a file or --set; a choice key names its
 // choices when given another.
 TEST(Scenario, PlateWideKeysAndChoices) {
-  core::Expected<Scenario> s = LoadScenarioText(
-      kPlates + "landmarks.wear: 0.4\ndeck:\n  finish: tined\n", "test.yaml",
-      {{"landmarks.glare", "0.5"}});
+  core::Expected<Scenario> s =
+      LoadScenarioText(kPlates + "landmarks.wear: 0.4\ndeck:\n  finish: tined\n", "test.yaml",
+                       {{"landmarks.glare", "0.5"}});
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_DOUBLE_EQ(s->plate_finish.wear, 0.4);
   EXPECT_DOUBLE_EQ(s->plate_finish.glare, 0.5);
@@ -211,11 +210,12 @@ TEST(Scenario, PlateWideKeysAndChoices) {
 }
 
 TEST(Scenario, GatesAreBoundsThatReadBack) {
-  const Scenario s = LoadScenarioText(kPlates +
-                                          "gates:\n  e_tri_pct.p95: {max: 0.9}\n"
-                                          "  success_rate: {min: 0.99}\n  x.mean: {min: 1, max: 2}\n",
-                                      "test.yaml", {})
-                         .value();
+  const Scenario s =
+      LoadScenarioText(kPlates +
+                           "gates:\n  e_tri_pct.p95: {max: 0.9}\n"
+                           "  success_rate: {min: 0.99}\n  x.mean: {min: 1, max: 2}\n",
+                       "test.yaml", {})
+          .value();
   ASSERT_EQ(s.gates.size(), 3u);
   EXPECT_EQ(s.gates[0].metric, "e_tri_pct.p95");
   EXPECT_DOUBLE_EQ(*s.gates[0].max, 0.9);
@@ -223,7 +223,8 @@ TEST(Scenario, GatesAreBoundsThatReadBack) {
   EXPECT_DOUBLE_EQ(*s.gates[1].min, 0.99);
   const std::string text = FormatScenario(s);
   EXPECT_EQ(FormatScenario(LoadScenarioText(text, "back.yaml", {}).value()), text);
-  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {maximum: 0.9}\n").find("test.yaml:4: gates.e_tri_pct.p95.maximum"),
+  EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {maximum: 0.9}\n")
+                .find("test.yaml:4: gates.e_tri_pct.p95.maximum"),
             std::string::npos);
   EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {max: low}\n").find("expected a number"),
             std::string::npos);
@@ -239,8 +240,9 @@ TEST(Scenario, KeysThatAreNotNamesAreErrors) {
                 .find("expected a key name"),
             std::string::npos);
   EXPECT_NE(ErrorOf("? [1, 2]\n: 3\n" + kPlates).find("expected a key name"), std::string::npos);
-  EXPECT_NE(ErrorOf("landmarks:\n  - {x_m: 1, ? [a]: 2}\n").find("landmarks.0: expected a key name"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("landmarks:\n  - {x_m: 1, ? [a]: 2}\n").find("landmarks.0: expected a key name"),
+      std::string::npos);
   EXPECT_NE(ErrorOf(kPlates + "gates:\n  ? [a]\n  : {max: 1}\n").find("gates"), std::string::npos);
   EXPECT_NE(ErrorOf(kPlates + "gates:\n  e_tri_pct.p95: {? [a]: 1}\n").find("unknown key"),
             std::string::npos);
@@ -271,7 +273,8 @@ TEST(Scenario, GateNamesAreMetricStatNames) {
 TEST(Scenario, SeedsAreBelow2To63) {
   EXPECT_EQ(ParseSeed("9223372036854775807", "--seed").value(), 9223372036854775807ULL);
   EXPECT_EQ(ParseSeed("0", "--seed").value(), 0u);
-  for (const char* bad : {"-1", "9223372036854775808", "18446744073709551615", "1e3", "", " 1", "0x1"}) {
+  for (const char* bad :
+       {"-1", "9223372036854775808", "18446744073709551615", "1e3", "", " 1", "0x1"}) {
     const auto r = ParseSeed(bad, "--seed");
     ASSERT_FALSE(r.ok()) << bad;
     EXPECT_NE(r.status().message().find("--seed"), std::string::npos);

@@ -63,10 +63,12 @@ TEST(DeckSurface, JointsStepByTheirDrawnMismatch) {
 }
 
 Scenario Crowned() {
-  core::Expected<Scenario> s = LoadScenario(
-      std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
-      {{"deck.cross_slope", "0.02"}, {"deck.crown_y_m", "0.8"}, {"deck.grade", "0.015"},
-       {"trajectory.tilt_jitter_deg", "0"}});
+  core::Expected<Scenario> s =
+      LoadScenario(std::string(TRISENSE_SOURCE_DIR) + "/scenarios/straight_line.yaml",
+                   {{"deck.cross_slope", "0.02"},
+                    {"deck.crown_y_m", "0.8"},
+                    {"deck.grade", "0.015"},
+                    {"trajectory.tilt_jitter_deg", "0"}});
   return s.value();
 }
 
