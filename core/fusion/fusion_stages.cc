@@ -20,25 +20,67 @@ constexpr double kEdgeSigmaPx = 0.5;
 // The plate size fixes the scale no better than this (relative).
 constexpr double kMinScaleSigma = 1e-4;
 
-// Uncertainty, a documented approximation (docs/outputs.md, "Uncertainty"): each
-// TSSM's along-track localisation (the GPR's scan spacing, uniform, and half
-// a pixel of the camera's edge at the GPR origin's depth), the encoder's
-// scale, whose error scales every distance (the crew's wheel calibration, or
-// with the plate size the plate edges' scatter, PlateSizeScaleSigma), and the wheel's random walk
-// (its slips, rig.yaml; none once the plate size measures the distances and G is weighed by the
-// encoder's noise). A TSSM's or a scan's 1 sigma relative to the first TSSM's GPR origin, at
-// distance d from it: sqrt(2 edge^2 + (scale d)^2 + walk^2 d); the first TSSM's own, edge.
+// Uncertainty, a documented approximation (docs/outputs.md, "Uncertainty"):
+// each TSSM's along-track localisation (the GPR's scan spacing, uniform, and
+// half a pixel of the camera's edge at the GPR origin's depth), the
+// encoder's scale, whose error scales every distance (the crew's wheel
+// calibration, or with the plate size the plate edges' scatter,
+// PlateSizeScaleSigma), and the wheel's random walk (its slips, rig.yaml;
+// none once the plate size measures the distances and G is weighed by the
+// encoder's noise). A position relative to the first TSSM's GPR origin, as
+// its camera pose places it, also carries the rig's calibration (rig.yaml's
+// 1 sigma of T_cam_from_gpr: a fixed offset of every GPR origin) and the
+// camera's pitch error at that pose, which tilts the track about it
+// (VoPitchSigma): at distance d, sqrt(2 edge^2 + (scale d)^2 + walk^2 d +
+// rig^2 + (rotation d)^2); the first TSSM's own, sqrt(edge^2 + rig^2).
 struct UncertaintyModel {
   double edge_sigma_m = 0.0;
   double scale_sigma = 0.0;
   double walk_sigma_m_per_sqrt_m = 0.0;
+  double rig_sigma_m = 0.0;
+  double rotation_sigma_rad = 0.0;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the first TSSM's GPR origin
   double RelativeSigma(const Eigen::Vector3d& x) const {
     const double d = (x - origin).norm();
     return std::sqrt(2.0 * edge_sigma_m * edge_sigma_m + scale_sigma * scale_sigma * d * d +
-                     walk_sigma_m_per_sqrt_m * walk_sigma_m_per_sqrt_m * d);
+                     walk_sigma_m_per_sqrt_m * walk_sigma_m_per_sqrt_m * d +
+                     rig_sigma_m * rig_sigma_m + rotation_sigma_rad * rotation_sigma_rad * d * d);
   }
+  double OriginSigma() const { return std::hypot(edge_sigma_m, rig_sigma_m); }
 };
+
+// The rig calibration's 1 sigma at a GPR origin: the translation's on each
+// axis, and the rotation's about the two axes across the lever arm.
+double RigSigma(const Rig& rig) {
+  const double lever = rig.cam_from_gpr.translation.norm() * rig.cam_from_gpr_sigma_rad;
+  return std::sqrt(3.0 * rig.cam_from_gpr_sigma_m * rig.cam_from_gpr_sigma_m + 2.0 * lever * lever);
+}
+
+// The camera's pitch error at one pose (about the lateral axis: it tilts
+// the track up or down about that pose), from how far each pose's
+// orientation departs from the mean of its neighbours' (white noise of
+// sigma leaves a residual of sigma sqrt(1.5); the cart's own slow sway leaves
+// little). Its heading's error is not measured so: the cart's own yaw, in
+// its wander and turns, changes from frame to frame far more.
+double VoPitchSigma(const CameraTrack& track, const Eigen::Vector3d& up) {
+  double sum = 0.0;
+  int n = 0;
+  for (size_t i = 1; i + 1 < track.cam_from_world.size(); ++i) {
+    if (track.frame[i + 1] - track.frame[i - 1] != 2) continue;
+    const Eigen::Quaterniond before = track.cam_from_world[i - 1].rotation.conjugate();
+    const Eigen::Quaterniond here = track.cam_from_world[i].rotation.conjugate();
+    const Eigen::Quaterniond after = track.cam_from_world[i + 1].rotation.conjugate();
+    const Eigen::Vector3d along = track.cam_from_world[i + 1].Inverse().translation -
+                                  track.cam_from_world[i - 1].Inverse().translation;
+    const Eigen::Vector3d across = up.cross(along);
+    if (across.norm() <= 1e-9) continue;
+    const Eigen::AngleAxisd residual(here * before.slerp(0.5, after).conjugate());
+    const Eigen::Vector3d rv = residual.angle() * residual.axis();
+    sum += std::pow(rv.dot(across.normalized()), 2);
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n / 1.5) : 0.0;
+}
 
 // A TSSM's along-track localisation, 1 sigma: the GPR's scan spacing
 // (uniform) and half a pixel of the camera's edge at the GPR origin's depth.
@@ -72,7 +114,12 @@ UncertaintyModel Uncertainty(FusionRun& r) {
     r.report["uncertainty"]["plate_edges"] = r.plate_scale.edges;
     r.report["uncertainty"]["plate_edges_effective"] = r.plate_scale.effective_edges;
   }
-  return {edge_sigma_m, scale_sigma, walk_sigma, s.tssms.front().crossing.gpr};
+  const double rig_sigma = RigSigma(s.rig);
+  const double rotation_sigma = VoPitchSigma(s.track, s.plates.deck_normal);
+  r.report["uncertainty"]["rig_sigma_m"] = rig_sigma;
+  r.report["uncertainty"]["vo_pitch_sigma_rad"] = rotation_sigma;
+  return {edge_sigma_m, scale_sigma,    walk_sigma,
+          rig_sigma,    rotation_sigma, s.tssms.front().crossing.gpr};
 }
 
 }  // namespace
@@ -260,7 +307,7 @@ Expected<std::string> GeorefStage(FusionRun& r) {
   const UncertaintyModel uncertainty = Uncertainty(r);
   std::vector<double> tssm_sigma;
   for (const Tssm& t : s.tssms) {
-    tssm_sigma.push_back(t.p == s.tssms.front().p ? uncertainty.edge_sigma_m
+    tssm_sigma.push_back(t.p == s.tssms.front().p ? uncertainty.OriginSigma()
                                                   : uncertainty.RelativeSigma(t.crossing.gpr));
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -84,31 +84,33 @@ class BodyReader {
 
 }  // namespace
 
-Expected<PlyMesh> ParsePly(const std::string& bytes, const std::string& name) {
-  const auto error = [&](const std::string& what) { return Status::Error(name + ": " + what); };
-  if (bytes.rfind("ply\n", 0) != 0) return error("not a PLY file (no 'ply' line)");
-  const size_t end = bytes.find("end_header\n");
-  if (end == std::string::npos) return error("no end_header line");
-  std::istringstream header(bytes.substr(4, end - 4));
-  std::string line;
+namespace {
+
+// The header's format and elements (its lines up to end_header).
+struct PlyHeader {
   std::string format;
   std::vector<Element> elements;
-  while (std::getline(header, line)) {
+};
+Expected<PlyHeader> ParseHeader(const std::string& text, const std::string& name) {
+  const auto error = [&](const std::string& what) { return Status::Error(name + ": " + what); };
+  std::istringstream header(text);
+  PlyHeader h;
+  for (std::string line; std::getline(header, line);) {
     std::istringstream words(line);
     std::string key;
     words >> key;
     if (key.empty() || key == "comment" || key == "obj_info") continue;
     if (key == "format") {
-      words >> format;
+      words >> h.format;
     } else if (key == "element") {
       Element e;
       long long count = -1;
       words >> e.name >> count;
       if (e.name.empty() || count < 0) return error("bad element line '" + line + "'");
       e.count = static_cast<size_t>(count);
-      elements.push_back(e);
+      h.elements.push_back(e);
     } else if (key == "property") {
-      if (elements.empty()) return error("a property before any element");
+      if (h.elements.empty()) return error("a property before any element");
       Property p;
       words >> p.type;
       if (p.type == "list") words >> p.count_type >> p.type;
@@ -116,65 +118,84 @@ Expected<PlyMesh> ParsePly(const std::string& bytes, const std::string& name) {
       if (p.name.empty() || TypeSize(p.type) == 0 ||
           (!p.count_type.empty() && TypeSize(p.count_type) == 0))
         return error("bad property line '" + line + "'");
-      elements.back().properties.push_back(p);
+      h.elements.back().properties.push_back(p);
     } else {
       return error("unknown header line '" + line + "'");
     }
   }
-  if (format != "ascii" && format != "binary_little_endian")
-    return error("format '" + format + "' is not read (ascii or binary_little_endian)");
-  BodyReader body(bytes, end + std::strlen("end_header\n"), format != "ascii");
-  PlyMesh mesh;
-  for (const Element& e : elements) {
-    // Every row takes at least one byte: a count beyond the body is a lie.
-    if (e.count > body.remaining())
-      return error("element " + e.name + " declares " + std::to_string(e.count) +
-                   " rows, more than the file holds");
-    const bool vertex = e.name == "vertex";
-    std::array<int, 6> slot{{-1, -1, -1, -1, -1, -1}};  // x y z red green blue
-    const char* const kNames[] = {"x", "y", "z", "red", "green", "blue"};
-    for (size_t i = 0; i < e.properties.size(); ++i) {
-      for (int k = 0; k < 6; ++k) {
-        if (e.properties[i].name == kNames[k] && e.properties[i].count_type.empty())
-          slot[k] = static_cast<int>(i);
-      }
-    }
-    if (vertex && (slot[0] < 0 || slot[1] < 0 || slot[2] < 0))
-      return error("the vertex element has no x, y and z");
-    const bool coloured = vertex && slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
-    std::vector<double> values(e.properties.size());
-    for (size_t row = 0; row < e.count; ++row) {
-      std::vector<int> list;
-      for (size_t i = 0; i < e.properties.size(); ++i) {
-        const Property& p = e.properties[i];
-        if (p.count_type.empty()) {
-          const std::optional<double> v = body.Next(p.type);
-          if (!v) return error("cut short in element " + e.name + " row " + std::to_string(row));
-          values[i] = *v;
-          continue;
-        }
-        const std::optional<double> n = body.Next(p.count_type);
-        if (!n || *n < 0 || *n > static_cast<double>(body.remaining()))
-          return error("bad list length in element " + e.name + " row " + std::to_string(row));
-        for (int k = 0; k < static_cast<int>(*n); ++k) {
-          const std::optional<double> v = body.Next(p.type);
-          if (!v) return error("cut short in element " + e.name + " row " + std::to_string(row));
-          list.push_back(static_cast<int>(*v));
-        }
-      }
-      if (vertex) {
-        mesh.vertices.emplace_back(values[slot[0]], values[slot[1]], values[slot[2]]);
-        if (coloured)
-          mesh.colours.push_back({static_cast<std::uint8_t>(values[slot[3]]),
-                                  static_cast<std::uint8_t>(values[slot[4]]),
-                                  static_cast<std::uint8_t>(values[slot[5]])});
-      } else if (e.name == "edge" && e.properties.size() >= 2) {
-        mesh.edges.push_back({static_cast<int>(values[0]), static_cast<int>(values[1])});
-      } else if (e.name == "face") {
-        mesh.faces.push_back(std::move(list));
-      }
+  return h;
+}
+
+// One element's rows into the mesh: vertices (x, y, z and, when all three
+// are there, red, green, blue), edges and faces; other elements are read
+// past.
+Status ReadElement(const Element& e, BodyReader& body, const std::string& name, PlyMesh* mesh) {
+  const auto error = [&](const std::string& what) { return Status::Error(name + ": " + what); };
+  // Every row takes at least one byte: a count beyond the body is a lie.
+  if (e.count > body.remaining())
+    return error("element " + e.name + " declares " + std::to_string(e.count) +
+                 " rows, more than the file holds");
+  const bool vertex = e.name == "vertex";
+  std::array<int, 6> slot{{-1, -1, -1, -1, -1, -1}};  // x y z red green blue
+  const char* const kNames[] = {"x", "y", "z", "red", "green", "blue"};
+  for (size_t i = 0; i < e.properties.size(); ++i) {
+    for (int k = 0; k < 6; ++k) {
+      if (e.properties[i].name == kNames[k] && e.properties[i].count_type.empty())
+        slot[k] = static_cast<int>(i);
     }
   }
+  if (vertex && (slot[0] < 0 || slot[1] < 0 || slot[2] < 0))
+    return error("the vertex element has no x, y and z");
+  const bool coloured = vertex && slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
+  std::vector<double> values(e.properties.size());
+  for (size_t row = 0; row < e.count; ++row) {
+    std::vector<int> list;
+    for (size_t i = 0; i < e.properties.size(); ++i) {
+      const Property& p = e.properties[i];
+      if (p.count_type.empty()) {
+        const std::optional<double> v = body.Next(p.type);
+        if (!v) return error("cut short in element " + e.name + " row " + std::to_string(row));
+        values[i] = *v;
+        continue;
+      }
+      const std::optional<double> n = body.Next(p.count_type);
+      if (!n || *n < 0 || *n > static_cast<double>(body.remaining()))
+        return error("bad list length in element " + e.name + " row " + std::to_string(row));
+      for (int k = 0; k < static_cast<int>(*n); ++k) {
+        const std::optional<double> v = body.Next(p.type);
+        if (!v) return error("cut short in element " + e.name + " row " + std::to_string(row));
+        list.push_back(static_cast<int>(*v));
+      }
+    }
+    if (vertex) {
+      mesh->vertices.emplace_back(values[slot[0]], values[slot[1]], values[slot[2]]);
+      if (coloured)
+        mesh->colours.push_back({static_cast<std::uint8_t>(values[slot[3]]),
+                                 static_cast<std::uint8_t>(values[slot[4]]),
+                                 static_cast<std::uint8_t>(values[slot[5]])});
+    } else if (e.name == "edge" && e.properties.size() >= 2) {
+      mesh->edges.push_back({static_cast<int>(values[0]), static_cast<int>(values[1])});
+    } else if (e.name == "face") {
+      mesh->faces.push_back(std::move(list));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<PlyMesh> ParsePly(const std::string& bytes, const std::string& name) {
+  const auto error = [&](const std::string& what) { return Status::Error(name + ": " + what); };
+  if (bytes.rfind("ply\n", 0) != 0) return error("not a PLY file (no 'ply' line)");
+  const size_t end = bytes.find("end_header\n");
+  if (end == std::string::npos) return error("no end_header line");
+  Expected<PlyHeader> header = ParseHeader(bytes.substr(4, end - 4), name);
+  if (!header.ok()) return header.status();
+  if (header->format != "ascii" && header->format != "binary_little_endian")
+    return error("format '" + header->format + "' is not read (ascii or binary_little_endian)");
+  BodyReader body(bytes, end + std::strlen("end_header\n"), header->format != "ascii");
+  PlyMesh mesh;
+  for (const Element& e : header->elements) TS_RETURN_IF_ERROR(ReadElement(e, body, name, &mesh));
   const int n = static_cast<int>(mesh.vertices.size());
   const auto in_range = [n](int i) { return i >= 0 && i < n; };
   for (const auto& e : mesh.edges) {

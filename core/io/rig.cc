@@ -1,5 +1,7 @@
 #include "core/io/rig.h"
 
+#include <cmath>
+#include <tuple>
 #include <utility>
 
 #include "core/io/csv.h"
@@ -50,6 +52,12 @@ std::string FormatRig(const Rig& rig) {
   out += "T_cam_from_gpr:\n";
   out += "  translation_m: " + List({t.x(), t.y(), t.z()}) + "\n";
   out += "  rotation_xyzw: " + List({q.x(), q.y(), q.z(), q.w()}) + "\n";
+  if (rig.cam_from_gpr_sigma_m > 0.0 || rig.cam_from_gpr_sigma_rad > 0.0) {
+    out += "  # the calibration's 1 sigma: per axis of the translation, about each axis\n";
+    out += "  sigma_translation_m: " + FormatDouble(rig.cam_from_gpr_sigma_m) + "\n";
+    out +=
+        "  sigma_rotation_deg: " + FormatDouble(rig.cam_from_gpr_sigma_rad * 180.0 / M_PI) + "\n";
+  }
   out += "landmarks:\n";
   const auto& c = rig.landmarks.top_colors_rgb;
   out += "  top_colors_rgb: [" + List({double(c[0][0]), double(c[0][1]), double(c[0][2])}) + ", " +
@@ -82,40 +90,49 @@ std::string FormatRig(const Rig& rig) {
   return out;
 }
 
-Expected<Rig> ReadRig(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  Expected<YAML::Node> root = LoadYamlFile(file);
-  if (!root.ok()) return root.status();
-  Rig rig;
-  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder", "gpr"}));
-  if (const YAML::Node gpr = (*root)["gpr"]) {
-    Expected<GprAntenna> antenna = ReadGprAntenna(file, gpr);
-    if (!antenna.ok()) return antenna.status();
-    rig.gpr_antenna = *antenna;
+namespace {
+
+// `encoder:` (optional): the wheel's calibration.
+Status ReadEncoderSigmas(const std::string& file, const YAML::Node& enc, Rig* out) {
+  Rig& rig = *out;
+  if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
+  TS_RETURN_IF_ERROR(CheckYamlKeys(
+      file, enc, {"scale_sigma", "walk_sigma_m_per_sqrt_m", "turn_walk_sigma_m_per_sqrt_m"},
+      "encoder"));
+  const std::pair<const char*, double*> sigmas[] = {
+      {"scale_sigma", &rig.encoder_scale_sigma},
+      {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m},
+      {"turn_walk_sigma_m_per_sqrt_m", &rig.encoder_turn_walk_sigma_m_per_sqrt_m}};
+  for (const auto& [key, value] : sigmas) {
+    if (!enc[key]) continue;
+    Expected<double> sigma = YamlDouble(file, enc, key);
+    if (!sigma.ok()) return sigma.status();
+    if (*sigma < 0.0 || *sigma > 0.5)
+      return Status::Error(YamlWhere(file, enc[key], std::string("encoder.") + key) +
+                           ": must be in [0, 0.5]");
+    *value = *sigma;
   }
-  if (const YAML::Node enc = (*root)["encoder"]) {
-    if (!enc.IsMap()) return Status::Error(YamlWhere(file, enc, "encoder") + ": expected a map");
-    TS_RETURN_IF_ERROR(CheckYamlKeys(
-        file, enc, {"scale_sigma", "walk_sigma_m_per_sqrt_m", "turn_walk_sigma_m_per_sqrt_m"},
-        "encoder"));
-    const std::pair<const char*, double*> sigmas[] = {
-        {"scale_sigma", &rig.encoder_scale_sigma},
-        {"walk_sigma_m_per_sqrt_m", &rig.encoder_walk_sigma_m_per_sqrt_m},
-        {"turn_walk_sigma_m_per_sqrt_m", &rig.encoder_turn_walk_sigma_m_per_sqrt_m}};
-    for (const auto& [key, value] : sigmas) {
-      if (!enc[key]) continue;
-      Expected<double> sigma = YamlDouble(file, enc, key);
-      if (!sigma.ok()) return sigma.status();
-      if (*sigma < 0.0 || *sigma > 0.5)
-        return Status::Error(YamlWhere(file, enc[key], std::string("encoder.") + key) +
-                             ": must be in [0, 0.5]");
-      *value = *sigma;
-    }
-  }
-  const YAML::Node extr = (*root)["T_cam_from_gpr"];
+  return Status::Ok();
+}
+
+// `T_cam_from_gpr:` the extrinsics and, optionally, their 1 sigma.
+Status ReadExtrinsics(const std::string& file, const YAML::Node& extr, Rig* out) {
+  Rig& rig = *out;
   if (!extr || !extr.IsMap()) return Status::Error(file + ": T_cam_from_gpr: missing");
-  TS_RETURN_IF_ERROR(
-      CheckYamlKeys(file, extr, {"translation_m", "rotation_xyzw"}, "T_cam_from_gpr"));
+  TS_RETURN_IF_ERROR(CheckYamlKeys(
+      file, extr, {"translation_m", "rotation_xyzw", "sigma_translation_m", "sigma_rotation_deg"},
+      "T_cam_from_gpr"));
+  for (const auto& [key, limit, scale, value] :
+       {std::tuple{"sigma_translation_m", 0.5, 1.0, &rig.cam_from_gpr_sigma_m},
+        std::tuple{"sigma_rotation_deg", 20.0, M_PI / 180.0, &rig.cam_from_gpr_sigma_rad}}) {
+    if (!extr[key]) continue;
+    Expected<double> sigma = YamlDouble(file, extr, key);
+    if (!sigma.ok()) return sigma.status();
+    if (*sigma < 0.0 || *sigma > limit)
+      return Status::Error(YamlWhere(file, extr[key], std::string("T_cam_from_gpr.") + key) +
+                           ": must be in [0, " + FormatDouble(limit) + "]");
+    *value = *sigma * scale;
+  }
   Expected<std::vector<double>> t = YamlDoubles(file, extr, "translation_m", 3);
   if (!t.ok()) return t.status();
   Expected<std::vector<double>> q = YamlDoubles(file, extr, "rotation_xyzw", 4);
@@ -127,7 +144,12 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   }
   rig.cam_from_gpr = Rigid3d(quat, Eigen::Vector3d((*t)[0], (*t)[1], (*t)[2]));
 
-  const YAML::Node lm = (*root)["landmarks"];
+  return Status::Ok();
+}
+
+// `landmarks:` the catalogue of plates.
+Status ReadCatalogue(const std::string& file, const YAML::Node& lm, LandmarkCatalogue* out) {
+  LandmarkCatalogue& landmarks = *out;
   if (!lm || !lm.IsMap()) return Status::Error(file + ": landmarks: missing");
   TS_RETURN_IF_ERROR(
       CheckYamlKeys(file, lm, {"top_colors_rgb", "checker_cell_m", "dot_diameter_m", "plate_types"},
@@ -146,7 +168,7 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
       for (size_t k = 0; k < 3; ++k) {
         const int v = colors[i][k].as<int>();
         if (v < 0 || v > 255) throw YAML::Exception(colors[i][k].Mark(), "out of range");
-        rig.landmarks.top_colors_rgb[i][k] = v;
+        landmarks.top_colors_rgb[i][k] = v;
       }
     } catch (const YAML::Exception&) {
       return Status::Error(YamlWhere(file, colors, "landmarks.top_colors_rgb") +
@@ -158,13 +180,13 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
   if (*cell <= 0.0 || *cell > 10.0)
     return Status::Error(YamlWhere(file, lm["checker_cell_m"], "landmarks.checker_cell_m") +
                          ": must be in (0, 10] m");
-  rig.landmarks.checker_cell_m = *cell;
+  landmarks.checker_cell_m = *cell;
   Expected<double> dot = YamlDouble(file, lm, "dot_diameter_m");
   if (!dot.ok()) return dot.status();
   if (*dot < 0.0 || *dot > *cell)
     return Status::Error(YamlWhere(file, lm["dot_diameter_m"], "landmarks.dot_diameter_m") +
                          ": must be in [0, checker_cell_m]");
-  rig.landmarks.dot_diameter_m = *dot;
+  landmarks.dot_diameter_m = *dot;
   const YAML::Node types = lm["plate_types"];
   if (types && !types.IsSequence())
     return Status::Error(YamlWhere(file, types, "landmarks.plate_types") + ": expected a list");
@@ -177,9 +199,29 @@ Expected<Rig> ReadRig(const std::filesystem::path& path) {
       if (!w.ok()) return w.status();
       if (*l <= 0 || *w <= 0 || *l > 100 || *w > 100)
         return Status::Error(YamlWhere(file, p, "plate_types") + ": sizes must be in (0, 100] m");
-      rig.landmarks.plate_types.push_back({*l, *w});
+      landmarks.plate_types.push_back({*l, *w});
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<Rig> ReadRig(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Expected<YAML::Node> root = LoadYamlFile(file);
+  if (!root.ok()) return root.status();
+  Rig rig;
+  TS_RETURN_IF_ERROR(CheckYamlKeys(file, *root, {"T_cam_from_gpr", "landmarks", "encoder", "gpr"}));
+  if (const YAML::Node gpr = (*root)["gpr"]) {
+    Expected<GprAntenna> antenna = ReadGprAntenna(file, gpr);
+    if (!antenna.ok()) return antenna.status();
+    rig.gpr_antenna = *antenna;
+  }
+  if (const YAML::Node enc = (*root)["encoder"])
+    TS_RETURN_IF_ERROR(ReadEncoderSigmas(file, enc, &rig));
+  TS_RETURN_IF_ERROR(ReadExtrinsics(file, (*root)["T_cam_from_gpr"], &rig));
+  TS_RETURN_IF_ERROR(ReadCatalogue(file, (*root)["landmarks"], &rig.landmarks));
   return rig;
 }
 

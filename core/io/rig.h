@@ -43,6 +43,11 @@ struct GprAntenna {
 
 struct Rig {
   Rigid3d cam_from_gpr;  // T_cam_from_gpr: GPR-frame points into the camera frame
+  // 1 sigma of that calibration, as the crew knows it (`T_cam_from_gpr:
+  // {sigma_translation_m, sigma_rotation_deg}`, optional; 0: unknown): per
+  // axis of the translation, and of the rotation about each axis (radians).
+  double cam_from_gpr_sigma_m = 0.0;
+  double cam_from_gpr_sigma_rad = 0.0;
   LandmarkCatalogue landmarks;
   // 1 sigma of the wheel's calibrated scale, relative, as the crew knows it
   // from calibrating it (`encoder: {scale_sigma: ...}`, optional; 0: unknown).

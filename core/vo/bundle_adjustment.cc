@@ -16,13 +16,8 @@ namespace {
 // Keyframes (free and fixed) up to which the reduced system is solved dense.
 constexpr size_t kDenseSchurMaxKeyframes = 64;
 
-}  // namespace
-
-BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const std::set<int>& free,
-                                     const BundleAdjustmentOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  BundleAdjustmentSummary summary;
-  // The window's good points, in id order, and the keyframes that see them.
+// The window's good points, in id order.
+std::vector<int> WindowPoints(const Map& map, const std::set<int>& free) {
   std::vector<int> points;
   for (int kf : free) {
     for (int id : map.keyframes()[kf].point_of) {
@@ -31,15 +26,56 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
   }
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.empty()) return summary;
+  return points;
+}
+
+// The keyframes that see those points, in id order, and their observations' count.
+std::vector<int> WindowKeyframes(const Map& map, const std::vector<int>& points,
+                                 size_t* observations) {
   std::vector<int> keyframes;
-  size_t observations = 0;
+  *observations = 0;
   for (int id : points) {
     for (const Observation& o : map.points()[id].observations) keyframes.push_back(o.keyframe);
-    observations += map.points()[id].observations.size();
+    *observations += map.points()[id].observations.size();
   }
   std::sort(keyframes.begin(), keyframes.end());
   keyframes.erase(std::unique(keyframes.begin(), keyframes.end()), keyframes.end());
+  return keyframes;
+}
+
+struct Residual {
+  int kf, kp, point;
+};
+
+// Observations beyond the 95 % chi-square of their keypoint's sigma, after
+// the solve, leave the map.
+int RemoveOutliers(Map& map, const CameraModel& camera, const std::vector<Residual>& residuals) {
+  int removed = 0;
+  for (const Residual& r : residuals) {
+    MapPoint& p = map.points()[r.point];
+    if (p.bad) continue;
+    const Keyframe& k = map.keyframes()[r.kf];
+    const Eigen::Vector3d c = k.cam_from_world * p.xyz;
+    const Eigen::Vector2d& n = k.features.normalized[r.kp];
+    if (ReprojectionChi2(c, n, camera.fx, camera.fy, k.features.SigmaPx(r.kp)) > kChi2Of2Dof95) {
+      map.RemoveObservation(r.point, r.kf, r.kp);
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+}  // namespace
+
+BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const std::set<int>& free,
+                                     const BundleAdjustmentOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  BundleAdjustmentSummary summary;
+  // The window's good points, in id order, and the keyframes that see them.
+  const std::vector<int> points = WindowPoints(map, free);
+  if (points.empty()) return summary;
+  size_t observations = 0;
+  const std::vector<int> keyframes = WindowKeyframes(map, points, &observations);
   const auto block_of = [&](int kf) {
     return static_cast<size_t>(std::lower_bound(keyframes.begin(), keyframes.end(), kf) -
                                keyframes.begin());
@@ -67,9 +103,6 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  struct Residual {
-    int kf, kp, point;
-  };
   std::vector<Residual> residuals;
   residuals.reserve(observations);
   for (size_t i = 0; i < points.size(); ++i) {
@@ -113,19 +146,7 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
         Eigen::Quaterniond(qt[3], qt[0], qt[1], qt[2]), Eigen::Vector3d(qt[4], qt[5], qt[6]));
   }
   for (size_t i = 0; i < points.size(); ++i) map.points()[points[i]].xyz = xyz[i];
-  if (options.remove_outliers) {
-    for (const Residual& r : residuals) {
-      MapPoint& p = map.points()[r.point];
-      if (p.bad) continue;
-      const Keyframe& k = map.keyframes()[r.kf];
-      const Eigen::Vector3d c = k.cam_from_world * p.xyz;
-      const Eigen::Vector2d& n = k.features.normalized[r.kp];
-      if (ReprojectionChi2(c, n, camera.fx, camera.fy, k.features.SigmaPx(r.kp)) > kChi2Of2Dof95) {
-        map.RemoveObservation(r.point, r.kf, r.kp);
-        ++summary.outliers_removed;
-      }
-    }
-  }
+  if (options.remove_outliers) summary.outliers_removed = RemoveOutliers(map, camera, residuals);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

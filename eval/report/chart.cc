@@ -90,17 +90,29 @@ void Chart::SetBars(const std::vector<std::string>& labels, const std::vector<do
   bar_color_ = color;
 }
 
-core::ImageRgb8 Chart::Render(int width, int height) const {
-  cv::Mat m(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  Text(m, title_, {20, 28}, 0.65, 2);
-  if (!note_.empty()) Text(m, note_, {20, 50}, 0.45, 1, cv::Scalar(90, 90, 90));
+// The plot's rectangle in the image and its data ranges.
+struct Chart::Frame {
+  cv::Rect plot;
+  struct {
+    double lo = 0.0, hi = 1.0;
+  } xr, yr;
+  int X(double x) const {
+    return plot.x + static_cast<int>(std::lround((x - xr.lo) / (xr.hi - xr.lo) * plot.width));
+  }
+  int Y(double y) const {
+    return plot.y + plot.height -
+           static_cast<int>(std::lround((y - yr.lo) / (yr.hi - yr.lo) * plot.height));
+  }
+};
+
+Chart::Frame Chart::Layout(int width, int height) const {
   const bool bars = !bar_labels_.empty();
   int label_w = 0;
   for (const std::string& l : bar_labels_) label_w = std::max(label_w, TextWidth(l, 0.42));
   const int left = bars ? std::min(width / 2, label_w + 30) : 80;
   const int right = 20, top = 78, bottom = 60;
-  const cv::Rect plot(left, top, width - left - right, height - top - bottom);
-
+  Frame f;
+  f.plot = cv::Rect(left, top, width - left - right, height - top - bottom);
   Range xr, yr;
   if (bars) {
     xr.Add(0.0);
@@ -116,66 +128,66 @@ core::ImageRgb8 Chart::Render(int width, int height) const {
   xr.Finish();
   yr.Finish();
   if (equal_aspect_ && !bars) {
-    const double sx = (xr.hi - xr.lo) / plot.width, sy = (yr.hi - yr.lo) / plot.height;
-    const double s = std::max(sx, sy);
+    const double sx = (xr.hi - xr.lo) / f.plot.width, sy = (yr.hi - yr.lo) / f.plot.height;
+    const double sc = std::max(sx, sy);
     const double cx = 0.5 * (xr.lo + xr.hi), cy = 0.5 * (yr.lo + yr.hi);
-    xr.lo = cx - 0.5 * s * plot.width, xr.hi = cx + 0.5 * s * plot.width;
-    yr.lo = cy - 0.5 * s * plot.height, yr.hi = cy + 0.5 * s * plot.height;
+    xr.lo = cx - 0.5 * sc * f.plot.width, xr.hi = cx + 0.5 * sc * f.plot.width;
+    yr.lo = cy - 0.5 * sc * f.plot.height, yr.hi = cy + 0.5 * sc * f.plot.height;
   } else if (!bars) {
     const double pad = 0.04 * (yr.hi - yr.lo);
     yr.lo -= pad, yr.hi += pad;
   }
-  const auto px = [&](double x) {
-    return plot.x + static_cast<int>(std::lround((x - xr.lo) / (xr.hi - xr.lo) * plot.width));
-  };
-  const auto py = [&](double y) {
-    return plot.y + plot.height -
-           static_cast<int>(std::lround((y - yr.lo) / (yr.hi - yr.lo) * plot.height));
-  };
+  f.xr = {xr.lo, xr.hi};
+  f.yr = {yr.lo, yr.hi};
+  return f;
+}
 
-  // Axes and grid.
+void Chart::DrawAxes(cv::Mat& m, const Frame& f) const {
+  const bool bars = !bar_labels_.empty();
+  const cv::Rect& plot = f.plot;
   const cv::Scalar grid(225, 225, 225), axis(60, 60, 60);
-  const double xstep = NiceStep(xr.hi - xr.lo, 8);
-  for (double v = std::ceil(xr.lo / xstep) * xstep; v <= xr.hi + 1e-9 * xstep; v += xstep) {
-    cv::line(m, {px(v), plot.y}, {px(v), plot.y + plot.height}, grid, 1);
+  const double xstep = NiceStep(f.xr.hi - f.xr.lo, 8);
+  for (double v = std::ceil(f.xr.lo / xstep) * xstep; v <= f.xr.hi + 1e-9 * xstep; v += xstep) {
+    cv::line(m, {f.X(v), plot.y}, {f.X(v), plot.y + plot.height}, grid, 1);
     const std::string t = TickText(v, xstep);
-    Text(m, t, {px(v) - TextWidth(t, 0.42) / 2, plot.y + plot.height + 18}, 0.42);
+    Text(m, t, {f.X(v) - TextWidth(t, 0.42) / 2, plot.y + plot.height + 18}, 0.42);
   }
   if (!bars) {
-    const double ystep = NiceStep(yr.hi - yr.lo, 6);
-    for (double v = std::ceil(yr.lo / ystep) * ystep; v <= yr.hi + 1e-9 * ystep; v += ystep) {
-      cv::line(m, {plot.x, py(v)}, {plot.x + plot.width, py(v)}, grid, 1);
+    const double ystep = NiceStep(f.yr.hi - f.yr.lo, 6);
+    for (double v = std::ceil(f.yr.lo / ystep) * ystep; v <= f.yr.hi + 1e-9 * ystep; v += ystep) {
+      cv::line(m, {plot.x, f.Y(v)}, {plot.x + plot.width, f.Y(v)}, grid, 1);
       const std::string t = TickText(v, ystep);
-      Text(m, t, {plot.x - 8 - TextWidth(t, 0.42), py(v) + 5}, 0.42);
+      Text(m, t, {plot.x - 8 - TextWidth(t, 0.42), f.Y(v) + 5}, 0.42);
     }
   }
   cv::rectangle(m, plot, axis, 1);
-  Text(m, x_label_, {plot.x + plot.width / 2 - TextWidth(x_label_, 0.5) / 2, height - 16}, 0.5);
+  Text(m, x_label_, {plot.x + plot.width / 2 - TextWidth(x_label_, 0.5) / 2, m.rows - 16}, 0.5);
   if (!bars) Text(m, y_label_, {8, plot.y - 8}, 0.45);
+}
 
-  if (bars) {
-    const int n = static_cast<int>(bar_labels_.size());
-    const double slot = static_cast<double>(plot.height) / std::max(1, n);
-    for (int i = 0; i < n; ++i) {
-      const int y0 = plot.y + static_cast<int>(i * slot + 0.15 * slot);
-      const int y1 = plot.y + static_cast<int>((i + 1) * slot - 0.15 * slot);
-      cv::rectangle(m, cv::Point(px(0.0), y0), cv::Point(px(bar_values_[i]), y1), Bgr(bar_color_),
-                    cv::FILLED);
-      Text(m, bar_labels_[i], {plot.x - 10 - TextWidth(bar_labels_[i], 0.42), (y0 + y1) / 2 + 5},
-           0.42);
-    }
+void Chart::DrawBars(cv::Mat& m, const Frame& f) const {
+  const int n = static_cast<int>(bar_labels_.size());
+  const double slot = static_cast<double>(f.plot.height) / std::max(1, n);
+  for (int i = 0; i < n; ++i) {
+    const int y0 = f.plot.y + static_cast<int>(i * slot + 0.15 * slot);
+    const int y1 = f.plot.y + static_cast<int>((i + 1) * slot - 0.15 * slot);
+    cv::rectangle(m, cv::Point(f.X(0.0), y0), cv::Point(f.X(bar_values_[i]), y1), Bgr(bar_color_),
+                  cv::FILLED);
+    Text(m, bar_labels_[i], {f.plot.x - 10 - TextWidth(bar_labels_[i], 0.42), (y0 + y1) / 2 + 5},
+         0.42);
   }
+}
 
-  cv::Mat clip = m(plot);
+void Chart::DrawSeries(cv::Mat& m, const Frame& f) const {
+  cv::Mat clip = m(f.plot);
+  const cv::Point origin(f.plot.x, f.plot.y);
   for (const Series& s : series_) {
-    if (bars) break;
-    const cv::Point origin(plot.x, plot.y);
     if (s.kind == Series::Kind::kBand) {
       std::vector<cv::Point> poly;
       for (size_t i = 0; i < s.x.size(); ++i)
-        poly.push_back(cv::Point(px(s.x[i]), py(s.y2[i])) - origin);
+        poly.push_back(cv::Point(f.X(s.x[i]), f.Y(s.y2[i])) - origin);
       for (size_t i = s.x.size(); i-- > 0;)
-        poly.push_back(cv::Point(px(s.x[i]), py(s.y[i])) - origin);
+        poly.push_back(cv::Point(f.X(s.x[i]), f.Y(s.y[i])) - origin);
       if (poly.size() >= 3) {
         cv::Mat layer = clip.clone();
         cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, Bgr(s.color), cv::LINE_AA);
@@ -185,11 +197,11 @@ core::ImageRgb8 Chart::Render(int width, int height) const {
     }
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      const cv::Point p = cv::Point(px(s.x[i]), py(s.y[i])) - origin;
+      const cv::Point p = cv::Point(f.X(s.x[i]), f.Y(s.y[i])) - origin;
       if (s.kind == Series::Kind::kPoints) {
         cv::circle(clip, p, 3, Bgr(s.color), cv::FILLED, cv::LINE_AA);
       } else if (i > 0 && std::isfinite(s.x[i - 1]) && std::isfinite(s.y[i - 1])) {
-        cv::line(clip, cv::Point(px(s.x[i - 1]), py(s.y[i - 1])) - origin, p, Bgr(s.color), 2,
+        cv::line(clip, cv::Point(f.X(s.x[i - 1]), f.Y(s.y[i - 1])) - origin, p, Bgr(s.color), 2,
                  cv::LINE_AA);
       }
     }
@@ -197,13 +209,25 @@ core::ImageRgb8 Chart::Render(int width, int height) const {
   // Legend, top right inside the plot.
   int row = 0;
   for (const Series& s : series_) {
-    if (bars || s.label.empty()) continue;
-    const int y = plot.y + 18 + 18 * row++;
-    const int x = plot.x + plot.width - 16 - TextWidth(s.label, 0.45);
+    if (s.label.empty()) continue;
+    const int y = f.plot.y + 18 + 18 * row++;
+    const int x = f.plot.x + f.plot.width - 16 - TextWidth(s.label, 0.45);
     cv::rectangle(m, cv::Point(x - 22, y - 9), cv::Point(x - 8, y + 1), Bgr(s.color), cv::FILLED);
     Text(m, s.label, {x, y}, 0.45);
   }
+}
 
+core::ImageRgb8 Chart::Render(int width, int height) const {
+  cv::Mat m(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  Text(m, title_, {20, 28}, 0.65, 2);
+  if (!note_.empty()) Text(m, note_, {20, 50}, 0.45, 1, cv::Scalar(90, 90, 90));
+  const Frame f = Layout(width, height);
+  DrawAxes(m, f);
+  if (!bar_labels_.empty()) {
+    DrawBars(m, f);
+  } else {
+    DrawSeries(m, f);
+  }
   cv::Mat rgb;
   cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);
   core::ImageRgb8 out(width, height);

@@ -8,6 +8,10 @@
 
 #include "core/io/image.h"
 
+namespace cv {
+class Mat;
+}
+
 namespace trisense::eval {
 
 struct Rgb {
@@ -45,6 +49,11 @@ class Chart {
     std::vector<double> x, y, y2;
     Rgb color;
   };
+  struct Frame;  // the plot's rectangle and data ranges (chart.cc)
+  Frame Layout(int width, int height) const;
+  void DrawAxes(cv::Mat& m, const Frame& f) const;
+  void DrawBars(cv::Mat& m, const Frame& f) const;
+  void DrawSeries(cv::Mat& m, const Frame& f) const;  // and their legend
   std::string title_, x_label_, y_label_, note_;
   std::vector<Series> series_;
   std::vector<std::string> bar_labels_;

@@ -431,6 +431,68 @@ Status WritePage(const fs::path& out, const json& data) {
   return core::WriteTextFile(out / "OrbitControls.js", std::string(OrbitControlsJs()));
 }
 
+// The world view: fused poses, GPR origins and map in the display frame,
+// the GPR track thinned for drawing, and the radargram's curtain under it.
+struct WorldView {
+  FusedWorld w;
+  DisplayFrame display;
+  std::vector<Eigen::Vector3d> gpr_drawn;
+  Curtain curtain;
+  json section;
+};
+Expected<WorldView> WorldSection(const fs::path& run, const fs::path& fused, const core::Bscan& b,
+                                 const core::DztHeader& h) {
+  Expected<FusedWorld> world = ReadFusedWorld(fused);
+  if (!world.ok()) return world.status();
+  WorldView v{std::move(*world), {}, {}, {}, {}};
+  FusedWorld& w = v.w;
+  v.display = ChooseDisplayFrame(run, w.map, w.cams);
+  for (std::vector<Eigen::Vector3d>* points : {&w.cams, &w.gprs, &w.map, &w.plate_points}) {
+    for (Eigen::Vector3d& p : *points) p = v.display.from_w * p;
+  }
+  const int gpr_step = std::max<int>(1, static_cast<int>(w.gprs.size()) / kMaxTrackPoints);
+  for (size_t j = 0; j < w.gprs.size(); j += gpr_step) v.gpr_drawn.push_back(w.gprs[j]);
+  const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
+  v.curtain = MakeCurtain(b, v_m_per_ns, w.gprs);
+  // The curtain's texture inline: WebGL does not take images from file:// pages.
+  v.section = {
+      {"frame", v.display.deck ? "deck (fused W aligned onto it by the GPR origins)"
+                               : "W (first camera), deck normal up"},
+      {"cameras", Flat(w.cams)},
+      {"gpr", Flat(v.gpr_drawn)},
+      {"gpr_step", gpr_step},
+      {"map", Flat(w.map, 1e3)},
+      {"plate_points", Flat(w.plate_points)},
+      {"curtain",
+       {{"top", Flat(v.curtain.top)},
+        {"u", v.curtain.u},
+        {"top_m", v.curtain.top_m},
+        {"depth_m", v.curtain.depth_m},
+        {"texture", "data:image/png;base64," + Base64(core::EncodePng(v.curtain.texture))}}}};
+  return v;
+}
+
+// The truth, when the run has it (the display frame is then the deck's):
+// camera centres and plates.
+struct TruthView {
+  std::vector<Eigen::Vector3d> cams;
+  std::vector<std::vector<Eigen::Vector3d>> plates;
+  json section;
+};
+Expected<TruthView> TruthSection(const fs::path& run, const DisplayFrame& display) {
+  TruthView t;
+  if (!display.deck) return t;
+  Expected<std::vector<core::StampedPose>> poses =
+      core::ReadTum(run / "truth" / "camera_poses.tum");
+  if (!poses.ok()) return poses.status();
+  for (const core::StampedPose& p : *poses) t.cams.push_back(p.world_from_sensor.translation);
+  t.plates = TruthPlates(run / "truth" / "landmarks.yaml");
+  json plates = json::array();
+  for (const auto& corners : t.plates) plates.push_back(Flat(corners));
+  t.section = {{"cameras", Flat(t.cams)}, {"plates", plates}};
+  return t;
+}
+
 }  // namespace
 
 Expected<ViewerSummary> WriteViewer(const fs::path& run) {
@@ -471,49 +533,13 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   data["radargram"] = *radargram;
   TS_RETURN_IF_ERROR(AddEvents(fused, &data));
 
-  // The world: fused poses, GPR origins, map, in the display frame.
-  Expected<FusedWorld> world = ReadFusedWorld(fused);
-  if (!world.ok()) return world.status();
-  FusedWorld& w = *world;
-  const DisplayFrame display = ChooseDisplayFrame(run, w.map, w.cams);
-  for (std::vector<Eigen::Vector3d>* v : {&w.cams, &w.gprs, &w.map, &w.plate_points}) {
-    for (Eigen::Vector3d& p : *v) p = display.from_w * p;
-  }
-  const int gpr_step = std::max<int>(1, static_cast<int>(w.gprs.size()) / kMaxTrackPoints);
-  std::vector<Eigen::Vector3d> gpr_drawn;
-  for (size_t j = 0; j < w.gprs.size(); j += gpr_step) gpr_drawn.push_back(w.gprs[j]);
-  const double v_m_per_ns = 0.299792458 / std::sqrt(std::max(1.0f, h.rhf_epsr));
-  const Curtain curtain = MakeCurtain(*b, v_m_per_ns, w.gprs);
-  // The curtain's texture inline: WebGL does not take images from file:// pages.
-  data["world"] = {
-      {"frame", display.deck ? "deck (fused W aligned onto it by the GPR origins)"
-                             : "W (first camera), deck normal up"},
-      {"cameras", Flat(w.cams)},
-      {"gpr", Flat(gpr_drawn)},
-      {"gpr_step", gpr_step},
-      {"map", Flat(w.map, 1e3)},
-      {"plate_points", Flat(w.plate_points)},
-      {"curtain",
-       {{"top", Flat(curtain.top)},
-        {"u", curtain.u},
-        {"top_m", curtain.top_m},
-        {"depth_m", curtain.depth_m},
-        {"texture", "data:image/png;base64," + Base64(core::EncodePng(curtain.texture))}}}};
-
-  // The truth, when present: camera centres and plates.
-  std::vector<Eigen::Vector3d> truth_cams;
-  std::vector<std::vector<Eigen::Vector3d>> truth_plates;
-  data["truth"] = nullptr;
-  if (display.deck) {
-    summary.truth = true;
-    Expected<std::vector<core::StampedPose>> t = core::ReadTum(run / "truth" / "camera_poses.tum");
-    if (!t.ok()) return t.status();
-    for (const core::StampedPose& p : *t) truth_cams.push_back(p.world_from_sensor.translation);
-    truth_plates = TruthPlates(run / "truth" / "landmarks.yaml");
-    json plates = json::array();
-    for (const auto& corners : truth_plates) plates.push_back(Flat(corners));
-    data["truth"] = {{"cameras", Flat(truth_cams)}, {"plates", plates}};
-  }
+  Expected<WorldView> view = WorldSection(run, fused, *b, h);
+  if (!view.ok()) return view.status();
+  data["world"] = view->section;
+  Expected<TruthView> truth = TruthSection(run, view->display);
+  if (!truth.ok()) return truth.status();
+  data["truth"] = truth->section;
+  summary.truth = view->display.deck;
 
   // Metrics and the fusion's per-stage figures.
   data["metrics"] = nullptr;
@@ -532,7 +558,8 @@ Expected<ViewerSummary> WriteViewer(const fs::path& run) {
   TS_RETURN_IF_ERROR(WriteOverlayChunks(fused, out->path(), summary.frames, &chunks));
   data["overlays"] = {{"chunk", kOverlayChunk}, {"chunks", chunks}};
 
-  const sim::SnapshotScene scene = WorldSnapshot(w, gpr_drawn, truth_cams, truth_plates, curtain);
+  const sim::SnapshotScene scene =
+      WorldSnapshot(view->w, view->gpr_drawn, truth->cams, truth->plates, view->curtain);
   TS_RETURN_IF_ERROR(core::WritePng(
       out->path() / "world.png",
       sim::RenderSnapshot(scene, sim::FramingView(scene, Eigen::Vector3d::UnitZ(), 1280, 720))));

@@ -130,6 +130,8 @@ core::Rig CalibratedRig(const Scenario& s, const CartMotion& motion, const World
   core::Rig rig;
   rig.cam_from_gpr = core::Rigid3d(error * truth.rotation, truth.translation + dt);
   rig.landmarks = world.catalogue();
+  rig.cam_from_gpr_sigma_m = s.rig.calib_error_m;
+  rig.cam_from_gpr_sigma_rad = sd;
   rig.encoder_scale_sigma = s.encoder.scale_sigma;
   rig.encoder_walk_sigma_m_per_sqrt_m = EncoderModel::WalkSigma(s.encoder);
   rig.encoder_turn_walk_sigma_m_per_sqrt_m = EncoderModel::TurnWalkSigma(s.encoder);

@@ -24,6 +24,8 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
               Eigen::Vector3d(0.01, -0.03, 1.2));
   rig.landmarks.plate_types = {{0.3, 0.6}, {0.5, 0.5}};
   rig.landmarks.checker_cell_m = 0.04;
+  rig.cam_from_gpr_sigma_m = 0.004;
+  rig.cam_from_gpr_sigma_rad = 0.25 * M_PI / 180.0;
   rig.encoder_scale_sigma = 0.003;
   rig.encoder_walk_sigma_m_per_sqrt_m = 0.0031;
   rig.encoder_turn_walk_sigma_m_per_sqrt_m = 0.0076;
@@ -38,6 +40,8 @@ TEST(Rig, RoundTripsExtrinsicsAndCatalogue) {
   EXPECT_EQ(back->landmarks.plate_types[1].length_m, 0.5);
   EXPECT_EQ(back->landmarks.checker_cell_m, 0.04);
   EXPECT_EQ(back->landmarks.top_colors_rgb[1][0], rig.landmarks.top_colors_rgb[1][0]);
+  EXPECT_EQ(back->cam_from_gpr_sigma_m, 0.004);
+  EXPECT_NEAR(back->cam_from_gpr_sigma_rad, rig.cam_from_gpr_sigma_rad, 1e-15);
   EXPECT_EQ(back->encoder_scale_sigma, 0.003);
   EXPECT_EQ(back->encoder_walk_sigma_m_per_sqrt_m, 0.0031);
   EXPECT_EQ(back->encoder_turn_walk_sigma_m_per_sqrt_m, 0.0076);
@@ -53,8 +57,19 @@ TEST(Rig, EncoderSigmasAreOptionalAndChecked) {
   const fs::path path = fs::temp_directory_path() / "trisense_rig_encoder.yaml";
   ASSERT_TRUE(WriteTextFile(path, base).ok());
   EXPECT_EQ(ReadRig(path).value().encoder_scale_sigma, 0.0);
+  EXPECT_EQ(ReadRig(path).value().cam_from_gpr_sigma_m, 0.0);
+  EXPECT_EQ(ReadRig(path).value().cam_from_gpr_sigma_rad, 0.0);
   EXPECT_EQ(ReadRig(path).value().encoder_walk_sigma_m_per_sqrt_m, 0.0);
   EXPECT_EQ(ReadRig(path).value().encoder_turn_walk_sigma_m_per_sqrt_m, 0.0);
+  const std::string extrinsic =
+      "T_cam_from_gpr:\n  translation_m: [0, 0, 1]\n  rotation_xyzw: [0, 0, 0, 1]\n";
+  std::string sigma = base;
+  sigma.replace(0, extrinsic.size(), extrinsic + "  sigma_rotation_deg: 30\n");
+  ASSERT_TRUE(WriteTextFile(path, sigma).ok());
+  EXPECT_NE(ReadRig(path).status().message().find(
+                "T_cam_from_gpr.sigma_rotation_deg: must be in [0, 20]"),
+            std::string::npos)
+      << ReadRig(path).status().message();
   ASSERT_TRUE(WriteTextFile(path, base + "encoder:\n  scale_sigma: -1\n").ok());
   EXPECT_NE(ReadRig(path).status().message().find("encoder.scale_sigma: must be in [0, 0.5]"),
             std::string::npos);

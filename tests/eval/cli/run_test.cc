@@ -432,6 +432,11 @@ TEST(Run, ACalibrationErrorShowsInTheAbsolutePositions) {
   EXPECT_GT(median(off, "gpr_abs_error_m"), median(exact, "gpr_abs_error_m") + 0.5e-3 * offset_mm);
   EXPECT_NEAR(median(off, "tssm_error_mm"), median(exact, "tssm_error_mm"), 2.0);
   EXPECT_NEAR(off["e_tri_pct"].get<double>(), exact["e_tri_pct"].get<double>(), 0.1);
+  // rig.yaml says the calibration's 1 sigma as the crew knows it; each scan's
+  // sigma carries it, so the offset stays within the scans' 95 % intervals.
+  EXPECT_GE(off["gpr_in_95"].get<double>(), 0.9);
+  EXPECT_GT(ReadJson(root / "0.02/fused/fusion.json")["uncertainty"]["rig_sigma_m"].get<double>(),
+            0.03);
 }
 
 TEST(Run, PlatesNeverCrossedFailWithAReason) {
