@@ -57,6 +57,55 @@ double EdgeOffset(FusionRun& r, nlohmann::json* out) {
 }  // namespace
 
 // vo: the camera track C and the map points, from our VO or an import.
+namespace {
+
+// What an imported VO lacked, said as warnings.
+void WarnOfImport(FusionRun& r) {
+  const nlohmann::json& in = r.report["vo"]["import"];
+  if (in["map_points"] == 0)
+    Warn(r,
+         "the import has no map (trajectory only): eq. (10) has no reprojections "
+         "and holds the frames by their imported relative poses");
+  else if (in["frames_with_observations"].get<int>() < in["frames_posed"].get<int>())
+    Warn(r, "the import has observations in " +
+                std::to_string(in["frames_with_observations"].get<int>()) + " of " +
+                std::to_string(in["frames_posed"].get<int>()) +
+                " posed frames (keyframes only?): the others are held by their "
+                "imported relative poses");
+}
+
+// The posed frames as the track, the map, and each frame's observations for
+// eq. (10): every frame brings a spread-out subset of its observations to
+// C, keyframes a larger one (enough to hold the pose and the map, and the
+// problem small: the reprojections are most of eq. (10)'s cost).
+void TrackFromVo(const FusionOptions& options, State& s) {
+  s.track_of_frame.assign(s.vo.frames.size(), -1);
+  for (size_t f = 0; f < s.vo.frames.size(); ++f) {
+    if (!s.vo.frames[f].has_pose()) continue;
+    s.track_of_frame[f] = static_cast<int>(s.track.frame.size());
+    s.track.frame.push_back(static_cast<int>(f));
+    s.track.t_s.push_back(s.vo.frames[f].t_s);
+    s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
+    s.track.map.push_back(s.vo.frames[f].map);
+  }
+  s.points = s.vo.points;
+  s.anchor.assign(s.points.size(), -1);
+  for (size_t k = 0; k < s.track.frame.size(); ++k) {
+    const FrameResult& f = s.vo.frames[s.track.frame[k]];
+    const size_t wanted = static_cast<size_t>(f.keyframe ? options.observations_per_keyframe
+                                                         : options.observations_per_frame);
+    const size_t stride = std::max<size_t>(1, f.observations.size() / wanted);
+    for (size_t i = 0; i < f.observations.size(); ++i) {
+      const FrameObservation& o = f.observations[i];
+      if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
+      if (i % stride == 0)
+        s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
+    }
+  }
+}
+
+}  // namespace
+
 Expected<std::string> VoStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
@@ -101,52 +150,17 @@ Expected<std::string> VoStage(FusionRun& r) {
   r.report["vo"] = VoJson(s.vo.stats, !options.vo_import.empty());
   if (!options.vo_import.empty()) {
     r.report["vo"]["import"] = ImportJson(s.vo);
-    const json& in = r.report["vo"]["import"];
-    if (in["map_points"] == 0)
-      Warn(r,
-           "the import has no map (trajectory only): eq. (10) has no reprojections "
-           "and holds the frames by their imported relative poses");
-    else if (in["frames_with_observations"].get<int>() < in["frames_posed"].get<int>())
-      Warn(r, "the import has observations in " +
-                  std::to_string(in["frames_with_observations"].get<int>()) + " of " +
-                  std::to_string(in["frames_posed"].get<int>()) +
-                  " posed frames (keyframes only?): the others are held by their "
-                  "imported relative poses");
+    WarnOfImport(r);
   }
   r.stages["vo"] = {{"wall_s", Since(t0) - r.detect_s}};
   TS_RETURN_IF_ERROR(WriteVoTrajectory(r.fused / "vo_trajectory.tum", s.vo));
   TS_RETURN_IF_ERROR(WriteVoFrames(r.fused / "vo_frames.csv", s.vo));
-  s.track_of_frame.assign(s.vo.frames.size(), -1);
-  for (size_t f = 0; f < s.vo.frames.size(); ++f) {
-    if (!s.vo.frames[f].has_pose()) continue;
-    s.track_of_frame[f] = static_cast<int>(s.track.frame.size());
-    s.track.frame.push_back(static_cast<int>(f));
-    s.track.t_s.push_back(s.vo.frames[f].t_s);
-    s.track.cam_from_world.push_back(s.vo.frames[f].cam_from_world);
-    s.track.map.push_back(s.vo.frames[f].map);
-  }
+  TrackFromVo(options, s);
   if (s.vo.stats.map_frames.size() > 1)
     Warn(r, "the visual odometry ended with " + std::to_string(s.vo.stats.map_frames.size()) +
                 " maps that no place tied together: across each border the track runs on as "
                 "the lost track's motion placed the new map, and the encoder gives its length");
   if (s.track.frame.size() < 2) return std::string("visual odometry tracked fewer than two frames");
-  s.points = s.vo.points;
-  s.anchor.assign(s.points.size(), -1);
-  for (size_t k = 0; k < s.track.frame.size(); ++k) {
-    const FrameResult& f = s.vo.frames[s.track.frame[k]];
-    // Every frame brings a spread-out subset of its observations to C,
-    // keyframes a larger one: enough to hold the pose and the map, and the
-    // problem small (the reprojections are most of eq. (10)'s cost).
-    const size_t wanted = static_cast<size_t>(f.keyframe ? options.observations_per_keyframe
-                                                         : options.observations_per_frame);
-    const size_t stride = std::max<size_t>(1, f.observations.size() / wanted);
-    for (size_t i = 0; i < f.observations.size(); ++i) {
-      const FrameObservation& o = f.observations[i];
-      if (s.anchor[o.point] < 0) s.anchor[o.point] = static_cast<int>(k);
-      if (i % stride == 0)
-        s.observations.push_back({static_cast<int>(k), o.point, o.normalized, o.sigma_px});
-    }
-  }
   return std::string();
 }
 

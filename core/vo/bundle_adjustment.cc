@@ -47,6 +47,20 @@ struct Residual {
   int kf, kp, point;
 };
 
+// Poses as raw blocks: quaternion (x y z w) then translation, one block a keyframe.
+struct PoseBlock {
+  double qt[7];
+};
+std::vector<PoseBlock> PoseBlocks(const Map& map, const std::vector<int>& keyframes) {
+  std::vector<PoseBlock> poses(keyframes.size());
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    const Rigid3d& p = map.keyframes()[keyframes[i]].cam_from_world;
+    std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, poses[i].qt);
+    std::copy(p.translation.data(), p.translation.data() + 3, poses[i].qt + 4);
+  }
+  return poses;
+}
+
 // Observations beyond the 95 % chi-square of their keypoint's sigma, after
 // the solve, leave the map.
 int RemoveOutliers(Map& map, const CameraModel& camera, const std::vector<Residual>& residuals) {
@@ -80,16 +94,7 @@ BundleAdjustmentSummary BundleAdjust(Map& map, const CameraModel& camera, const 
     return static_cast<size_t>(std::lower_bound(keyframes.begin(), keyframes.end(), kf) -
                                keyframes.begin());
   };
-  // Poses as raw blocks: quaternion (x y z w) then translation, one block a keyframe.
-  struct PoseBlock {
-    double qt[7];
-  };
-  std::vector<PoseBlock> poses(keyframes.size());
-  for (size_t i = 0; i < keyframes.size(); ++i) {
-    const Rigid3d& p = map.keyframes()[keyframes[i]].cam_from_world;
-    std::copy(p.rotation.coeffs().data(), p.rotation.coeffs().data() + 4, poses[i].qt);
-    std::copy(p.translation.data(), p.translation.data() + 3, poses[i].qt + 4);
-  }
+  std::vector<PoseBlock> poses = PoseBlocks(map, keyframes);
   std::vector<Eigen::Vector3d> xyz;
   xyz.reserve(points.size());
   for (int id : points) xyz.push_back(map.points()[id].xyz);

@@ -76,41 +76,39 @@ double YawDifference(double a, double b) {
   return std::min(d, M_PI - d);
 }
 
-}  // namespace
-
-Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, const json& truth,
-                         const core::Sim3d& deck_from_w) {
-  json m = json::object();
-  const sim::DeckSurface surface = TrueSurface(truth);
-  // The exported map points (grey; the plates' red points stand on them).
-  if (fs::exists(fused_dir / "landmarks.ply")) {
-    Expected<core::PlyMesh> ply = core::ReadPly(fused_dir / "landmarks.ply");
-    if (!ply.ok()) return ply.status();
-    std::vector<double> off;
-    size_t far = 0;
-    for (size_t i = 0; i < ply->vertices.size(); ++i) {
-      const bool plate =
-          !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
-      if (plate) continue;
-      const Eigen::Vector3d x = deck_from_w * ply->vertices[i];
-      const double d = std::abs(x.z() - surface.Height(x.x(), x.y()));
-      off.push_back(d);
-      far += d > kMapPointFarM;
-    }
-    m["map_points"] = off.size();
-    m["map_surface_error_m"] = SummaryJson(off);
-    m["map_points_beyond_5cm"] =
-        off.empty() ? json(nullptr) : json(static_cast<double>(far) / off.size());
+// The exported map points' (grey; the plates' red points stand on them)
+// distance from the true deck surface.
+Status PointErrors(const fs::path& ply_path, const sim::DeckSurface& surface,
+                   const core::Sim3d& deck_from_w, json* m) {
+  Expected<core::PlyMesh> ply = core::ReadPly(ply_path);
+  if (!ply.ok()) return ply.status();
+  std::vector<double> off;
+  size_t far = 0;
+  for (size_t i = 0; i < ply->vertices.size(); ++i) {
+    const bool plate = !ply->colours.empty() && ply->colours[i][0] > 200 && ply->colours[i][1] < 80;
+    if (plate) continue;
+    const Eigen::Vector3d x = deck_from_w * ply->vertices[i];
+    const double d = std::abs(x.z() - surface.Height(x.x(), x.y()));
+    off.push_back(d);
+    far += d > kMapPointFarM;
   }
-  // The plates: each fused one (visit -1) paired with the nearest true one.
-  if (!fs::exists(fused_dir / "plates.csv")) return m;
-  Expected<std::vector<PlateOutline>> truths = TruePlates(truth_dir);
-  if (!truths.ok()) return truths.status();
-  Expected<core::CsvTable> table =
-      core::CsvTable::Read(fused_dir / "plates.csv", {"plate", "visit"});
-  if (!table.ok()) return table.status();
+  (*m)["map_points"] = off.size();
+  (*m)["map_surface_error_m"] = SummaryJson(off);
+  (*m)["map_points_beyond_5cm"] =
+      off.empty() ? json(nullptr) : json(static_cast<double>(far) / off.size());
+  return Status::Ok();
+}
+
+// fused/plates.csv in the deck frame: each plate's whole outline (visit -1)
+// and its outline on each visit.
+struct FusedOutlines {
   std::map<int, PlateOutline> whole;
   std::map<int, std::vector<PlateOutline>> visits;
+};
+Expected<FusedOutlines> ReadFusedOutlines(const fs::path& path, const core::Sim3d& deck_from_w) {
+  Expected<core::CsvTable> table = core::CsvTable::Read(path, {"plate", "visit"});
+  if (!table.ok()) return table.status();
+  FusedOutlines out;
   for (size_t r = 0; r < table->rows(); ++r) {
     PlateOutline o;
     for (int c = 0; c < 4; ++c) {
@@ -125,14 +123,31 @@ Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, c
     }
     const int plate = static_cast<int>(*table->Integer(r, "plate"));
     if (*table->Integer(r, "visit") < 0) {
-      whole[plate] = o;
+      out.whole[plate] = o;
     } else {
-      visits[plate].push_back(o);
+      out.visits[plate].push_back(o);
     }
   }
+  return out;
+}
+
+}  // namespace
+
+Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, const json& truth,
+                         const core::Sim3d& deck_from_w) {
+  json m = json::object();
+  if (fs::exists(fused_dir / "landmarks.ply"))
+    TS_RETURN_IF_ERROR(
+        PointErrors(fused_dir / "landmarks.ply", TrueSurface(truth), deck_from_w, &m));
+  // The plates: each fused one (visit -1) paired with the nearest true one.
+  if (!fs::exists(fused_dir / "plates.csv")) return m;
+  Expected<std::vector<PlateOutline>> truths = TruePlates(truth_dir);
+  if (!truths.ok()) return truths.status();
+  Expected<FusedOutlines> fused = ReadFusedOutlines(fused_dir / "plates.csv", deck_from_w);
+  if (!fused.ok()) return fused.status();
   std::vector<double> centre_err, yaw_err, visit_offset;
   std::vector<char> used(truths->size(), 0);
-  for (const auto& [id, o] : whole) {
+  for (const auto& [id, o] : fused->whole) {
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
     for (size_t t = 0; t < truths->size(); ++t) {
@@ -147,14 +162,14 @@ Expected<json> MapErrors(const fs::path& truth_dir, const fs::path& fused_dir, c
     centre_err.push_back(best_d);
     yaw_err.push_back(YawDifference(o.Yaw(), (*truths)[best].Yaw()) * 180.0 / M_PI);
   }
-  for (const auto& [id, list] : visits) {
+  for (const auto& [id, list] : fused->visits) {
     for (size_t a = 0; a < list.size(); ++a) {
       for (size_t b = a + 1; b < list.size(); ++b)
         visit_offset.push_back((list[a].Centre() - list[b].Centre()).norm());
     }
   }
   m["plates_true"] = truths->size();
-  m["plates_fused"] = whole.size();
+  m["plates_fused"] = fused->whole.size();
   m["plate_centre_error_m"] = SummaryJson(centre_err);
   m["plate_yaw_error_deg"] = SummaryJson(yaw_err);
   m["plate_pass_offset_m"] = SummaryJson(visit_offset);

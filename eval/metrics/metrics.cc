@@ -511,6 +511,39 @@ Expected<double> LongestLostS(const fs::path& fused_dir) {
 
 }  // namespace
 
+// Why a failed fusion failed: its reason, after a missing camera pose at
+// either end of the span when that is the cause (the VO's frames,
+// vo_frames.csv, are written before any later stage).
+Expected<std::string> FailedFusionReason(const json& fusion, const fs::path& fused_dir,
+                                         const std::vector<TrueTssm>& true_tssms, int p_first,
+                                         int p_last, bool has_span) {
+  const std::string reason = fusion.value("reason", std::string("fusion failed"));
+  std::vector<int> frame_index;
+  std::vector<double> posed_t;
+  if (has_span) TS_RETURN_IF_ERROR(ReadVoPosed(fused_dir, &frame_index, &posed_t));
+  const std::string why = NoPoseAtSpan(true_tssms, p_first, p_last, {}, frame_index, posed_t);
+  return why.empty() ? reason : why + "; the fusion: " + reason;
+}
+
+// Why the span's first or last TSSM has no fused partner: a missing camera
+// pose there when that is why.
+Expected<std::string> MissingSpanReason(const json& fusion, const fs::path& fused_dir,
+                                        const std::vector<TrueTssm>& true_tssms, int p_first,
+                                        int p_last, const std::map<int, Eigen::Vector3d>& paired) {
+  std::vector<double> posed_t;
+  if (fs::exists(fused_dir / "camera_trajectory.tum")) {
+    Expected<std::vector<core::StampedPose>> cams =
+        core::ReadTum(fused_dir / "camera_trajectory.tum");
+    if (!cams.ok()) return cams.status();
+    for (const core::StampedPose& c : *cams) posed_t.push_back(c.t_s);
+  }
+  const std::string why = NoPoseAtSpan(true_tssms, p_first, p_last, paired,
+                                       fusion.value("frame_index", std::vector<int>()), posed_t);
+  return why.empty()
+             ? std::string("the first pass's first or last TSSM was not found by the fusion")
+             : why;
+}
+
 Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
   Expected<json> truth = ReadJsonFile(truth_dir / "truth.json");
   if (!truth.ok()) return truth.status();
@@ -536,38 +569,20 @@ Expected<json> Evaluate(const fs::path& truth_dir, const fs::path& fused_dir) {
     return fail("the truth has no first-pass span (fewer than two crossings on pass 1)");
   const int p_first = has_span ? (*truth)["span"]["p_first"].get<int>() : -1,
             p_last = has_span ? (*truth)["span"]["p_last"].get<int>() : -1;
-  // A missing camera pose at either end of the span, named as the cause.
-  const auto no_pose_at_span = [&](const std::map<int, Eigen::Vector3d>& paired,
-                                   const std::vector<int>& frame_index,
-                                   const std::vector<double>& posed_t) {
-    return NoPoseAtSpan(true_tssms, p_first, p_last, paired, frame_index, posed_t);
-  };
   if ((*fusion)["status"] != "ok") {
-    const std::string reason = (*fusion).value("reason", std::string("fusion failed"));
-    // The VO's frames (vo_frames.csv, written before any later stage) tell
-    // whether a span edge had no camera pose.
-    std::vector<int> frame_index;
-    std::vector<double> posed_t;
-    if (has_span) TS_RETURN_IF_ERROR(ReadVoPosed(fused_dir, &frame_index, &posed_t));
-    const std::string why = no_pose_at_span({}, frame_index, posed_t);
-    return fail(why.empty() ? reason : why + "; the fusion: " + reason);
+    Expected<std::string> why =
+        FailedFusionReason(*fusion, fused_dir, true_tssms, p_first, p_last, has_span);
+    if (!why.ok()) return why.status();
+    return fail(*why);
   }
   const json& stages = (*fusion)["stages"];
   const json final_tssms = stages["optimize"]["rounds"].back()["tssms"];
   const std::map<int, Eigen::Vector3d> paired = Pair(true_tssms, final_tssms);
   if (!paired.count(p_first) || !paired.count(p_last)) {
-    // Name a missing camera pose when that is why.
-    std::vector<double> posed_t;
-    if (fs::exists(fused_dir / "camera_trajectory.tum")) {
-      Expected<std::vector<core::StampedPose>> cams =
-          core::ReadTum(fused_dir / "camera_trajectory.tum");
-      if (!cams.ok()) return cams.status();
-      for (const core::StampedPose& c : *cams) posed_t.push_back(c.t_s);
-    }
-    const std::string why =
-        no_pose_at_span(paired, (*fusion).value("frame_index", std::vector<int>()), posed_t);
-    return fail(why.empty() ? "the first pass's first or last TSSM was not found by the fusion"
-                            : why);
+    Expected<std::string> why =
+        MissingSpanReason(*fusion, fused_dir, true_tssms, p_first, p_last, paired);
+    if (!why.ok()) return why.status();
+    return fail(*why);
   }
   const double d_est = (paired.at(p_last) - paired.at(p_first)).norm();
   const double e_tri = std::abs(d_est - d_gt);

@@ -215,6 +215,46 @@ Expected<fs::path> RunReport(const fs::path& run) {
   return dir / "index.html";
 }
 
+// The study's summary per cell, as a table.
+std::string CellTable(const json& summary) {
+  std::string t =
+      "<table><tr><th>cell</th><th>trials</th><th>success</th><th>median e_tri_pct</th>"
+      "<th>p95 e_tri_pct</th><th>median e_wheel_pct</th><th>p95 e_wheel_pct</th>"
+      "<th>median ATE GPR (m)</th></tr>\n";
+  for (const json& c : summary["cells"]) {
+    const auto stat = [&](const char* metric, const char* s) {
+      return c["metrics"].contains(metric) ? Num(ReadSummaryNumber(c["metrics"][metric][s]))
+                                           : std::string("-");
+    };
+    t += "<tr><td>" + Escape(c["label"].get<std::string>()) + "</td><td>" +
+         std::to_string(c["trials"].get<int>()) + "</td><td>" +
+         Num(ReadSummaryNumber(c["success_rate"])) + "</td><td>" + stat("e_tri_pct", "median") +
+         "</td><td>" + stat("e_tri_pct", "p95") + "</td><td>" + stat("e_wheel_pct", "median") +
+         "</td><td>" + stat("e_wheel_pct", "p95") + "</td><td>" + stat("ate_gpr_m.rmse", "median") +
+         "</td></tr>\n";
+  }
+  return t + "</table>\n";
+}
+
+// A representative trial: the median e_tri_pct of the first cell's ok
+// trials, its Table I and figures (nothing when no trial of it is ok).
+Status RepresentativeTrial(Page& page, const fs::path& study_dir,
+                           const std::vector<TrialRecord>& records) {
+  std::vector<const TrialRecord*> ok;
+  for (const TrialRecord& r : records) {
+    if (r.status == "ok" && r.cell == 0) ok.push_back(&r);
+  }
+  std::sort(ok.begin(), ok.end(), [](const TrialRecord* a, const TrialRecord* b) {
+    return a->metrics.value("e_tri_pct", kInf) < b->metrics.value("e_tri_pct", kInf);
+  });
+  if (ok.empty()) return Status::Ok();
+  const TrialRecord& median = *ok[ok.size() / 2];
+  page.Heading("A representative trial: " + std::to_string(median.trial) + " (seed " +
+               std::to_string(median.seed) + ", the median e_tri_pct of the first cell)");
+  page.Html(TableOne(median.metrics));
+  return RunFigures(page, TrialDir(study_dir, median.trial), "trial_");
+}
+
 Expected<fs::path> StudyReport(const fs::path& study_dir) {
   Expected<json> study = ReadStudyJson(study_dir);
   if (!study.ok()) return study.status();
@@ -237,23 +277,7 @@ Expected<fs::path> StudyReport(const fs::path& study_dir) {
             Num(ReadSummaryNumber(summary["success_rate"])) +
             "). A failed trial's error counts as +inf in every statistic.</p>\n");
   page.Heading("Summary per cell");
-  std::string t =
-      "<table><tr><th>cell</th><th>trials</th><th>success</th><th>median e_tri_pct</th>"
-      "<th>p95 e_tri_pct</th><th>median e_wheel_pct</th><th>p95 e_wheel_pct</th>"
-      "<th>median ATE GPR (m)</th></tr>\n";
-  for (const json& c : summary["cells"]) {
-    const auto stat = [&](const char* metric, const char* s) {
-      return c["metrics"].contains(metric) ? Num(ReadSummaryNumber(c["metrics"][metric][s]))
-                                           : std::string("-");
-    };
-    t += "<tr><td>" + Escape(c["label"].get<std::string>()) + "</td><td>" +
-         std::to_string(c["trials"].get<int>()) + "</td><td>" +
-         Num(ReadSummaryNumber(c["success_rate"])) + "</td><td>" + stat("e_tri_pct", "median") +
-         "</td><td>" + stat("e_tri_pct", "p95") + "</td><td>" + stat("e_wheel_pct", "median") +
-         "</td><td>" + stat("e_wheel_pct", "p95") + "</td><td>" + stat("ate_gpr_m.rmse", "median") +
-         "</td></tr>\n";
-  }
-  page.Html(t + "</table>\n");
+  page.Html(CellTable(summary));
   page.Heading("Errors");
   TS_RETURN_IF_ERROR(page.Figure("errors.png", ErrorDistributionFigure(records),
                                  "Distribution of e_tri_pct (fused) against e_wheel_pct (wheel)"));
@@ -278,21 +302,7 @@ Expected<fs::path> StudyReport(const fs::path& study_dir) {
   page.Heading("Outcomes");
   TS_RETURN_IF_ERROR(page.Figure("outcomes.png", OutcomeFigure(records),
                                  "Trials by outcome: ok, and each failure reason"));
-  // A representative trial: the median e_tri_pct of the first cell's ok trials.
-  std::vector<const TrialRecord*> ok;
-  for (const TrialRecord& r : records) {
-    if (r.status == "ok" && r.cell == 0) ok.push_back(&r);
-  }
-  std::sort(ok.begin(), ok.end(), [](const TrialRecord* a, const TrialRecord* b) {
-    return a->metrics.value("e_tri_pct", kInf) < b->metrics.value("e_tri_pct", kInf);
-  });
-  if (!ok.empty()) {
-    const TrialRecord& median = *ok[ok.size() / 2];
-    page.Heading("A representative trial: " + std::to_string(median.trial) + " (seed " +
-                 std::to_string(median.seed) + ", the median e_tri_pct of the first cell)");
-    page.Html(TableOne(median.metrics));
-    TS_RETURN_IF_ERROR(RunFigures(page, TrialDir(study_dir, median.trial), "trial_"));
-  }
+  TS_RETURN_IF_ERROR(RepresentativeTrial(page, study_dir, records));
   TS_RETURN_IF_ERROR(page.Write("trisense study report"));
   return dir / "index.html";
 }
