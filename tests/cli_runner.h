@@ -36,4 +36,25 @@ inline nlohmann::ordered_json ReadJsonFile(const std::filesystem::path& path) {
   return nlohmann::ordered_json::parse(core::ReadTextFile(path).value());
 }
 
+// `j` with every wall-clock figure taken out: the values of the keys that end
+// in "wall_s" (a number, or an object of them), the one part of the results
+// that differs between two runs of a seed.
+template <typename Json>
+Json WithoutWallTimes(Json j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& key = it.key();
+      if (key.size() >= 6 && key.compare(key.size() - 6, 6, "wall_s") == 0) {
+        it = j.erase(it);
+      } else {
+        *it = WithoutWallTimes(std::move(*it));
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& value : j) value = WithoutWallTimes(std::move(value));
+  }
+  return j;
+}
+
 }  // namespace trisense::testing

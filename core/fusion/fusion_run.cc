@@ -161,13 +161,13 @@ json VoJson(const VoStats& s, bool imported) {
           {"map_frames", s.map_frames},
           {"joins", JoinsJson(s.joins)},
           {"lost_spans", lost},
-          {"extract_s", s.extract_s},
-          {"track_s", s.track_s},
-          {"mapping_s", s.mapping_s},
-          {"global_ba_s", s.global_ba_s},
+          {"extract_wall_s", s.extract_wall_s},
+          {"track_wall_s", s.track_wall_s},
+          {"mapping_wall_s", s.mapping_wall_s},
+          {"global_ba_wall_s", s.global_ba_wall_s},
           {"ba_solves", imported ? json(nullptr) : json(s.ba_solves)},
           {"ba_outliers_removed", imported ? json(nullptr) : json(s.ba_outliers_removed)},
-          {"ba_s", s.ba_s},
+          {"ba_wall_s", s.ba_wall_s},
           {"lens", imported ? json(nullptr)
                             : json{{"k1_calibrated", s.k1_calibrated},
                                    {"k1_refined", s.k1_refined},
@@ -176,7 +176,7 @@ json VoJson(const VoStats& s, bool imported) {
                                    {"dome_before", s.dome_before},
                                    {"dome_after", s.dome_after},
                                    {"refinements", s.lens_refinements},
-                                   {"wall_s", s.lens_s}}},
+                                   {"wall_s", s.lens_wall_s}}},
           {"wall_s", s.wall_s}};
 }
 
@@ -209,7 +209,7 @@ json StepJson(const ContinuationStep& st, bool stalled) {
           {"max_g", st.max_g},
           {"rms_f", st.rms_f},
           {"kappa", st.kappa},
-          {"seconds", st.seconds},
+          {"wall_s", st.seconds},
           {"termination", st.termination},
           {"finished_by", st.finished_by},
           {"stalled", stalled}};

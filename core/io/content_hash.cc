@@ -65,6 +65,12 @@ Status AddFile(Hasher& h, const fs::path& root, const std::string& name,
 
 }  // namespace
 
+std::string HashText(const std::string& text) {
+  Hasher h;
+  h.Add(text);
+  return h.Hex();
+}
+
 Expected<std::string> HashFiles(const fs::path& root, const std::vector<std::string>& files) {
   Hasher h;
   std::vector<char> buffer(1 << 20);

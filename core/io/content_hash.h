@@ -18,6 +18,9 @@ namespace trisense::core {
 Expected<std::string> HashFiles(const std::filesystem::path& root,
                                 const std::vector<std::string>& files);
 
+// "h64:<16 hex digits>" over `text`'s bytes.
+std::string HashText(const std::string& text);
+
 // The identity of a dataset folder (DESIGN.md section 3): calib.yaml,
 // frames.csv, every image frames.csv names, the DZT and rig.yaml. An image
 // in `held` counts by its pixels instead of its PNG file (which need not

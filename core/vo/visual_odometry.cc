@@ -82,12 +82,12 @@ void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray,
                       frames_[last_tracked_].t_s - frames_[prev_tracked_].t_s, scene_depth_);
     Undistort(f.features, camera_, f.motion);
   }
-  stats_.extract_s += Seconds(start);
+  stats_.extract_wall_s += Seconds(start);
   frames_.push_back(std::move(f));
   frame_matches_.emplace_back();
   const int current = static_cast<int>(frames_.size()) - 1;
   const auto track_start = std::chrono::steady_clock::now();
-  const double mapping_before = stats_.mapping_s;
+  const double mapping_before = stats_.mapping_wall_s;
   if (initializing_) {
     TryInitialize(current);
   } else if (!Track(current) && !Relocalize(current)) {
@@ -96,7 +96,7 @@ void VisualOdometry::AddFrame(int index, double t_s, const cv::Mat& gray,
   } else {
     lost_run_ = 0;
   }
-  stats_.track_s += Seconds(track_start) - (stats_.mapping_s - mapping_before);
+  stats_.track_wall_s += Seconds(track_start) - (stats_.mapping_wall_s - mapping_before);
 }
 
 void VisualOdometry::TryInitialize(int current) {
@@ -401,7 +401,7 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
   last_keyframe_tracked_ = 0;
   for (int id : map_.keyframes()[kf].point_of) last_keyframe_tracked_ += id >= 0;
   f.cam_from_world = map_.keyframes()[kf].cam_from_world;
-  stats_.mapping_s += Seconds(start);
+  stats_.mapping_wall_s += Seconds(start);
 }
 
 void VisualOdometry::PlaceRecognition(int kf) {
@@ -459,7 +459,7 @@ void VisualOdometry::PlaceRecognition(int kf) {
     const auto start = std::chrono::steady_clock::now();
     SpreadLoopCorrection(kf, best, loc);
     Adjust(Free(0, kf), options_.global_ba_iterations / 2);
-    stats_.global_ba_s += Seconds(start);
+    stats_.global_ba_wall_s += Seconds(start);
     MapJoin join;
     join.kind = "loop";
     join.frame = k.frame;
@@ -643,7 +643,7 @@ void VisualOdometry::RefineLens(int max_iterations) {
   }
   stats_.k1_refined = camera_.k1;
   stats_.k2_refined = camera_.k2;
-  stats_.lens_s += Seconds(start);
+  stats_.lens_wall_s += Seconds(start);
 }
 
 void VisualOdometry::UndistortAll() {
@@ -702,7 +702,7 @@ void VisualOdometry::Adjust(const std::set<int>& free, int max_iterations) {
   }
   ++stats_.ba_solves;
   stats_.ba_outliers_removed += summary.outliers_removed;
-  stats_.ba_s += summary.seconds;
+  stats_.ba_wall_s += summary.seconds;
 }
 
 VoResult VisualOdometry::Finish() {
@@ -716,7 +716,7 @@ VoResult VisualOdometry::Finish() {
     ReestimateMotion();
     const auto ba_start = std::chrono::steady_clock::now();
     Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
-    stats_.global_ba_s += Seconds(ba_start);
+    stats_.global_ba_wall_s += Seconds(ba_start);
   }
   if (options_.refine_lens && map_.keyframes().size() >= 10)
     RefineLens(options_.global_ba_iterations);
@@ -724,7 +724,7 @@ VoResult VisualOdometry::Finish() {
   if (map_.keyframes().size() >= 2) {
     const auto ba_start = std::chrono::steady_clock::now();
     Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
-    stats_.global_ba_s += Seconds(ba_start);
+    stats_.global_ba_wall_s += Seconds(ba_start);
   }
   // Every frame against the final maps: keyframes take their optimised pose,
   // the others are refined from their tracked pose in their own map, the
@@ -811,7 +811,8 @@ VoResult VisualOdometry::Finish() {
   stats_.frames = static_cast<int>(frames_.size());
   stats_.keyframes = static_cast<int>(map_.keyframes().size());
   stats_.points = map_.GoodPoints();
-  stats_.wall_s = stats_.extract_s + stats_.track_s + stats_.mapping_s + Seconds(start);
+  stats_.wall_s =
+      stats_.extract_wall_s + stats_.track_wall_s + stats_.mapping_wall_s + Seconds(start);
   result.stats = stats_;
   return result;
 }

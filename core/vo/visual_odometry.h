@@ -151,15 +151,16 @@ struct VoStats {
   std::vector<std::pair<int, int>> lost_spans;  // [first, last] frames without a pose
   int ba_solves = 0;            // bundle adjustments run (local, global and at initialisation)
   int ba_outliers_removed = 0;  // observations they dropped by the chi-square test
-  double extract_s = 0.0, track_s = 0.0, mapping_s = 0.0, global_ba_s = 0.0, wall_s = 0.0;
-  double ba_s = 0.0;  // all bundle adjustments, a part of track_s and mapping_s
+  double extract_wall_s = 0.0, track_wall_s = 0.0, mapping_wall_s = 0.0, global_ba_wall_s = 0.0,
+         wall_s = 0.0;
+  double ba_wall_s = 0.0;  // all bundle adjustments, a part of track_wall_s and mapping_wall_s
   // The lens refinement: calib.yaml's k1, the one used at the end, and the
   // dome's curvature (core/vo/lens_refinement.h) before and after.
   double k1_calibrated = 0.0, k1_refined = 0.0;
   double k2_calibrated = 0.0, k2_refined = 0.0;
   double dome_before = 0.0, dome_after = 0.0;
   int lens_refinements = 0;
-  double lens_s = 0.0;
+  double lens_wall_s = 0.0;
 };
 
 struct VoResult {

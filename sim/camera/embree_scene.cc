@@ -13,9 +13,22 @@ void OnEmbreeError(void* /*user*/, RTCError code, const char* message) {
 // Margin of approach slab drawn around the deck, metres.
 constexpr float kGroundMarginM = 30.0f;
 
+// Embree's kernels for wider vectors round a hit's distance and barycentrics
+// differently, and so shade a few pixels one grey level apart. Pinned to one
+// ISA, a seed renders the same images on every x86 machine that has it (an
+// AVX-512 node of a cluster and an AVX2 one alike); SSE4.2 is the fallback.
+const char* DeviceConfig() {
+#if defined(__x86_64__) || defined(__i386__)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "isa=avx2";
+  return "isa=sse4.2";
+#else
+  return nullptr;
+#endif
+}
+
 }  // namespace
 
-EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(nullptr)) {
+EmbreeDevice::EmbreeDevice() : device_(rtcNewDevice(DeviceConfig())) {
   TS_CHECK(device_ != nullptr) << "cannot create Embree device: "
                                << static_cast<int>(rtcGetDeviceError(nullptr));
   rtcSetDeviceErrorFunction(device_, OnEmbreeError, nullptr);

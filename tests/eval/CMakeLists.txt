@@ -30,3 +30,5 @@ trisense_test(NAME eval/texture_stats/texture_stats SOURCES texture_stats/textur
   DEPS trisense_eval_texture_stats opencv_imgproc LABELS unit)
 trisense_test(NAME eval/plan_scores/plans SOURCES plan_scores/plans_test.cc
   DEPS trisense_core_plans trisense_eval_plan_scores trisense_sim_dataset trisense_sim_scenario nlohmann_json::nlohmann_json LABELS integration)
+trisense_test(NAME eval/results/checksums SOURCES results/checksums_test.cc
+  DEPS trisense_core_io nlohmann_json::nlohmann_json LABELS integration)

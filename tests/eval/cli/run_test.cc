@@ -3,7 +3,6 @@
 // outputs, per-stage wall times, `evaluate` reproducing metrics.json; and a
 // survey whose plates the cart never crosses, which fails as a result.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "core/io/rig.h"
 
 #include <Eigen/Core>
+#include "tests/cli_runner.h"
 #include "tests/sim/dataset/simulated.h"
 #include "tests/test_util.h"
 
@@ -26,19 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result RunCli(const std::string& args) {
-  const fs::path dir = testing::TempDir("run_cli_io");
-  const std::string cmd = std::string(TRISENSE_CLI) + " " + args + " >" + (dir / "out").string() +
-                          " 2>" + (dir / "err").string();
-  const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), core::ReadTextFile(dir / "out").value(),
-          core::ReadTextFile(dir / "err").value()};
-}
+using Result = testing::CliResult;
+using testing::RunCli;
 
 json ReadJson(const fs::path& path) { return json::parse(core::ReadTextFile(path).value()); }
 
@@ -279,20 +268,8 @@ TEST(Run, FusesTheSameWithNoTruthInReach) {
 
 // fused/fusion_config.yaml is the configuration the run used, every key
 // resolved: `fuse --config` with it reproduces the run's fused files byte for
-// byte (fusion.json up to its wall times), fusion keys set in the scenario
-// included; and a --config value changes the run.
-json WithoutWallTimes(json j) {
-  if (j.is_object()) {
-    for (const char* time :
-         {"wall_s", "seconds", "extract_s", "track_s", "mapping_s", "global_ba_s", "ba_s"})
-      j.erase(time);
-    for (auto& [key, value] : j.items()) value = WithoutWallTimes(value);
-  } else if (j.is_array()) {
-    for (json& value : j) value = WithoutWallTimes(value);
-  }
-  return j;
-}
-
+// byte (fusion.json up to its wall times, testing::WithoutWallTimes), fusion keys set in the
+// scenario included; and a --config value changes the run.
 TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
   const fs::path root = testing::TempDir("run_config");
   Result r = RunCli("run " + kStraight + " --seed 3 --out " + (root / "run").string() +
@@ -310,7 +287,8 @@ TEST(Run, TheResolvedFusionConfigReproducesTheRun) {
     const fs::path again = root / "again/fused" / name;
     ASSERT_TRUE(fs::exists(again)) << name;
     if (name == "fusion.json") {
-      EXPECT_EQ(WithoutWallTimes(ReadJson(again)), WithoutWallTimes(ReadJson(e.path())));
+      EXPECT_EQ(testing::WithoutWallTimes(ReadJson(again)),
+                testing::WithoutWallTimes(ReadJson(e.path())));
     } else {
       EXPECT_EQ(core::ReadTextFile(again).value(), core::ReadTextFile(e.path()).value()) << name;
     }
@@ -367,8 +345,8 @@ TEST(Run, DiscardedImagesAreFusedFromMemoryAsFromTheirFiles) {
               core::ReadTextFile(e.path()).value())
         << name;
   }
-  json held = WithoutWallTimes(ReadJson(root / "run/fused/fusion.json"));
-  json read = WithoutWallTimes(ReadJson(StraightRun() / "fused/fusion.json"));
+  json held = testing::WithoutWallTimes(ReadJson(root / "run/fused/fusion.json"));
+  json read = testing::WithoutWallTimes(ReadJson(StraightRun() / "fused/fusion.json"));
   const json held_hash = held["provenance"]["dataset_hash"];
   EXPECT_NE(held_hash, read["provenance"]["dataset_hash"]);
   held["provenance"].erase("dataset_hash");
