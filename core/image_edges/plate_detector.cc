@@ -224,30 +224,26 @@ struct PaintMasks {
 
 constexpr double kCellShareOfLargest = 0.3;
 
-PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
-                         const PlateDetectorOptions& o, const cv::Mat& kernel) {
-  PaintMasks out;
-  const auto& c = catalogue.top_colors_rgb;
-  const double red_chroma = o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
-  out.red = cv::Mat(bgr.size(), CV_8U);
-  cv::Mat& red = out.red;
-  // R - max(G, B) is a whole number: at least red_chroma is at least its ceiling.
-  const int red_margin = static_cast<int>(std::ceil(red_chroma));
+// Red paint, pixel by pixel: R - max(G, B) of at least `margin`; the count.
+int RedMask(const cv::Mat& bgr, int margin, cv::Mat* red) {
+  *red = cv::Mat(bgr.size(), CV_8U);
   int n_red = 0;
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* const px = bgr.ptr<std::uint8_t>(y);
-    std::uint8_t* const is_red = red.ptr<std::uint8_t>(y);
+    std::uint8_t* const is_red = red->ptr<std::uint8_t>(y);
     for (int x = 0; x < bgr.cols; ++x) {
       const int b = px[3 * x], g = px[3 * x + 1], r = px[3 * x + 2];
-      const bool red_here = r - std::max(g, b) >= red_margin;
+      const bool red_here = r - std::max(g, b) >= margin;
       n_red += red_here;
       is_red[x] = red_here ? 255 : 0;
     }
   }
-  // A red cell needs a kernel's area of red (below): in most frames there
-  // is no plate and so no red at all, and the rest would find none.
-  if (n_red < kernel.rows * kernel.cols) return {};
-  cv::Mat red_floor(bgr.size(), CV_32F);  // min(G, B) of the red pixels
+  return n_red;
+}
+
+// min(G, B) of the red pixels, 0 elsewhere.
+cv::Mat RedFloor(const cv::Mat& bgr, const cv::Mat& red) {
+  cv::Mat red_floor(bgr.size(), CV_32F);
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* const px = bgr.ptr<std::uint8_t>(y);
     const std::uint8_t* const is_red = red.ptr<std::uint8_t>(y);
@@ -256,7 +252,11 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
       floor[x] = is_red[x] ? static_cast<float>(std::min(px[3 * x], px[3 * x + 1])) : 0.0f;
     }
   }
-  // The frame's median brightness, from its histogram.
+  return red_floor;
+}
+
+// The frame's median brightness (max of B, G, R), from its histogram.
+int MedianBrightness(const cv::Mat& bgr) {
   std::array<int, 256> histogram{};
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
@@ -267,16 +267,14 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
     seen += histogram[median];
     if (2 * seen >= static_cast<long>(bgr.total())) break;
   }
-  const double black_level = o.black_level_share * median;
-  // Black has no colour of its own, and the concrete's dark stones are as
-  // dark as a worn black: the plates' black is the dark pixels within about
-  // a checker cell of their red (every black cell borders a red one). The
-  // cell's size in the image: from the red cells' areas (4-connected, as
-  // the red cells touch at their corners; the larger ones, as dirt splits
-  // some and the red dots in the black cells are a tenth of a cell), with
-  // half a cell to spare.
-  cv::Mat red_cells;
-  cv::morphologyEx(red, red_cells, cv::MORPH_OPEN, kernel);
+  return median;
+}
+
+// The side of a checker cell in the image, from the red cells' areas
+// (4-connected, as the red cells touch at their corners; the larger ones, as
+// dirt splits some and the red dots in the black cells are a tenth of a
+// cell); 0 without any.
+double CellSidePx(const cv::Mat& red_cells, const cv::Mat& kernel) {
   cv::Mat labels, stats, centroids;
   const int components = cv::connectedComponentsWithStats(red_cells, labels, stats, centroids, 4);
   std::vector<int> areas;
@@ -288,9 +286,33 @@ PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
     if (area >= kernel.rows * kernel.cols && area >= kCellShareOfLargest * largest)
       areas.push_back(area);
   }
-  if (areas.empty()) return {};
+  if (areas.empty()) return 0.0;
   std::nth_element(areas.begin(), areas.begin() + areas.size() * 3 / 4, areas.end());
-  out.cell_px = std::sqrt(areas[areas.size() * 3 / 4]);
+  return std::sqrt(areas[areas.size() * 3 / 4]);
+}
+
+PaintMasks ClassifyPaint(const cv::Mat& bgr, const LandmarkCatalogue& catalogue,
+                         const PlateDetectorOptions& o, const cv::Mat& kernel) {
+  PaintMasks out;
+  const auto& c = catalogue.top_colors_rgb;
+  const double red_chroma = o.red_chroma_share * (c[1][0] - std::max(c[1][1], c[1][2]));
+  // R - max(G, B) is a whole number: at least red_chroma is at least its ceiling.
+  const int n_red = RedMask(bgr, static_cast<int>(std::ceil(red_chroma)), &out.red);
+  const cv::Mat& red = out.red;
+  // A red cell needs a kernel's area of red (below): in most frames there
+  // is no plate and so no red at all, and the rest would find none.
+  if (n_red < kernel.rows * kernel.cols) return {};
+  const cv::Mat red_floor = RedFloor(bgr, red);
+  const int median = MedianBrightness(bgr);
+  const double black_level = o.black_level_share * median;
+  // Black has no colour of its own, and the concrete's dark stones are as
+  // dark as a worn black: the plates' black is the dark pixels within about
+  // a checker cell of their red (every black cell borders a red one), with
+  // half a cell to spare.
+  cv::Mat red_cells;
+  cv::morphologyEx(red, red_cells, cv::MORPH_OPEN, kernel);
+  out.cell_px = CellSidePx(red_cells, kernel);
+  if (out.cell_px == 0.0) return {};
   const int reach = static_cast<int>(std::lround(1.5 * out.cell_px));
   cv::Mat near_red;
   cv::dilate(red_cells, near_red,
@@ -439,6 +461,42 @@ void JoinSides(std::vector<Side>& sides, const Eigen::Vector2d& centroid, double
   }
 }
 
+// The sighting that a plate's sides make: its corners where two real sides
+// meet at a corner's angle (corner i joins side i-1 and side i), and the
+// checker's colour changes along each side with both corners in view.
+PlateSighting SightingOf(const std::vector<Side>& sides, const cv::Mat& bgr,
+                         const CameraModel& camera, const Eigen::Vector2d& centroid) {
+  PlateSighting s;
+  const size_t m = sides.size();
+  s.corners.resize(m);
+  s.corner_valid.resize(m);
+  s.junction_fraction.resize(m);
+  s.junctions.resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    const Side& before = sides[(i + m - 1) % m];
+    const Side& after = sides[i];
+    const std::optional<Eigen::Vector2d> x =
+        before.real && after.real && AngleDeg(before, after) >= kMinCornerDeg
+            ? Intersect(before, after)
+            : std::nullopt;
+    s.corner_valid[i] = x.has_value();
+    if (x) s.corners[i] = ToNormalized(camera, *x);
+  }
+  for (size_t i = 0; i < m; ++i) {
+    const size_t j = (i + 1) % m;
+    if (!s.corner_valid[i] || !s.corner_valid[j]) continue;
+    const Eigen::Vector2d a(camera.fx * s.corners[i].x() + camera.cx,
+                            camera.fy * s.corners[i].y() + camera.cy);
+    const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx,
+                            camera.fy * s.corners[j].y() + camera.cy);
+    for (double f : ColourChanges(bgr, camera, a, b, centroid)) {
+      s.junction_fraction[i].push_back(f);
+      s.junctions[i].push_back(ToNormalized(camera, a + f * (b - a)));
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& camera,
@@ -492,36 +550,7 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
         if (side.real) RefineSide(side, bgr, PlateDarkChannel(catalogue), camera, centroid);
       }
     }
-    PlateSighting s;
-    const size_t m = sides.size();
-    s.corners.resize(m);
-    s.corner_valid.resize(m);
-    s.junction_fraction.resize(m);
-    s.junctions.resize(m);
-    // Corner i joins side i-1 and side i.
-    for (size_t i = 0; i < m; ++i) {
-      const Side& before = sides[(i + m - 1) % m];
-      const Side& after = sides[i];
-      const std::optional<Eigen::Vector2d> x =
-          before.real && after.real && AngleDeg(before, after) >= kMinCornerDeg
-              ? Intersect(before, after)
-              : std::nullopt;
-      s.corner_valid[i] = x.has_value();
-      if (x) s.corners[i] = ToNormalized(camera, *x);
-    }
-    // Checker colour changes along each side with both corners in view.
-    for (size_t i = 0; i < m; ++i) {
-      const size_t j = (i + 1) % m;
-      if (!s.corner_valid[i] || !s.corner_valid[j]) continue;
-      const Eigen::Vector2d a(camera.fx * s.corners[i].x() + camera.cx,
-                              camera.fy * s.corners[i].y() + camera.cy);
-      const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx,
-                              camera.fy * s.corners[j].y() + camera.cy);
-      for (double f : ColourChanges(bgr, camera, a, b, centroid)) {
-        s.junction_fraction[i].push_back(f);
-        s.junctions[i].push_back(ToNormalized(camera, a + f * (b - a)));
-      }
-    }
+    PlateSighting s = SightingOf(sides, bgr, camera, centroid);
     out.push_back(std::move(s));
   }
   return out;

@@ -135,6 +135,44 @@ std::vector<std::pair<int, int>> MatchForInitialization(const Features& a, const
   return matches;
 }
 
+namespace {
+
+// The motions a homography decomposes into, each checked by triangulation,
+// with how squarely its plane faces the first camera.
+std::vector<Candidate> HomographyMotions(const cv::Mat& hmat,
+                                         const std::vector<std::pair<int, int>>& matches,
+                                         const std::vector<char>& inlier, const Features& first,
+                                         const Features& second, const CameraModel& camera) {
+  std::vector<Candidate> candidates;
+  std::vector<cv::Mat> rs, ts, ns;
+  cv::decomposeHomographyMat(hmat, cv::Mat(K(camera)), rs, ts, ns);
+  for (size_t k = 0; k < rs.size(); ++k) {
+    if (cv::norm(ts[k]) < 1e-9) continue;
+    candidates.push_back(Check(FromCv(rs[k], ts[k]), matches, inlier, first, second, camera));
+    candidates.back().facing_cos = std::abs(ns[k].at<double>(2)) / std::max(1e-12, cv::norm(ns[k]));
+  }
+  return candidates;
+}
+
+// The four motions of the fundamental matrix's essential matrix, each
+// checked by triangulation.
+std::vector<Candidate> EssentialMotions(const cv::Matx33d& f,
+                                        const std::vector<std::pair<int, int>>& matches,
+                                        const std::vector<char>& inlier, const Features& first,
+                                        const Features& second, const CameraModel& camera) {
+  std::vector<Candidate> candidates;
+  const cv::Matx33d e = K(camera).t() * f * K(camera);
+  cv::Mat r1, r2, t;
+  cv::decomposeEssentialMat(cv::Mat(e), r1, r2, t);
+  for (const cv::Mat& r : {r1, r2}) {
+    for (double sign : {1.0, -1.0})
+      candidates.push_back(Check(FromCv(r, sign * t), matches, inlier, first, second, camera));
+  }
+  return candidates;
+}
+
+}  // namespace
+
 TwoViewResult InitializeTwoView(const Features& first, const Features& second,
                                 const CameraModel& camera, const TwoViewOptions& o) {
   TwoViewResult result;
@@ -163,26 +201,9 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
   result.score_ratio = sh / std::max(1e-9, sh + sf);
   result.homography = result.score_ratio > o.homography_ratio;
 
-  std::vector<Candidate> candidates;
-  if (result.homography) {
-    std::vector<cv::Mat> rs, ts, ns;
-    cv::decomposeHomographyMat(hmat, cv::Mat(K(camera)), rs, ts, ns);
-    for (size_t k = 0; k < rs.size(); ++k) {
-      if (cv::norm(ts[k]) < 1e-9) continue;
-      candidates.push_back(Check(FromCv(rs[k], ts[k]), matches, h_inlier, first, second, camera));
-      candidates.back().facing_cos =
-          std::abs(ns[k].at<double>(2)) / std::max(1e-12, cv::norm(ns[k]));
-    }
-  } else {
-    const cv::Matx33d e = K(camera).t() * f * K(camera);
-    cv::Mat r1, r2, t;
-    cv::decomposeEssentialMat(cv::Mat(e), r1, r2, t);
-    for (const cv::Mat& r : {r1, r2}) {
-      for (double sign : {1.0, -1.0}) {
-        candidates.push_back(Check(FromCv(r, sign * t), matches, f_inlier, first, second, camera));
-      }
-    }
-  }
+  std::vector<Candidate> candidates =
+      result.homography ? HomographyMotions(hmat, matches, h_inlier, first, second, camera)
+                        : EssentialMotions(f, matches, f_inlier, first, second, camera);
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.good.size() > b.good.size(); });
   // A plane's two motions often tie (a camera looking straight down while it

@@ -141,19 +141,8 @@ void VisualOdometry::TryInitialize(int current) {
   // The first map: W is its first camera, its scale the first view's median
   // depth = 1. A later one starts where the old map's motion predicts the
   // reference camera, at the old map's depth, so that the track runs on.
-  Rigid3d ref_from_world;
   double depth_target = 1.0;
-  if (base > 0 && guess_.known) {
-    // The last view's rotation (a cart holds its heading), its centre moved
-    // on by the mean velocity of the last second: extrapolating the rotation
-    // over a gap of seconds turns the new map by degrees.
-    const Eigen::Vector3d from = guess_.from.Inverse().translation;
-    const Eigen::Vector3d to = guess_.to.Inverse().translation;
-    const Eigen::Vector3d velocity = (to - from) / (guess_.t_to - guess_.t_from);
-    const Eigen::Vector3d centre = to + velocity * (frames_[ref].t_s - guess_.t_to);
-    ref_from_world = Rigid3d(guess_.to.rotation, -(guess_.to.rotation * centre));
-    depth_target = guess_.depth;
-  }
+  const Rigid3d ref_from_world = base > 0 ? PredictedPose(ref, &depth_target) : Rigid3d();
   const double f = depth_target / MedianDepth(map_, base);
   const Rigid3d world_from_ref = ref_from_world.Inverse();
   for (size_t i = first_point; i < map_.points().size(); ++i)
@@ -163,6 +152,24 @@ void VisualOdometry::TryInitialize(int current) {
   map_.keyframes()[base].cam_from_world = ref_from_world;
   gauge_[Root(segment_)] = base;
   initializing_ = false;
+  scene_depth_ = depth_target;
+  AdoptInitialPair(base, ref, current);
+}
+
+Rigid3d VisualOdometry::PredictedPose(int frame, double* depth) const {
+  if (!guess_.known) return Rigid3d();
+  // The last view's rotation (a cart holds its heading), its centre moved
+  // on by the mean velocity of the last second: extrapolating the rotation
+  // over a gap of seconds turns the new map by degrees.
+  const Eigen::Vector3d from = guess_.from.Inverse().translation;
+  const Eigen::Vector3d to = guess_.to.Inverse().translation;
+  const Eigen::Vector3d velocity = (to - from) / (guess_.t_to - guess_.t_from);
+  const Eigen::Vector3d centre = to + velocity * (frames_[frame].t_s - guess_.t_to);
+  *depth = guess_.depth;
+  return Rigid3d(guess_.to.rotation, -(guess_.to.rotation * centre));
+}
+
+void VisualOdometry::AdoptInitialPair(int base, int ref, int current) {
   for (int k : {base, base + 1}) {
     FrameData& fr = frames_[k == base ? ref : current];
     fr.status = FrameStatus::kTracked;
@@ -176,7 +183,6 @@ void VisualOdometry::TryInitialize(int current) {
   }
   last_keyframe_ = base + 1;
   last_keyframe_tracked_ = static_cast<int>(frame_matches_[current].size());
-  scene_depth_ = depth_target;
   // The frames between the two views, from poses interpolated between them
   // (last_tracked_ is already the second view, so they add no keyframes).
   last_tracked_ = current;
@@ -705,33 +711,38 @@ void VisualOdometry::Adjust(const std::set<int>& free, int max_iterations) {
   stats_.ba_wall_s += summary.seconds;
 }
 
-VoResult VisualOdometry::Finish() {
+void VisualOdometry::AdjustAll() {
+  if (map_.keyframes().size() < 2) return;
   const auto start = std::chrono::steady_clock::now();
-  VoResult result;
-  result.camera = camera_;
-  // The rolling shutter's correction from the poses on both sides of each
-  // frame, the map adjusted to it, and only then the lens's dome: an
-  // uncorrected shutter bends the deck too.
-  if (camera_.rolling_shutter_s > 0.0 && map_.keyframes().size() >= 2) {
-    ReestimateMotion();
-    const auto ba_start = std::chrono::steady_clock::now();
-    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
-    stats_.global_ba_wall_s += Seconds(ba_start);
+  Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
+  stats_.global_ba_wall_s += Seconds(start);
+}
+
+void VisualOdometry::RelocalizeAtEnd(FrameData& f) {
+  // Nearest keyframes in time, tried in turn.
+  std::vector<std::pair<int, int>> by_gap;
+  for (const Keyframe& kf : map_.keyframes())
+    by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
+  std::sort(by_gap.begin(), by_gap.end());
+  for (size_t c = 0; c < std::min<size_t>(4, by_gap.size()); ++c) {
+    const Localization loc =
+        LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features, camera_, options_.min_tracked);
+    if (!loc.ok) continue;
+    int inliers = 0;
+    f.ref_keyframe = by_gap[c].second;
+    Refine(f, loc.cam_from_world, &inliers);
+    if (inliers >= options_.min_tracked) {
+      f.status = FrameStatus::kRelocalized;
+      ++stats_.relocalizations;
+      return;
+    }
+    f.ref_keyframe = -1;
   }
-  if (options_.refine_lens && map_.keyframes().size() >= 10)
-    RefineLens(options_.global_ba_iterations);
-  ReestimateMotion();
-  if (map_.keyframes().size() >= 2) {
-    const auto ba_start = std::chrono::steady_clock::now();
-    Adjust(Free(0, static_cast<int>(map_.keyframes().size()) - 1), options_.global_ba_iterations);
-    stats_.global_ba_wall_s += Seconds(ba_start);
-  }
-  // Every frame against the final maps: keyframes take their optimised pose,
-  // the others are refined from their tracked pose in their own map, the
-  // lost are tried again.
-  for (size_t i = 0; i < frames_.size(); ++i) {
-    FrameData& f = frames_[i];
-    if (map_.keyframes().empty()) break;
+}
+
+void VisualOdometry::LocalizeAllAtEnd() {
+  if (map_.keyframes().empty()) return;
+  for (FrameData& f : frames_) {
     if (f.keyframe >= 0) f.cam_from_world = map_.keyframes()[f.keyframe].cam_from_world;
     if (f.status == FrameStatus::kTracked || f.status == FrameStatus::kRelocalized) {
       int inliers = 0;
@@ -739,41 +750,20 @@ VoResult VisualOdometry::Finish() {
       Refine(f, tracked, &inliers);
       if (inliers < options_.min_tracked) f.cam_from_world = tracked;
     } else {
-      // Nearest keyframes in time, tried in turn.
-      std::vector<std::pair<int, int>> by_gap;
-      for (const Keyframe& kf : map_.keyframes())
-        by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
-      std::sort(by_gap.begin(), by_gap.end());
-      for (size_t c = 0; c < std::min<size_t>(4, by_gap.size()); ++c) {
-        const Localization loc = LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features,
-                                                         camera_, options_.min_tracked);
-        if (!loc.ok) continue;
-        int inliers = 0;
-        f.ref_keyframe = by_gap[c].second;
-        Refine(f, loc.cam_from_world, &inliers);
-        if (inliers >= options_.min_tracked) {
-          f.status = FrameStatus::kRelocalized;
-          ++stats_.relocalizations;
-          break;
-        }
-        f.ref_keyframe = -1;
-      }
+      RelocalizeAtEnd(f);
     }
   }
-  // World frame = the first camera with a pose (the first frame unless it was lost).
-  Rigid3d world_from_old;  // maps the map's frame to the first camera's
+}
+
+Rigid3d VisualOdometry::FirstPose() const {
   for (const FrameData& f : frames_) {
-    if (f.status == FrameStatus::kTracked || f.status == FrameStatus::kRelocalized) {
-      world_from_old = f.cam_from_world;
-      break;
-    }
+    if (f.status == FrameStatus::kTracked || f.status == FrameStatus::kRelocalized)
+      return f.cam_from_world;
   }
-  const Rigid3d old_from_world = world_from_old.Inverse();
-  result.points.assign(map_.points().size(),
-                       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
-  for (const MapPoint& p : map_.points()) {
-    if (!p.bad) result.points[p.id] = world_from_old * p.xyz;
-  }
+  return Rigid3d();
+}
+
+void VisualOdometry::AddFrameResults(const Rigid3d& old_from_world, VoResult& result) {
   // The final maps (roots of merged segments), numbered by their first frame.
   std::vector<int> map_of_root(segment_parent_.size(), -1);
   int lost_from = -1;
@@ -808,6 +798,33 @@ VoResult VisualOdometry::Finish() {
   }
   if (lost_from >= 0)
     stats_.lost_spans.push_back({lost_from, static_cast<int>(frames_.size()) - 1});
+}
+
+VoResult VisualOdometry::Finish() {
+  const auto start = std::chrono::steady_clock::now();
+  VoResult result;
+  result.camera = camera_;
+  // The rolling shutter's correction from the poses on both sides of each
+  // frame, the map adjusted to it, and only then the lens's dome: an
+  // uncorrected shutter bends the deck too.
+  if (camera_.rolling_shutter_s > 0.0 && map_.keyframes().size() >= 2) {
+    ReestimateMotion();
+    AdjustAll();
+  }
+  if (options_.refine_lens && map_.keyframes().size() >= 10)
+    RefineLens(options_.global_ba_iterations);
+  ReestimateMotion();
+  AdjustAll();
+  LocalizeAllAtEnd();
+  // World frame = the first camera with a pose (the first frame unless it was lost).
+  const Rigid3d world_from_old = FirstPose();  // maps the map's frame to the first camera's
+  const Rigid3d old_from_world = world_from_old.Inverse();
+  result.points.assign(map_.points().size(),
+                       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  for (const MapPoint& p : map_.points()) {
+    if (!p.bad) result.points[p.id] = world_from_old * p.xyz;
+  }
+  AddFrameResults(old_from_world, result);
   stats_.frames = static_cast<int>(frames_.size());
   stats_.keyframes = static_cast<int>(map_.keyframes().size());
   stats_.points = map_.GoodPoints();

@@ -196,6 +196,12 @@ class VisualOdometry {
   };
 
   void TryInitialize(int current);
+  // Where the old map's motion predicts the camera of `frame`, and the old
+  // map's depth (identity and 1 when there is no motion to continue).
+  Rigid3d PredictedPose(int frame, double* depth) const;
+  // The two views of a new map as its first keyframes, tracked, and the
+  // frames between them tracked from poses interpolated between the two.
+  void AdoptInitialPair(int base, int ref, int current);
   // A new map from `current` on, placed where the old map's motion predicts.
   void StartNewMap(int current);
   // The map (union of merged segments) a segment belongs to.
@@ -233,6 +239,17 @@ class VisualOdometry {
   // Under a rolling shutter, each posed frame's motion from its neighbours'
   // poses (central differences), then UndistortAll.
   void ReestimateMotion();
+  // Finish's steps: a bundle adjustment of every map; every frame against the
+  // final maps (keyframes take their optimised pose, the tracked are refined
+  // in their own map, the lost tried again against the keyframes nearest in
+  // time); the first posed camera's pose, whose frame becomes the world
+  // frame; and each frame's result, with the maps numbered by their first
+  // frame and the lost spans counted.
+  void AdjustAll();
+  void LocalizeAllAtEnd();
+  void RelocalizeAtEnd(FrameData& f);
+  Rigid3d FirstPose() const;
+  void AddFrameResults(const Rigid3d& old_from_world, VoResult& result);
 
   CameraModel camera_;
   VoOptions options_;

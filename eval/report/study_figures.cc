@@ -156,46 +156,65 @@ core::ImageRgb8 ErrorDistributionFigure(const std::vector<TrialRecord>& records)
   return chart.Render();
 }
 
-core::ImageRgb8 KeyFigure(const std::vector<TrialRecord>& records, const std::string& key,
-                          bool success) {
-  // The key's value per trial; non-numeric values (choice of words) by their rank.
-  std::map<std::string, int> words;
+namespace {
+
+using ByValue = std::vector<std::pair<double, const TrialRecord*>>;
+
+// The trials by the key's value, ascending; non-numeric values (choice of
+// words) by their rank in `words`, which lists them.
+ByValue TrialsByValue(const std::vector<TrialRecord>& records, const std::string& key,
+                      std::map<std::string, int>* words) {
   for (const TrialRecord& r : records) {
     const std::string v = r.overrides.value(key, std::string());
     double d = 0;
-    if (!ParseValue(v, &d)) words.emplace(v, 0);
+    if (!ParseValue(v, &d)) words->emplace(v, 0);
   }
   int rank = 0;
-  for (auto& [w, i] : words) i = rank++;
-  std::vector<std::pair<double, const TrialRecord*>> by_value;
+  for (auto& [w, i] : *words) i = rank++;
+  ByValue by_value;
   for (const TrialRecord& r : records) {
     const std::string v = r.overrides.value(key, std::string());
     double d = 0;
-    if (!ParseValue(v, &d)) d = words[v];
+    if (!ParseValue(v, &d)) d = (*words)[v];
     by_value.push_back({d, &r});
   }
   std::sort(by_value.begin(), by_value.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Groups: one per distinct value (a sweep), or about eight equal-count bins (a draw).
-  std::vector<std::vector<std::pair<double, const TrialRecord*>>> groups;
+  return by_value;
+}
+
+// Groups: one per distinct value (a sweep of at most 12), or about eight
+// equal-count bins (a draw).
+std::vector<ByValue> Groups(const ByValue& by_value, bool* per_value) {
+  std::vector<ByValue> groups;
   std::map<double, int> distinct;
   for (const auto& e : by_value) distinct[e.first]++;
-  const size_t n_groups =
-      distinct.size() <= 12 ? distinct.size() : std::min<size_t>(8, by_value.size());
-  if (distinct.size() <= 12) {
+  *per_value = distinct.size() <= 12;
+  if (*per_value) {
     for (const auto& [value, count] : distinct) {
       groups.emplace_back();
       for (const auto& e : by_value) {
         if (e.first == value) groups.back().push_back(e);
       }
     }
-  } else {
-    for (size_t g = 0; g < n_groups; ++g) {
-      const size_t lo = g * by_value.size() / n_groups, hi = (g + 1) * by_value.size() / n_groups;
-      groups.emplace_back(by_value.begin() + lo, by_value.begin() + hi);
-    }
+    return groups;
   }
+  const size_t n_groups = std::min<size_t>(8, by_value.size());
+  for (size_t g = 0; g < n_groups; ++g) {
+    const size_t lo = g * by_value.size() / n_groups, hi = (g + 1) * by_value.size() / n_groups;
+    groups.emplace_back(by_value.begin() + lo, by_value.begin() + hi);
+  }
+  return groups;
+}
+
+// Per group: the key's median value, e_tri's median, p5 and p95, e_wheel's
+// median, and the share of trials that succeeded (%).
+struct GroupFigures {
   std::vector<double> x, median, p5, p95, wheel, rate;
+};
+
+GroupFigures FiguresOf(const std::vector<ByValue>& groups) {
+  GroupFigures f;
   for (const auto& g : groups) {
     if (g.empty()) continue;
     std::vector<double> values, tri, wh;
@@ -206,13 +225,24 @@ core::ImageRgb8 KeyFigure(const std::vector<TrialRecord>& records, const std::st
       wh.push_back(Metric(*r, "e_wheel_pct"));
       ok += r->status == "ok";
     }
-    x.push_back(Quantile(values, 0.5));
-    median.push_back(Quantile(tri, 0.5));
-    p5.push_back(Quantile(tri, 0.05));
-    p95.push_back(Quantile(tri, 0.95));
-    wheel.push_back(Quantile(wh, 0.5));
-    rate.push_back(100.0 * ok / g.size());
+    f.x.push_back(Quantile(values, 0.5));
+    f.median.push_back(Quantile(tri, 0.5));
+    f.p5.push_back(Quantile(tri, 0.05));
+    f.p95.push_back(Quantile(tri, 0.95));
+    f.wheel.push_back(Quantile(wh, 0.5));
+    f.rate.push_back(100.0 * ok / g.size());
   }
+  return f;
+}
+
+}  // namespace
+
+core::ImageRgb8 KeyFigure(const std::vector<TrialRecord>& records, const std::string& key,
+                          bool success) {
+  std::map<std::string, int> words;
+  const ByValue by_value = TrialsByValue(records, key, &words);
+  bool per_value = true;
+  GroupFigures f = FiguresOf(Groups(by_value, &per_value));
   std::string x_label = key;
   if (!words.empty()) {
     x_label += " (";
@@ -221,23 +251,23 @@ core::ImageRgb8 KeyFigure(const std::vector<TrialRecord>& records, const std::st
   }
   if (success) {
     Chart chart("Success rate against " + key, x_label, "success (%)");
-    chart.AddLine("success rate", x, rate, PaletteColor(2));
-    chart.AddPoints("", x, rate, PaletteColor(2));
+    chart.AddLine("success rate", f.x, f.rate, PaletteColor(2));
+    chart.AddPoints("", f.x, f.rate, PaletteColor(2));
     return chart.Render();
   }
   Chart chart("End-to-end error against " + key, x_label, "error (% of d_gt)");
   chart.SetNote("median and p5-p95 of e_tri_pct per " +
-                std::string(distinct.size() <= 12 ? "value" : "bin of equal trial count") +
+                std::string(per_value ? "value" : "bin of equal trial count") +
                 "; a failed trial counts as +inf (clipped)");
   // Clip +inf for drawing at the top of what is finite.
   double top = 0.0;
-  for (const auto* v : {&median, &p95, &wheel})
+  for (const auto* v : {&f.median, &f.p95, &f.wheel})
     for (double e : *v) top = std::isfinite(e) ? std::max(top, e) : top;
-  for (auto* v : {&median, &p5, &p95, &wheel})
+  for (auto* v : {&f.median, &f.p5, &f.p95, &f.wheel})
     for (double& e : *v) e = std::isfinite(e) ? e : top * 1.1;
-  chart.AddBand("e_tri_pct p5-p95", x, p5, p95, PaletteColor(0));
-  chart.AddLine("e_tri_pct median", x, median, PaletteColor(0));
-  chart.AddLine("e_wheel_pct median", x, wheel, PaletteColor(1));
+  chart.AddBand("e_tri_pct p5-p95", f.x, f.p5, f.p95, PaletteColor(0));
+  chart.AddLine("e_tri_pct median", f.x, f.median, PaletteColor(0));
+  chart.AddLine("e_wheel_pct median", f.x, f.wheel, PaletteColor(1));
   return chart.Render();
 }
 

@@ -320,28 +320,28 @@ core::ImageRgb8 AsRecorded(const Scenario& s, core::ImageRgb8 image) {
   return std::move(*decoded);
 }
 
-Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir,
-                                   const SimulateOptions& options) {
-  const World world(scenario);
-  const CartMotion motion(scenario);
-  const core::CameraModel camera = ScenarioCamera(scenario);
+namespace {
 
-  Expected<core::StagedDir> dataset = core::StagedDir::Create(out_dir / "dataset");
-  if (!dataset.ok()) return dataset.status();
-  Expected<core::StagedDir> truth = core::StagedDir::Create(out_dir / "truth");
-  if (!truth.ok()) return truth.status();
-  const fs::path cam_dir = dataset->path() / "camera";
-  if (!options.hold_images) fs::create_directories(cam_dir / "images");
+// The camera's frames and their true poses.
+struct RenderedCamera {
+  std::vector<core::FrameRecord> frames;
+  std::vector<core::StampedPose> poses;
+};
 
-  // Camera: frames rendered in parallel, one thread per frame.
+// Every frame rendered, in parallel (one thread per frame), and written to
+// cam_dir/images (or held, SimulateOptions::hold_images).
+Expected<RenderedCamera> RenderCamera(const Scenario& scenario, const World& world,
+                                      const CartMotion& motion, const core::CameraModel& camera,
+                                      const fs::path& cam_dir, const SimulateOptions& options,
+                                      int threads) {
   const std::vector<FrameTiming> times = CameraTimes(scenario, motion.duration_s());
   const CameraRenderer renderer(world, camera, scenario.camera.supersampling,
                                 scenario.camera.vignetting, scenario.camera.defocus_px);
-  std::vector<core::FrameRecord> frames(times.size());
-  std::vector<core::StampedPose> poses(times.size());
+  RenderedCamera out;
+  out.frames.resize(times.size());
+  out.poses.resize(times.size());
   std::vector<std::string> errors(times.size());
   std::atomic<size_t> done{0};
-  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (size_t k = 0; k < times.size(); ++k) {
     const core::Rigid3d deck_from_cam = motion.DeckFromCamera(times[k].exposure_s);
@@ -358,8 +358,8 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
           core::WriteTextFile(cam_dir / name, std::string(bytes.begin(), bytes.end()));
       if (!written.ok()) errors[k] = written.message();
     }
-    frames[k] = {static_cast<int>(k), times[k].stamp_s, name};
-    poses[k] = {times[k].stamp_s, deck_from_cam};
+    out.frames[k] = {static_cast<int>(k), times[k].stamp_s, name};
+    out.poses[k] = {times[k].stamp_s, deck_from_cam};
     const size_t n = ++done;
     if (options.progress) {
 #pragma omp critical(trisense_progress)
@@ -369,6 +369,30 @@ Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out
   for (const std::string& e : errors) {
     if (!e.empty()) return Status::Error(e);
   }
+  return out;
+}
+
+}  // namespace
+
+Expected<SimulateSummary> Simulate(const Scenario& scenario, const fs::path& out_dir,
+                                   const SimulateOptions& options) {
+  const World world(scenario);
+  const CartMotion motion(scenario);
+  const core::CameraModel camera = ScenarioCamera(scenario);
+
+  Expected<core::StagedDir> dataset = core::StagedDir::Create(out_dir / "dataset");
+  if (!dataset.ok()) return dataset.status();
+  Expected<core::StagedDir> truth = core::StagedDir::Create(out_dir / "truth");
+  if (!truth.ok()) return truth.status();
+  const fs::path cam_dir = dataset->path() / "camera";
+  if (!options.hold_images) fs::create_directories(cam_dir / "images");
+
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  Expected<RenderedCamera> rendered =
+      RenderCamera(scenario, world, motion, camera, cam_dir, options, threads);
+  if (!rendered.ok()) return rendered.status();
+  const std::vector<core::FrameRecord>& frames = rendered->frames;
+  const std::vector<core::StampedPose>& poses = rendered->poses;
   TS_RETURN_IF_ERROR(
       core::WriteTextFile(cam_dir / "calib.yaml", core::FormatCalib(CalibratedCamera(scenario))));
   TS_RETURN_IF_ERROR(core::WriteTextFile(cam_dir / "frames.csv", core::FormatFrames(frames)));

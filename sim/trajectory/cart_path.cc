@@ -46,21 +46,17 @@ class Wander {
   double wavelength_[3], phase_[3], amp_[3];
 };
 
-}  // namespace
-
-CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurface* surface) {
-  Rng rng(seed, 0, Stream::kTrajectory);
-  const Wander wander(c, rng);
+// The nominal path's pieces: the passes, joined by light-bulb turns: arcs of
+// angle a, pi + 2a, a, which shift the track by 4 r cos(a) - 2 r to the left
+// of the travel direction (derivation in the README of scenarios/). Passes
+// going -x shift the other way in y.
+std::vector<Piece> Pieces(const TrajectoryConfig& c) {
   const double pass_length = c.end_x_m - c.start_x_m;
   const double r = c.turn_radius_m;
-
   std::vector<Piece> pieces;
   for (int p = 0; p < c.passes; ++p) {
     pieces.push_back({pass_length, 0.0, p});
     if (p + 1 == c.passes) break;
-    // Light-bulb turn: arcs of angle a, pi + 2a, a; it shifts the track by
-    // 4 r cos(a) - 2 r to the left of the travel direction (derivation in
-    // the README of scenarios/). Passes going -x shift the other way in y.
     const double shift_left = (p % 2 == 0 ? 1.0 : -1.0) * c.pass_spacing_m;
     const double cos_a = (std::abs(shift_left) + 2.0 * r) / (4.0 * r);
     TS_CHECK(cos_a <= 1.0) << "pass spacing too large for the turn radius";
@@ -70,12 +66,23 @@ CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurf
     pieces.push_back({r * (M_PI + 2.0 * a), side / r, -1});
     pieces.push_back({r * a, -side / r, -1});
   }
+  return pieces;
+}
 
-  // Integrate the nominal path, then displace it laterally by the wander on
-  // the straights (tapered to zero over 0.4 m at each end of a pass).
+// The path sampled every kStepM: each sample's point, the curvature of its
+// piece and its pass (-1 in turns).
+struct SampledPath {
   std::vector<Eigen::Vector2d> points;
-  std::vector<double> nominal_heading, nominal_curvature;
+  std::vector<double> curvature;
   std::vector<int> pass_of;
+};
+
+// The nominal path integrated piece by piece (exact arc steps), displaced
+// laterally by the wander on the straights, tapered to zero over 0.4 m at
+// each end of a pass.
+SampledPath WanderingPath(const TrajectoryConfig& c, const std::vector<Piece>& pieces,
+                          const Wander& wander) {
+  SampledPath path;
   Eigen::Vector2d pos(c.start_x_m, c.line_y_m);
   double heading = 0.0;
   double u_total = 0.0;
@@ -92,11 +99,9 @@ CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurf
         w = weight * wander(u_total);
       }
       const Eigen::Vector2d left(-std::sin(heading), std::cos(heading));
-      points.push_back(pos + w * left);
-      nominal_heading.push_back(heading);
-      nominal_curvature.push_back(piece.curvature);
-      pass_of.push_back(piece.pass);
-      // Exact arc step.
+      path.points.push_back(pos + w * left);
+      path.curvature.push_back(piece.curvature);
+      path.pass_of.push_back(piece.pass);
       if (piece.curvature == 0.0) {
         pos += ds * Eigen::Vector2d(std::cos(heading), std::sin(heading));
       } else {
@@ -108,12 +113,31 @@ CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurf
       u_total += ds;
     }
   }
-  points.push_back(pos);
-  nominal_heading.push_back(heading);
-  nominal_curvature.push_back(0.0);
-  pass_of.push_back(c.passes - 1);
+  path.points.push_back(pos);
+  path.curvature.push_back(0.0);
+  path.pass_of.push_back(c.passes - 1);
+  return path;
+}
 
-  // True arc length and heading of the displaced path.
+// Unwraps the headings so that interpolation never crosses the +-pi seam.
+void UnwrapHeadings(std::vector<PathPoint>& samples) {
+  for (size_t i = 1; i < samples.size(); ++i) {
+    double dh = samples[i].heading_rad - samples[i - 1].heading_rad;
+    while (dh > M_PI) dh -= 2.0 * M_PI;
+    while (dh < -M_PI) dh += 2.0 * M_PI;
+    samples[i].heading_rad = samples[i - 1].heading_rad + dh;
+  }
+}
+
+}  // namespace
+
+CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurface* surface) {
+  Rng rng(seed, 0, Stream::kTrajectory);
+  const Wander wander(c, rng);
+  const SampledPath path = WanderingPath(c, Pieces(c), wander);
+  const std::vector<Eigen::Vector2d>& points = path.points;
+
+  // True arc length (over the deck's rise too) and heading of the displaced path.
   samples_.resize(points.size());
   double s = 0.0;
   const bool rises = surface && !surface->flat();
@@ -132,16 +156,10 @@ CartPath::CartPath(const TrajectoryConfig& c, std::uint64_t seed, const DeckSurf
     pt.x_m = points[i].x();
     pt.y_m = points[i].y();
     pt.heading_rad = std::atan2(d.y(), d.x());
-    pt.curvature_per_m = nominal_curvature[i];
-    pt.pass = pass_of[i];
+    pt.curvature_per_m = path.curvature[i];
+    pt.pass = path.pass_of[i];
   }
-  // Unwrap headings so interpolation never crosses the +-pi seam.
-  for (size_t i = 1; i < samples_.size(); ++i) {
-    double dh = samples_[i].heading_rad - samples_[i - 1].heading_rad;
-    while (dh > M_PI) dh -= 2.0 * M_PI;
-    while (dh < -M_PI) dh += 2.0 * M_PI;
-    samples_[i].heading_rad = samples_[i - 1].heading_rad + dh;
-  }
+  UnwrapHeadings(samples_);
   int current = -2;
   for (const PathPoint& pt : samples_) {
     if (pt.pass >= 0 && pt.pass != current) pass_intervals_.push_back({pt.s_m, pt.s_m});

@@ -50,6 +50,70 @@ Rgb Mix(const Rgb& a, const Rgb& b, float t) {
   return {a.r + t * (b.r - a.r), a.g + t * (b.g - a.g), a.b + t * (b.b - a.b)};
 }
 
+// A plate at rest on the deck's tangent plane under its centre, its length
+// along its yaw.
+Plate RestingPlate(const LandmarkConfig& lm, int id, const DeckSurface& surface) {
+  Plate p;
+  p.id = id;
+  p.center_m = {lm.x_m, lm.y_m};
+  p.yaw_rad = lm.yaw_deg * M_PI / 180.0;
+  p.cos_yaw = std::cos(p.yaw_rad);
+  p.sin_yaw = std::sin(p.yaw_rad);
+  p.length_m = lm.length_m;
+  p.width_m = lm.width_m;
+  p.thickness_m = lm.thickness_m;
+  const Eigen::Vector3d w = surface.Normal(lm.x_m, lm.y_m);
+  const Eigen::Vector3d along(p.cos_yaw, p.sin_yaw, 0.0);
+  const Eigen::Vector3d u = (along - along.dot(w) * w).normalized();
+  p.deck_from_plate.col(0) = u;
+  p.deck_from_plate.col(1) = w.cross(u);
+  p.deck_from_plate.col(2) = w;
+  p.base_m = Eigen::Vector3d(lm.x_m, lm.y_m, surface.Height(lm.x_m, lm.y_m));
+  return p;
+}
+
+// Two rebar mats; in each, transverse bars (along y) lie on the longitudinal ones.
+std::vector<RebarBar> RebarMats(const DeckConfig& deck, std::uint64_t seed) {
+  std::vector<RebarBar> bars;
+  Rng rng(seed, 0, Stream::kRebar);
+  const RebarConfig& r = deck.rebar;
+  const double top_transverse = r.top_cover_m;
+  const double top_longitudinal = r.top_cover_m + r.diameter_m;
+  const double bottom_longitudinal = deck.slab_thickness_m - r.bottom_cover_m - r.diameter_m;
+  const double bottom_transverse = bottom_longitudinal - r.diameter_m;
+  const double phase_x = rng.Uniform(0.0, r.spacing_m);
+  const double phase_y = rng.Uniform(0.0, r.spacing_m);
+  for (double depth : {top_transverse, bottom_transverse}) {
+    for (double x = phase_x; x < deck.length_m; x += r.spacing_m) {
+      bars.push_back({false, x + rng.Normal(0.0, r.jitter_m), depth, r.diameter_m});
+    }
+  }
+  for (double depth : {top_longitudinal, bottom_longitudinal}) {
+    for (double y = -0.5 * deck.width_m + phase_y; y < 0.5 * deck.width_m; y += r.spacing_m) {
+      bars.push_back({true, y + rng.Normal(0.0, r.jitter_m), depth, r.diameter_m});
+    }
+  }
+  return bars;
+}
+
+// The clutter's point scatterers in the slab (kScatterersPerM2), sorted by x.
+std::vector<Scatterer> Scatterers(const DeckConfig& deck, double clutter, std::uint64_t seed) {
+  std::vector<Scatterer> out;
+  Rng clutter_rng(seed, 0, Stream::kClutter);
+  const auto count = static_cast<int>(std::lround(kScatterersPerM2 * deck.length_m * deck.width_m));
+  for (int i = 0; i < count; ++i) {
+    Scatterer sc;
+    sc.xy_m = {clutter_rng.Uniform(0.0, deck.length_m),
+               clutter_rng.Uniform(-0.5 * deck.width_m, 0.5 * deck.width_m)};
+    sc.depth_m = clutter_rng.Uniform(0.01, deck.slab_thickness_m - 0.01);
+    sc.strength = clutter * clutter_rng.Normal(0.0, 1.0);
+    out.push_back(sc);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Scatterer& a, const Scatterer& b) { return a.xy_m.x() < b.xy_m.x(); });
+  return out;
+}
+
 }  // namespace
 
 World::World(const Scenario& scenario)
@@ -59,25 +123,7 @@ World::World(const Scenario& scenario)
       lighting_(scenario.lighting),
       plate_finish_(scenario.plate_finish) {
   for (size_t i = 0; i < scenario.landmarks.size(); ++i) {
-    const LandmarkConfig& lm = scenario.landmarks[i];
-    Plate p;
-    p.id = static_cast<int>(i);
-    p.center_m = {lm.x_m, lm.y_m};
-    p.yaw_rad = lm.yaw_deg * M_PI / 180.0;
-    p.cos_yaw = std::cos(p.yaw_rad);
-    p.sin_yaw = std::sin(p.yaw_rad);
-    p.length_m = lm.length_m;
-    p.width_m = lm.width_m;
-    p.thickness_m = lm.thickness_m;
-    // At rest on the deck's tangent plane under its centre, its length along its yaw.
-    const Eigen::Vector3d w = surface_.Normal(lm.x_m, lm.y_m);
-    const Eigen::Vector3d along(p.cos_yaw, p.sin_yaw, 0.0);
-    const Eigen::Vector3d u = (along - along.dot(w) * w).normalized();
-    p.deck_from_plate.col(0) = u;
-    p.deck_from_plate.col(1) = w.cross(u);
-    p.deck_from_plate.col(2) = w;
-    p.base_m = Eigen::Vector3d(lm.x_m, lm.y_m, surface_.Height(lm.x_m, lm.y_m));
-    plates_.push_back(p);
+    plates_.push_back(RestingPlate(scenario.landmarks[i], static_cast<int>(i), surface_));
   }
   for (const Plate& p : plates_) {
     bool known = false;
@@ -97,46 +143,14 @@ World::World(const Scenario& scenario)
   dirt_key_ = static_cast<std::uint32_t>(
       Mix64(HashKey(scenario.seed, 3, static_cast<std::uint64_t>(Stream::kTexture))) >> 32);
 
-  // Two rebar mats; in each, transverse bars (along y) lie on the longitudinal ones.
-  Rng rng(scenario.seed, 0, Stream::kRebar);
-  const RebarConfig& r = deck_.rebar;
-  const double top_transverse = r.top_cover_m;
-  const double top_longitudinal = r.top_cover_m + r.diameter_m;
-  const double bottom_longitudinal = deck_.slab_thickness_m - r.bottom_cover_m - r.diameter_m;
-  const double bottom_transverse = bottom_longitudinal - r.diameter_m;
-  const double phase_x = rng.Uniform(0.0, r.spacing_m);
-  const double phase_y = rng.Uniform(0.0, r.spacing_m);
-  for (double depth : {top_transverse, bottom_transverse}) {
-    for (double x = phase_x; x < deck_.length_m; x += r.spacing_m) {
-      rebar_.push_back({false, x + rng.Normal(0.0, r.jitter_m), depth, r.diameter_m});
-    }
-  }
-  for (double depth : {top_longitudinal, bottom_longitudinal}) {
-    for (double y = -0.5 * deck_.width_m + phase_y; y < 0.5 * deck_.width_m; y += r.spacing_m) {
-      rebar_.push_back({true, y + rng.Normal(0.0, r.jitter_m), depth, r.diameter_m});
-    }
-  }
-
+  rebar_ = RebarMats(deck_, scenario.seed);
   if (deck_.eps_r_sigma > 0.0) {
     Rng eps_rng(scenario.seed, 0, Stream::kPermittivity);
     for (int i = 0; i < kEpsWaves; ++i)
       eps_waves_.push_back({eps_rng.Uniform(1.0, 5.0), eps_rng.Uniform(0.0, 2.0 * M_PI)});
   }
-  if (scenario.gpr.clutter > 0.0) {
-    Rng clutter_rng(scenario.seed, 0, Stream::kClutter);
-    const auto count =
-        static_cast<int>(std::lround(kScatterersPerM2 * deck_.length_m * deck_.width_m));
-    for (int i = 0; i < count; ++i) {
-      Scatterer sc;
-      sc.xy_m = {clutter_rng.Uniform(0.0, deck_.length_m),
-                 clutter_rng.Uniform(-0.5 * deck_.width_m, 0.5 * deck_.width_m)};
-      sc.depth_m = clutter_rng.Uniform(0.01, deck_.slab_thickness_m - 0.01);
-      sc.strength = scenario.gpr.clutter * clutter_rng.Normal(0.0, 1.0);
-      scatterers_.push_back(sc);
-    }
-    std::sort(scatterers_.begin(), scatterers_.end(),
-              [](const Scatterer& a, const Scatterer& b) { return a.xy_m.x() < b.xy_m.x(); });
-  }
+  if (scenario.gpr.clutter > 0.0)
+    scatterers_ = Scatterers(deck_, scenario.gpr.clutter, scenario.seed);
 }
 
 double World::EpsR(double x) const {
