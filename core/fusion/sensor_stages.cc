@@ -214,7 +214,8 @@ Expected<std::string> ImageEdgesStage(FusionRun& r) {
   size_t triangulated = 0;
   if (deck.size() < kMinDeckPoints) {
     Expected<std::vector<Eigen::Vector3d>> points =
-        TriangulateWithPoses(r.dataset / "camera", r.frames, s.vo, r.options.vo.extractor);
+        TriangulateWithPoses(r.dataset / "camera", r.frames, s.vo, r.options.vo.extractor,
+                             r.options.vo.pose_triangulation);
     if (!points.ok()) return points.status();
     Warn(r, "the visual odometry brought " + std::to_string(deck.size()) +
                 " map points: the deck plane is fitted to " + std::to_string(points->size()) +

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/io/check.h"
 #include "core/optimize/fusion_costs.h"
 #include "core/vo/reprojection_error.h"
 
@@ -481,6 +482,8 @@ class PenalisedProblem {
 std::vector<ContinuationStep> SolvePenalisedFusion(PenalisedFusionProblem& pr,
                                                    const PenalisedFusionOptions& o,
                                                    const StepFn& on_step) {
+  TS_CHECK(pr.fx > 0.0 && pr.fy > 0.0)
+      << "PenalisedFusionProblem without the camera's focal lengths";
   std::vector<ContinuationStep> steps;
   PenalisedProblem problem(pr, o);
   // Weighed by its noise, G is no constraint to approach: F keeps one weight.

@@ -98,7 +98,7 @@ struct PenalisedFusionProblem {
   const std::vector<Tssm>* tssms = nullptr;
   FrameSync* sync = nullptr;  // in/out: re-synced after each step
   double scans_per_m = 1.0;   // the GPR's, for the sync's scans
-  double fx = 500.0, fy = 500.0;
+  double fx = 0.0, fy = 0.0;  // the camera's focal lengths, pixels (to weigh the reprojections)
   // Plate size (optional).
   bool use_plate_size = false;
   std::vector<Eigen::Vector3d>* pattern_points = nullptr;

@@ -5,13 +5,21 @@
 #include <set>
 
 #include "core/geometry/camera_model.h"
+#include "core/io/option_keys.h"
 #include "core/vo/map.h"
 
 namespace trisense::core {
 
 struct BundleAdjustmentOptions {
-  int max_iterations = 10;      // Levenberg-Marquardt iterations
+  int max_iterations = 10;      // Levenberg-Marquardt iterations (each call sets its own)
   bool remove_outliers = true;  // drop observations failing the chi-square test afterwards
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"remove_outliers", "", "drop the observations failing the chi-square test after a solve"},
+      o.remove_outliers);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 struct BundleAdjustmentSummary {

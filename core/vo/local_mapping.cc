@@ -9,13 +9,6 @@
 
 namespace trisense::core {
 
-namespace {
-
-constexpr int kMaxTriangulationDistance = 50;  // Hamming
-constexpr double kMinParallaxRad = 1.0 * M_PI / 180.0;
-
-}  // namespace
-
 double MedianDepth(const Map& map, int kf) {
   const Keyframe& k = map.keyframes()[kf];
   std::vector<double> depths;
@@ -29,14 +22,16 @@ double MedianDepth(const Map& map, int kf) {
 }
 
 int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
-                         const CameraModel& camera) {
+                         const CameraModel& camera, const LocalMappingOptions& o) {
   int made = 0;
   const double depth = MedianDepth(map, kf);
+  const double slack_px = o.search_slack_px * std::max(1.0, camera.PixelScale());
+  const double min_parallax = o.min_parallax_deg * M_PI / 180.0;
   for (int nb : neighbours) {
     const Keyframe& a = map.keyframes()[kf];
     const Keyframe& b = map.keyframes()[nb];
     const Rigid3d b_from_a = b.cam_from_world * a.cam_from_world.Inverse();
-    if (b_from_a.translation.norm() < 0.02 * depth) continue;  // no baseline
+    if (b_from_a.translation.norm() < o.min_baseline * depth) continue;  // no baseline
     // Fundamental matrix in normalised coordinates: x_b^T E x_a = 0.
     const Eigen::Vector3d& t = b_from_a.translation;
     Eigen::Matrix3d tx;
@@ -49,11 +44,13 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
       const Eigen::Vector2d& na = a.features.normalized[i];
       const Eigen::Vector3d ray(na.x(), na.y(), 1.0);
       // The segment of plausible depths, projected into b.
-      const std::optional<Eigen::Vector2d> p0 = camera.Project(b_from_a * (0.4 * depth * ray));
-      const std::optional<Eigen::Vector2d> p1 = camera.Project(b_from_a * (2.5 * depth * ray));
+      const std::optional<Eigen::Vector2d> p0 =
+          camera.Project(b_from_a * (o.near_depth * depth * ray));
+      const std::optional<Eigen::Vector2d> p1 =
+          camera.Project(b_from_a * (o.far_depth * depth * ray));
       if (!p0 || !p1) continue;
       const Eigen::Vector2d mid = 0.5 * (*p0 + *p1);
-      const double radius = 0.5 * (*p1 - *p0).norm() + 4.0;
+      const double radius = 0.5 * (*p1 - *p0).norm() + slack_px;
       const int level = a.features.keypoints[i].octave;
       const Eigen::Vector3d line = e * ray;  // epipolar line in b's normalised plane
       const double line_norm = std::hypot(line.x(), line.y());
@@ -63,16 +60,16 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
         const Eigen::Vector2d& nb2 = b.features.normalized[j];
         const double dist_px =
             std::abs(line.dot(Eigen::Vector3d(nb2.x(), nb2.y(), 1.0))) / line_norm * camera.fx;
-        if (dist_px > 2.0 * b.features.SigmaPx(j)) return;
+        if (dist_px > o.epipolar_sigmas * b.features.SigmaPx(j)) return;
         nearest.Offer(DescriptorDistance(a.features.Descriptor(i), b.features.Descriptor(j)), j);
       });
-      if (!nearest.Accept(kMaxTriangulationDistance, 0.9)) continue;
+      if (!nearest.Accept(o.max_distance, o.ratio)) continue;
       const int best_j = nearest.index;
       const std::vector<ViewRay> views = {{a.cam_from_world, na},
                                           {b.cam_from_world, b.features.normalized[best_j]}};
       const std::optional<Eigen::Vector3d> x = TriangulateDlt(views);
       if (!x || DepthIn(a.cam_from_world, *x) <= 0 || DepthIn(b.cam_from_world, *x) <= 0) continue;
-      if (MaxParallaxRad(views, *x) < kMinParallaxRad) continue;
+      if (MaxParallaxRad(views, *x) < min_parallax) continue;
       bool consistent = true;
       for (size_t v = 0; v < views.size(); ++v) {
         const Eigen::Vector3d c = views[v].cam_from_world * *x;
@@ -89,11 +86,8 @@ int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,
   return made;
 }
 
-int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const CameraModel& camera) {
-  ProjectionSearchOptions o;
-  o.radius_px = 3.0 * std::max(1.0, camera.PixelScale());
-  o.max_distance = 50;
-  o.ratio = 1.0;
+int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const CameraModel& camera,
+               const ProjectionSearchOptions& o) {
   std::vector<int> candidates;
   for (int id : point_ids) {
     const MapPoint& p = map.points()[id];
@@ -131,11 +125,12 @@ int FusePoints(Map& map, int kf, const std::vector<int>& point_ids, const Camera
   return fused;
 }
 
-int CullPoints(Map& map, int current_kf) {
+int CullPoints(Map& map, int current_kf, const LocalMappingOptions& o) {
   int culled = 0;
   for (MapPoint& p : map.points()) {
     if (p.bad || current_kf - p.first_keyframe < 2) continue;
-    const bool weak_track = p.visible >= 8 && p.found < 0.25 * p.visible;
+    const bool weak_track =
+        p.visible >= o.cull_min_visible && p.found < o.cull_min_found * p.visible;
     const bool few_views = current_kf - p.first_keyframe >= 3 && p.observations.size() < 3;
     if (weak_track || few_views) {
       map.MarkBad(p.id);

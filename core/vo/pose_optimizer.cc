@@ -22,7 +22,8 @@ Rigid3d ExpLeft(const Eigen::Matrix<double, 6, 1>& delta) {
 
 }  // namespace
 
-int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const PoseOptimizerOptions& o) {
+int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const CameraModel& camera,
+                 const PoseOptimizerOptions& o) {
   const double huber = std::sqrt(kChi2Of2Dof95);
   int inliers = 0;
   for (int round = 0; round < o.rounds; ++round) {
@@ -34,7 +35,7 @@ int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const PoseOpt
         if (!ob.inlier) continue;
         const Eigen::Vector3d p = r * ob.point_in_world + pose.translation;
         if (p.z() <= 1e-6) continue;
-        const double sx = o.fx / ob.sigma_px, sy = o.fy / ob.sigma_px;
+        const double sx = camera.fx / ob.sigma_px, sy = camera.fy / ob.sigma_px;
         const Eigen::Vector2d e(sx * (ob.normalized.x() - p.x() / p.z()),
                                 sy * (ob.normalized.y() - p.y() / p.z()));
         // de/dp = -S dpi/dp; dp/d(delta) = [-[p]x | I] for the left perturbation.
@@ -61,7 +62,8 @@ int OptimizePose(Rigid3d& pose, std::vector<PoseObservation>& obs, const PoseOpt
     const Eigen::Matrix3d r = pose.RotationMatrix();
     for (PoseObservation& ob : obs) {
       const Eigen::Vector3d p = r * ob.point_in_world + pose.translation;
-      ob.inlier = ReprojectionChi2(p, ob.normalized, o.fx, o.fy, ob.sigma_px, 1e-6) < kChi2Of2Dof95;
+      ob.inlier = ReprojectionChi2(p, ob.normalized, camera.fx, camera.fy, ob.sigma_px, 1e-6) <
+                  kChi2Of2Dof95;
       inliers += ob.inlier;
     }
     if (inliers < 6) break;

@@ -7,7 +7,9 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/camera_model.h"
 #include "core/geometry/rigid3.h"
+#include "core/io/option_keys.h"
 
 namespace trisense::core {
 
@@ -19,14 +21,20 @@ struct PoseObservation {
 };
 
 struct PoseOptimizerOptions {
-  double fx = 500.0;  // focal lengths, pixels (to weigh normalised residuals)
-  double fy = 500.0;
   int rounds = 4;       // outlier-rejection rounds
   int iterations = 10;  // Gauss-Newton steps per round
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"rounds", "", "outlier-rejection rounds of the pose refinement", 1, 20}, o.rounds);
+    v({"iterations", "", "Gauss-Newton steps per round", 1, 100}, o.iterations);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
-// Refines cam_from_world in place; returns the number of inliers.
+// Refines cam_from_world in place; returns the number of inliers. The
+// camera's focal lengths weigh the normalised residuals in pixels.
 int OptimizePose(Rigid3d& cam_from_world, std::vector<PoseObservation>& observations,
-                 const PoseOptimizerOptions& options);
+                 const CameraModel& camera, const PoseOptimizerOptions& options);
 
 }  // namespace trisense::core

@@ -1,5 +1,6 @@
 #include "core/vo/pose_triangulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -8,6 +9,7 @@
 
 #include "core/geometry/triangulation.h"
 #include "core/vo/features.h"
+#include "core/vo/visual_odometry.h"
 
 namespace trisense::core {
 
@@ -59,6 +61,7 @@ Expected<std::vector<Eigen::Vector3d>> TriangulateWithPoses(const std::filesyste
   const int span = static_cast<int>(posed.size()) - o.frame_gap;
   const CameraModel& camera = vo.camera;
   const double min_parallax = o.min_parallax_deg * std::numbers::pi / 180.0;
+  const double max_error_px = o.max_error_px * std::max(1.0, camera.PixelScale());
   for (int p = 0; p < o.pairs; ++p) {
     const int i = posed[static_cast<size_t>((p + 0.5) * span / o.pairs)];
     const int k = posed[static_cast<size_t>((p + 0.5) * span / o.pairs) + o.frame_gap];
@@ -85,7 +88,7 @@ Expected<std::vector<Eigen::Vector3d>> TriangulateWithPoses(const std::filesyste
             c.z() > 0
                 ? (Eigen::Vector2d(c.x() / c.z(), c.y() / c.z()) - v.normalized).norm() * camera.fx
                 : std::numeric_limits<double>::infinity();
-        good = good && error_px <= o.max_error_px;
+        good = good && error_px <= max_error_px;
       }
       if (good) points.push_back(*x);
     }

@@ -1,5 +1,6 @@
 #include "core/vo/projection_matching.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace trisense::core {
@@ -13,6 +14,7 @@ std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector
   std::vector<int> best_point(features.size(), -1);
   std::vector<int> best_dist(features.size(), 256);
   const Eigen::Matrix3d r = cam_from_world.RotationMatrix();
+  const double radius_px = o.radius_px * std::max(1.0, camera.PixelScale());
   for (int id : point_ids) {
     const MapPoint& p = map.points()[id];
     if (p.bad) continue;
@@ -23,7 +25,7 @@ std::vector<ProjectedMatch> SearchByProjection(const Map& map, const std::vector
     if (visible) visible->push_back(id);
     const Keyframe& ref = map.keyframes()[p.descriptor_kf];
     const int level = ref.features.keypoints[p.descriptor_kp].octave;
-    const double radius = o.radius_px * std::pow(features.scale_factor, level);
+    const double radius = radius_px * std::pow(features.scale_factor, level);
     const std::uint8_t* desc = map.Descriptor(id);
     NearestTwo nearest;
     features.ForEachInRadius(*px, radius, level - 1, level + 1, [&](int kp) {

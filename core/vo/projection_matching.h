@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/geometry/camera_model.h"
+#include "core/io/option_keys.h"
 #include "core/vo/map.h"
 
 namespace trisense::core {
@@ -18,10 +19,21 @@ struct ProjectedMatch {
 };
 
 struct ProjectionSearchOptions {
-  double radius_px = 12.0;                            // search radius at pyramid level 0
+  // Search radius at pyramid level 0, pixels of a 640 px wide image (scaled
+  // with the image's width, never below it).
+  double radius_px = 12.0;
   int max_distance = 64;                              // Hamming
   double ratio = 0.8;                                 // best / second best
   const std::vector<char>* skip_keypoints = nullptr;  // keypoints that already have a point
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"radius_px", "px", "search radius at pyramid level 0 (per 640 px of width)", 0.5, 500},
+      o.radius_px);
+    v({"max_distance", "", "Hamming distance of a match", 1, 256}, o.max_distance);
+    v({"ratio", "", "best / second-best descriptor distance", 0.1, 1.0}, o.ratio);
+  }
+  Status Check() const { return CheckOptions(*this); }
 };
 
 // `visible` (optional) receives the points that project into the image.

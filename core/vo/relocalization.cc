@@ -1,5 +1,7 @@
 #include "core/vo/relocalization.h"
 
+#include <algorithm>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -8,7 +10,8 @@
 namespace trisense::core {
 
 Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& features,
-                                     const CameraModel& camera, int min_inliers) {
+                                     const CameraModel& camera, int min_inliers,
+                                     const RelocalizationOptions& o) {
   Localization out;
   const Keyframe& k = map.keyframes()[kf];
   std::vector<ProjectedMatch> candidates;
@@ -19,7 +22,7 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
       if (id < 0 || map.points()[id].bad) continue;
       nearest.Offer(DescriptorDistance(features.Descriptor(j), k.features.Descriptor(i)), id);
     }
-    if (nearest.Accept(50, 0.75))
+    if (nearest.Accept(o.max_distance, o.ratio))
       candidates.push_back({nearest.index, static_cast<int>(j), nearest.best});
   }
   if (static_cast<int>(candidates.size()) < min_inliers) return out;
@@ -34,8 +37,10 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
   const cv::Matx33d kmat(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, kmat, cv::noArray(), rvec, tvec, false, 300, 3.0f, 0.99,
-                          inliers, cv::SOLVEPNP_EPNP) ||
+  const auto error_px = static_cast<float>(o.ransac_error_px * std::max(1.0, camera.PixelScale()));
+  if (!cv::solvePnPRansac(object, image, kmat, cv::noArray(), rvec, tvec, false,
+                          o.ransac_iterations, error_px, o.ransac_confidence, inliers,
+                          cv::SOLVEPNP_EPNP) ||
       static_cast<int>(inliers.size()) < min_inliers) {
     return out;
   }
@@ -52,10 +57,7 @@ Localization LocalizeAgainstKeyframe(const Map& map, int kf, const Features& fea
     obs.push_back({map.points()[m.point].xyz, features.normalized[m.keypoint],
                    features.SigmaPx(m.keypoint), true});
   }
-  PoseOptimizerOptions po;
-  po.fx = camera.fx;
-  po.fy = camera.fy;
-  const int good = OptimizePose(pose, obs, po);
+  const int good = OptimizePose(pose, obs, camera, o.pose);
   if (good < min_inliers) return out;
   out.ok = true;
   out.cam_from_world = pose;

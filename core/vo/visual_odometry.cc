@@ -285,20 +285,17 @@ std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rig
   const int own = frame.keyframe >= 0 ? frame.keyframe : frame.ref_keyframe;
   const std::vector<int> points =
       PointsOf(LocalKeyframes(guess.Inverse().translation, own >= 0 ? RootOf(own) : -1));
-  PoseOptimizerOptions po;
-  po.fx = camera_.fx;
-  po.fy = camera_.fy;
+  const TrackingOptions& t = options_.tracking;
   Rigid3d pose = guess;
   std::vector<ProjectedMatch> matches;
   std::vector<PoseObservation> obs;
   // Wide search first, then a narrow one around the refined pose.
-  const double px = std::max(1.0, camera_.PixelScale());  // keypoints are whole pixels at most
-  for (double radius : {15.0, 6.0}) {
-    ProjectionSearchOptions o;
-    o.radius_px = radius * px;
+  for (const bool wide : {true, false}) {
+    ProjectionSearchOptions o = t.search;
+    if (!wide) o.radius_px = t.narrow_radius_px;
     matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
-    if (matches.size() < 10 && radius > 10.0) {
-      o.radius_px = 35.0 * px;
+    if (wide && static_cast<int>(matches.size()) < t.fallback_below) {
+      o.radius_px = t.fallback_radius_px;
       matches = SearchByProjection(map_, points, frame.features, pose, camera_, o);
     }
     obs.clear();
@@ -306,8 +303,8 @@ std::vector<FrameObservation> VisualOdometry::Refine(FrameData& frame, const Rig
       obs.push_back({map_.points()[m.point].xyz, frame.features.normalized[m.keypoint],
                      frame.features.SigmaPx(m.keypoint), true});
     }
-    if (obs.size() < 6) break;
-    OptimizePose(pose, obs, po);
+    if (static_cast<int>(obs.size()) < t.min_matches) break;
+    OptimizePose(pose, obs, camera_, t.pose);
   }
   std::vector<FrameObservation> out;
   for (size_t i = 0; i < obs.size(); ++i) {
@@ -362,8 +359,9 @@ bool VisualOdometry::Relocalize(int current) {
   }
   std::sort(by_distance.begin(), by_distance.end());
   for (size_t i = 0; i < std::min<size_t>(6, by_distance.size()); ++i) {
-    const Localization loc = LocalizeAgainstKeyframe(
-        map_, by_distance[i].second, frames_[current].features, camera_, options_.min_tracked);
+    const Localization loc =
+        LocalizeAgainstKeyframe(map_, by_distance[i].second, frames_[current].features, camera_,
+                                options_.min_tracked, options_.relocalization);
     if (loc.ok && TrackFrom(current, loc.cam_from_world, true)) {
       ++stats_.relocalizations;
       return true;
@@ -392,12 +390,13 @@ void VisualOdometry::MaybeAddKeyframe(int current) {
        k >= 0 && static_cast<int>(neighbours.size()) < options_.triangulation_neighbours; --k) {
     if (RootOf(k) == RootOf(kf)) neighbours.push_back(k);
   }
-  TriangulateNewPoints(map_, kf, neighbours, camera_);
-  FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_);
+  TriangulateNewPoints(map_, kf, neighbours, camera_, options_.mapping);
+  FusePoints(map_, kf, PointsOf(LocalKeyframes(f.cam_from_world.Inverse().translation)), camera_,
+             options_.mapping.fuse);
   PlaceRecognition(kf);
   NoteLoop(kf);
   Adjust(Free(kf - options_.local_window + 1, kf), options_.local_ba_iterations);
-  CullPoints(map_, kf);
+  CullPoints(map_, kf, options_.mapping);
   if (options_.refine_lens && !lens_refined_ && kf + 1 >= options_.lens_keyframes) {
     RefineLens(options_.global_ba_iterations);
     lens_refined_ = true;
@@ -434,8 +433,9 @@ void VisualOdometry::PlaceRecognition(int kf) {
     }
   }
   if (other >= 0) {
-    const Localization loc = LocalizeAgainstKeyframe(map_, other, k.features, camera_,
-                                                     options_.place_recognition_min_inliers);
+    const Localization loc =
+        LocalizeAgainstKeyframe(map_, other, k.features, camera_,
+                                options_.place_recognition_min_inliers, options_.relocalization);
     if (loc.ok && MergeMaps(kf, other, loc)) return;
   }
   if (best < 0) return;
@@ -446,8 +446,9 @@ void VisualOdometry::PlaceRecognition(int kf) {
     for (const Observation& o : map_.points()[id].observations) shared += o.keyframe == best;
   }
   if (shared > options_.place_recognition_min_inliers) return;
-  const Localization loc = LocalizeAgainstKeyframe(map_, best, k.features, camera_,
-                                                   options_.place_recognition_min_inliers);
+  const Localization loc =
+      LocalizeAgainstKeyframe(map_, best, k.features, camera_,
+                              options_.place_recognition_min_inliers, options_.relocalization);
   if (!loc.ok) return;
   for (const ProjectedMatch& m : loc.inliers) {
     const int existing = map_.keyframes()[kf].point_of[m.keypoint];
@@ -693,7 +694,7 @@ void VisualOdometry::ReestimateMotion() {
 }
 
 void VisualOdometry::Adjust(const std::set<int>& free, int max_iterations) {
-  BundleAdjustmentOptions ba;
+  BundleAdjustmentOptions ba = options_.bundle_adjustment;
   ba.max_iterations = max_iterations;
   std::vector<Rigid3d> before;
   for (const Keyframe& kf : map_.keyframes()) before.push_back(kf.cam_from_world);
@@ -725,8 +726,8 @@ void VisualOdometry::RelocalizeAtEnd(FrameData& f) {
     by_gap.push_back({std::abs(kf.frame - f.index), kf.id});
   std::sort(by_gap.begin(), by_gap.end());
   for (size_t c = 0; c < std::min<size_t>(4, by_gap.size()); ++c) {
-    const Localization loc =
-        LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features, camera_, options_.min_tracked);
+    const Localization loc = LocalizeAgainstKeyframe(map_, by_gap[c].second, f.features, camera_,
+                                                     options_.min_tracked, options_.relocalization);
     if (!loc.ok) continue;
     int inliers = 0;
     f.ref_keyframe = by_gap[c].second;

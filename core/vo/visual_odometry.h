@@ -19,17 +19,55 @@
 #include "core/geometry/camera_model.h"
 #include "core/geometry/rigid3.h"
 #include "core/io/option_keys.h"
+#include "core/vo/bundle_adjustment.h"
 #include "core/vo/features.h"
+#include "core/vo/local_mapping.h"
 #include "core/vo/map.h"
+#include "core/vo/pose_optimizer.h"
+#include "core/vo/pose_triangulation.h"
+#include "core/vo/projection_matching.h"
 #include "core/vo/relocalization.h"
 #include "core/vo/rolling_shutter.h"
 #include "core/vo/two_view.h"
 
 namespace trisense::core {
 
+// Tracking a frame against its local map (VisualOdometry::Refine): a wide
+// search around the predicted pose (`search`), wider still when it finds
+// fewer than `fallback_below` matches, the pose refined, then a narrow search
+// around the refined pose and the pose refined again. Radii in pixels of a
+// 640 px wide image.
+struct TrackingOptions {
+  ProjectionSearchOptions search = {15.0, 64, 0.8};
+  double narrow_radius_px = 6.0;
+  double fallback_radius_px = 35.0;
+  int fallback_below = 10;
+  int min_matches = 6;  // fewer and the pose is not refined
+  PoseOptimizerOptions pose;
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v.Group("search", o.search);
+    v({"narrow_radius_px", "px", "radius of the second search, around the refined pose", 0.5, 500},
+      o.narrow_radius_px);
+    v({"fallback_radius_px", "px", "radius of the first search when it found too few", 0.5, 500},
+      o.fallback_radius_px);
+    v({"fallback_below", "", "matches below which the first search widens", 0, 1000},
+      o.fallback_below);
+    v({"min_matches", "", "matches a pose refinement needs", 3, 1000}, o.min_matches);
+    v.Group("pose", o.pose);
+  }
+  Status Check() const { return CheckOptions(*this); }
+};
+
 struct VoOptions {
   ExtractorOptions extractor;
   TwoViewOptions two_view;
+  TrackingOptions tracking;
+  RelocalizationOptions relocalization;
+  LocalMappingOptions mapping;
+  BundleAdjustmentOptions bundle_adjustment;
+  PoseTriangulationOptions pose_triangulation;  // an import's points, when it brings no map
   int init_max_gap = 12;  // frames tried against one reference before moving it on
   int min_tracked = 25;   // inliers below this and the track is lost
   double keyframe_baseline =
@@ -59,6 +97,11 @@ struct VoOptions {
   static void Keys(Self& o, V& v) {
     v.Group("extractor", o.extractor);
     v.Group("two_view", o.two_view);
+    v.Group("tracking", o.tracking);
+    v.Group("relocalization", o.relocalization);
+    v.Group("mapping", o.mapping);
+    v.Group("bundle_adjustment", o.bundle_adjustment);
+    v.Group("pose_triangulation", o.pose_triangulation);
     v({"init_max_gap", "frames", "frames tried against one initialisation reference", 1, 100},
       o.init_max_gap);
     v({"min_tracked", "", "inliers below this and the track is lost", 6, 1000}, o.min_tracked);

@@ -29,10 +29,7 @@ TEST(PoseOptimizer, ConvergesFromAPerturbedGuessAndRejectsOutliers) {
   Rigid3d pose(
       Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())) * truth.rotation,
       truth.translation + Eigen::Vector3d(0.04, 0.03, -0.05));
-  PoseOptimizerOptions o;
-  o.fx = kCamera.fx;
-  o.fy = kCamera.fy;
-  const int inliers = OptimizePose(pose, obs, o);
+  const int inliers = OptimizePose(pose, obs, kCamera, PoseOptimizerOptions());
   EXPECT_NEAR((pose.translation - truth.translation).norm(), 0.0, 0.003);
   EXPECT_LT(RotationAngleRad(pose.rotation, truth.rotation), 0.002);
   int flagged = 0;
@@ -53,7 +50,8 @@ TEST(Relocalization, PnpFindsTheCameraWithoutAGuess) {
   const Rigid3d truth(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
                       Eigen::Vector3d(0.1, 0.05, 0.1));
   const Features image = testing::Project(pts, truth, kCamera, 0.5, 61);
-  const Localization loc = LocalizeAgainstKeyframe(map, 0, image, kCamera, 30);
+  const Localization loc =
+      LocalizeAgainstKeyframe(map, 0, image, kCamera, 30, RelocalizationOptions());
   ASSERT_TRUE(loc.ok);
   EXPECT_NEAR((loc.cam_from_world.translation - truth.translation).norm(), 0.0, 0.005);
   EXPECT_LT(RotationAngleRad(loc.cam_from_world.rotation, truth.rotation), 0.003);
