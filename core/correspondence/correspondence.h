@@ -28,6 +28,9 @@ struct CorrespondenceOptions {
   double skip_cost = 0.5;         // for leaving a bar or a traversal unmatched
   double max_length_error = 0.3;  // a pair whose lengths differ more (relative) is not a match
   double max_step_error = 0.3;    // nor one whose distance from the previous pair differs more
+  // After the poses change, a TSSM takes the crossing of its plate edge
+  // nearest in time, if within this much of its own.
+  double refresh_max_shift_s = 1.0;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -37,6 +40,10 @@ struct CorrespondenceOptions {
     v({"max_step_error", "", "largest relative mismatch of the step from the previous pair", 0.01,
        10},
       o.max_step_error);
+    v({"refresh_max_shift_s", "s",
+       "a TSSM re-found on the refined track moves to its edge's crossing within this time", 0.0,
+       100},
+      o.refresh_max_shift_s);
   }
   Status Check() const { return CheckOptions(*this); }
 };

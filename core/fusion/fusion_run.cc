@@ -24,7 +24,7 @@ std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has) {
   return poses;
 }
 
-void Refresh(State& s) {
+void Refresh(State& s, double max_shift_s) {
   std::vector<char> has;
   TriangulatePlates(s.plates, FramePoses(s, &has));
   const std::vector<Crossing> crossings =
@@ -38,7 +38,7 @@ void Refresh(State& s) {
       if (!best || std::abs(c.t_s - t.crossing.t_s) < std::abs(best->t_s - t.crossing.t_s))
         best = &c;
     }
-    if (best && std::abs(best->t_s - t.crossing.t_s) < 1.0) t.crossing = *best;
+    if (best && std::abs(best->t_s - t.crossing.t_s) < max_shift_s) t.crossing = *best;
   }
 }
 

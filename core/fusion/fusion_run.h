@@ -96,7 +96,7 @@ struct FusionRun {
 std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has);
 // After the poses change: the plates' points again, and each TSSM's crossing
 // found again (same plate edge, same direction, nearest in time).
-void Refresh(State& s);
+void Refresh(State& s, double max_shift_s);
 // The plates' pattern for the plate-size constraint: each edge's colour
 // changes lie a whole number of checker cells from its first corner.
 void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,

@@ -171,7 +171,7 @@ Expected<std::string> ScaleStage(FusionRun& r) {
     if (scales.per_track.empty()) return std::string("the matched crossings give no local scale");
     ApplyScales(scales, s.track, s.points, s.anchor);
     s.metres_per_unit = 1.0;
-    Refresh(s);
+    Refresh(s, r.options.correspondence.refresh_max_shift_s);
     if (pass == 0) {
       for (const ScaleSegment& seg : scales.segments)
         segments.push_back(
@@ -206,7 +206,7 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   problem.encoder_walk_sigma_m_per_sqrt_m = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   problem.encoder_turn_walk_sigma_m_per_sqrt_m = s.rig.encoder_turn_walk_sigma_m_per_sqrt_m;
   problem.turn_m = r.turn_m;
-  problem.refresh_tssms = [&s] { Refresh(s); };
+  problem.refresh_tssms = [&s, &r] { Refresh(s, r.options.correspondence.refresh_max_shift_s); };
   return problem;
 }
 

@@ -82,9 +82,9 @@ std::vector<PlateBar> FindBars(const std::vector<double>& energy, double referen
   const int n = static_cast<int>(energy.size());
   std::vector<double> sorted = energy;
   std::sort(sorted.begin(), sorted.end());
-  const double high = sorted[static_cast<size_t>(0.995 * (sorted.size() - 1))];
+  const double high = sorted[static_cast<size_t>(o.bar_high_quantile * (sorted.size() - 1))];
   const double floor_level = Median(energy);
-  const double threshold = floor_level + 0.25 * (high - floor_level);
+  const double threshold = floor_level + o.bar_threshold_share * (high - floor_level);
   const int max_gap = std::max(1, static_cast<int>(o.max_gap_m * spm));
   const int min_len = static_cast<int>(o.min_bar_m * spm);
   int j = 0;

@@ -26,6 +26,10 @@ struct GprEventOptions {
   double min_bar_m = 0.10;           // shorter bars are not plates
   double max_gap_m = 0.01;           // dips shorter than this inside a bar are bridged
   double min_bar_contrast = 0.01;  // a bar's rise over the floor, share of the background's energy
+  // A bar is where the energy stands above the floor (its median) by this
+  // share of the way to its high level (this quantile of the energy).
+  double bar_threshold_share = 0.25;
+  double bar_high_quantile = 0.995;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -40,6 +44,11 @@ struct GprEventOptions {
        "a bar's rise over the floor, as a share of the background trace's early-time energy", 0.0,
        1.0},
       o.min_bar_contrast);
+    v({"bar_threshold_share", "",
+       "a bar stands above the floor by this share of the way to the high level", 0.01, 0.99},
+      o.bar_threshold_share);
+    v({"bar_high_quantile", "", "the energy's high level: this quantile of it", 0.5, 1.0},
+      o.bar_high_quantile);
   }
   Status Check() const { return CheckOptions(*this); }
 };

@@ -170,7 +170,7 @@ void RefineSide(Side& side, const cv::Mat& bgr, int channel, const CameraModel& 
 // most of the way to the other level, so noise does not make changes.
 std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
                                   const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                  const Eigen::Vector2d& centroid) {
+                                  const Eigen::Vector2d& centroid, double min_contrast) {
   const Eigen::Vector2d along = b - a;
   Eigen::Vector2d inward(-along.y(), along.x());
   inward.normalize();
@@ -198,7 +198,7 @@ std::vector<double> ColourChanges(const cv::Mat& bgr, const CameraModel& camera,
   std::vector<double> sorted = v;
   std::sort(sorted.begin(), sorted.end());
   const double low = sorted[sorted.size() / 10], high = sorted[sorted.size() * 9 / 10];
-  if (high - low < 40.0) return out;  // one colour only: no change on this side
+  if (high - low < min_contrast) return out;  // one colour only: no change on this side
   const double mid = 0.5 * (low + high), band = 0.3 * (high - low);
   int state = v[0] > mid ? 1 : 0;
   size_t last_cross = 0;  // the latest sample pair that crossed mid
@@ -465,7 +465,8 @@ void JoinSides(std::vector<Side>& sides, const Eigen::Vector2d& centroid, double
 // meet at a corner's angle (corner i joins side i-1 and side i), and the
 // checker's colour changes along each side with both corners in view.
 PlateSighting SightingOf(const std::vector<Side>& sides, const cv::Mat& bgr,
-                         const CameraModel& camera, const Eigen::Vector2d& centroid) {
+                         const CameraModel& camera, const Eigen::Vector2d& centroid,
+                         double min_contrast) {
   PlateSighting s;
   const size_t m = sides.size();
   s.corners.resize(m);
@@ -489,7 +490,7 @@ PlateSighting SightingOf(const std::vector<Side>& sides, const cv::Mat& bgr,
                             camera.fy * s.corners[i].y() + camera.cy);
     const Eigen::Vector2d b(camera.fx * s.corners[j].x() + camera.cx,
                             camera.fy * s.corners[j].y() + camera.cy);
-    for (double f : ColourChanges(bgr, camera, a, b, centroid)) {
+    for (double f : ColourChanges(bgr, camera, a, b, centroid, min_contrast)) {
       s.junction_fraction[i].push_back(f);
       s.junctions[i].push_back(ToNormalized(camera, a + f * (b - a)));
     }
@@ -550,7 +551,7 @@ std::vector<PlateSighting> DetectPlates(const cv::Mat& bgr, const CameraModel& c
         if (side.real) RefineSide(side, bgr, PlateDarkChannel(catalogue), camera, centroid);
       }
     }
-    PlateSighting s = SightingOf(sides, bgr, camera, centroid);
+    PlateSighting s = SightingOf(sides, bgr, camera, centroid, o.junction_min_contrast);
     out.push_back(std::move(s));
   }
   return out;

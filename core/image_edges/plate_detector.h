@@ -42,6 +42,9 @@ struct PlateDetectorOptions {
   // plate's and the deck's (false: the paint masks' outline, which the
   // thresholds place inside the plate).
   bool refine_edges = true;
+  // A side's checker changes are looked for only where its strip's red and
+  // black levels (10th and 90th percentiles) differ by this many grey levels.
+  double junction_min_contrast = 40.0;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -59,6 +62,9 @@ struct PlateDetectorOptions {
     v({"refine_edges", "",
        "each side where the linear light across it is half-way between plate and deck"},
       o.refine_edges);
+    v({"junction_min_contrast", "grey levels",
+       "red-black contrast along a side below which it has no checker changes", 0, 255},
+      o.junction_min_contrast);
   }
   Status Check() const { return CheckOptions(*this); }
 };

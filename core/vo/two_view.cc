@@ -188,8 +188,11 @@ TwoViewResult InitializeTwoView(const Features& first, const Features& second,
     p1.push_back(Ideal(camera, first.normalized[i]));
     p2.push_back(Ideal(camera, second.normalized[j]));
   }
-  cv::Mat hmat = cv::findHomography(p1, p2, cv::RANSAC, 2.0, cv::noArray(), 2000, 0.999);
-  cv::Mat fmat = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC, 1.0, 0.999);
+  const double px = std::max(1.0, camera.PixelScale());
+  cv::Mat hmat = cv::findHomography(p1, p2, cv::RANSAC, o.homography_ransac_px * px, cv::noArray(),
+                                    o.homography_ransac_iterations, o.ransac_confidence);
+  cv::Mat fmat = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC, o.fundamental_ransac_px * px,
+                                        o.ransac_confidence);
   if (hmat.empty() || fmat.empty() || fmat.rows != 3) {
     result.reason = "no model fits the matches";
     return result;

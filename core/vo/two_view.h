@@ -31,6 +31,12 @@ struct TwoViewOptions {
   // camera within this angle wins a tie (the deck under a downward camera;
   // 0: a tie fails).
   double facing_plane_deg = 30.0;
+  // RANSAC of the two models: inlier thresholds in pixels (per 640 px of
+  // width), the homography's iterations, and the confidence of both.
+  double homography_ransac_px = 2.0;
+  double fundamental_ransac_px = 1.0;
+  int homography_ransac_iterations = 2000;
+  double ransac_confidence = 0.999;
 
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
@@ -50,6 +56,16 @@ struct TwoViewOptions {
        "(0: a tie fails)",
        0, 89},
       o.facing_plane_deg);
+    v({"homography_ransac_px", "px", "homography RANSAC inlier threshold (per 640 px of width)",
+       0.1, 50},
+      o.homography_ransac_px);
+    v({"fundamental_ransac_px", "px",
+       "fundamental matrix RANSAC inlier threshold (per 640 px of width)", 0.1, 50},
+      o.fundamental_ransac_px);
+    v({"homography_ransac_iterations", "", "homography RANSAC iterations", 10, 100000},
+      o.homography_ransac_iterations);
+    v({"ransac_confidence", "", "RANSAC confidence of both models", 0.5, 0.99999},
+      o.ransac_confidence);
   }
   Status Check() const { return CheckOptions(*this); }
 };

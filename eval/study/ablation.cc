@@ -40,7 +40,7 @@ bool RecordGlobalScaleVariant(const char* stage, core::FusionRun& r) {
                                                              global.metres_per_unit)),
       global.track, global.points, global.anchor);
   global.metres_per_unit = 1.0;
-  core::Refresh(global);
+  core::Refresh(global, r.options.correspondence.refresh_max_shift_s);
   r.stages["global_scale"] = {{"tssms", core::TssmJson(global.tssms)}};
   return true;
 }
