@@ -10,19 +10,11 @@
 
 #include <vector>
 
+#include "core/fusion_types/fusion_types.h"
 #include "core/gpr_events/gpr_events.h"
 #include "core/io/option_keys.h"
-#include "core/virtual_poses/virtual_poses.h"
 
 namespace trisense::core {
-
-// A three-sensor synchronisation moment: a camera crossing matched to a bar end.
-struct Tssm {
-  int p = 0;          // 1-based, in travel order
-  Crossing crossing;  // camera side (virtual pose)
-  double scan = 0.0;  // GPR side: fractional scan j_p
-  double l_m = 0.0;   // encoder reading l_(j_p)
-};
 
 struct CorrespondenceOptions {
   double skip_cost = 0.5;         // for leaving a bar or a traversal unmatched

@@ -7,9 +7,9 @@
 
 #include <vector>
 
+#include "core/fusion_types/fusion_types.h"
 #include "core/geometry/rigid3.h"
 #include "core/sync/sync.h"
-#include "core/virtual_poses/virtual_poses.h"
 
 namespace trisense::core {
 

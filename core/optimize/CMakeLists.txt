@@ -1,3 +1,3 @@
 trisense_library(NAME core_optimize
   SOURCES fusion_costs.cc fusion_optimizer.cc
-  PUBLIC_DEPS trisense_core_sync trisense_core_correspondence trisense_core_virtual_poses trisense_core_vo Ceres::ceres)
+  PUBLIC_DEPS trisense_core_sync trisense_core_fusion_types trisense_core_vo Ceres::ceres)

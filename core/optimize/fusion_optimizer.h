@@ -66,10 +66,9 @@
 #include <string>
 #include <vector>
 
-#include "core/correspondence/correspondence.h"
+#include "core/fusion_types/fusion_types.h"
 #include "core/io/option_keys.h"
 #include "core/sync/sync.h"
-#include "core/virtual_poses/virtual_poses.h"
 
 namespace trisense::core {
 

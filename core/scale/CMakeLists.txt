@@ -1,3 +1,3 @@
 trisense_library(NAME core_scale
   SOURCES local_scale.cc
-  PUBLIC_DEPS trisense_core_correspondence trisense_core_virtual_poses)
+  PUBLIC_DEPS trisense_core_fusion_types)

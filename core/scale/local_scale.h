@@ -11,8 +11,7 @@
 
 #include <vector>
 
-#include "core/correspondence/correspondence.h"
-#include "core/virtual_poses/virtual_poses.h"
+#include "core/fusion_types/fusion_types.h"
 
 namespace trisense::core {
 

@@ -1,3 +1,3 @@
 trisense_library(NAME core_sync
   SOURCES sync.cc
-  PUBLIC_DEPS trisense_core_correspondence)
+  PUBLIC_DEPS trisense_core_fusion_types)

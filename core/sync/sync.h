@@ -11,14 +11,9 @@
 
 #include <vector>
 
-#include "core/correspondence/correspondence.h"
+#include "core/fusion_types/fusion_types.h"
 
 namespace trisense::core {
-
-struct FrameSync {
-  std::vector<double> l_m;   // encoder reading per track index
-  std::vector<double> scan;  // fractional GPR scan per track index
-};
 
 FrameSync SyncFrames(const std::vector<Tssm>& tssms, const std::vector<Eigen::Vector3d>& gpr_track,
                      double scans_per_m, double kappa = 1.0);

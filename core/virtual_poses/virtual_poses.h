@@ -8,32 +8,16 @@
 //   g* = p2 + ((p1 - p2) . n1) / (d2 . n1) d2,   n1 = d1 x (d1 x d2).
 // The virtual camera pose is interpolated at the same fraction.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/fusion_types/fusion_types.h"
 #include "core/geometry/rigid3.h"
 #include "core/image_edges/plate_edges.h"
 
 namespace trisense::core {
-
-// The frames that have a pose, in time order.
-struct CameraTrack {
-  std::vector<int> frame;  // index in the dataset's frames
-  std::vector<double> t_s;
-  std::vector<Rigid3d> cam_from_world;
-  // The VO map each pose is in (empty: one map). Two maps the VO never
-  // merged share no points: across their border the track runs on as the
-  // VO's motion placed the new map.
-  std::vector<int> map;
-};
-
-// World position of the GPR origin for a camera pose; the calibration's
-// translation is in metres, the map in units of `metres_per_unit`.
-Eigen::Vector3d GprOrigin(const Rigid3d& cam_from_world, const Rigid3d& cam_from_gpr,
-                          double metres_per_unit);
-std::vector<Eigen::Vector3d> GprTrack(const CameraTrack& track, const Rigid3d& cam_from_gpr,
-                                      double metres_per_unit);
 
 // Eq. (1): the fraction s along segment p2 + s d2 closest to line p1 + t d1
 // (nullopt for parallel lines), and the point.
@@ -45,24 +29,6 @@ std::optional<SkewLineClosest> ClosestOnSegmentLine(const Eigen::Vector3d& p1,
                                                     const Eigen::Vector3d& d1,
                                                     const Eigen::Vector3d& p2,
                                                     const Eigen::Vector3d& d2);
-
-struct Crossing {
-  int plate = 0;
-  int side = 0;
-  int k = 0;                                      // track index of the frame before the crossing
-  double fraction = 0.0;                          // towards track index k + 1 (0..1)
-  bool entering = false;                          // into the plate
-  double t_s = 0.0;                               // camera clock
-  Eigen::Vector3d gpr = Eigen::Vector3d::Zero();  // virtual GPR origin
-  Rigid3d cam_from_world;                         // virtual camera pose
-};
-
-// Length of the track from fraction fraction_a after point k_a to fraction
-// fraction_b after point k_b (paper eqs. 2, 4, 8: the first partial segment,
-// the whole segments between, the last partial segment). Negative if b is
-// before a.
-double TrackLength(const std::vector<Eigen::Vector3d>& track, int k_a, double fraction_a, int k_b,
-                   double fraction_b);
 
 // Metres per map unit from the camera's height: the GPR origin touches the
 // deck, so the calibration's camera-to-GPR offset along the deck normal is the

@@ -1,0 +1,1 @@
+trisense_library(NAME core_fusion_types SOURCES fusion_types.cc PUBLIC_DEPS trisense_core_geometry)
