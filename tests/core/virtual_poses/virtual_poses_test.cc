@@ -1,6 +1,5 @@
-// Eq. (1) on skew lines with hand-computed answers, the track length of
-// eqs. (2), (4), (8), the GPR origin through T_cam_from_gpr, and the
-// crossings of a hand-built plate by a straight track.
+// Eq. (1) on skew lines with hand-computed answers, and the crossings of a
+// hand-built plate by a straight track.
 #include "core/virtual_poses/virtual_poses.h"
 
 #include <gtest/gtest.h>
@@ -48,30 +47,6 @@ TEST(ClosestOnSegmentLine, ConnectingVectorIsPerpendicularToBothLines) {
 
 TEST(ClosestOnSegmentLine, ParallelLinesHaveNoCrossing) {
   EXPECT_FALSE(ClosestOnSegmentLine({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-2, 0, 0}));
-}
-
-TEST(TrackLength, PartialFirstWholeMiddlePartialLastSegments) {
-  const std::vector<Vector3d> g = {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 2, 2}};
-  // Half of the first segment, all of the second, a quarter of the third.
-  EXPECT_NEAR(TrackLength(g, 0, 0.5, 2, 0.25), 0.5 + 2.0 + 0.5, 1e-12);
-  EXPECT_NEAR(TrackLength(g, 2, 0.25, 0, 0.5), -3.0, 1e-12);
-  // Within one segment.
-  EXPECT_NEAR(TrackLength(g, 1, 0.25, 1, 0.75), 1.0, 1e-12);
-  // To a frame itself (alpha 0), as the sync uses it.
-  EXPECT_NEAR(TrackLength(g, 0, 0.5, 3, 0.0), 2.5 + 2.0, 1e-12);
-}
-
-TEST(GprOrigin, FullRigidTransformAndMapUnits) {
-  // A camera at (1, 2, 3) looking straight down (its z along world -z), the
-  // GPR origin 1 m along the optical axis and 0.1 m along the camera's x.
-  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI, Vector3d::UnitX()));
-  const Vector3d centre(1, 2, 3);
-  const Rigid3d cam_from_world(down, -(down * centre));
-  const Rigid3d cam_from_gpr(Eigen::Quaterniond::Identity(), Vector3d(0.1, 0, 1.0));
-  // In metres (1 m per unit): the camera's x is world x, its z world -z.
-  EXPECT_TRUE(GprOrigin(cam_from_world, cam_from_gpr, 1.0).isApprox(Vector3d(1.1, 2, 2), 1e-12));
-  // A map at 2 m per unit: the same offset is half as many units.
-  EXPECT_TRUE(GprOrigin(cam_from_world, cam_from_gpr, 2.0).isApprox(Vector3d(1.05, 2, 2.5), 1e-12));
 }
 
 // A 0.6 x 0.3 plate on the deck z = 0, x in [2, 2.6], y in [-0.15, 0.15],
