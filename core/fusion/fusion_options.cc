@@ -124,13 +124,10 @@ std::vector<FusionKeyDoc> ListKeys(const FusionOptions& o) {
   return docs;
 }
 
-// " (did you mean 'optimize.beta_max'?)" for a key whose last part names one.
 std::string Suggest(const std::string& key) {
-  const std::string leaf = SplitDottedKey(key).empty() ? key : SplitDottedKey(key).back();
-  for (const FusionKeyDoc& d : ListKeys(FusionOptions())) {
-    if (SplitDottedKey(d.key).back() == leaf) return " (did you mean '" + d.key + "'?)";
-  }
-  return "";
+  std::vector<std::string> known;
+  for (const FusionKeyDoc& d : ListKeys(FusionOptions())) known.push_back(d.key);
+  return DidYouMean(key, known);
 }
 
 Status SetKey(FusionOptions* o, const std::string& key, const YAML::Node& node,

@@ -20,6 +20,30 @@
 
 namespace trisense::core {
 
+// The fused track between consecutive TSSMs may disagree with the encoder by
+// this share of the encoder's distance, or by min_tolerance_m, or by
+// encoder_sigmas of the encoder's own noise over the segment (its TSSMs'
+// edges and the wheel's random walk, rig.yaml), whichever is most; more fails
+// the run (its scale is lost).
+struct PlausibilityOptions {
+  double max_disagreement = 0.1;
+  double min_tolerance_m = 0.05;
+  double encoder_sigmas = 4.0;
+
+  template <class Self, class V>
+  static void Keys(Self& o, V& v) {
+    v({"max_disagreement", "",
+       "largest share by which the track between TSSMs may differ from the encoder", 0.001, 10},
+      o.max_disagreement);
+    v({"min_tolerance_m", "m", "but never less than this", 0.0, 100}, o.min_tolerance_m);
+    v({"encoder_sigmas", "",
+       "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)", 0.0,
+       100},
+      o.encoder_sigmas);
+  }
+  Status Check() const { return CheckOptions(*this); }
+};
+
 struct FusionOptions {
   VoOptions vo;
   std::string vo_import;        // folder with an external SLAM result; empty: run trisense's VO
@@ -27,17 +51,8 @@ struct FusionOptions {
   GprEventOptions gpr_events;
   PlateDetectorOptions image_edges;
   CorrespondenceOptions correspondence;
-  PenalisedFusionOptions optimize;     // the penalised optimisation and its continuation
-  int observations_per_frame = 40;     // reprojections a non-keyframe brings to C (about)
-  int observations_per_keyframe = 80;  // and a keyframe
-  // The fused track between consecutive TSSMs may disagree with the encoder
-  // by this share of the encoder's distance, or by min_tolerance_m, or by
-  // encoder_sigmas of the encoder's own noise over the segment (its TSSMs'
-  // edges and the wheel's random walk, rig.yaml), whichever is most; more
-  // fails the run (its scale is lost).
-  double plausibility_max_disagreement = 0.1;
-  double plausibility_min_tolerance_m = 0.05;
-  double plausibility_encoder_sigmas = 4.0;
+  PenalisedFusionOptions optimize;  // the penalised optimisation and its continuation
+  PlausibilityOptions plausibility;
   MapExportOptions export_map;  // which map points landmarks.ply holds
 
   template <class Self, class V>
@@ -49,21 +64,7 @@ struct FusionOptions {
     v.Group("image_edges", o.image_edges);
     v.Group("correspondence", o.correspondence);
     v.Group("optimize", o.optimize);
-    v({"optimize.observations_per_frame", "", "reprojections a non-keyframe brings to eq. (10)", 1,
-       100000},
-      o.observations_per_frame);
-    v({"optimize.observations_per_keyframe", "", "reprojections a keyframe brings to eq. (10)", 1,
-       100000},
-      o.observations_per_keyframe);
-    v({"plausibility.max_disagreement", "",
-       "largest share by which the track between TSSMs may differ from the encoder", 0.001, 10},
-      o.plausibility_max_disagreement);
-    v({"plausibility.min_tolerance_m", "m", "but never less than this", 0.0, 100},
-      o.plausibility_min_tolerance_m);
-    v({"plausibility.encoder_sigmas", "",
-       "nor less than this many sigmas of the encoder's noise over the segment (slips, edges)", 0.0,
-       100},
-      o.plausibility_encoder_sigmas);
+    v.Group("plausibility", o.plausibility);
     v.Group("export", o.export_map);
   }
   Status Check() const { return CheckOptions(*this); }

@@ -408,10 +408,10 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
                                      EncoderWalkVariance(s.rig.encoder_walk_sigma_m_per_sqrt_m,
                                                          s.rig.encoder_turn_walk_sigma_m_per_sqrt_m,
                                                          encoder_m, turn_m));
-    worst = std::max(worst, off / std::max(encoder_m, o.plausibility_min_tolerance_m));
+    worst = std::max(worst, off / std::max(encoder_m, o.plausibility.min_tolerance_m));
     if (off <=
-            std::max({o.plausibility_min_tolerance_m, o.plausibility_max_disagreement * encoder_m,
-                      o.plausibility_encoder_sigmas * noise_m}) ||
+            std::max({o.plausibility.min_tolerance_m, o.plausibility.max_disagreement * encoder_m,
+                      o.plausibility.encoder_sigmas * noise_m}) ||
         !reason.empty())
       return;
     char text[200];
@@ -438,7 +438,7 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
       const double back_m = r.kappa * FoldBack(gpr, a.crossing, b.crossing);
       segment["straight_m"] = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
       segment["fold_back_m"] = back_m;
-      if (back_m > o.plausibility_min_tolerance_m && reason.empty()) {
+      if (back_m > o.plausibility.min_tolerance_m && reason.empty()) {
         char text[200];
         std::snprintf(text, sizeof text,
                       "the fused track folds back by %.3f m across the plate between TSSMs %d "

@@ -92,8 +92,9 @@ void TrackFromVo(const FusionOptions& options, State& s) {
   s.anchor.assign(s.points.size(), -1);
   for (size_t k = 0; k < s.track.frame.size(); ++k) {
     const FrameResult& f = s.vo.frames[s.track.frame[k]];
-    const size_t wanted = static_cast<size_t>(f.keyframe ? options.observations_per_keyframe
-                                                         : options.observations_per_frame);
+    const size_t wanted =
+        static_cast<size_t>(f.keyframe ? options.optimize.observations_per_keyframe
+                                       : options.optimize.observations_per_frame);
     const size_t stride = std::max<size_t>(1, f.observations.size() / wanted);
     for (size_t i = 0; i < f.observations.size(); ++i) {
       const FrameObservation& o = f.observations[i];

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/io/csv.h"
 #include "core/io/status.h"
@@ -57,6 +58,12 @@ class KeyChecker {
  private:
   Status status_ = Status::Ok();
 };
+
+// " (did you mean 'camera.fps'?)" for an unknown key: the first known key
+// whose last part is the key's (a key given in the wrong section), else the
+// nearest within three edits (a typo); "" when none is near. The scenario's
+// keys and the fusion's both answer with it.
+std::string DidYouMean(const std::string& key, const std::vector<std::string>& known);
 
 template <class S>
 Status CheckOptions(const S& options) {

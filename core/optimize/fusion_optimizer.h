@@ -202,6 +202,10 @@ struct PenalisedFusionOptions {
   double turn_window_m = 0.75;
   double turn_heading_rad = 0.3;
 
+  // The reprojections each frame brings to C (about; the fusion picks them).
+  int observations_per_frame = 40;  // a non-keyframe
+  int observations_per_keyframe = 80;
+
   template <class Self, class V>
   static void Keys(Self& o, V& v) {
     v({"alpha0", "", "first weight of F, the encoder increments", 1e-6, 1e12}, o.alpha0);
@@ -279,6 +283,10 @@ struct PenalisedFusionOptions {
        0.01, 100},
       o.turn_window_m);
     v({"turn_heading_rad", "rad", "see turn_window_m", 1e-3, 3.14159}, o.turn_heading_rad);
+    v({"observations_per_frame", "", "reprojections a non-keyframe brings to eq. (10)", 1, 100000},
+      o.observations_per_frame);
+    v({"observations_per_keyframe", "", "reprojections a keyframe brings to eq. (10)", 1, 100000},
+      o.observations_per_keyframe);
   }
   Status Check() const {
     TS_RETURN_IF_ERROR(CheckOptions(*this));

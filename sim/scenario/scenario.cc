@@ -9,6 +9,7 @@
 
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
+#include "core/io/option_keys.h"
 #include "core/io/yaml_util.h"
 #include "sim/scenario/scenario_keys.h"
 
@@ -34,19 +35,6 @@ bool IsKeyName(const std::string& name) {
                               "0123456789_.") == std::string::npos;
 }
 
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 std::vector<std::string> AllKeys() {
   std::vector<std::string> keys;
   for (const auto& f : ScenarioFields()) keys.push_back(f.key);
@@ -55,18 +43,7 @@ std::vector<std::string> AllKeys() {
   return keys;
 }
 
-std::string Suggest(const std::string& key) {
-  std::string best;
-  size_t best_d = 4;
-  for (const std::string& k : AllKeys()) {
-    const size_t d = EditDistance(key, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
-}
+std::string Suggest(const std::string& key) { return core::DidYouMean(key, AllKeys()); }
 
 bool IsSectionOf(const std::string& prefix) {
   for (const auto& f : ScenarioFields()) {

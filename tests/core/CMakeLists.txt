@@ -5,6 +5,7 @@ trisense_test(NAME core/io/file_util SOURCES io/file_util_test.cc DEPS trisense_
 trisense_test(NAME core/io/camera_dataset SOURCES io/camera_dataset_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/yaml_util SOURCES io/yaml_util_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/rig SOURCES io/rig_test.cc DEPS trisense_core_io LABELS unit)
+trisense_test(NAME core/io/option_keys SOURCES io/option_keys_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/io/content_hash SOURCES io/content_hash_test.cc DEPS trisense_core_io LABELS unit)
 trisense_test(NAME core/geometry/camera_model SOURCES geometry/camera_model_test.cc DEPS trisense_core_geometry LABELS unit)
 trisense_test(NAME core/geometry/rigid3 SOURCES geometry/rigid3_test.cc DEPS trisense_core_geometry LABELS unit)

@@ -103,8 +103,8 @@ TEST(Plausibility, ATrackTwiceTheEncodersLengthFails) {
 TEST(Plausibility, ADisagreementWithinTheToleranceIsASlip) {
   Survey survey(Straight, 0.56);  // 4 cm: under max(5 cm, 10 % of 0.56 m)
   EXPECT_EQ(survey.Check(), "");
-  survey.options.plausibility_max_disagreement = 0.05;  // tighter: 4 cm is too much
-  survey.options.plausibility_min_tolerance_m = 0.01;
+  survey.options.plausibility.max_disagreement = 0.05;  // tighter: 4 cm is too much
+  survey.options.plausibility.min_tolerance_m = 0.01;
   EXPECT_NE(survey.Check(), "");
 }
 
@@ -115,7 +115,7 @@ TEST(Plausibility, TheToleranceGrowsWithTheEncodersKnownNoise) {
   EXPECT_NE(survey.Check(), "");
   survey.run.s.rig.encoder_walk_sigma_m_per_sqrt_m = 0.034;  // 2.6 cm over 0.6 m: 4 sigma 10 cm
   EXPECT_EQ(survey.Check(), "");
-  survey.options.plausibility_encoder_sigmas = 2.0;
+  survey.options.plausibility.encoder_sigmas = 2.0;
   EXPECT_NE(survey.Check(), "");
 }
 
