@@ -135,9 +135,9 @@ void BM_FusionStage(benchmark::State& state, const core::FusionStage& stage) {
   for (auto _ : state) {
     core::FusionRun run = inputs.Before(stage.name);
     const auto start = std::chrono::steady_clock::now();
-    const core::Expected<std::string> outcome = stage.run(run);
+    const core::Expected<core::StageOutcome> outcome = stage.run(run);
     state.SetIterationTime(Since(start));
-    if (!outcome.ok() || !outcome->empty()) {
+    if (!outcome.ok() || !outcome->goes_on()) {
       state.SkipWithError("the stage did not go on");
       break;
     }

@@ -126,7 +126,7 @@ UncertaintyModel Uncertainty(FusionRun& r) {
 
 // virtual_poses and correspondence, at the scale the camera height suggests:
 // the TSSMs.
-Expected<std::string> CorrespondenceStage(FusionRun& r) {
+Expected<StageOutcome> CorrespondenceStage(FusionRun& r) {
   State& s = r.s;
   auto t0 = std::chrono::steady_clock::now();
   s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.frame_deck);
@@ -155,12 +155,12 @@ Expected<std::string> CorrespondenceStage(FusionRun& r) {
                   "; its virtual pose is interpolated across the gap");
   }
   if (corr.matched < 2)
-    return std::string("fewer than two plate crossings matched between camera and GPR");
-  return std::string();
+    return StageOutcome::Stop("fewer than two plate crossings matched between camera and GPR");
+  return StageOutcome::GoOn();
 }
 
 // scale: the paper's local scales (eq. 2).
-Expected<std::string> ScaleStage(FusionRun& r) {
+Expected<StageOutcome> ScaleStage(FusionRun& r) {
   State& s = r.s;
   const auto t0 = std::chrono::steady_clock::now();
   json segments = json::array();
@@ -168,7 +168,8 @@ Expected<std::string> ScaleStage(FusionRun& r) {
     // The second pass corrects what the first left over (the GPR offset is now metric).
     const LocalScales scales =
         EstimateLocalScales(s.tssms, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit));
-    if (scales.per_track.empty()) return std::string("the matched crossings give no local scale");
+    if (scales.per_track.empty())
+      return StageOutcome::Stop("the matched crossings give no local scale");
     ApplyScales(scales, s.track, s.points, s.anchor);
     s.metres_per_unit = 1.0;
     Refresh(s, r.options.correspondence.refresh_max_shift_s);
@@ -179,7 +180,7 @@ Expected<std::string> ScaleStage(FusionRun& r) {
     }
   }
   r.stages["scale"] = {{"wall_s", Since(t0)}, {"segments", segments}, {"tssms", TssmJson(s.tssms)}};
-  return std::string();
+  return StageOutcome::GoOn();
 }
 
 namespace {
@@ -251,7 +252,7 @@ struct SolveTally {
 // settles. Each step is a round of fusion.json
 // (its solve, the scans the re-sync moved, the TSSMs after it); `optimized`
 // is the first step's TSSMs, before any re-sync.
-Expected<std::string> OptimizeStage(FusionRun& r) {
+Expected<StageOutcome> OptimizeStage(FusionRun& r) {
   State& s = r.s;
   const FusionOptions& options = r.options;
   auto t0 = std::chrono::steady_clock::now();
@@ -298,11 +299,11 @@ Expected<std::string> OptimizeStage(FusionRun& r) {
                           {"pattern_distances", r.pattern_distances.size()}};
   r.kappa = problem.kappa;
   r.summary.encoder_scale = problem.kappa;
-  return std::string();
+  return StageOutcome::GoOn();
 }
 
 // georef: every scan posed in W, and the fused files.
-Expected<std::string> GeorefStage(FusionRun& r) {
+Expected<StageOutcome> GeorefStage(FusionRun& r) {
   const State& s = r.s;
   const UncertaintyModel uncertainty = Uncertainty(r);
   std::vector<double> tssm_sigma;
@@ -354,7 +355,7 @@ Expected<std::string> GeorefStage(FusionRun& r) {
   r.report["encoder_scale"] = r.kappa;
   r.report["frame_scans"] = r.sync.scan;
   r.report["frame_index"] = s.track.frame;
-  return std::string();
+  return StageOutcome::GoOn();
 }
 
 // plausibility: the fused track against the encoder between consecutive
@@ -392,7 +393,7 @@ double FoldBack(const std::vector<Eigen::Vector3d>& gpr, const Crossing& a, cons
 
 }  // namespace
 
-Expected<std::string> PlausibilityStage(FusionRun& r) {
+Expected<StageOutcome> PlausibilityStage(FusionRun& r) {
   const State& s = r.s;
   const FusionOptions& o = r.options;
   const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
@@ -450,7 +451,7 @@ Expected<std::string> PlausibilityStage(FusionRun& r) {
     segments.push_back(segment);
   }
   r.stages["plausibility"] = {{"segments", segments}, {"worst_disagreement", worst}};
-  return reason;
+  return reason.empty() ? StageOutcome::GoOn() : StageOutcome::Stop(reason);
 }
 
 }  // namespace trisense::core

@@ -27,11 +27,11 @@ Expected<FusionSummary> Fuse(const fs::path& dataset, const fs::path& out_dir,
   std::string failed_stage, reason;
   FusionSummary& summary = r.summary;
   for (const FusionStage& stage : FusionStages()) {
-    Expected<std::string> outcome = stage.run(r);
+    Expected<StageOutcome> outcome = stage.run(r);
     if (!outcome.ok()) return outcome.status();
-    if (!outcome->empty()) {
+    if (!outcome->goes_on()) {
       failed_stage = stage.name;
-      reason = *outcome;
+      reason = outcome->stop_reason();
       break;
     }
     if (after_stage && !after_stage(stage.name, r)) {

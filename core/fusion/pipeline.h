@@ -1,8 +1,9 @@
 #pragma once
 // `trisense fuse`: from a dataset folder (camera images, DZT, rig.yaml; no
 // truth anywhere) to the metric reconstruction in DIR/fused, stage by stage
-// as DESIGN.md section 4 lists them: vo, gpr_events, image_edges,
-// virtual_poses, correspondence, scale, sync, optimize (with re-sync), georef.
+// (core/fusion/stages.h lists them: DESIGN.md section 4's, with virtual
+// poses inside correspondence and the sync inside optimize, then the
+// plausibility check of the fused track against the encoder).
 
 #include <filesystem>
 #include <functional>

@@ -107,7 +107,7 @@ void TrackFromVo(const FusionOptions& options, State& s) {
 
 }  // namespace
 
-Expected<std::string> VoStage(FusionRun& r) {
+Expected<StageOutcome> VoStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
   const FusionOptions& options = r.options;
@@ -161,11 +161,12 @@ Expected<std::string> VoStage(FusionRun& r) {
     Warn(r, "the visual odometry ended with " + std::to_string(s.vo.stats.map_frames.size()) +
                 " maps that no place tied together: across each border the track runs on as "
                 "the lost track's motion placed the new map, and the encoder gives its length");
-  if (s.track.frame.size() < 2) return std::string("visual odometry tracked fewer than two frames");
-  return std::string();
+  if (s.track.frame.size() < 2)
+    return StageOutcome::Stop("visual odometry tracked fewer than two frames");
+  return StageOutcome::GoOn();
 }
 
-Expected<std::string> GprEventsStage(FusionRun& r) {
+Expected<StageOutcome> GprEventsStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json edges;
   const double edge_offset = EdgeOffset(r, &edges);
@@ -179,13 +180,13 @@ Expected<std::string> GprEventsStage(FusionRun& r) {
                             {"time_zero_sample", r.events.time_zero_sample}};
   r.stages["gpr_events"].update(edges);
   TS_RETURN_IF_ERROR(WriteGprBars(r.fused / "gpr_bars.csv", r.events.bars));
-  if (r.events.bars.empty()) return std::string("no plate bars found in the radargram");
-  return std::string();
+  if (r.events.bars.empty()) return StageOutcome::Stop("no plate bars found in the radargram");
+  return StageOutcome::GoOn();
 }
 
 // image_edges: the plates in each posed frame, associated across frames and
 // triangulated (the plate map).
-Expected<std::string> ImageEdgesStage(FusionRun& r) {
+Expected<StageOutcome> ImageEdgesStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
   std::vector<std::vector<PlateSighting>>& sightings = r.sightings;
@@ -239,8 +240,8 @@ Expected<std::string> ImageEdgesStage(FusionRun& r) {
                              {"deck_points_triangulated", triangulated}};
   TS_RETURN_IF_ERROR(
       WriteFrameOverlays(r.fused / "frame_overlays.csv", s.camera, s.vo, sightings, s.plates));
-  if (edges == 0) return std::string("no plate edges found in the images");
-  return std::string();
+  if (edges == 0) return StageOutcome::Stop("no plate edges found in the images");
+  return StageOutcome::GoOn();
 }
 
 }  // namespace trisense::core

@@ -1,30 +1,47 @@
 #pragma once
 // The fusion's stages in order (DESIGN.md section 4), each a function of the
 // run: vo, gpr_events, image_edges, correspondence (with virtual_poses),
-// scale, optimize (sync, eq. (10), re-sync), georef. A stage returns an error
-// for bad input; otherwise the reason the fusion cannot go on, empty when it
-// can.
+// scale, optimize (sync, eq. (10), re-sync), georef, plausibility. A stage
+// returns an error for bad input; otherwise its outcome: the fusion goes on,
+// or it stops with a reason (a result, not an error).
 
+#include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "core/fusion/fusion_run.h"
 #include "core/io/status.h"
 
 namespace trisense::core {
 
-using StageFn = Expected<std::string> (*)(FusionRun&);
+class StageOutcome {
+ public:
+  static StageOutcome GoOn() { return StageOutcome(); }
+  static StageOutcome Stop(std::string reason) {
+    StageOutcome o;
+    o.stop_reason_ = std::move(reason);
+    return o;
+  }
+  bool goes_on() const { return !stop_reason_.has_value(); }
+  const std::string& stop_reason() const { return *stop_reason_; }
+
+ private:
+  std::optional<std::string> stop_reason_;
+};
+
+using StageFn = Expected<StageOutcome> (*)(FusionRun&);
 
 // The sensor stages (sensor_stages.cc).
-Expected<std::string> VoStage(FusionRun& r);          // the camera track and the map
-Expected<std::string> GprEventsStage(FusionRun& r);   // the plates' bars in the radargram
-Expected<std::string> ImageEdgesStage(FusionRun& r);  // the plate map from the images
+Expected<StageOutcome> VoStage(FusionRun& r);          // the camera track and the map
+Expected<StageOutcome> GprEventsStage(FusionRun& r);   // the plates' bars in the radargram
+Expected<StageOutcome> ImageEdgesStage(FusionRun& r);  // the plate map from the images
 // The fusion stages (fusion_stages.cc).
-Expected<std::string> CorrespondenceStage(FusionRun& r);  // virtual poses and the TSSMs
-Expected<std::string> ScaleStage(FusionRun& r);           // eq. (2), the local scales
-Expected<std::string> OptimizeStage(FusionRun& r);        // sync, eq. (10), re-sync
-Expected<std::string> GeorefStage(FusionRun& r);          // every scan's pose, the fused files
-Expected<std::string> PlausibilityStage(FusionRun& r);    // the fused track against the encoder
+Expected<StageOutcome> CorrespondenceStage(FusionRun& r);  // virtual poses and the TSSMs
+Expected<StageOutcome> ScaleStage(FusionRun& r);           // eq. (2), the local scales
+Expected<StageOutcome> OptimizeStage(FusionRun& r);        // sync, eq. (10), re-sync
+Expected<StageOutcome> GeorefStage(FusionRun& r);          // every scan's pose, the fused files
+Expected<StageOutcome> PlausibilityStage(FusionRun& r);    // the fused track against the encoder
 
 struct FusionStage {
   const char* name;

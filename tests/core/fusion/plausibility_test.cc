@@ -49,9 +49,12 @@ struct Survey {
     }
   }
 
+  // The stage's reason to stop, "" when the fusion goes on.
   std::string Check() {
     for (const FusionStage& stage : FusionStages()) {
-      if (std::string(stage.name) == "plausibility") return stage.run(run).value();
+      if (std::string(stage.name) != "plausibility") continue;
+      const StageOutcome outcome = stage.run(run).value();
+      return outcome.goes_on() ? "" : outcome.stop_reason();
     }
     ADD_FAILURE() << "no plausibility stage";
     return "";
