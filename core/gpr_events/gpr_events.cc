@@ -4,16 +4,11 @@
 #include <cmath>
 
 #include "core/gpr/processing.h"
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // The first place, walking from scan `from` towards scan `to`, where `e`
 // crosses `level` (interpolated between scans); `to` when it never does.

@@ -1,4 +1,5 @@
 #include "core/image_edges/plate_detector.h"
+#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <array>
@@ -158,8 +159,7 @@ void RefineSide(Side& side, const cv::Mat& bgr, int channel, const CameraModel& 
     }
   }
   if (offsets.size() < 8) return;
-  std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
-  side.point += offsets[offsets.size() / 2] * outward;
+  side.point += Median(offsets) * outward;
 }
 
 // Where the checker's colour changes along the side from ideal pixel a to b,

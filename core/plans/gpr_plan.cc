@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/stats/order_statistics.h"
+
 namespace trisense::core {
 
 namespace {
@@ -100,12 +102,6 @@ std::vector<std::vector<float>> Migrate(const Bscan& b, const std::vector<PlanSc
     }
   }
   return out;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // The posed scans in the plan frame, with their heading.

@@ -1,4 +1,5 @@
 #include "core/plans/height_field.h"
+#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,8 +30,7 @@ HeightField::HeightField(const std::vector<Eigen::Vector3d>& points, const PlanE
   z_.assign(in.size(), nan);
   for (size_t c = 0; c < in.size(); ++c) {
     if (static_cast<int>(in[c].size()) < kMinPointsPerCell) continue;
-    std::nth_element(in[c].begin(), in[c].begin() + in[c].size() / 2, in[c].end());
-    z_[c] = in[c][in[c].size() / 2];
+    z_[c] = Median(std::move(in[c]));
     any_ = true;
   }
   if (!any_) return;

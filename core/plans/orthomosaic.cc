@@ -1,4 +1,5 @@
 #include "core/plans/orthomosaic.h"
+#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -62,9 +63,8 @@ double FrameReachM(const std::vector<MosaicFrame>& frames, const CameraModel& ca
     h.push_back(c.z() - deck.At(c.x(), c.y()));
   }
   if (h.empty()) return 0.0;
-  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
   const Eigen::Vector3d corner = camera.Unproject({0.0, 0.0});
-  return std::abs(h[h.size() / 2]) * std::hypot(corner.x(), corner.y()) / std::abs(corner.z());
+  return std::abs(Median(h)) * std::hypot(corner.x(), corner.y()) / std::abs(corner.z());
 }
 
 namespace {

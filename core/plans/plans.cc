@@ -22,6 +22,7 @@
 #include "core/plans/height_field.h"
 #include "core/plans/orthomosaic.h"
 #include "core/plans/plan_frame.h"
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 
@@ -51,8 +52,7 @@ HeightField DeckOf(const std::vector<FusedScan>& scans, const std::vector<Eigen:
     if (s.scan.posed) in_plan.push_back(ToPlan(plan, s.scan.world_from_gpr.translation));
   std::vector<double> z;
   for (const Eigen::Vector3d& p : in_plan) z.push_back(p.z());
-  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-  const double median = z.empty() ? 0.0 : z[z.size() / 2];
+  const double median = Median(z);
   for (const Eigen::Vector3d& w : points) {
     const Eigen::Vector3d p = ToPlan(plan, w);
     if (std::abs(p.z() - median) < kDeckBandM) in_plan.push_back(p);

@@ -1,4 +1,5 @@
 #include "core/virtual_poses/virtual_poses.h"
+#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +32,7 @@ double MetresPerUnitFromHeight(const CameraTrack& track, const Rigid3d& cam_from
     if (height_units > 0 && height_m > 0) ratios.push_back(height_m / height_units);
   }
   if (ratios.empty()) return 1.0;
-  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  return ratios[ratios.size() / 2];
+  return Median(ratios);
 }
 
 // How far outside its segment (as a fraction of it) a crossing's closest

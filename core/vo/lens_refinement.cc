@@ -1,4 +1,5 @@
 #include "core/vo/lens_refinement.h"
+#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,9 +81,7 @@ bool KeyframeDome(const Map& map, const Keyframe& kf, int min_points, double* a,
     // Residuals; leave out beyond 3 x 1.4826 x their median.
     std::vector<double> r(s.size());
     for (size_t i = 0; i < s.size(); ++i) r[i] = std::abs(s[i].z - Terms<7>(s[i], 0.0).dot(c));
-    std::vector<double> sorted = r;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double limit = 3.0 * 1.4826 * sorted[sorted.size() / 2];
+    const double limit = 3.0 * 1.4826 * Median(r);
     for (size_t i = 0; i < s.size(); ++i) use[i] = r[i] <= limit;
   }
   c = Fit<7>(s, use, 0.0, &rss, &n);
@@ -131,8 +130,7 @@ DomeCurvature MeasureDome(const Map& map, int min_points) {
   // The median's standard error: 1.25 x the robust sigma / sqrt(n).
   std::vector<double> dev;
   for (double x : a) dev.push_back(std::abs(x - d.a));
-  std::nth_element(dev.begin(), dev.begin() + dev.size() / 2, dev.end());
-  d.a_se = 1.25 * 1.4826 * dev[dev.size() / 2] / std::sqrt(static_cast<double>(a.size()));
+  d.a_se = 1.25 * 1.4826 * Median(dev) / std::sqrt(static_cast<double>(a.size()));
   return d;
 }
 

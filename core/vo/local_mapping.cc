@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/geometry/triangulation.h"
+#include "core/stats/order_statistics.h"
 #include "core/vo/projection_matching.h"
 #include "core/vo/reprojection_error.h"
 
@@ -17,8 +18,7 @@ double MedianDepth(const Map& map, int kf) {
       depths.push_back(DepthIn(k.cam_from_world, map.points()[id].xyz));
   }
   if (depths.empty()) return 1.0;
-  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-  return depths[depths.size() / 2];
+  return Median(depths);
 }
 
 int TriangulateNewPoints(Map& map, int kf, const std::vector<int>& neighbours,

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "core/geometry/triangulation.h"
+#include "core/stats/order_statistics.h"
 #include "core/vo/reprojection_error.h"
 
 namespace trisense::core {
@@ -92,8 +93,7 @@ Candidate Check(const Rigid3d& cam2_from_cam1, const std::vector<std::pair<int, 
     parallax.push_back(MaxParallaxRad(views, *x) * 180.0 / M_PI);
   }
   if (!parallax.empty()) {
-    std::nth_element(parallax.begin(), parallax.begin() + parallax.size() / 2, parallax.end());
-    out.median_parallax_deg = parallax[parallax.size() / 2];
+    out.median_parallax_deg = Median(parallax);
   }
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include "core/geometry/alignment.h"
 #include "core/io/check.h"
+#include "core/stats/order_statistics.h"
 #include "core/vo/bundle_adjustment.h"
 #include "core/vo/lens_refinement.h"
 #include "core/vo/local_mapping.h"
@@ -126,8 +127,7 @@ void VisualOdometry::TryInitialize(int current) {
   // first view's points.
   std::vector<double> depths;
   for (const Eigen::Vector3d& x : r.points) depths.push_back(x.z());
-  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-  const double scale = 1.0 / depths[depths.size() / 2];
+  const double scale = 1.0 / Median(depths);
   const int base = static_cast<int>(map_.keyframes().size());
   const size_t first_point = map_.points().size();
   const Rigid3d second(r.cam2_from_cam1.rotation, scale * r.cam2_from_cam1.translation);

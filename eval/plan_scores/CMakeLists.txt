@@ -1,4 +1,4 @@
 trisense_library(NAME eval_plan_scores
   SOURCES plan_scores.cc
   PUBLIC_DEPS trisense_core_io nlohmann_json::nlohmann_json
-  PRIVATE_DEPS trisense_eval_json_file trisense_core_geometry trisense_eval_metrics trisense_eval_stats trisense_sim_world trisense_sim_scenario opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS trisense_core_stats trisense_eval_json_file trisense_core_geometry trisense_eval_metrics trisense_eval_stats trisense_sim_world trisense_sim_scenario opencv_core opencv_imgproc opencv_imgcodecs)

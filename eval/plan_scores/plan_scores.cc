@@ -12,6 +12,7 @@
 #include "core/geometry/alignment.h"
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
+#include "core/stats/order_statistics.h"
 #include "eval/json_file/json_file.h"
 #include "eval/metrics/metrics.h"
 #include "eval/stats/summary_json.h"
@@ -346,8 +347,7 @@ json ScoreGprCoverage(const fs::path& map_dir, const json& map, const PlanToDeck
   for (double w : width)
     if (w > 0.0) share.push_back(std::min(1.0, w / deck.width_m));
   if (!share.empty()) {
-    std::nth_element(share.begin(), share.begin() + share.size() / 2, share.end());
-    m["map_gpr_width_share"] = share[share.size() / 2];
+    m["map_gpr_width_share"] = core::Median(share);
   }
   return m;
 }

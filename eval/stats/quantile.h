@@ -1,16 +1,15 @@
 #pragma once
-// The one quantile definition of metrics.json and every study summary:
-// linear interpolation between order statistics (Hyndman and Fan's type 7,
-// numpy's default). +inf is a value like any other, so a failed trial, whose
-// error is +inf, moves a median or a p95 instead of vanishing from it. NaN
-// counts as +inf.
+// The summaries of metrics.json and every study, by the project's one
+// quantile (core/stats/order_statistics.h: type 7, +inf a value like any
+// other, NaN as +inf).
 
 #include <vector>
 
+#include "core/stats/order_statistics.h"
+
 namespace trisense::eval {
 
-// The q-quantile (q in [0, 1]) of `values`; NaN for an empty list.
-double Quantile(std::vector<double> values, double q);
+using core::Quantile;
 
 // Median, mean, p95, max (and min, rmse) of a list: the rows of a summary.
 struct Stats {

@@ -24,6 +24,8 @@ trisense_test(NAME core/vo/visual_odometry SOURCES vo/visual_odometry_test.cc
   DEPS trisense_core_vo trisense_core_image_edges trisense_sim_dataset LABELS integration)
 trisense_test(NAME core/vo/accuracy SOURCES vo/vo_accuracy_test.cc
   DEPS trisense_core_vo trisense_core_image_edges trisense_sim_dataset LABELS slow TIMEOUT 3600)
+trisense_test(NAME core/stats/order_statistics SOURCES stats/order_statistics_test.cc
+  DEPS trisense_core_stats LABELS unit)
 trisense_test(NAME core/fusion_types/fusion_types SOURCES fusion_types/fusion_types_test.cc
   DEPS trisense_core_fusion_types LABELS unit)
 trisense_test(NAME core/virtual_poses/virtual_poses SOURCES virtual_poses/virtual_poses_test.cc

@@ -1,0 +1,1 @@
+trisense_library(NAME core_stats SOURCES order_statistics.cc PRIVATE_DEPS trisense_core_io)
