@@ -5,6 +5,8 @@ add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(robustness)
 trisense_test(NAME architecture/module_rules SOURCES architecture/module_rules_test.cc LABELS unit)
+# No function over 80 lines but key tables (the counting rule is in the test).
+trisense_test(NAME style/function_length SOURCES style/function_length_test.cc LABELS style)
 
 # `unit_tests` builds the unit-labelled executables only: what the sanitizer
 # build of `make check` runs (ctest --preset asan -L unit).

@@ -32,11 +32,11 @@ class StageOutcome {
 
 using StageFn = Expected<StageOutcome> (*)(FusionRun&);
 
-// The sensor stages (sensor_stages.cc).
+// The sensor stages, one file each (vo_stage.cc, ...).
 Expected<StageOutcome> VoStage(FusionRun& r);          // the camera track and the map
 Expected<StageOutcome> GprEventsStage(FusionRun& r);   // the plates' bars in the radargram
 Expected<StageOutcome> ImageEdgesStage(FusionRun& r);  // the plate map from the images
-// The fusion stages (fusion_stages.cc).
+// The fusion stages, one file each (correspondence_stage.cc, ...).
 Expected<StageOutcome> CorrespondenceStage(FusionRun& r);  // virtual poses and the TSSMs
 Expected<StageOutcome> ScaleStage(FusionRun& r);           // eq. (2), the local scales
 Expected<StageOutcome> OptimizeStage(FusionRun& r);        // sync, eq. (10), re-sync

@@ -16,6 +16,7 @@
 
 #include "core/io/file_util.h"
 #include "eval/fusion_keys/fusion_keys.h"
+#include "eval/json_file/json_file.h"
 #include "eval/study/process_pool.h"
 #include "eval/study/summary.h"
 #include "eval/study/trial_log.h"
@@ -86,16 +87,14 @@ TrialRecord Record(const TrialPlan& plan, const FinishedProcess& f, const fs::pa
   r.rss_mb = f.max_rss_mb;
   const fs::path metrics_path = dir / "metrics.json";
   if (f.signal == 0 && (f.exit_code == 0 || f.exit_code == 1) && fs::exists(metrics_path)) {
-    const Expected<std::string> text = core::ReadTextFile(metrics_path);
-    try {
-      r.metrics = json::parse(text.ok() ? *text : std::string());
+    Expected<nlohmann::ordered_json> metrics = ReadJsonFile(metrics_path);
+    if (metrics.ok() && metrics->is_object()) {
+      r.metrics = std::move(*metrics);
       r.status = r.metrics.value("status", std::string("failed"));
       r.reason = r.metrics.value("reason", std::string());
       if (r.status != "ok" && r.reason.empty()) r.reason = "failed without a reason";
       if (r.status != "ok") r.status = "failed";
       return r;
-    } catch (const json::exception&) {
-      r.metrics = json::object();
     }
   }
   r.status = "failed";
@@ -194,16 +193,15 @@ fs::path TrialDir(const fs::path& study_dir, int trial) {
 }
 
 Expected<json> ReadStudyJson(const fs::path& dir) {
-  Expected<std::string> text = core::ReadTextFile(dir / "study.json");
-  if (!text.ok()) return Status::Error(dir.string() + ": not a study folder (no study.json)");
-  try {
-    json j = json::parse(*text);
-    if (!j.contains("identity") || !j.contains("trials_total") || !j.contains("cells"))
-      return Status::Error((dir / "study.json").string() + ": not a trisense study.json");
-    return j;
-  } catch (const json::exception& e) {
-    return Status::Error((dir / "study.json").string() + ": not JSON: " + e.what());
-  }
+  if (!fs::exists(dir / "study.json"))
+    return Status::Error(dir.string() + ": not a study folder (no study.json)");
+  Expected<nlohmann::ordered_json> read = ReadJsonFile(dir / "study.json");
+  if (!read.ok()) return read.status();
+  json j = *read;
+  if (!j.is_object() || !j.contains("identity") || !j.contains("trials_total") ||
+      !j.contains("cells"))
+    return Status::Error((dir / "study.json").string() + ": not a trisense study.json");
+  return j;
 }
 
 namespace {
