@@ -1,11 +1,12 @@
 #include "core/image_edges/plate_detector.h"
-#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 

@@ -1,9 +1,10 @@
 #include "core/plans/height_field.h"
-#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 

@@ -1,9 +1,10 @@
 #include "core/plans/orthomosaic.h"
-#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 

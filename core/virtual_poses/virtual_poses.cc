@@ -1,8 +1,9 @@
 #include "core/virtual_poses/virtual_poses.h"
-#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 

@@ -1,11 +1,12 @@
 #include "core/vo/lens_refinement.h"
-#include "core/stats/order_statistics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include <Eigen/Dense>
+
+#include "core/stats/order_statistics.h"
 
 namespace trisense::core {
 

@@ -16,6 +16,7 @@ trisense_test(NAME core/geometry/triangulation_alignment SOURCES geometry/triang
   DEPS trisense_core_geometry LABELS unit)
 trisense_test(NAME core/vo/two_view SOURCES vo/two_view_test.cc DEPS trisense_core_vo LABELS unit)
 trisense_test(NAME core/vo/pose SOURCES vo/pose_test.cc DEPS trisense_core_vo LABELS unit)
+trisense_test(NAME core/vo/rolling_shutter SOURCES vo/rolling_shutter_test.cc DEPS trisense_core_vo LABELS unit)
 trisense_test(NAME core/vo/reprojection_error SOURCES vo/reprojection_error_test.cc DEPS trisense_core_vo LABELS unit)
 trisense_test(NAME core/vo/features SOURCES vo/features_test.cc DEPS trisense_core_vo opencv_imgproc LABELS unit)
 trisense_test(NAME core/vo/vo_dataset SOURCES vo/vo_dataset_test.cc
@@ -48,6 +49,7 @@ trisense_test(NAME core/fusion/plate_scale SOURCES fusion/plate_scale_test.cc DE
 trisense_test(NAME core/fusion/stages SOURCES fusion/stages_test.cc
   DEPS trisense_core_fusion trisense_core_io trisense_sim_dataset nlohmann_json::nlohmann_json LABELS integration)
 trisense_test(NAME core/vo/vo_import SOURCES vo/vo_import_test.cc DEPS trisense_core_vo SQLite::SQLite3 LABELS unit)
+trisense_test(NAME core/plans/height_field SOURCES plans/height_field_test.cc DEPS trisense_core_plans LABELS unit)
 trisense_test(NAME core/plans/geotiff SOURCES plans/geotiff_test.cc DEPS trisense_core_plans GDAL::GDAL LABELS unit)
 trisense_test(NAME core/plans/gpr_plan SOURCES plans/gpr_plan_test.cc
   DEPS trisense_core_plans trisense_sim_gpr trisense_sim_scenario trisense_sim_world LABELS unit)
