@@ -1,8 +1,9 @@
 #include "core/fusion/fusion_run.h"
 
+#include <cmath>
 #include <map>
 
-#include <cmath>
+#include "core/scale/local_scale.h"
 
 namespace trisense::core {
 
@@ -40,6 +41,16 @@ void Refresh(State& s, double max_shift_s) {
     }
     if (best && std::abs(best->t_s - t.crossing.t_s) < max_shift_s) t.crossing = *best;
   }
+}
+
+std::vector<Tssm> GlobalScaleTssms(const FusionRun& r) {
+  State global = r.s;
+  ApplyScales(EstimateGlobalScale(global.tssms, GprTrack(global.track, global.rig.cam_from_gpr,
+                                                         global.metres_per_unit)),
+              global.track, global.points, global.anchor);
+  global.metres_per_unit = 1.0;
+  Refresh(global, r.options.correspondence.refresh_max_shift_s);
+  return global.tssms;
 }
 
 void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,

@@ -97,6 +97,10 @@ std::vector<Rigid3d> FramePoses(const State& s, std::vector<char>* has);
 // After the poses change: the plates' points again, and each TSSM's crossing
 // found again (same plate edge, same direction, nearest in time).
 void Refresh(State& s, double max_shift_s);
+// The TSSMs at the paper's global scale (one scale from the first plate to
+// the last, Table I's comparison) instead of the local scales, from the
+// run's state after correspondence; the run itself is left as it is.
+std::vector<Tssm> GlobalScaleTssms(const FusionRun& r);
 // The plates' pattern for the plate-size constraint: each edge's colour
 // changes lie a whole number of checker cells from its first corner.
 void PatternConstraints(const State& s, std::vector<Eigen::Vector3d>* xyz,

@@ -10,7 +10,6 @@
 #include "core/fusion/fusion_run.h"
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
-#include "core/scale/local_scale.h"
 #include "eval/stats/quantile.h"
 #include "eval/study/trial_log.h"
 
@@ -34,14 +33,7 @@ double Number(const json& j) { return j.is_number() ? j.get<double>() : kInf; }
 
 bool RecordGlobalScaleVariant(const char* stage, core::FusionRun& r) {
   if (std::string_view(stage) != "correspondence") return true;
-  core::State global = r.s;
-  core::ApplyScales(
-      core::EstimateGlobalScale(global.tssms, core::GprTrack(global.track, global.rig.cam_from_gpr,
-                                                             global.metres_per_unit)),
-      global.track, global.points, global.anchor);
-  global.metres_per_unit = 1.0;
-  core::Refresh(global, r.options.correspondence.refresh_max_shift_s);
-  r.stages["global_scale"] = {{"tssms", core::TssmJson(global.tssms)}};
+  r.stages["global_scale"] = {{"tssms", core::TssmJson(core::GlobalScaleTssms(r))}};
   return true;
 }
 
