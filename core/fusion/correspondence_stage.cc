@@ -13,13 +13,13 @@ Expected<StageOutcome> CorrespondenceStage(FusionRun& r) {
   State& s = r.s;
   auto t0 = std::chrono::steady_clock::now();
   s.metres_per_unit = MetresPerUnitFromHeight(s.track, s.rig.cam_from_gpr, s.plates.frame_deck);
-  r.crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
+  r.s.crossings = FindCrossings(s.plates, s.track, s.rig.cam_from_gpr, s.metres_per_unit);
   r.stages["virtual_poses"] = {{"wall_s", Since(t0)},
-                               {"crossings", r.crossings.size()},
+                               {"crossings", r.s.crossings.size()},
                                {"metres_per_unit_from_height", s.metres_per_unit}};
   t0 = std::chrono::steady_clock::now();
   const CorrespondenceResult corr = MatchEvents(
-      r.events.bars, r.crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
+      r.s.events.bars, r.s.crossings, GprTrack(s.track, s.rig.cam_from_gpr, s.metres_per_unit),
       s.metres_per_unit, r.options.correspondence);
   s.tssms = corr.tssms;
   r.stages["correspondence"] = {{"wall_s", Since(t0)},

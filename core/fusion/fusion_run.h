@@ -28,7 +28,14 @@ namespace trisense::core {
 
 using json = nlohmann::ordered_json;
 
-// Everything the stages pass on to each other.
+// The plate edges' scale scatter (PlateSizeScaleSigma).
+struct PlateScaleSpread {
+  int edges = 0;
+  double effective_edges = 0.0;
+  double sigma = -1.0;  // relative; negative with fewer than two edges
+};
+
+// Everything the stages pass on to each other: the one state of the pipeline.
 struct State {
   CameraModel camera;
   Rig rig;
@@ -41,13 +48,22 @@ struct State {
   PlateMap plates;
   std::vector<Tssm> tssms;
   double metres_per_unit = 1.0;
-};
-
-// The plate edges' scale scatter (PlateSizeScaleSigma).
-struct PlateScaleSpread {
-  int edges = 0;
-  double effective_edges = 0.0;
-  double sigma = -1.0;  // relative; negative with fewer than two edges
+  GprEvents events;
+  // The plates in each frame's image (by frames.csv position), detected
+  // while the VO stage had it read (`detected`); image_edges keeps those of
+  // the posed frames. `detect_s`: the detection's time, image_edges' share.
+  std::vector<std::vector<PlateSighting>> sightings;
+  bool detected = false;
+  double detect_s = 0.0;
+  std::vector<Crossing> crossings;
+  FrameSync sync;
+  std::vector<double> turn_m;  // encoder travel in turns between TSSMs p-1, p (TravelInTurns)
+  std::vector<Eigen::Vector3d> pattern_xyz;
+  std::vector<TrackObservation> pattern_obs;
+  std::vector<PatternDistance> pattern_distances;
+  PlateScaleSpread plate_scale;  // how well the plate edges fix the metre
+  double kappa = 1.0;
+  bool g_measured = false;  // eq. (10) weighed G by the encoder's noise
 };
 
 // One fusion run: its inputs, the state the stages pass on, and what it
@@ -69,24 +85,8 @@ struct FusionRun {
   std::vector<FrameRecord> frames;
   DztFile dzt;
   double scans_per_m = 0.0;
-  // Passed on.
+  // Passed on, stage to stage.
   State s;
-  GprEvents events;
-  // The plates in each frame's image (by frames.csv position), detected
-  // while the VO stage had it read (`detected`); image_edges keeps those of
-  // the posed frames. `detect_s`: the detection's time, image_edges' share.
-  std::vector<std::vector<PlateSighting>> sightings;
-  bool detected = false;
-  double detect_s = 0.0;
-  std::vector<Crossing> crossings;
-  FrameSync sync;
-  std::vector<double> turn_m;  // encoder travel in turns between TSSMs p-1, p (TravelInTurns)
-  std::vector<Eigen::Vector3d> pattern_xyz;
-  std::vector<TrackObservation> pattern_obs;
-  std::vector<PatternDistance> pattern_distances;
-  PlateScaleSpread plate_scale;  // how well the plate edges fix the metre
-  double kappa = 1.0;
-  bool g_measured = false;  // eq. (10) weighed G by the encoder's noise
   // Reported (fusion.json).
   FusionSummary summary;
   json report, stages, warnings = json::array();

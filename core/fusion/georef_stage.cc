@@ -24,7 +24,7 @@ Expected<StageOutcome> GeorefStage(FusionRun& r) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<GeorefScan> scans =
-      Georeference(r.dzt.scans(), r.scans_per_m, s.track, r.sync, s.rig.cam_from_gpr);
+      Georeference(r.dzt.scans(), r.scans_per_m, s.track, r.s.sync, s.rig.cam_from_gpr);
   const auto unposed = static_cast<size_t>(
       std::count_if(scans.begin(), scans.end(), [](const GeorefScan& g) { return !g.posed; }));
   r.stages["georef"] = {{"wall_s", Since(t0)}, {"scans", scans.size()}, {"scans_unposed", unposed}};
@@ -63,8 +63,8 @@ Expected<StageOutcome> GeorefStage(FusionRun& r) {
   if (!radargram.ok()) return radargram.status();
   TS_RETURN_IF_ERROR(WriteGprCurtainPly(r.fused / "gpr_curtain.ply", scans, *radargram,
                                         r.dzt.headers[0].rhf_epsr, s.plates.deck_normal));
-  r.report["encoder_scale"] = r.kappa;
-  r.report["frame_scans"] = r.sync.scan;
+  r.report["encoder_scale"] = r.s.kappa;
+  r.report["frame_scans"] = r.s.sync.scan;
   r.report["frame_index"] = s.track.frame;
   return StageOutcome::GoOn();
 }

@@ -48,13 +48,13 @@ Expected<StageOutcome> GprEventsStage(FusionRun& r) {
   if (!events.ok())
     return Status::Error((r.dataset / "gpr" / "line.dzt").string() + ": " +
                          events.status().message());
-  r.events = std::move(*events);
+  r.s.events = std::move(*events);
   r.stages["gpr_events"] = {{"wall_s", Since(t0)},
-                            {"bars", r.events.bars.size()},
-                            {"time_zero_sample", r.events.time_zero_sample}};
+                            {"bars", r.s.events.bars.size()},
+                            {"time_zero_sample", r.s.events.time_zero_sample}};
   r.stages["gpr_events"].update(edges);
-  TS_RETURN_IF_ERROR(WriteGprBars(r.fused / "gpr_bars.csv", r.events.bars));
-  if (r.events.bars.empty()) return StageOutcome::Stop("no plate bars found in the radargram");
+  TS_RETURN_IF_ERROR(WriteGprBars(r.fused / "gpr_bars.csv", r.s.events.bars));
+  if (r.s.events.bars.empty()) return StageOutcome::Stop("no plate bars found in the radargram");
   return StageOutcome::GoOn();
 }
 

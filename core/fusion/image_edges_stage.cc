@@ -31,7 +31,7 @@ constexpr size_t kMinDeckPoints = 50;
 Expected<StageOutcome> ImageEdgesStage(FusionRun& r) {
   const auto t0 = std::chrono::steady_clock::now();
   State& s = r.s;
-  std::vector<std::vector<PlateSighting>>& sightings = r.sightings;
+  std::vector<std::vector<PlateSighting>>& sightings = r.s.sightings;
   sightings.resize(r.frames.size());
   int sighted = 0;
   for (size_t f = 0; f < r.frames.size(); ++f) {
@@ -39,7 +39,7 @@ Expected<StageOutcome> ImageEdgesStage(FusionRun& r) {
       sightings[f].clear();
       continue;
     }
-    if (!r.detected) {  // an imported VO read no image
+    if (!r.s.detected) {  // an imported VO read no image
       const Expected<cv::Mat> bgr =
           ReadFrameBgr(r.dataset / "camera", r.frames[f].file, r.held_images);
       if (!bgr.ok()) return bgr.status();
@@ -74,7 +74,7 @@ Expected<StageOutcome> ImageEdgesStage(FusionRun& r) {
     for (const EdgeLine& e : p.edges) edges += e.valid;
   }
   for (const DeckPlane& d : s.plates.frame_deck) local_planes += d.local;
-  r.stages["image_edges"] = {{"wall_s", Since(t0) + r.detect_s},
+  r.stages["image_edges"] = {{"wall_s", Since(t0) + r.s.detect_s},
                              {"sightings", sighted},
                              {"plates", s.plates.plates.size()},
                              {"edge_lines", edges},

@@ -20,18 +20,18 @@ PenalisedFusionProblem PenalisedProblemOf(FusionRun& r) {
   problem.observations = &s.observations;
   problem.gpr_origin_in_cam = s.rig.cam_from_gpr.translation;
   problem.tssms = &s.tssms;
-  problem.sync = &r.sync;
+  problem.sync = &r.s.sync;
   problem.scans_per_m = r.scans_per_m;
   problem.fx = s.camera.fx;
   problem.fy = s.camera.fy;
   problem.use_plate_size = r.options.use_plate_size;
-  problem.pattern_points = &r.pattern_xyz;
-  problem.pattern_observations = &r.pattern_obs;
-  problem.pattern_distances = &r.pattern_distances;
+  problem.pattern_points = &r.s.pattern_xyz;
+  problem.pattern_observations = &r.s.pattern_obs;
+  problem.pattern_distances = &r.s.pattern_distances;
   problem.edge_sigma_m = EdgeSigma(r);
   problem.encoder_walk_sigma_m_per_sqrt_m = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   problem.encoder_turn_walk_sigma_m_per_sqrt_m = s.rig.encoder_turn_walk_sigma_m_per_sqrt_m;
-  problem.turn_m = r.turn_m;
+  problem.turn_m = r.s.turn_m;
   problem.refresh_tssms = [&s, &r] { Refresh(s, r.options.correspondence.refresh_max_shift_s); };
   return problem;
 }
@@ -82,15 +82,15 @@ Expected<StageOutcome> OptimizeStage(FusionRun& r) {
   const FusionOptions& options = r.options;
   auto t0 = std::chrono::steady_clock::now();
   const std::vector<Eigen::Vector3d> gpr = GprTrack(s.track, s.rig.cam_from_gpr, 1.0);
-  r.sync = SyncFrames(s.tssms, gpr, r.scans_per_m);
-  r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.sync.scan.size()}};
+  r.s.sync = SyncFrames(s.tssms, gpr, r.scans_per_m);
+  r.stages["sync"] = {{"wall_s", Since(t0)}, {"frames", r.s.sync.scan.size()}};
   // Once, from this track: the plates lie on the straights, so the TSSMs'
   // moves in eq. (10) (a few centimetres) leave each span's turns as they are.
-  r.turn_m = TravelInTurns(s.tssms, gpr, r.sync.l_m, options.optimize.turn_window_m,
-                           options.optimize.turn_heading_rad);
+  r.s.turn_m = TravelInTurns(s.tssms, gpr, r.s.sync.l_m, options.optimize.turn_window_m,
+                             options.optimize.turn_heading_rad);
   if (options.use_plate_size) {
-    PatternConstraints(s, &r.pattern_xyz, &r.pattern_obs, &r.pattern_distances);
-    r.plate_scale = PlateSizeScaleSigma(r.pattern_xyz, r.pattern_distances);
+    PatternConstraints(s, &r.s.pattern_xyz, &r.s.pattern_obs, &r.s.pattern_distances);
+    r.s.plate_scale = PlateSizeScaleSigma(r.s.pattern_xyz, r.s.pattern_distances);
   }
   PenalisedFusionProblem problem = PenalisedProblemOf(r);
   const GChiSquare g_start = GNoiseChiSquare(problem);
@@ -107,7 +107,7 @@ Expected<StageOutcome> OptimizeStage(FusionRun& r) {
       });
   tally.Warnings(r);
   const ContinuationStep& last = steps.back();
-  r.g_measured = last.beta == 0.0;
+  r.s.g_measured = last.beta == 0.0;
   const bool resync_converged = last.max_scan_change >= 0 &&
                                 last.max_scan_change < options.optimize.resync_tolerance_scans &&
                                 !tally.last_stalled;
@@ -116,13 +116,13 @@ Expected<StageOutcome> OptimizeStage(FusionRun& r) {
                           {"stalled_solves", tally.stalled},
                           {"resync_converged", resync_converged},
                           {"g_converged", last.max_g < options.optimize.g_tolerance},
-                          {"g_measured", r.g_measured},
+                          {"g_measured", r.s.g_measured},
                           {"g_chi2_start", g_start.chi2},
                           {"g_pairs", g_start.pairs},
                           {"rounds", rounds},
                           {"kappa", problem.kappa},
-                          {"pattern_distances", r.pattern_distances.size()}};
-  r.kappa = problem.kappa;
+                          {"pattern_distances", r.s.pattern_distances.size()}};
+  r.s.kappa = problem.kappa;
   r.summary.encoder_scale = problem.kappa;
   return StageOutcome::GoOn();
 }

@@ -78,9 +78,9 @@ Expected<StageOutcome> PlausibilityStage(FusionRun& r) {
     const Tssm& a = s.tssms[i - 1];
     const Tssm& b = s.tssms[i];
     // The encoder counts kappa of its metres for each metre of track.
-    const double track_m = r.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
-                                                 b.crossing.k, b.crossing.fraction);
-    const double turn_m = i < r.turn_m.size() ? r.turn_m[i] : 0.0;
+    const double track_m = r.s.kappa * TrackLength(gpr, a.crossing.k, a.crossing.fraction,
+                                                   b.crossing.k, b.crossing.fraction);
+    const double turn_m = i < r.s.turn_m.size() ? r.s.turn_m[i] : 0.0;
     check(a, b, turn_m, track_m, "of track");
     json segment = {{"p_from", a.p},
                     {"p_to", b.p},
@@ -88,8 +88,8 @@ Expected<StageOutcome> PlausibilityStage(FusionRun& r) {
                     {"encoder_m", b.l_m - a.l_m},
                     {"encoder_in_turns_m", turn_m}};
     if (a.crossing.plate == b.crossing.plate && a.crossing.entering && !b.crossing.entering) {
-      const double back_m = r.kappa * FoldBack(gpr, a.crossing, b.crossing);
-      segment["straight_m"] = r.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
+      const double back_m = r.s.kappa * FoldBack(gpr, a.crossing, b.crossing);
+      segment["straight_m"] = r.s.kappa * (b.crossing.gpr - a.crossing.gpr).norm();
       segment["fold_back_m"] = back_m;
       if (back_m > o.plausibility.min_tolerance_m && reason.empty()) {
         char text[200];

@@ -62,9 +62,9 @@ UncertaintyModel Uncertainty(FusionRun& r) {
   double walk_sigma = s.rig.encoder_walk_sigma_m_per_sqrt_m;
   std::string scale_source = "rig.yaml encoder.scale_sigma";
   // With the plate size on a single edge, no scatter: the wheel's calibration stays the scale's.
-  if (r.options.use_plate_size && r.plate_scale.sigma >= 0.0) {
-    if (r.g_measured) walk_sigma = 0.0;  // the camera measures the distances
-    scale_sigma = std::max(kMinScaleSigma, r.plate_scale.sigma);
+  if (r.options.use_plate_size && r.s.plate_scale.sigma >= 0.0) {
+    if (r.s.g_measured) walk_sigma = 0.0;  // the camera measures the distances
+    scale_sigma = std::max(kMinScaleSigma, r.s.plate_scale.sigma);
     scale_source = "plate size";
   }
   r.report["uncertainty"] = {{"tssm_sigma_m", edge_sigma_m},
@@ -76,8 +76,8 @@ UncertaintyModel Uncertainty(FusionRun& r) {
                                   ? s.rig.encoder_turn_walk_sigma_m_per_sqrt_m
                                   : walk_sigma}};
   if (r.options.use_plate_size) {
-    r.report["uncertainty"]["plate_edges"] = r.plate_scale.edges;
-    r.report["uncertainty"]["plate_edges_effective"] = r.plate_scale.effective_edges;
+    r.report["uncertainty"]["plate_edges"] = r.s.plate_scale.edges;
+    r.report["uncertainty"]["plate_edges_effective"] = r.s.plate_scale.effective_edges;
   }
   const double rig_sigma = RigSigma(s.rig);
   const double rotation_sigma = VoPitchSigma(s.track, s.plates.deck_normal);

@@ -71,18 +71,18 @@ Expected<StageOutcome> VoStage(FusionRun& r) {
   const FusionOptions& options = r.options;
   // Each image is read once: the plates are detected in it while the VO
   // has it, and that time is image_edges'.
-  r.sightings.assign(r.frames.size(), {});
+  r.s.sightings.assign(r.frames.size(), {});
   const FrameImageFn detect = [&](size_t f, const cv::Mat& bgr) {
     const auto start = std::chrono::steady_clock::now();
     cv::Mat plates;
-    r.sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges, &plates);
+    r.s.sightings[f] = DetectPlates(bgr, s.camera, s.rig.landmarks, options.image_edges, &plates);
     // A plate stands off the deck: the VO leaves it out of the deck's shape.
     if (!plates.empty()) {
       const int grow = static_cast<int>(std::lround(6.0 * s.camera.PixelScale()));
       cv::dilate(plates, plates,
                  cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * grow + 1, 2 * grow + 1)));
     }
-    r.detect_s += Since(start);
+    r.s.detect_s += Since(start);
     return plates;
   };
   Expected<VoResult> vo = options.vo_import.empty()
@@ -94,12 +94,12 @@ Expected<StageOutcome> VoStage(FusionRun& r) {
                                     detect, r.held_images)
                               : ImportVisualOdometry(options.vo_import, s.camera, r.frames);
   if (!vo.ok()) return vo.status();
-  r.detected = options.vo_import.empty();
+  r.s.detected = options.vo_import.empty();
   s.vo = std::move(*vo);
   // The VO refined the lens (core/vo/lens_refinement.h): the plates seen
   // through calib.yaml's are seen again through it, and the later stages use it.
   if (s.vo.camera.k1 != s.camera.k1 || s.vo.camera.k2 != s.camera.k2) {
-    for (std::vector<PlateSighting>& frame : r.sightings) {
+    for (std::vector<PlateSighting>& frame : r.s.sightings) {
       for (PlateSighting& sighting : frame) Relens(sighting, s.camera, s.vo.camera);
     }
     s.camera = s.vo.camera;
@@ -111,7 +111,7 @@ Expected<StageOutcome> VoStage(FusionRun& r) {
     r.report["vo"]["import"] = ImportJson(s.vo);
     WarnOfImport(r);
   }
-  r.stages["vo"] = {{"wall_s", Since(t0) - r.detect_s}};
+  r.stages["vo"] = {{"wall_s", Since(t0) - r.s.detect_s}};
   TS_RETURN_IF_ERROR(WriteVoTrajectory(r.fused / "vo_trajectory.tum", s.vo));
   TS_RETURN_IF_ERROR(WriteVoFrames(r.fused / "vo_frames.csv", s.vo));
   TrackFromVo(options, s);

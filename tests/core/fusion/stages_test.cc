@@ -26,7 +26,7 @@ TEST(FusionStages, ACallerSeesEachStageInOrderAndCanStopAfterAny) {
       Fuse(run / "dataset", out, FusionOptions(), {}, [&](const char* stage, FusionRun& r) {
         seen.push_back(stage);
         if (seen.back() == "vo") sightings_frames = r.s.track.frame.size();
-        if (seen.back() == "gpr_events") bars = r.events.bars.size();
+        if (seen.back() == "gpr_events") bars = r.s.events.bars.size();
         return seen.back() != "gpr_events";
       });
   ASSERT_TRUE(summary.ok()) << summary.status().message();
