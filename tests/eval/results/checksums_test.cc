@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,8 +84,10 @@ TEST(ResultsChecksums, FixedRunsGiveTheRecordedResults) {
     out << "# metrics.json and fused/ of tests/eval/results/checksums_test.cc's runs, wall times\n"
            "# aside; renewed by TRISENSE_RENEW_CHECKSUMS=1 (docs/testing.md)\n";
     for (const std::string& line : lines) out << line << "\n";
+    out.close();
     ASSERT_TRUE(out.good()) << kRecord;
-    GTEST_SKIP() << "renewed " << kRecord << " (" << lines.size() << " files)";
+    // Renewed: the comparison below then reads back what was written.
+    std::printf("renewed %s (%zu files)\n", kRecord.c_str(), lines.size());
   }
   const std::vector<std::string> recorded = RecordedLines();
   std::map<std::string, std::string> want;
